@@ -1,0 +1,58 @@
+// ImportMesh: the first stage of the scene pipeline
+//   ImportMesh -> RepairMesh -> BuildScene (voxelise, grids) -> BuildNavMesh.
+//
+// Importers parse untrusted bytes from clients: they never crash or hang on
+// malformed input, they enforce the limits before allocating by them, and
+// every error says what is wrong.
+#ifndef SAMP_CORE_SCENE_MESH_IMPORT_H_
+#define SAMP_CORE_SCENE_MESH_IMPORT_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/scene/mesh.h"
+
+namespace samp::scene {
+
+enum class MeshFormat { kObj, kPly, kOff, kGlb };
+
+struct ImportLimits {
+  size_t max_file_bytes = 64u << 20;  // [Limit: > 0] bytes of one mesh file
+  size_t max_triangles = 2'000'000;   // [Limit: > 0] triangles after triangulation
+  size_t max_vertices = 4'000'000;    // [Limit: > 0]
+};
+
+// Parses a mesh file's bytes. Polygons are fan-triangulated; OBJ materials,
+// normals and texture coordinates are ignored; every glTF mesh primitive of
+// mode TRIANGLES in the default scene is included with its node transforms.
+// Errors: InvalidArgument (malformed bytes, non-finite coordinates, indices
+// out of range, no triangles), ResourceExhausted (over `limits`).
+absl::StatusOr<TriangleMesh> ImportMeshFile(MeshFormat format, std::string_view bytes,
+                                            const ImportLimits& limits);
+
+// Builds a mesh from flat arrays: `positions` is x,y,z per vertex, `indices`
+// three per triangle. Same errors as ImportMeshFile.
+absl::StatusOr<TriangleMesh> ImportTriangleArrays(absl::Span<const float> positions,
+                                                  absl::Span<const uint32_t> indices,
+                                                  const ImportLimits& limits);
+
+// How an object's mesh is placed in the scene: the mesh is first multiplied by
+// `unit_scale`, then rotated from `up_axis` into Y-up, then scaled per axis by
+// `scale`, then rotated and translated by `pose`.
+struct MeshPlacement {
+  float unit_scale = 1.0f;                      // [Limit: > 0] e.g. 0.01 for cm
+  geometry::UpAxis up_axis = geometry::UpAxis::kY;
+  Vec3 scale = Vec3::Ones();                    // [Limit: each > 0]
+  geometry::Rigid pose = geometry::Rigid::Identity();
+};
+
+// The affine map from the mesh file's coordinates to object-local
+// coordinates (unit scale, up axis, per-axis scale; no pose).
+Eigen::Affine3f LocalFromFile(const MeshPlacement& placement);
+
+}  // namespace samp::scene
+
+#endif  // SAMP_CORE_SCENE_MESH_IMPORT_H_

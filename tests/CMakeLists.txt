@@ -1,0 +1,23 @@
+# Tests mirror the source tree. samp_add_test(NAME SOURCES ... LIBS ...)
+# builds one GoogleTest binary and registers its tests with CTest.
+include(GoogleTest)
+
+function(samp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+if(SAMP_BUILD_TESTS)
+  add_subdirectory(core/scene)
+  add_subdirectory(core/nav)
+  add_subdirectory(core/furniture)
+  add_subdirectory(server)
+  add_subdirectory(client)
+  add_subdirectory(e2e)
+  add_subdirectory(deploy)
+endif()
+if(SAMP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
