@@ -53,11 +53,26 @@ struct Path {
   float goal_distance = 0.0f;  // horizontal, requested goal -> end point
 };
 
+// What Recast rasterises. Walkable triangles become floor; obstacle triangles
+// are solid but never walkable (so seat and table tops stay off the mesh).
+struct NavInput {
+  scene::TriangleMesh walkable;   // world coordinates
+  scene::TriangleMesh obstacles;  // world coordinates
+  geometry::Aabb bounds;          // of both meshes
+};
+
+// The scene's FLOOR objects are walkable, every other object an obstacle.
+// A scene without FLOOR objects marks all its triangles walkable and lets
+// Recast's slope test decide (upward faces within max_slope_deg).
+NavInput NavInputFromScene(const scene::Scene& scene);
+
 // An immutable navigation mesh for one agent size. FindPath is thread-safe:
 // it borrows a Detour query object from an internal pool.
 class NavMesh {
  public:
-  static absl::StatusOr<std::unique_ptr<const NavMesh>> Build(const scene::Scene& scene,
+  // Errors: InvalidArgument (bad agent, nothing walkable), ResourceExhausted
+  // (heightfield over options.max_heightfield_cells).
+  static absl::StatusOr<std::unique_ptr<const NavMesh>> Build(const NavInput& input,
                                                               const AgentParams& agent,
                                                               const NavBuildOptions& options = {});
   ~NavMesh();
@@ -87,14 +102,13 @@ class NavMesh {
 // Thread-safe.
 class NavMeshSet {
  public:
-  NavMeshSet(std::shared_ptr<const scene::Scene> scene, NavBuildOptions options,
-             size_t max_variants);
+  NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants);
   // Error ResourceExhausted when a new size would exceed max_variants.
   absl::StatusOr<std::shared_ptr<const NavMesh>> Get(const AgentParams& agent);
   size_t MemoryBytes() const;
 
  private:
-  std::shared_ptr<const scene::Scene> scene_;
+  NavInput input_;
   NavBuildOptions options_;
   size_t max_variants_;
   mutable std::mutex mu_;
