@@ -1,0 +1,45 @@
+// The server's configuration: one struct with defaults, units and limits,
+// validated once. Flags are read only in main.cc and copied into it.
+#ifndef SAMP_SERVER_CONFIG_H_
+#define SAMP_SERVER_CONFIG_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "absl/status/status.h"
+
+namespace samp::server {
+
+// The gRPC service name, registered with the standard health service too.
+inline constexpr char kServiceName[] = "samp.v1.MotionService";
+inline constexpr int kDefaultPort = 50051;
+
+// Limits on everything a client can size. Over a limit: RESOURCE_EXHAUSTED.
+struct RequestLimits {
+  size_t max_message_bytes = 256u << 20;     // one gRPC request
+  size_t max_objects = 512;                  // objects per scene
+  size_t max_file_bytes = 64u << 20;         // one mesh file
+  size_t max_object_triangles = 2'000'000;   // one object, after import
+  size_t max_scene_triangles = 4'000'000;    // all objects
+  size_t max_occupancy_cells = 64u << 20;    // scene extent / cell size cubed
+  int max_path_search_nodes = 4096;          // Detour A* node pool per query
+  int max_path_waypoints = 256;
+  size_t max_agent_variants = 8;             // navmeshes per scene (agent sizes)
+};
+
+struct ServerConfig {
+  std::string host = "0.0.0.0";
+  int port = kDefaultPort;  // 0 = pick a free port (tests)
+  int worker_threads = 2;   // the service's own pool for heavy work
+  size_t scene_store_bytes = size_t{4} << 30;  // LRU-evicted beyond this
+  double shutdown_grace_seconds = 10.0;  // drain time after SIGTERM
+  RequestLimits limits;
+
+  // Errors name the field, e.g. "port: must be in [0, 65535], got -1".
+  absl::Status Validate() const;
+};
+
+}  // namespace samp::server
+
+#endif  // SAMP_SERVER_CONFIG_H_
