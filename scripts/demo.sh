@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The main job: installs what is missing, builds the release preset, starts
+# samp-server on a free loopback port, and runs the demo client scenario on the
+# shipped demo room (upload the scene, plan paths). Stops the server with
+# SIGTERM (graceful drain) at the end.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+scripts/install-deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release --target samp-server samp-healthcheck samp
+
+bin=build/release
+log=$(mktemp)
+"$bin/server/samp-server" --host=127.0.0.1 --port=0 >"$log" 2>&1 &
+server_pid=$!
+trap 'kill -TERM $server_pid 2>/dev/null || true; wait $server_pid 2>/dev/null || true; rm -f "$log"' EXIT
+
+port=""
+for _ in $(seq 1 100); do
+  port=$(sed -n 's/^samp-server listening on .*:\([0-9]*\)$/\1/p' "$log" | head -1)
+  [ -n "$port" ] && break
+  kill -0 $server_pid 2>/dev/null || { cat "$log"; echo "samp-server exited" >&2; exit 1; }
+  sleep 0.1
+done
+[ -n "$port" ] || { cat "$log"; echo "samp-server did not report its port" >&2; exit 1; }
+"$bin/server/samp-healthcheck" --address="127.0.0.1:$port" --timeout_seconds=10
+
+"$bin/client/samp" demo --server "127.0.0.1:$port"
+
+kill -TERM $server_pid
+wait $server_pid
+trap 'rm -f "$log"' EXIT
+echo "--- server log ---"
+cat "$log"

@@ -1,0 +1,178 @@
+// The Dockerfile and deploy/k8s agree with each other and with the server's
+// defaults: a port, a probe service name or a user id changed in one place
+// and not the others fails here instead of in a cluster.
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "server/config.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// One Dockerfile instruction: keyword and its arguments, continuation lines
+// joined.
+struct Instruction {
+  std::string keyword;
+  std::string args;
+};
+
+std::vector<Instruction> ParseDockerfile(const std::string& text) {
+  std::vector<Instruction> out;
+  std::string pending;
+  for (absl::string_view raw : absl::StrSplit(text, '\n')) {
+    absl::string_view line = absl::StripAsciiWhitespace(raw);
+    if (pending.empty() && (line.empty() || absl::StartsWith(line, "#"))) continue;
+    if (absl::ConsumeSuffix(&line, "\\")) {
+      pending += std::string(line) + " ";
+      continue;
+    }
+    pending += std::string(line);
+    const size_t space = pending.find(' ');
+    out.push_back({pending.substr(0, space), space == std::string::npos ? "" : pending.substr(space + 1)});
+    pending.clear();
+  }
+  return out;
+}
+
+// The instructions of the last build stage (what the image runs).
+std::vector<Instruction> FinalStage(const std::vector<Instruction>& all) {
+  std::vector<Instruction> stage;
+  for (const auto& ins : all) {
+    if (ins.keyword == "FROM") stage.clear();
+    stage.push_back(ins);
+  }
+  return stage;
+}
+
+std::string FindArg(const std::string& args, const std::string& flag) {
+  const size_t at = args.find(flag + "=");
+  if (at == std::string::npos) return "";
+  const size_t begin = at + flag.size() + 1;
+  const size_t end = args.find_first_of("\" ,]", begin);
+  return args.substr(begin, end - begin);
+}
+
+class DeployManifestTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dockerfile_ = ParseDockerfile(ReadFile(std::string(SAMP_SOURCE_DIR) + "/Dockerfile"));
+    for (const YAML::Node& doc :
+         YAML::LoadAllFromFile(std::string(SAMP_SOURCE_DIR) + "/deploy/k8s/samp-server.yaml")) {
+      docs_[doc["kind"].as<std::string>()] = doc;
+    }
+    ASSERT_TRUE(docs_.count("Deployment"));
+    ASSERT_TRUE(docs_.count("Service"));
+    container_ = docs_["Deployment"]["spec"]["template"]["spec"]["containers"][0];
+    ASSERT_TRUE(container_.IsMap());
+  }
+
+  std::string Final(const std::string& keyword) const {
+    std::string found;
+    for (const auto& ins : FinalStage(dockerfile_)) {
+      if (ins.keyword == keyword) found = ins.args;
+    }
+    return found;
+  }
+  std::string Label(const std::string& key) const {
+    const std::string label = Final("LABEL");
+    const size_t at = label.find(key + "=\"");
+    if (at == std::string::npos) return "";
+    const size_t begin = at + key.size() + 2;
+    return label.substr(begin, label.find('"', begin) - begin);
+  }
+
+  std::vector<Instruction> dockerfile_;
+  std::map<std::string, YAML::Node> docs_;
+  YAML::Node container_;
+};
+
+TEST_F(DeployManifestTest, DockerfileBuildsOnBookwormAndRunsOnSlim) {
+  std::vector<std::string> froms;
+  for (const auto& ins : dockerfile_) {
+    if (ins.keyword == "FROM") froms.push_back(ins.args);
+  }
+  ASSERT_EQ(froms.size(), 2u);
+  EXPECT_THAT(froms[0], HasSubstr("debian:bookworm AS"));
+  EXPECT_EQ(froms[1], "debian:bookworm-slim");
+  EXPECT_THAT(Final("RUN"), HasSubstr("runtime-packages.txt"));
+}
+
+TEST_F(DeployManifestTest, PortsAgreeWithTheServerDefault) {
+  const int port = samp::server::kDefaultPort;
+  EXPECT_EQ(Final("EXPOSE"), std::to_string(port));
+  EXPECT_EQ(FindArg(Final("ENTRYPOINT"), "--port"), std::to_string(port));
+  EXPECT_EQ(FindArg(Final("HEALTHCHECK"), "--address"), "127.0.0.1:" + std::to_string(port));
+
+  EXPECT_EQ(container_["ports"][0]["containerPort"].as<int>(), port);
+  bool args_have_port = false;
+  for (const auto& arg : container_["args"]) {
+    if (arg.as<std::string>() == "--port=" + std::to_string(port)) args_have_port = true;
+  }
+  EXPECT_TRUE(args_have_port);
+  EXPECT_EQ(container_["readinessProbe"]["grpc"]["port"].as<int>(), port);
+  EXPECT_EQ(container_["livenessProbe"]["grpc"]["port"].as<int>(), port);
+
+  const YAML::Node service_port = docs_["Service"]["spec"]["ports"][0];
+  EXPECT_EQ(service_port["port"].as<int>(), port);
+  EXPECT_EQ(service_port["targetPort"].as<std::string>(),
+            container_["ports"][0]["name"].as<std::string>());
+}
+
+TEST_F(DeployManifestTest, ProbesAskForTheServiceName) {
+  const std::string name = samp::server::kServiceName;
+  EXPECT_EQ(container_["readinessProbe"]["grpc"]["service"].as<std::string>(), name);
+  EXPECT_EQ(container_["livenessProbe"]["grpc"]["service"].as<std::string>(), name);
+  EXPECT_EQ(FindArg(Final("HEALTHCHECK"), "--service"), name);
+  EXPECT_THAT(Final("HEALTHCHECK"), HasSubstr("samp-healthcheck"));
+}
+
+TEST_F(DeployManifestTest, ImageNameAndVersionMatchTheDockerfile) {
+  EXPECT_EQ(Label("org.opencontainers.image.version"), SAMP_PROJECT_VERSION);
+  EXPECT_EQ(container_["image"].as<std::string>(),
+            Label("org.opencontainers.image.title") + ":" + SAMP_PROJECT_VERSION);
+}
+
+TEST_F(DeployManifestTest, RunsAsTheImagesNonRootUser) {
+  int uid = -1;
+  ASSERT_TRUE(absl::SimpleAtoi(Final("USER"), &uid)) << "USER must be numeric for runAsNonRoot";
+  EXPECT_NE(uid, 0);
+  const YAML::Node pod_security = docs_["Deployment"]["spec"]["template"]["spec"]["securityContext"];
+  EXPECT_TRUE(pod_security["runAsNonRoot"].as<bool>());
+  EXPECT_EQ(pod_security["runAsUser"].as<int>(), uid);
+  EXPECT_FALSE(container_["securityContext"]["allowPrivilegeEscalation"].as<bool>());
+}
+
+TEST_F(DeployManifestTest, RequestsResourcesAndSelectsItsPods) {
+  EXPECT_TRUE(container_["resources"]["requests"]["cpu"].IsDefined());
+  EXPECT_TRUE(container_["resources"]["requests"]["memory"].IsDefined());
+  const YAML::Node spec = docs_["Deployment"]["spec"];
+  for (const auto& kv : spec["selector"]["matchLabels"]) {
+    const std::string key = kv.first.as<std::string>();
+    EXPECT_EQ(spec["template"]["metadata"]["labels"][key].as<std::string>(),
+              kv.second.as<std::string>());
+    EXPECT_EQ(docs_["Service"]["spec"]["selector"][key].as<std::string>(),
+              kv.second.as<std::string>());
+  }
+}
+
+}  // namespace
