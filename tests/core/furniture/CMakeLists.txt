@@ -1,1 +1,16 @@
 # Tests for core/furniture.
+find_package(ZLIB REQUIRED)  # crc32, to write zips with a wrong CRC on purpose
+add_library(samp_furniture_test_zip STATIC test_zip.cc)
+target_link_libraries(samp_furniture_test_zip
+  PUBLIC samp::base GTest::gtest
+  PRIVATE PkgConfig::MINIZIP ZLIB::ZLIB)
+
+samp_add_test(furniture_properties_test
+  SOURCES properties_test.cc
+  LIBS samp::furniture)
+samp_add_test(furniture_zip_archive_test
+  SOURCES zip_archive_test.cc
+  LIBS samp::furniture samp_furniture_test_zip)
+samp_add_test(furniture_catalog_entries_test
+  SOURCES catalog_entries_test.cc
+  LIBS samp::furniture)
