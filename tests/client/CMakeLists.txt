@@ -1,1 +1,16 @@
-# Tests for client.
+# Tests of client/: the CLI's argument parsing, the library against an
+# in-process server over a real loopback channel, the library's exported
+# symbols, and the installed CMake package used by a separate project.
+samp_add_test(samp_cli_args_test SOURCES cli_args_test.cc LIBS samp_cli_lib)
+
+add_test(NAME client.exports_only_public_api
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh" "$<TARGET_FILE:samp_client>")
+set_tests_properties(client.exports_only_public_api PROPERTIES TIMEOUT 60)
+
+# Installs the client component into a temporary prefix and builds
+# tests/consumer against it (tests/CMakeLists.txt does not add that folder:
+# it is a separate project on purpose).
+add_test(NAME client.consumer_package
+  COMMAND bash "${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh"
+    "${CMAKE_COMMAND}" "${PROJECT_BINARY_DIR}" "${CMAKE_GENERATOR}" "${PROJECT_VERSION}")
+set_tests_properties(client.consumer_package PROPERTIES TIMEOUT 300)

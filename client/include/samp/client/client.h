@@ -5,9 +5,14 @@
 // seconds; characters face +Z.
 //
 // Thread safety: a Client may be used from several threads at once.
+//
+// Errors: every call returns a Result; a failed call carries the gRPC status
+// code (as ErrorCode) and the server's message, which names the offending
+// field for INVALID_ARGUMENT. Nothing throws.
 #ifndef SAMP_CLIENT_CLIENT_H_
 #define SAMP_CLIENT_CLIENT_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -15,6 +20,9 @@
 #include <utility>
 #include <variant>
 #include <vector>
+
+#include "samp/client/export.h"   // generated: SAMP_CLIENT_EXPORT
+#include "samp/client/version.h"  // generated: SAMP_CLIENT_VERSION
 
 namespace samp::client {
 
@@ -28,7 +36,17 @@ struct Quaternion {
 
 // Mirrors samp.v1.ObjectCategory.
 enum class ObjectCategory {
-  kFloor, kWall, kObstacle, kChair, kArmchair, kStool, kBench, kSofa, kLShapedSofa, kBed, kTable,
+  kFloor,
+  kWall,
+  kObstacle,
+  kChair,
+  kArmchair,
+  kStool,
+  kBench,
+  kSofa,
+  kLShapedSofa,
+  kBed,
+  kTable,
 };
 
 enum class MeshFormat { kObj, kPly, kOff, kGlb };
@@ -87,17 +105,34 @@ struct Agent {
 struct Path {
   std::vector<Vec3> waypoints;  // start, corners, end; on the floor
   float length = 0;
-  bool partial = false;         // goal unreachable: ends at the nearest reachable point
-  float goal_distance = 0;      // horizontal, requested goal -> end
+  bool partial = false;     // goal unreachable: ends at the nearest reachable point
+  float goal_distance = 0;  // horizontal, requested goal -> end
 };
 
 // Mirrors the gRPC status codes this service uses.
 enum class ErrorCode {
-  kOk = 0, kCancelled = 1, kUnknown = 2, kInvalidArgument = 3, kDeadlineExceeded = 4,
-  kNotFound = 5, kAlreadyExists = 6, kPermissionDenied = 7, kResourceExhausted = 8,
-  kFailedPrecondition = 9, kAborted = 10, kOutOfRange = 11, kUnimplemented = 12,
-  kInternal = 13, kUnavailable = 14, kDataLoss = 15, kUnauthenticated = 16,
+  kOk = 0,
+  kCancelled = 1,
+  kUnknown = 2,
+  kInvalidArgument = 3,
+  kDeadlineExceeded = 4,
+  kNotFound = 5,
+  kAlreadyExists = 6,
+  kPermissionDenied = 7,
+  kResourceExhausted = 8,
+  kFailedPrecondition = 9,
+  kAborted = 10,
+  kOutOfRange = 11,
+  kUnimplemented = 12,
+  kInternal = 13,
+  kUnavailable = 14,
+  kDataLoss = 15,
+  kUnauthenticated = 16,
 };
+
+// The upper-case gRPC name, e.g. "INVALID_ARGUMENT"; "UNKNOWN" for a value
+// outside the enum.
+SAMP_CLIENT_EXPORT const char* ErrorCodeName(ErrorCode code);
 
 struct Error {
   ErrorCode code = ErrorCode::kUnknown;
@@ -108,7 +143,7 @@ struct Error {
 template <typename T>
 class Result {
  public:
-  Result(T value) : value_(std::move(value)) {}    // NOLINT: implicit by design
+  Result(T value) : value_(std::move(value)) {}      // NOLINT: implicit by design
   Result(Error error) : error_(std::move(error)) {}  // NOLINT
   bool ok() const { return value_.has_value(); }
   const T& value() const& { return *value_; }
@@ -122,18 +157,36 @@ class Result {
 };
 
 struct ClientOptions {
-  double timeout_seconds = 30.0;  // per call deadline
+  // Deadline of each call, from its start [Units: s] [Limit: 0.001 .. 86400,
+  // values outside are clamped]. Covers
+  // connecting too: an unreachable server fails with kUnavailable (or
+  // kDeadlineExceeded) no later than this.
+  double timeout_seconds = 30.0;
+  // Largest request or response [Units: bytes]; keep it at or below the
+  // server's --max_message_bytes. Values over 2 GiB are clamped.
   size_t max_message_bytes = 256u << 20;
 };
 
-class Client {
+class SAMP_CLIENT_EXPORT Client {
  public:
-  // Creates a channel to `address` ("host:port"); connects lazily.
+  // Creates a channel to `address` ("host:port", or any gRPC target such as
+  // "dns:///name:port"); connects lazily, so this never fails and never
+  // blocks: an unreachable or malformed address shows up as the first call's
+  // error. Never returns nullptr.
   static std::unique_ptr<Client> Connect(const std::string& address,
                                          const ClientOptions& options = {});
   ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
 
+  // Uploads a scene (see samp.v1.SetSceneRequest). The mesh data is copied
+  // into the request; `scene` is not kept. Blocks until the server has built
+  // the scene or the deadline passes.
   Result<SceneInfo> SetScene(const SceneSpec& scene);
+
+  // A path for a walking `agent` from `start` to `goal` (metres, world
+  // frame) in a scene returned by SetScene. An unreachable goal is not an
+  // error: the path is then partial.
   Result<Path> PlanPath(const std::string& scene_id, const Vec3& start, const Vec3& goal,
                         const Agent& agent = {});
 
@@ -144,8 +197,9 @@ class Client {
   std::unique_ptr<Impl> impl_;
 };
 
-// "0.1.0"
-const char* Version();
+// The library's version, "MAJOR.MINOR.PATCH" (e.g. "0.1.0"); equals
+// SAMP_CLIENT_VERSION of the headers it was built with.
+SAMP_CLIENT_EXPORT const char* Version();
 
 }  // namespace samp::client
 

@@ -1,0 +1,284 @@
+#include "client/cli/demo.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "client/cli/args.h"
+#include "client/cli/print.h"
+#include "core/furniture/catalog.h"
+#include "core/furniture/demo_room.h"
+
+namespace samp::cli {
+namespace {
+
+// Goal heights above the floor for interactions: roughly where a seated
+// pelvis or a lying body rests. The server reaches such goals at the nearest
+// navigable point next to the object.
+constexpr float kSeatHeight = 0.45f;  // metres
+constexpr float kBedHeight = 0.55f;   // metres
+// How far from the floor's edge the corner-to-corner path starts and ends:
+// clear of the walls' thickness plus the agent radius.
+constexpr float kCornerInset = 0.6f;  // metres
+// How far outside the room the deliberately bad goal lies.
+constexpr float kOutsideMargin = 5.0f;  // metres
+
+client::ObjectCategory ToClient(scene::ObjectCategory category) {
+  switch (category) {
+    case scene::ObjectCategory::kFloor:
+      return client::ObjectCategory::kFloor;
+    case scene::ObjectCategory::kWall:
+      return client::ObjectCategory::kWall;
+    case scene::ObjectCategory::kObstacle:
+      return client::ObjectCategory::kObstacle;
+    case scene::ObjectCategory::kChair:
+      return client::ObjectCategory::kChair;
+    case scene::ObjectCategory::kArmchair:
+      return client::ObjectCategory::kArmchair;
+    case scene::ObjectCategory::kStool:
+      return client::ObjectCategory::kStool;
+    case scene::ObjectCategory::kBench:
+      return client::ObjectCategory::kBench;
+    case scene::ObjectCategory::kSofa:
+      return client::ObjectCategory::kSofa;
+    case scene::ObjectCategory::kLShapedSofa:
+      return client::ObjectCategory::kLShapedSofa;
+    case scene::ObjectCategory::kBed:
+      return client::ObjectCategory::kBed;
+    case scene::ObjectCategory::kTable:
+      return client::ObjectCategory::kTable;
+  }
+  return client::ObjectCategory::kObstacle;
+}
+
+client::Vec3 ToClient(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+client::ObjectSpec ToSpec(const furniture::PlacedObject& object) {
+  client::ObjectSpec spec;
+  spec.id = object.id;
+  spec.category = ToClient(object.category);
+  client::TriangleArrays triangles;
+  triangles.positions.reserve(3 * object.local_mesh.vertices.size());
+  for (const geometry::Vec3& v : object.local_mesh.vertices) {
+    triangles.positions.insert(triangles.positions.end(), {v.x(), v.y(), v.z()});
+  }
+  triangles.indices.reserve(3 * object.local_mesh.triangles.size());
+  for (const auto& t : object.local_mesh.triangles) {
+    triangles.indices.insert(triangles.indices.end(), t.begin(), t.end());
+  }
+  spec.mesh = std::move(triangles);
+  spec.translation = ToClient(object.pose.translation());
+  const geometry::Quat q(object.pose.rotation());
+  spec.rotation = {q.x(), q.y(), q.z(), q.w()};
+  return spec;
+}
+
+geometry::Aabb WorldBounds(const furniture::PlacedObject& object) {
+  geometry::Aabb bounds;
+  for (const geometry::Vec3& v : object.local_mesh.vertices) bounds.Extend(object.pose * v);
+  return bounds;
+}
+
+struct Placed {
+  const furniture::PlacedObject* object = nullptr;
+  geometry::Aabb bounds;
+};
+
+std::optional<Placed> FindFirst(const std::vector<furniture::PlacedObject>& objects,
+                                scene::ObjectCategory category) {
+  for (const furniture::PlacedObject& object : objects) {
+    if (object.category == category) return Placed{&object, WorldBounds(object)};
+  }
+  return std::nullopt;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+class Demo {
+ public:
+  Demo(client::Client& client, std::ostream& out, std::ostream& err)
+      : client_(client), out_(out), err_(err) {}
+
+  int Run(const std::string& library_path) {
+    absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
+        furniture::Catalog::Open(library_path);
+    if (!catalog.ok()) {
+      err_ << "samp demo: cannot open the furniture library: " << catalog.status().message()
+           << "\n";
+      return 1;
+    }
+    auto start = std::chrono::steady_clock::now();
+    absl::StatusOr<std::vector<furniture::PlacedObject>> room = furniture::BuildDemoRoom(**catalog);
+    if (!room.ok()) {
+      err_ << "samp demo: cannot build the demo room: " << room.status().message() << "\n";
+      return 1;
+    }
+    objects_ = *std::move(room);
+    client::SceneSpec scene;
+    size_t triangles = 0;
+    for (const furniture::PlacedObject& object : objects_) {
+      scene.objects.push_back(ToSpec(object));
+      triangles += object.local_mesh.triangles.size();
+    }
+    out_ << absl::StrFormat("demo room: %d objects, %d triangles, built in %.3f s from %s\n",
+                            objects_.size(), triangles, SecondsSince(start), library_path);
+    for (const furniture::PlacedObject& object : objects_) {
+      const geometry::Aabb b = WorldBounds(object);
+      out_ << absl::StrFormat("  %-14s %-13s %s .. %s\n", object.id,
+                              CategoryName(ToClient(object.category)), FormatVec3(ToClient(b.min)),
+                              FormatVec3(ToClient(b.max)));
+    }
+
+    out_ << "\n== upload\n";
+    std::optional<client::SceneInfo> first = Upload(scene);
+    if (!first) return 1;
+    out_ << "\n== upload again (same content, same id)\n";
+    std::optional<client::SceneInfo> second = Upload(scene);
+    if (!second) return 1;
+    out_ << "same scene_id: " << (second->scene_id == first->scene_id ? "true" : "false") << "\n";
+    if (second->scene_id != first->scene_id) {
+      err_ << "samp demo: the second upload got a different id\n";
+      return 1;
+    }
+    scene_id_ = first->scene_id;
+    return PlanAll(*first) ? 0 : 1;
+  }
+
+ private:
+  std::optional<client::SceneInfo> Upload(const client::SceneSpec& scene) {
+    const auto start = std::chrono::steady_clock::now();
+    client::Result<client::SceneInfo> info = client_.SetScene(scene);
+    const double seconds = SecondsSince(start);
+    if (!info.ok()) {
+      PrintError(info.error(), err_);
+      return std::nullopt;
+    }
+    const client::SceneInfo& i = info.value();
+    uint32_t merged = 0, degenerate = 0, duplicate = 0, flipped = 0;
+    std::vector<std::string> unoriented;
+    for (const client::RepairReport& r : i.repairs) {
+      merged += r.merged_vertices;
+      degenerate += r.degenerate_faces;
+      duplicate += r.duplicate_faces;
+      flipped += r.flipped_faces;
+      if (!r.consistently_oriented) unoriented.push_back(r.object_id);
+    }
+    out_ << "scene_id: " << i.scene_id << "\n"
+         << "already_present: " << (i.already_present ? "true" : "false") << "\n"
+         << "triangle_count: " << i.triangle_count << "\n"
+         << "bounds: " << FormatVec3(i.bounds_min) << " .. " << FormatVec3(i.bounds_max) << "\n"
+         << "interactable_objects: " << i.interactable_objects << "\n"
+         << absl::StrFormat(
+                "repairs: %d objects; merged_vertices %u, degenerate_faces %u, "
+                "duplicate_faces %u, flipped_faces %u; not consistently oriented: %s\n",
+                i.repairs.size(), merged, degenerate, duplicate, flipped,
+                unoriented.empty() ? "none" : absl::StrJoin(unoriented, ", "))
+         << absl::StrFormat("build_seconds: %.3f (server), round trip %.3f s\n", i.build_seconds,
+                            seconds);
+    return i;
+  }
+
+  // Plans one path; prints it. An unexpected error makes the demo fail.
+  bool Plan(const std::string& label, const geometry::Vec3& from, const geometry::Vec3& to) {
+    out_ << "\n== path: " << label << "\n"
+         << "from " << FormatVec3(ToClient(from)) << " to " << FormatVec3(ToClient(to)) << "\n";
+    const auto start = std::chrono::steady_clock::now();
+    client::Result<client::Path> path = client_.PlanPath(scene_id_, ToClient(from), ToClient(to));
+    const double seconds = SecondsSince(start);
+    if (!path.ok()) {
+      PrintError(path.error(), out_);
+      return false;
+    }
+    const client::Path& p = path.value();
+    out_ << absl::StrFormat(
+        "waypoints: %d, length: %.3f m, partial: %s, goal_distance: %.3f m, time: %.2f ms\n",
+        p.waypoints.size(), p.length, p.partial ? "true" : "false", p.goal_distance, 1e3 * seconds);
+    for (const client::Vec3& w : p.waypoints) out_ << "  " << FormatVec3(w) << "\n";
+    return true;
+  }
+
+  bool PlanAll(const client::SceneInfo& info) {
+    const std::optional<Placed> floor = FindFirst(objects_, scene::ObjectCategory::kFloor);
+    if (!floor) {
+      err_ << "samp demo: the demo room has no floor\n";
+      return false;
+    }
+    const float floor_y = floor->bounds.max.y();
+    const geometry::Vec3 centre(floor->bounds.Centre().x(), floor_y, floor->bounds.Centre().z());
+    bool ok = true;
+
+    struct Target {
+      scene::ObjectCategory category;
+      const char* what;
+      float height;
+    };
+    for (const Target& target :
+         {Target{scene::ObjectCategory::kSofa, "sofa", kSeatHeight},
+          Target{scene::ObjectCategory::kBed, "bed", kBedHeight},
+          Target{scene::ObjectCategory::kLShapedSofa, "corner sofa", kSeatHeight}}) {
+      const std::optional<Placed> placed = FindFirst(objects_, target.category);
+      if (!placed) {
+        out_ << "\n== path: room centre -> " << target.what << ": the room has none, skipped\n";
+        continue;
+      }
+      const geometry::Vec3 c = placed->bounds.Centre();
+      const float y = std::min(floor_y + target.height, placed->bounds.max.y());
+      ok &= Plan(
+          absl::StrFormat("room centre -> the %s '%s' (seat)", target.what, placed->object->id),
+          centre, geometry::Vec3(c.x(), y, c.z()));
+    }
+
+    const geometry::Vec3 low(floor->bounds.min.x() + kCornerInset, floor_y,
+                             floor->bounds.min.z() + kCornerInset);
+    const geometry::Vec3 high(floor->bounds.max.x() - kCornerInset, floor_y,
+                              floor->bounds.max.z() - kCornerInset);
+    ok &= Plan("corner to corner, around the furniture", low, high);
+
+    std::optional<Placed> enclosing = FindFirst(objects_, scene::ObjectCategory::kTable);
+    if (!enclosing) enclosing = FindFirst(objects_, scene::ObjectCategory::kObstacle);
+    if (enclosing) {
+      const geometry::Vec3 c = enclosing->bounds.Centre();
+      ok &= Plan(absl::StrFormat("room centre -> inside the %s '%s' (reached next to it)",
+                                 CategoryName(ToClient(enclosing->object->category)),
+                                 enclosing->object->id),
+                 centre, geometry::Vec3(c.x(), floor_y, c.z()));
+    }
+
+    // A bad request on purpose: the server must refuse it, naming the goal.
+    const geometry::Vec3 outside(info.bounds_max.x + kOutsideMargin, floor_y, centre.z());
+    out_ << "\n== bad request: goal outside the room\n"
+         << "from " << FormatVec3(ToClient(centre)) << " to " << FormatVec3(ToClient(outside))
+         << "\n";
+    client::Result<client::Path> bad =
+        client_.PlanPath(scene_id_, ToClient(centre), ToClient(outside));
+    if (bad.ok()) {
+      out_ << "unexpected: the server planned a path to a goal outside the scene\n";
+      ok = false;
+    } else {
+      out_ << "refused as expected: ";
+      PrintError(bad.error(), out_);
+      if (bad.error().code != client::ErrorCode::kInvalidArgument) ok = false;
+    }
+    return ok;
+  }
+
+  client::Client& client_;
+  std::ostream& out_;
+  std::ostream& err_;
+  std::vector<furniture::PlacedObject> objects_;
+  std::string scene_id_;
+};
+
+}  // namespace
+
+int RunDemo(client::Client& client, const std::string& library_path, std::ostream& out,
+            std::ostream& err) {
+  return Demo(client, out, err).Run(library_path);
+}
+
+}  // namespace samp::cli

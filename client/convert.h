@@ -1,0 +1,29 @@
+// Conversions between the client's plain types and the samp.v1 wire messages.
+// Internal to the library: nothing here is exported.
+#ifndef SAMP_CLIENT_CONVERT_H_
+#define SAMP_CLIENT_CONVERT_H_
+
+#include <string>
+
+#include "grpcpp/support/status.h"
+#include "samp/client/client.h"
+#include "samp/v1/samp.pb.h"
+
+namespace samp::client::internal {
+
+// Copies every field of `scene` (mesh data included) into `request`.
+void ToProto(const SceneSpec& scene, v1::SetSceneRequest* request);
+
+void ToProto(const std::string& scene_id, const Vec3& start, const Vec3& goal, const Agent& agent,
+             v1::PlanPathRequest* request);
+
+SceneInfo FromProto(const v1::SetSceneResponse& response);
+Path FromProto(const v1::PlanPathResponse& response);
+
+// A non-OK gRPC status as an Error; codes outside the known set become
+// kUnknown (the message is kept).
+Error FromStatus(const grpc::Status& status);
+
+}  // namespace samp::client::internal
+
+#endif  // SAMP_CLIENT_CONVERT_H_
