@@ -5,7 +5,9 @@ target_link_libraries(samp_cli_lib
   PUBLIC samp::client
   PUBLIC samp::base)
 
-if(TARGET samp::furniture)
+# TEMPORARY while core/furniture is being written: `samp demo` needs
+# BuildDemoRoom, so the tool joins the build once demo_room.cc exists.
+if(TARGET samp::furniture AND EXISTS "${PROJECT_SOURCE_DIR}/core/furniture/demo_room.cc")
   add_executable(samp samp_main.cc demo.cc)
   target_link_libraries(samp
     PRIVATE samp_cli_lib
