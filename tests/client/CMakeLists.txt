@@ -14,3 +14,9 @@ add_test(NAME client.consumer_package
   COMMAND bash "${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh"
     "${CMAKE_COMMAND}" "${PROJECT_BINARY_DIR}" "${CMAKE_GENERATOR}" "${PROJECT_VERSION}")
 set_tests_properties(client.consumer_package PROPERTIES TIMEOUT 300)
+
+# Integration: the library over a real channel to an in-process server.
+# TEMPORARY guard while server/ is being written.
+if(TARGET samp::server)
+  samp_add_test(samp_client_test SOURCES client_test.cc LIBS samp::client samp::server)
+endif()
