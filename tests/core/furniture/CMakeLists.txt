@@ -1,4 +1,5 @@
-# Tests for core/furniture.
+# Tests for core/furniture. The ones on Debian's CC0 library skip when the
+# package sweethome3d-furniture is not installed.
 find_package(ZLIB REQUIRED)  # crc32, to write zips with a wrong CRC on purpose
 add_library(samp_furniture_test_zip STATIC test_zip.cc)
 target_link_libraries(samp_furniture_test_zip
@@ -14,3 +15,9 @@ samp_add_test(furniture_zip_archive_test
 samp_add_test(furniture_catalog_entries_test
   SOURCES catalog_entries_test.cc
   LIBS samp::furniture)
+samp_add_test(furniture_catalog_test
+  SOURCES catalog_test.cc
+  LIBS samp::furniture samp_furniture_test_zip)
+samp_add_test(furniture_demo_room_test
+  SOURCES demo_room_test.cc
+  LIBS samp::furniture samp_furniture_test_zip)
