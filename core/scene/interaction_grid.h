@@ -24,8 +24,11 @@ class InteractionGrid {
   static constexpr int kSize = kCells * kFeaturesPerCell;  // 2048
 
   // `box_to_world` places the box's centre and axes (the object's pose);
-  // `half_extents` are the box half sizes along its own axes. `occupancy` is
-  // per cell in the order of Query (i slowest, k fastest).
+  // `half_extents` are the box half sizes along its own axes (metres, >= 0).
+  // `occupancy` is per cell in the order of Query (i slowest, k fastest),
+  // each in [0, 1]. Scene::Build computes it as OccupancyValue(distance from
+  // the cell centre to the nearest non-floor surface, occupancy-field inside
+  // flag at the centre, largest component of cell_size()).
   InteractionGrid(const geometry::Rigid& box_to_world, const Vec3& half_extents,
                   const std::array<float, kCells>& occupancy);
 
@@ -33,7 +36,8 @@ class InteractionGrid {
   // 4 * ((i * 8 + j) * 8 + k): its centre expressed in `frame` (x, y, z, in
   // metres; `frame` maps frame-local to world coordinates), then its
   // occupancy in [0, 1]. Cell i runs along the box's x axis, j along y, k
-  // along z. `out.size()` must be kSize. Thread-safe (const); no allocation.
+  // along z. `out.size()` must be kSize (the process aborts otherwise).
+  // Thread-safe (const); no allocation; ~1 us.
   void Query(const geometry::Rigid& frame, absl::Span<float> out) const;
 
   // The box centre and axes in world coordinates (GoalNet's frame).

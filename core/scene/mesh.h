@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "core/geometry/geometry.h"
 
 namespace samp::scene {
@@ -14,15 +15,21 @@ using geometry::Vec3;
 
 // An indexed triangle mesh. Triangles are counter-clockwise seen from the
 // outside. Invariant (checked by ValidateMesh): every index < vertices.size()
-// and every coordinate finite.
+// and every coordinate finite. Plain value type: copyable, not thread-safe to
+// mutate.
 struct TriangleMesh {
-  std::vector<Vec3> vertices;                       // metres
+  std::vector<Vec3> vertices;                      // metres
   std::vector<std::array<uint32_t, 3>> triangles;  // indices into vertices
 
   geometry::Aabb Bounds() const;
   // Appends `other`, offsetting its indices.
   void Append(const TriangleMesh& other);
 };
+
+// Checks the invariant: every index < vertices.size(), every coordinate
+// finite, at least one triangle. Errors: InvalidArgument naming the first bad
+// element ("triangles[4] index 9 >= 8 vertices").
+absl::Status ValidateMesh(const TriangleMesh& mesh);
 
 // Returns `mesh` with every vertex mapped through `transform`. An affine map
 // with negative determinant (a mirror) also reverses the triangle winding so

@@ -27,9 +27,19 @@ struct ImportLimits {
 
 // Parses a mesh file's bytes. Polygons are fan-triangulated; OBJ materials,
 // normals and texture coordinates are ignored; every glTF mesh primitive of
-// mode TRIANGLES in the default scene is included with its node transforms.
+// mode TRIANGLES in the default scene is included with its node transforms
+// (other primitive modes are skipped; a glTF with no scene uses its root
+// nodes). Coordinates are returned as in the file (see LocalFromFile).
+// Accepted: OBJ (v/f, negative indices; faces of fewer than 3 vertices and
+// all other statements are skipped as they hold no surface), ASCII OFF
+// ([ST][C][N][4]OFF; binary OFF is rejected), PLY (ascii and both binary
+// byte orders; list counts must be uchar or ushort, vertex indices int or
+// uint), GLB version 2 (buffers only from the BIN chunk or data: URIs; no
+// file access, images are not decoded).
 // Errors: InvalidArgument (malformed bytes, non-finite coordinates, indices
-// out of range, no triangles), ResourceExhausted (over `limits`).
+// out of range, no triangles), ResourceExhausted (over `limits`, checked
+// before allocating by any count the file declares). Thread-safe; never
+// throws.
 absl::StatusOr<TriangleMesh> ImportMeshFile(MeshFormat format, std::string_view bytes,
                                             const ImportLimits& limits);
 
@@ -43,14 +53,21 @@ absl::StatusOr<TriangleMesh> ImportTriangleArrays(absl::Span<const float> positi
 // `unit_scale`, then rotated from `up_axis` into Y-up, then scaled per axis by
 // `scale`, then rotated and translated by `pose`.
 struct MeshPlacement {
-  float unit_scale = 1.0f;                      // [Limit: > 0] e.g. 0.01 for cm
+  float unit_scale = 1.0f;  // [Limit: > 0] e.g. 0.01 for cm
   geometry::UpAxis up_axis = geometry::UpAxis::kY;
-  Vec3 scale = Vec3::Ones();                    // [Limit: each > 0]
+  Vec3 scale = Vec3::Ones();  // [Limit: each > 0]
   geometry::Rigid pose = geometry::Rigid::Identity();
 };
 
+// Errors: InvalidArgument naming the field ("unit_scale", "scale.y", "pose")
+// when a value is outside its limits or the pose is not a finite rigid
+// transform.
+absl::Status ValidatePlacement(const MeshPlacement& placement);
+
 // The affine map from the mesh file's coordinates to object-local
-// coordinates (unit scale, up axis, per-axis scale; no pose).
+// coordinates (unit scale, up axis, per-axis scale; no pose). Meaningful for
+// placements that pass ValidatePlacement. A negative scale cannot occur
+// there; mirrors given to Transformed directly keep faces outward.
 Eigen::Affine3f LocalFromFile(const MeshPlacement& placement);
 
 }  // namespace samp::scene

@@ -14,10 +14,10 @@ namespace samp::scene {
 struct RepairReport {
   uint32_t input_triangles = 0;
   uint32_t output_triangles = 0;
-  uint32_t merged_vertices = 0;   // vertices welded into an earlier equal one
-  uint32_t degenerate_faces = 0;  // repeated index or zero area: dropped
-  uint32_t duplicate_faces = 0;   // same vertex set as an earlier face: dropped
-  uint32_t flipped_faces = 0;     // winding reversed to agree with neighbours
+  uint32_t merged_vertices = 0;       // vertices welded into an earlier equal one
+  uint32_t degenerate_faces = 0;      // repeated index or zero area: dropped
+  uint32_t duplicate_faces = 0;       // same vertex set as an earlier face: dropped
+  uint32_t flipped_faces = 0;         // winding reversed to agree with neighbours
   bool consistently_oriented = true;  // false if the surface is non-orientable
 };
 

@@ -7,9 +7,9 @@
 namespace samp::scene {
 
 enum class ObjectCategory {
-  kFloor,      // the walkable surface
+  kFloor,  // the walkable surface
   kWall,
-  kObstacle,   // anything else that blocks walking
+  kObstacle,  // anything else that blocks walking
   kChair,
   kArmchair,
   kStool,
@@ -24,7 +24,8 @@ enum class ObjectCategory {
 // interaction grid.
 bool IsInteractable(ObjectCategory category);
 
-// Lower-case name ("l_shaped_sofa"), for logs and the CLI.
+// Lower-case name ("l_shaped_sofa"), for logs and the CLI; "" for a value
+// outside the enum (e.g. an unchecked cast from a wire integer).
 std::string_view CategoryName(ObjectCategory category);
 
 // Inverse of CategoryName; false if `name` is not a category.

@@ -3,10 +3,14 @@
 #ifndef SAMP_CORE_SCENE_OCCUPANCY_H_
 #define SAMP_CORE_SCENE_OCCUPANCY_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
 #include "core/geometry/geometry.h"
+#include "core/scene/mesh.h"
 
 namespace samp::scene {
 
@@ -27,6 +31,9 @@ inline float OccupancyValue(float distance, bool inside, float cell_size) {
 // Immutable after construction; thread-safe (const).
 class OccupancyField {
  public:
+  // An empty field (no cells): every query returns 0 / false.
+  OccupancyField() : origin_(Vec3::Zero()), cell_size_(1.0f), dims_(Eigen::Vector3i::Zero()) {}
+  // `values` and `inside` hold dims.prod() entries in storage order.
   OccupancyField(Vec3 origin, float cell_size, Eigen::Vector3i dims, std::vector<float> values,
                  std::vector<uint8_t> inside);
 
@@ -57,6 +64,35 @@ class OccupancyField {
   std::vector<float> values_;
   std::vector<uint8_t> inside_;
 };
+
+struct VoxelizeOptions {
+  float cell_size = 0.05f;       // [Units: m] [Limit: > 0]
+  size_t max_cells = 64u << 20;  // [Limit: > 0] else ResourceExhausted, before allocating
+  // Point-triangle distance evaluations, the voxeliser's work; bounds the
+  // time a scene of many huge slanted triangles can take (~10 ns each).
+  size_t max_distance_evaluations = 1u << 28;  // [Limit: > 0] else ResourceExhausted
+};
+
+// VoxelizeScene, the stage after RepairMesh: the occupancy field of the union
+// of `meshes` (world coordinates, each valid per ValidateMesh), over their
+// joint bounds padded by two cells. Distances are exact point-triangle
+// distances from cell centres; only cells within one cell of a triangle's
+// bounding box are visited (and, per column, only those near its plane).
+// Cells whose centre lies within 0.87 cells of a surface are surface cells.
+// Inside/outside is decided per mesh: the exterior is flood-filled
+// (6-connected) from the boundary of the mesh's own padded sub-grid through
+// non-surface cells, and cells it does not reach are interior (value 1,
+// inside flag set). The per-mesh fields are max-merged. So a mesh must be
+// closed to have an interior (a mesh with holes counts only its surface
+// shell), and one mesh enclosing a whole room (a closed shell of walls,
+// floor and ceiling) would count the room's air as solid: pass the walls as
+// separate or open meshes. Values of surface cells are OccupancyValue(d,
+// false, cell) even when their centre is inside, since the sign of d is not
+// known there.
+// Errors: InvalidArgument (cell_size not finite and > 0), ResourceExhausted
+// (grid over max_cells, or work over max_distance_evaluations).
+absl::StatusOr<OccupancyField> VoxelizeMeshes(absl::Span<const TriangleMesh* const> meshes,
+                                              const VoxelizeOptions& options);
 
 }  // namespace samp::scene
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -28,48 +29,64 @@ struct ObjectInput {
 };
 
 struct SceneBuildOptions {
-  float occupancy_cell_size = 0.05f;   // [Units: m] [Limit: 0.01 .. 1]
+  float occupancy_cell_size = 0.05f;       // [Units: m] [Limit: 0.01 .. 1]
   size_t max_occupancy_cells = 64u << 20;  // [Limit: > 0] else ResourceExhausted
   size_t max_total_triangles = 4'000'000;  // [Limit: > 0] else ResourceExhausted
+  // The voxeliser's work bound (see VoxelizeOptions).
+  size_t max_distance_evaluations = 1u << 28;  // [Limit: > 0] else ResourceExhausted
   RepairOptions repair;
 };
 
 struct SceneObject {
   std::string id;
   ObjectCategory category;
-  geometry::Rigid pose;        // local -> world
+  geometry::Rigid pose;         // local -> world
   geometry::Aabb local_bounds;  // of the repaired mesh, object-local
   geometry::Aabb world_bounds;
-  TriangleMesh world_mesh;     // repaired
+  TriangleMesh world_mesh;  // repaired
   RepairReport repair;
   std::optional<InteractionGrid> grid;  // set iff IsInteractable(category)
 };
 
 class SurfaceIndex;  // CGAL distance structure; defined in scene_index.h
 
+// FLOOR objects are the walkable surface: they are kept (world_mesh, bounds,
+// navigation) but take no part in occupancy, SurfaceDistance or
+// PenetrationDepth, so standing on the floor is not a collision.
 class Scene {
  public:
-  // Repairs every mesh, builds the occupancy field over all non-floor
-  // geometry and the interaction grid of each interactable object.
+  // Validates and repairs every mesh (RepairMesh), places it by its pose,
+  // voxelises all non-floor geometry (VoxelizeMeshes: see its comment for
+  // how inside is decided, and why one closed mesh around the whole room
+  // would make the room solid), indexes the non-floor triangles for
+  // distance queries and precomputes the interaction grid of each
+  // interactable object: its object-local bounding box placed by its pose.
+  // Ids must be non-empty, unique, at most 128 characters of
+  // [A-Za-z0-9_.-]; poses finite rigid transforms.
   // Errors: InvalidArgument naming the object ("objects[3] 'sofa': ...") for
-  // empty/degenerate meshes, duplicate ids or non-finite poses;
-  // ResourceExhausted when over `options` limits.
+  // bad ids, categories, poses and empty/degenerate meshes, or naming the
+  // option; ResourceExhausted when over `options` limits.
   static absl::StatusOr<std::unique_ptr<const Scene>> Build(std::vector<ObjectInput> objects,
                                                             const SceneBuildOptions& options);
   ~Scene();
 
   const std::vector<SceneObject>& objects() const { return objects_; }
-  // nullptr if no object has that id.
+  // nullptr if no object has that id. O(number of objects).
   const SceneObject* FindObject(std::string_view id) const;
   // Bounds of all geometry (floor included).
   const geometry::Aabb& bounds() const { return bounds_; }
+  // Over the non-floor geometry padded by two cells; empty if there is none.
   const OccupancyField& occupancy() const { return *occupancy_; }
+  // Triangles of all repaired world meshes, floor included.
   size_t triangle_count() const;
 
-  // Distance from `p` to the nearest non-floor surface (metres).
+  // Distance from `p` to the nearest non-floor surface (metres, exact over
+  // the repaired triangles); geometry::kInfinity if there is no non-floor
+  // geometry. Thread-safe.
   float SurfaceDistance(const Vec3& p) const;
   // How deep `p` lies inside non-floor geometry: the distance to the nearest
-  // surface if `p` is inside a solid, else 0. Thread-safe.
+  // surface if `p` is inside a solid (the occupancy field's inside flag of
+  // the cell holding `p`, so resolved to one cell), else 0. Thread-safe.
   float PenetrationDepth(const Vec3& p) const;
 
   // Approximate resident size, for the scene store's memory limit.

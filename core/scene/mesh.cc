@@ -1,0 +1,56 @@
+#include "core/scene/mesh.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_format.h"
+
+namespace samp::scene {
+
+geometry::Aabb TriangleMesh::Bounds() const {
+  geometry::Aabb box;
+  for (const Vec3& v : vertices) box.Extend(v);
+  return box;
+}
+
+void TriangleMesh::Append(const TriangleMesh& other) {
+  const uint32_t offset = static_cast<uint32_t>(vertices.size());
+  vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+  triangles.reserve(triangles.size() + other.triangles.size());
+  for (const auto& t : other.triangles) {
+    triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  }
+}
+
+absl::Status ValidateMesh(const TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) return absl::InvalidArgumentError("the mesh has no triangles");
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!geometry::IsFinite(mesh.vertices[i])) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("vertices[%d] has a non-finite coordinate", i));
+    }
+  }
+  const size_t n = mesh.vertices.size();
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (uint32_t index : mesh.triangles[i]) {
+      if (index >= n) {
+        return absl::InvalidArgumentError(
+            absl::StrFormat("triangles[%d] index %d >= %d vertices", i, index, n));
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+TriangleMesh Transformed(const TriangleMesh& mesh, const Eigen::Affine3f& transform) {
+  TriangleMesh out;
+  out.vertices.reserve(mesh.vertices.size());
+  for (const Vec3& v : mesh.vertices) out.vertices.push_back(transform * v);
+  out.triangles = mesh.triangles;
+  if (transform.linear().determinant() < 0.0f) {
+    for (auto& t : out.triangles) std::swap(t[1], t[2]);
+  }
+  return out;
+}
+
+}  // namespace samp::scene
