@@ -126,6 +126,26 @@ bool SameWinding(const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>
   return false;
 }
 
+// True if every edge is used by at most two triangles, and by two only in
+// opposite directions: the soup is then already consistently oriented and
+// CGAL would change nothing, so its (allocation-heavy) pass is skipped.
+bool IsConsistentlyOriented(const std::vector<std::array<uint32_t, 3>>& triangles) {
+  // Per undirected edge: bit 0 = seen low->high, bit 1 = seen high->low.
+  absl::flat_hash_map<uint64_t, uint8_t> edges;
+  edges.reserve(triangles.size() * 3 / 2 + 1);
+  for (const auto& t : triangles) {
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = t[e], b = t[(e + 1) % 3];
+      const uint64_t key = a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
+      const uint8_t dir = a < b ? 1 : 2;
+      uint8_t& seen = edges[key];
+      if (seen & dir) return false;  // same direction twice, or a third use
+      seen |= dir;
+    }
+  }
+  return true;
+}
+
 uint32_t Find(std::vector<uint32_t>& parent, uint32_t x) {
   while (parent[x] != x) {
     parent[x] = parent[parent[x]];
@@ -195,6 +215,13 @@ absl::StatusOr<RepairedMesh> RepairMesh(TriangleMesh mesh, const RepairOptions& 
     }
   }
   const size_t unique_vertices = vertices.size();
+
+  if (IsConsistentlyOriented(kept)) {
+    out.mesh.vertices = std::move(vertices);
+    out.mesh.triangles = std::move(kept);
+    report.output_triangles = static_cast<uint32_t>(out.mesh.triangles.size());
+    return out;
+  }
 
   // Orientation: CGAL makes each component consistent, but picks which of
   // its two orientations from whichever face it starts at. We keep the one

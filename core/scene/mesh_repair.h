@@ -14,11 +14,13 @@ namespace samp::scene {
 struct RepairReport {
   uint32_t input_triangles = 0;
   uint32_t output_triangles = 0;
-  uint32_t merged_vertices = 0;       // vertices welded into an earlier equal one
-  uint32_t degenerate_faces = 0;      // repeated index or zero area: dropped
-  uint32_t duplicate_faces = 0;       // same vertex set as an earlier face: dropped
-  uint32_t flipped_faces = 0;         // winding reversed to agree with neighbours
-  bool consistently_oriented = true;  // false if the surface is non-orientable
+  uint32_t merged_vertices = 0;   // vertices welded into an earlier equal one
+  uint32_t degenerate_faces = 0;  // repeated index or zero area: dropped
+  uint32_t duplicate_faces = 0;   // same vertex set as an earlier face: dropped
+  uint32_t flipped_faces = 0;     // winding reversed to agree with neighbours
+  // false if CGAL had to split vertices: a non-manifold or non-orientable
+  // surface.
+  bool consistently_oriented = true;
 };
 
 struct RepairOptions {
@@ -34,8 +36,16 @@ struct RepairedMesh {
 };
 
 // Merges duplicate vertices, drops degenerate and duplicate faces, drops
-// unused vertices and orients each connected component consistently (CGAL).
-// Errors: InvalidArgument if nothing is left (every face was degenerate).
+// unused vertices and orients each connected component consistently. When
+// some edge is used twice in the same direction or by more than two
+// triangles, CGAL::Polygon_mesh_processing::orient_polygon_soup reorients
+// the soup (splitting vertices where no manifold orientation exists:
+// consistently_oriented is then false); of the two orientations of each
+// component, the one agreeing with most of the input area is kept. A soup
+// whose edges are already consistent is left as it is.
+// Errors: InvalidArgument if the mesh is invalid (ValidateMesh), an option
+// is out of range, or nothing is left (every face was degenerate).
+// Thread-safe (no shared state).
 absl::StatusOr<RepairedMesh> RepairMesh(TriangleMesh mesh, const RepairOptions& options = {});
 
 }  // namespace samp::scene

@@ -171,6 +171,7 @@ absl::Status Voxelizer::RasterizeTriangle(const Vec3& a, const Vec3& b, const Ve
   const bool slab = std::abs(nw) > 0.0f && normal.allFinite();
   const float half = slab ? cell_ * normal.norm() / std::abs(nw) * 1.001f + 1e-6f : 0.0f;
   const float limit2 = cell_ * cell_;
+  const float normal2 = normal.squaredNorm();
   size_t columns = static_cast<size_t>(hi[u] - lo[u] + 1) * (hi[v] - lo[v] + 1);
   const size_t per_column =
       slab ? static_cast<size_t>(2.0f * half / cell_) + 2 : static_cast<size_t>(hi[w] - lo[w] + 1);
@@ -197,11 +198,15 @@ absl::Status Voxelizer::RasterizeTriangle(const Vec3& a, const Vec3& b, const Ve
         const Vec3 centre = origin_ +
                             Eigen::Vector3i(idx[0], idx[1], idx[2]).cast<float>() * cell_ +
                             Vec3::Constant(0.5f * cell_);
-        const float d2 = PointTriangleDistanceSquared(centre, a, b, c);
-        if (d2 < limit2) {
-          float& best = dist2_[SubIndex(idx[0], idx[1], idx[2])];
-          best = std::min(best, d2);
+        float& best = dist2_[SubIndex(idx[0], idx[1], idx[2])];
+        // The distance to the plane bounds the distance to the triangle
+        // from below: a cell already closer to another triangle is skipped.
+        if (slab) {
+          const float plane = (centre - a).dot(normal);
+          if (plane * plane >= std::min(best, limit2) * normal2) continue;
         }
+        const float d2 = PointTriangleDistanceSquared(centre, a, b, c);
+        if (d2 < limit2) best = std::min(best, d2);
       }
     }
   }
