@@ -5,14 +5,10 @@ target_link_libraries(samp_cli_lib
   PUBLIC samp::client
   PUBLIC samp::base)
 
-# TEMPORARY while core/furniture is being written: `samp demo` needs
-# BuildDemoRoom, so the tool joins the build once demo_room.cc exists.
-if(TARGET samp::furniture AND EXISTS "${PROJECT_SOURCE_DIR}/core/furniture/demo_room.cc")
-  add_executable(samp samp_main.cc demo.cc)
-  target_link_libraries(samp
-    PRIVATE samp_cli_lib
-    PRIVATE samp::furniture)
-  # Installed next to lib/: find libsamp_client.so relative to the binary.
-  set_target_properties(samp PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-  install(TARGETS samp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
-endif()
+add_executable(samp samp_main.cc demo.cc)
+target_link_libraries(samp
+  PRIVATE samp_cli_lib
+  PRIVATE samp::furniture)
+# Installed next to lib/: find libsamp_client.so relative to the binary.
+set_target_properties(samp PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS samp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -20,9 +21,11 @@ namespace {
 // navigable point next to the object.
 constexpr float kSeatHeight = 0.45f;  // metres
 constexpr float kBedHeight = 0.55f;   // metres
-// How far from the floor's edge the corner-to-corner path starts and ends:
-// clear of the walls' thickness plus the agent radius.
-constexpr float kCornerInset = 0.6f;  // metres
+// Corner-to-corner endpoints lie at least this far inside the floor's edges
+// (past the walls) and this far from any furniture: the default agent
+// radius (0.25 m) plus a margin.
+constexpr float kCornerInset = 0.6f;    // metres
+constexpr float kFreeClearance = 0.4f;  // metres
 // How far outside the room the deliberately bad goal lies.
 constexpr float kOutsideMargin = 5.0f;  // metres
 
@@ -93,6 +96,41 @@ std::optional<Placed> FindFirst(const std::vector<furniture::PlacedObject>& obje
     if (object.category == category) return Placed{&object, WorldBounds(object)};
   }
   return std::nullopt;
+}
+
+float FootprintArea(const geometry::Aabb& b) {
+  return (b.max.x() - b.min.x()) * (b.max.z() - b.min.z());
+}
+
+// The point of the floor (inset by kCornerInset from its edges, on a 5 cm
+// grid) nearest to `corner` horizontally whose distance to every non-floor
+// object's footprint is at least kFreeClearance. nullopt if none is.
+std::optional<geometry::Vec3> NearestFreePoint(
+    const geometry::Aabb& floor, float floor_y, const geometry::Vec3& corner,
+    const std::vector<furniture::PlacedObject>& objects) {
+  std::vector<geometry::Aabb> footprints;
+  for (const furniture::PlacedObject& object : objects) {
+    if (object.category != scene::ObjectCategory::kFloor) {
+      footprints.push_back(WorldBounds(object).Padded(kFreeClearance));
+    }
+  }
+  std::optional<geometry::Vec3> best;
+  float best_distance = 0;
+  constexpr float kStep = 0.05f;
+  for (float x = floor.min.x() + kCornerInset; x <= floor.max.x() - kCornerInset; x += kStep) {
+    for (float z = floor.min.z() + kCornerInset; z <= floor.max.z() - kCornerInset; z += kStep) {
+      const float distance = std::hypot(x - corner.x(), z - corner.z());
+      if (best && distance >= best_distance) continue;
+      const bool free = std::none_of(footprints.begin(), footprints.end(), [&](const auto& b) {
+        return x > b.min.x() && x < b.max.x() && z > b.min.z() && z < b.max.z();
+      });
+      if (free) {
+        best = geometry::Vec3(x, floor_y, z);
+        best_distance = distance;
+      }
+    }
+  }
+  return best;
 }
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -196,7 +234,8 @@ class Demo {
     }
     const client::Path& p = path.value();
     out_ << absl::StrFormat(
-        "waypoints: %d, length: %.3f m, partial: %s, goal_distance: %.3f m, time: %.2f ms\n",
+        "waypoints: %d, length: %.3f m, partial: %s, goal_distance: %.3f m, round trip: %.2f "
+        "ms\n",
         p.waypoints.size(), p.length, p.partial ? "true" : "false", p.goal_distance, 1e3 * seconds);
     for (const client::Vec3& w : p.waypoints) out_ << "  " << FormatVec3(w) << "\n";
     return true;
@@ -233,19 +272,31 @@ class Demo {
           centre, geometry::Vec3(c.x(), y, c.z()));
     }
 
-    const geometry::Vec3 low(floor->bounds.min.x() + kCornerInset, floor_y,
-                             floor->bounds.min.z() + kCornerInset);
-    const geometry::Vec3 high(floor->bounds.max.x() - kCornerInset, floor_y,
-                              floor->bounds.max.z() - kCornerInset);
-    ok &= Plan("corner to corner, around the furniture", low, high);
+    // The corners themselves may hold furniture (the corner sofa does): walk
+    // between the free floor points nearest two opposite corners.
+    const std::optional<geometry::Vec3> low =
+        NearestFreePoint(floor->bounds, floor_y, floor->bounds.min, objects_);
+    const std::optional<geometry::Vec3> high =
+        NearestFreePoint(floor->bounds, floor_y, floor->bounds.max, objects_);
+    if (low && high) {
+      ok &=
+          Plan("corner to opposite corner (nearest free floor), around the furniture", *low, *high);
+    }
 
-    std::optional<Placed> enclosing = FindFirst(objects_, scene::ObjectCategory::kTable);
-    if (!enclosing) enclosing = FindFirst(objects_, scene::ObjectCategory::kObstacle);
-    if (enclosing) {
-      const geometry::Vec3 c = enclosing->bounds.Centre();
-      ok &= Plan(absl::StrFormat("room centre -> inside the %s '%s' (reached next to it)",
-                                 CategoryName(ToClient(enclosing->object->category)),
-                                 enclosing->object->id),
+    // The table with the largest footprint: its centre is inside furniture,
+    // so the path ends next to it.
+    std::optional<Placed> table;
+    for (const furniture::PlacedObject& object : objects_) {
+      if (object.category != scene::ObjectCategory::kTable) continue;
+      const Placed candidate{&object, WorldBounds(object)};
+      if (!table || FootprintArea(candidate.bounds) > FootprintArea(table->bounds)) {
+        table = candidate;
+      }
+    }
+    if (table) {
+      const geometry::Vec3 c = table->bounds.Centre();
+      ok &= Plan(absl::StrFormat("room centre -> inside the table '%s' (reached next to it)",
+                                 table->object->id),
                  centre, geometry::Vec3(c.x(), floor_y, c.z()));
     }
 

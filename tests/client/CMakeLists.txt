@@ -16,7 +16,4 @@ add_test(NAME client.consumer_package
 set_tests_properties(client.consumer_package PROPERTIES TIMEOUT 300)
 
 # Integration: the library over a real channel to an in-process server.
-# TEMPORARY guard while server/ is being written.
-if(TARGET samp::server)
-  samp_add_test(samp_client_test SOURCES client_test.cc LIBS samp::client samp::server)
-endif()
+samp_add_test(samp_client_test SOURCES client_test.cc LIBS samp::client samp::server)

@@ -2,7 +2,7 @@
 # Installs the client component of a SAMP build into a temporary prefix, then
 # configures, builds and runs tests/consumer against that prefix only. gRPC
 # and protobuf lookups are disabled in the consumer: the package must not
-# need them.
+# need them. Then installs the cli component and runs the installed tool.
 #
 # Usage: run_consumer_test.sh CMAKE BUILD_DIR GENERATOR EXPECTED_VERSION
 set -euo pipefail
@@ -58,4 +58,10 @@ echo "$output"
 [[ $status -eq 0 ]] || fail "samp_consumer exited $status"
 grep -qx "samp client version $expected_version" <<<"$output" || fail "version line missing"
 grep -q "PlanPath error: UNAVAILABLE" <<<"$output" || fail "expected UNAVAILABLE"
-echo "PASS: consumer built against $work/prefix"
+# The CLI installs next to the library and finds it through its RPATH.
+"$cmake_bin" --install "$build_dir" --prefix "$work/prefix" --component cli >"$work/install-cli.log" \
+  || { cat "$work/install-cli.log"; fail "cmake --install of the cli component"; }
+timeout 30 "$work/prefix/bin/samp" help >"$work/help.txt" 2>&1 \
+  || { cat "$work/help.txt"; fail "the installed samp tool does not run"; }
+grep -q "^Usage:" "$work/help.txt" || fail "the installed samp tool printed no usage"
+echo "PASS: consumer built against $work/prefix; installed samp runs"
