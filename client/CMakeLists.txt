@@ -54,8 +54,9 @@ install(EXPORT sampTargets
 configure_package_config_file(cmake/sampConfig.cmake.in
   "${CMAKE_CURRENT_BINARY_DIR}/sampConfig.cmake"
   INSTALL_DESTINATION ${SAMP_CMAKE_DIR})
-# 0.x: a new minor version may break the API, so "same major" is only
-# meaningful from 1.0; consumers ask for 0.1 and get any 0.y.z >= 0.1.
+# find_package(samp 0.1) accepts any 0.y.z >= 0.1 and rejects 1.x. Caveat
+# while the major version is 0: a minor release may still break the API, and
+# the SOVERSION (the major) does not change with it.
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/sampConfigVersion.cmake"
   VERSION ${PROJECT_VERSION}
   COMPATIBILITY SameMajorVersion)
