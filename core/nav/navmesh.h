@@ -5,14 +5,21 @@
 #ifndef SAMP_CORE_NAV_NAVMESH_H_
 #define SAMP_CORE_NAV_NAVMESH_H_
 
+#include <cstddef>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <tuple>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "core/geometry/geometry.h"
-#include "core/scene/scene.h"
+#include "core/scene/mesh.h"
+
+namespace samp::scene {
+class Scene;  // core/scene/scene.h; only NavInputFromScene needs it
+}  // namespace samp::scene
 
 namespace samp::nav {
 
@@ -20,35 +27,46 @@ using geometry::Vec3;
 
 // The walking character.
 struct AgentParams {
-  float radius = 0.25f;     // [Units: m] [Limit: 0.05 .. 1.0]
-  float height = 1.8f;      // [Units: m] [Limit: 0.5 .. 2.5]
-  float max_climb = 0.2f;   // [Units: m] highest step walked onto
-  float max_slope_deg = 45.0f;
+  float radius = 0.25f;         // [Units: m] [Limit: 0.05 .. 1.0]
+  float height = 1.8f;          // [Units: m] [Limit: 0.5 .. 2.5]
+  float max_climb = 0.2f;       // [Units: m] [Limit: 0 .. 0.5, < height] highest step walked onto
+  float max_slope_deg = 45.0f;  // [Units: degrees] [Limit: 0 .. 85]
 };
 
-// Validates `agent` against the limits above; errors name the field
-// ("agent.radius").
+// Validates `agent` against the limits above. Errors: InvalidArgument naming
+// the field, e.g. "agent.radius: must be in [0.05, 1], got 2".
 absl::Status ValidateAgent(const AgentParams& agent);
 
 struct NavBuildOptions {
-  // Voxel size of the Recast heightfield; 0 = agent radius / 3.
-  float cell_size = 0.0f;   // [Units: m]
-  float cell_height = 0.02f;  // [Units: m]
+  // Voxel size of the Recast heightfield; 0 = min(agent radius / 3, 1/12 m).
+  // Paths keep the agent radius exactly, but detour around obstacle corners
+  // by up to about one cell.
+  float cell_size = 0.0f;     // [Units: m] [Limit: 0, or 0.01 .. 0.5]
+  float cell_height = 0.02f;  // [Units: m] [Limit: 0.01 .. 0.1]
+  // Columns of the heightfield (width x depth in cells).
   size_t max_heightfield_cells = 16u << 20;  // [Limit: > 0] else ResourceExhausted
 };
 
+// Bounds on the work of one FindPath; out-of-range values are InvalidArgument
+// naming the field ("limits.max_search_nodes").
 struct PathLimits {
-  int max_search_nodes = 4096;  // Detour node pool: bounds the A* work
-  int max_corridor_polys = 512;
-  int max_waypoints = 256;
+  // Bounds the search work: states of the corridor A* (points on polygon
+  // edges) and nodes of Detour's search for the nearest reachable point.
+  int max_search_nodes = 4096;   // [Limit: 4 .. 65535]
+  int max_corridor_polys = 512;  // [Limit: 1 .. 65535] polygons along the path
+  int max_waypoints = 256;       // [Limit: 2 .. 65535] a longer path is cut and partial
 };
 
 struct Path {
-  // Start, each corner where the direction changes, end; on the floor.
+  // Start (snapped onto the mesh), each corner where the direction changes,
+  // end; all on the floor (heights from the detail mesh, which Recast rounds
+  // up by less than options.cell_height). At least two points: start and end
+  // coincide when the goal snaps onto the start.
   std::vector<Vec3> waypoints;
   float length = 0.0f;  // metres along the waypoints
-  // The goal is unreachable (or the search ran out of nodes): the path ends
-  // at the reachable point nearest to the goal.
+  // The goal is unreachable, has no navigable floor within 2 m, or a limit
+  // cut the search (nodes, corridor, waypoints): the path ends at the
+  // reachable point nearest to the goal that the bounded search found.
   bool partial = false;
   float goal_distance = 0.0f;  // horizontal, requested goal -> end point
 };
@@ -70,23 +88,31 @@ NavInput NavInputFromScene(const scene::Scene& scene);
 // it borrows a Detour query object from an internal pool.
 class NavMesh {
  public:
-  // Errors: InvalidArgument (bad agent, nothing walkable), ResourceExhausted
-  // (heightfield over options.max_heightfield_cells).
+  // Runs Recast over one tile covering input.bounds. Errors: InvalidArgument
+  // (bad agent or options, naming the field; empty or non-finite input;
+  // nothing walkable for this agent), ResourceExhausted (heightfield over
+  // options.max_heightfield_cells, or more polygon vertices than one Detour
+  // tile holds), Internal (a Recast/Detour stage failed; message from its log).
   static absl::StatusOr<std::unique_ptr<const NavMesh>> Build(const NavInput& input,
                                                               const AgentParams& agent,
                                                               const NavBuildOptions& options = {});
   ~NavMesh();
 
-  // An obstacle-free path from `start` to `goal`. A goal on or inside
-  // furniture is reached at the nearest navigable point next to it.
-  // Errors: InvalidArgument naming "start" or "goal" when the point is not
-  // finite, outside the scene bounds, or has no navigable floor within 2 m
-  // (start only: the goal then yields a partial path).
+  // An obstacle-free path from `start` to `goal` (world coordinates, metres)
+  // that keeps at least agent().radius from every obstacle. A goal on or
+  // inside furniture is reached at the nearest navigable point next to it
+  // (not partial). Errors: InvalidArgument naming "start" or "goal" when the
+  // point is not finite or lies outside the input bounds (padded by 0.5 m
+  // horizontally; from 0.5 m below to agent height above vertically), or
+  // "start" when it has no navigable floor within 2 m (for the goal that
+  // yields a partial path); InvalidArgument naming "limits.*" for bad
+  // limits. Thread-safe.
   absl::StatusOr<Path> FindPath(const Vec3& start, const Vec3& goal,
                                 const PathLimits& limits = {}) const;
 
   const AgentParams& agent() const { return agent_; }
   int polygon_count() const;
+  // Navmesh tile data plus the pooled query objects.
   size_t MemoryBytes() const;
 
   struct Impl;
@@ -98,21 +124,28 @@ class NavMesh {
 };
 
 // Navigation meshes of one scene for the agent sizes clients ask for, built
-// on first use and kept (at most `max_variants`; sizes are rounded to 1 cm).
-// Thread-safe.
+// on first use and kept (at most `max_variants`). Radius, height and climb are
+// rounded to 1 cm and the slope to 1 degree; the mesh is built for the
+// rounded agent (NavMesh::agent()). Thread-safe: concurrent Gets of a new
+// size build it once, outside the lock; other sizes are served meanwhile.
 class NavMeshSet {
  public:
   NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants);
-  // Error ResourceExhausted when a new size would exceed max_variants.
+  // Errors: those of ValidateAgent and NavMesh::Build (a failed build is not
+  // kept); ResourceExhausted when a new size would exceed max_variants.
   absl::StatusOr<std::shared_ptr<const NavMesh>> Get(const AgentParams& agent);
+  // The input meshes plus every built variant.
   size_t MemoryBytes() const;
 
  private:
-  NavInput input_;
-  NavBuildOptions options_;
-  size_t max_variants_;
+  using Key = std::tuple<int, int, int, int>;  // radius, height, climb (cm), slope (deg)
+  using Result = absl::StatusOr<std::shared_ptr<const NavMesh>>;
+
+  const NavInput input_;
+  const NavBuildOptions options_;
+  const size_t max_variants_;
   mutable std::mutex mu_;
-  std::map<std::pair<int, int>, std::shared_ptr<const NavMesh>> meshes_;  // by cm
+  std::map<Key, std::shared_future<Result>> meshes_;  // guarded by mu_
 };
 
 }  // namespace samp::nav

@@ -1,1 +1,17 @@
 # Tests for core/nav.
+add_library(samp_nav_test_support STATIC nav_test_support.cc)
+target_link_libraries(samp_nav_test_support PUBLIC samp::nav)
+
+samp_add_test(navmesh_test
+  SOURCES navmesh_test.cc
+  LIBS samp_nav_test_support)
+samp_add_test(navmesh_set_test
+  SOURCES navmesh_set_test.cc
+  LIBS samp_nav_test_support)
+samp_add_test(nav_input_test
+  SOURCES nav_input_test.cc
+  LIBS samp_nav_test_support samp::scene)
+
+# Timings for the report (not a test: nothing is asserted).
+add_executable(nav_timing nav_timing.cc)
+target_link_libraries(nav_timing PRIVATE samp_nav_test_support samp_recast)
