@@ -277,8 +277,9 @@ struct FlatMesh {
 FlatMesh Flatten(const scene::TriangleMesh& mesh) {
   FlatMesh flat;
   flat.vertices.reserve(mesh.vertices.size() * 3);
-  for (const Vec3& v : mesh.vertices)
+  for (const Vec3& v : mesh.vertices) {
     flat.vertices.insert(flat.vertices.end(), {v.x(), v.y(), v.z()});
+  }
   flat.triangles.reserve(mesh.triangles.size() * 3);
   for (const auto& t : mesh.triangles) {
     for (uint32_t index : t) flat.triangles.push_back(static_cast<int>(index));

@@ -375,8 +375,8 @@ TEST(FindPathTest, RandomQueriesAmongTurnedFurnitureAreSound) {
 
 TEST(FindPathTest, EnclosedGoalGivesPartialPathEndingAtTheFence) {
   RoomBuilder room(0, 0, 6, 6);
-  // A closed fence, 1.5 m square outside, 1.2 m high, around the goal.
-  const Rect fence{2.25f, 2.25f, 3.75f, 3.75f};
+  // A closed fence, 1.5 x 3 m outside, 1.2 m high, around the goal.
+  const Rect fence{2.25f, 1.5f, 3.75f, 4.5f};
   room.Walls()
       .Box(fence.min_x, fence.min_z, fence.max_x, fence.min_z + 0.1f, 1.2f)
       .Box(fence.min_x, fence.max_z - 0.1f, fence.max_x, fence.max_z, 1.2f)
@@ -385,17 +385,19 @@ TEST(FindPathTest, EnclosedGoalGivesPartialPathEndingAtTheFence) {
   const float radius = 0.25f;
   auto mesh = BuildOrDie(room, Agent(radius));
   ASSERT_NE(mesh, nullptr);
-  const Vec3 goal(3, 0, 3);
-  auto path = mesh->FindPath(Vec3(1, 0, 3.2f), goal);
+  // Nearer the fence's -x side than any other, on the floor inside it.
+  const Vec3 goal(2.8f, 0, 3);
+  auto path = mesh->FindPath(Vec3(1, 0, 1), goal);
   ASSERT_TRUE(path.ok()) << path.status();
   EXPECT_TRUE(path->partial);
   const Vec3& end = path->waypoints.back();
   const float to_fence = PointRectDistance(end, fence);
   EXPECT_GE(to_fence, radius - kClearanceTolerance);
   EXPECT_LE(to_fence, radius + 0.2f);
-  EXPECT_LT(end.x(), fence.min_x) << "ends on the near side of the fence";
+  EXPECT_LT(end.x(), fence.min_x) << "ends at the side nearest the goal";
+  EXPECT_NEAR(end.z(), goal.z(), 0.2f);
   EXPECT_NEAR(path->goal_distance, Horizontal(end, goal), 1e-4f);
-  EXPECT_GE(path->goal_distance, 0.75f + radius - kClearanceTolerance);
+  EXPECT_GE(path->goal_distance, goal.x() - fence.min_x + radius - kClearanceTolerance);
   ExpectSoundPath(*path, room, radius);
 }
 
