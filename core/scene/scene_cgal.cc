@@ -12,6 +12,12 @@
 
 #include "core/scene/scene_index.h"
 
+// Scene queries run on many threads at once; CGAL's AABB tree is only safe
+// for that with its thread support on (it is with Boost threads).
+#ifndef CGAL_HAS_THREADS
+#error "SurfaceIndex needs CGAL_HAS_THREADS"
+#endif
+
 namespace samp::scene {
 namespace {
 

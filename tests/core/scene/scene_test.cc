@@ -1,6 +1,7 @@
 #include "core/scene/scene.h"
 
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gmock/gmock.h"
@@ -185,6 +186,32 @@ TEST(SceneTest, EnforcesLimits) {
   options.occupancy_cell_size = 0.001f;
   status = Scene::Build({Object("a", ObjectCategory::kObstacle, Cube())}, options).status();
   EXPECT_THAT(status.message(), HasSubstr("occupancy_cell_size"));
+}
+
+TEST(SceneTest, ConcurrentQueriesAgreeWithSerialOnes) {
+  const auto scene =
+      BuildOrDie({Object("box", ObjectCategory::kObstacle, Cube()),
+                  Object("bed", ObjectCategory::kBed, Box(Vec3(2, 0, 0), Vec3(4, 0.5f, 1.5f)))});
+  ASSERT_NE(scene, nullptr);
+  std::vector<Vec3> points;
+  for (int i = 0; i < 400; ++i) {
+    points.emplace_back(-1 + 0.0125f * i, 0.3f + 0.001f * i, 0.5f - 0.002f * i);
+  }
+  std::vector<float> expected;
+  for (const Vec3& p : points) {
+    expected.push_back(scene->SurfaceDistance(p) + 10 * scene->PenetrationDepth(p));
+  }
+  std::vector<std::vector<float>> got(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (const Vec3& p : points) {
+        got[t].push_back(scene->SurfaceDistance(p) + 10 * scene->PenetrationDepth(p));
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (const auto& g : got) EXPECT_EQ(g, expected);
 }
 
 TEST(SceneTest, AnEmptySceneIsValid) {
