@@ -74,6 +74,9 @@ constexpr float kBoundsPadHorizontal = 0.5f;  // metres
 constexpr float kBoundsPadBelow = 0.5f;       // metres
 // Snapping searches boxes growing to this horizontal half-size.
 constexpr float kMaxSnapDistance = 2.0f;  // metres
+// A goal this close to the navmesh stands on the floor (rather than on or in
+// furniture). Waypoint heights sit up to ~2 cm above the floor top.
+constexpr float kOnFloorTolerance = 0.05f;  // metres
 
 // Detour's node pool hashes with a mask of nextpow2(nodes / 4) - 1: below 4
 // nodes the mask is empty and the pool misbehaves.
@@ -315,6 +318,9 @@ struct PortalGraph {
   std::vector<int> first_sample;                    // per portal, into samples; size portals + 1
   std::vector<Vec3> samples;
   std::vector<int> sample_portal;
+  // Connected component of each polygon: two polygons with the same island
+  // are mutually reachable.
+  std::vector<int> island;
 
   // A search state is a sample point entered towards one side of its
   // portal: state = 2 * sample + side; the goal is one extra state.
@@ -327,7 +333,7 @@ struct PortalGraph {
   size_t Bytes() const {
     return sizeof(*this) +
            (first_portal.capacity() + polygon_portals.capacity() + first_sample.capacity() +
-            sample_portal.capacity()) *
+            sample_portal.capacity() + island.capacity()) *
                sizeof(int) +
            portal_polygons.capacity() * sizeof(std::array<int, 2>) +
            samples.capacity() * sizeof(Vec3);
@@ -366,6 +372,27 @@ PortalGraph BuildPortalGraph(const dtNavMesh& nav) {
   for (const auto& portals : portals_of) {
     graph.polygon_portals.insert(graph.polygon_portals.end(), portals.begin(), portals.end());
     graph.first_portal.push_back(static_cast<int>(graph.polygon_portals.size()));
+  }
+  // Islands by flood fill over the portals.
+  graph.island.assign(polygons, -1);
+  std::vector<int> stack;
+  for (int seed = 0, next_island = 0; seed < polygons; ++seed) {
+    if (graph.island[seed] >= 0) continue;
+    graph.island[seed] = next_island;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const int polygon = stack.back();
+      stack.pop_back();
+      for (const int portal : portals_of[polygon]) {
+        for (const int side : graph.portal_polygons[portal]) {
+          if (graph.island[side] < 0) {
+            graph.island[side] = next_island;
+            stack.push_back(side);
+          }
+        }
+      }
+    }
+    ++next_island;
   }
   return graph;
 }
@@ -834,6 +861,41 @@ dtPolyRef SnapToMesh(const dtNavMeshQuery& query, const dtQueryFilter& filter, c
   }
 }
 
+// The navigable point nearest to `p` horizontally, within `max_distance`, on
+// a polygon of `island` (see PortalGraph::island), or ref 0.
+dtPolyRef SnapWithinIsland(const dtNavMeshQuery& query, const dtQueryFilter& filter,
+                           const dtNavMesh& nav, const PortalGraph& graph, int island,
+                           const Vec3& p, float radius, float vertical, float max_distance,
+                           Vec3* snapped) {
+  constexpr int kMaxCandidates = 512;
+  dtPolyRef candidates[kMaxCandidates];
+  const float centre[3] = {p.x(), p.y(), p.z()};
+  for (float h = radius;; h = std::min(2.0f * h, max_distance)) {
+    const float extents[3] = {h, vertical, h};
+    int count = 0;
+    query.queryPolygons(centre, extents, &filter, candidates, &count, kMaxCandidates);
+    dtPolyRef best = 0;
+    float best_distance = geometry::kInfinity;
+    for (int i = 0; i < count; ++i) {
+      if (graph.island[nav.decodePolyIdPoly(candidates[i])] != island) continue;
+      float closest[3];
+      if (dtStatusFailed(query.closestPointOnPoly(candidates[i], centre, closest, nullptr))) {
+        continue;
+      }
+      const float d = HorizontalDistance(p, ToVec(closest));
+      if (d < best_distance) {
+        best_distance = d;
+        best = candidates[i];
+        *snapped = ToVec(closest);
+      }
+    }
+    // A polygon found in this box is the nearest only if it lies within the
+    // box's half-size; otherwise a nearer one may wait just outside.
+    if (best != 0 && (best_distance <= h || h >= max_distance)) return best;
+    if (h >= max_distance) return 0;
+  }
+}
+
 // The floor height under `p` on polygon `ref`, from the detail mesh.
 Vec3 OnFloor(const dtNavMeshQuery& query, dtPolyRef ref, const Vec3& p) {
   const float pos[3] = {p.x(), p.y(), p.z()};
@@ -872,6 +934,26 @@ absl::StatusOr<Path> NavMesh::FindPath(const Vec3& start, const Vec3& goal,
   Vec3 goal_point;
   dtPolyRef goal_ref =
       SnapToMesh(query, filter, goal, agent_.radius, agent_.height, kMaxSnapDistance, &goal_point);
+  const PortalGraph& graph = impl_->graph;
+  const int start_island = graph.island[impl_->nav->decodePolyIdPoly(start_ref)];
+  const bool goal_on_floor =
+      goal_ref != 0 && HorizontalDistance(goal, goal_point) <= kOnFloorTolerance &&
+      std::abs(goal.y() - goal_point.y()) <= agent_.max_climb + kOnFloorTolerance;
+  if (goal_ref != 0 && !goal_on_floor &&
+      graph.island[impl_->nav->decodePolyIdPoly(goal_ref)] != start_island) {
+    // The goal is on or in furniture and the floor nearest to it is a pocket
+    // the start cannot reach (a strip between a bed and the wall, say): the
+    // walk should end beside the furniture on the start's side instead. A
+    // goal standing on a pocket's floor keeps its pocket (a partial path).
+    Vec3 reachable_point;
+    const dtPolyRef reachable_ref =
+        SnapWithinIsland(query, filter, *impl_->nav, graph, start_island, goal, agent_.radius,
+                         agent_.height, kMaxSnapDistance, &reachable_point);
+    if (reachable_ref != 0) {
+      goal_ref = reachable_ref;
+      goal_point = reachable_point;
+    }
+  }
   if (goal_ref == 0) {
     // Nothing navigable near the goal: aim at the navigable point nearest to
     // it anywhere (the query box covers the whole input) and say so.

@@ -439,6 +439,32 @@ TEST(FindPathTest, GoalOnABedIsReachedBesideItsNearestSide) {
   ExpectSoundPath(*path, room, 0.25f);
 }
 
+TEST(FindPathTest, GoalOnFurnitureIgnoresAnUnreachablePocketBesideIt) {
+  // A bed whose far side leaves a strip of floor against the wall, closed at
+  // both ends by bedside tables: the strip is nearer to the goal than the open
+  // side, but the walk must end on the side the start can reach.
+  RoomBuilder room(0, 0, 6, 6);
+  const Rect bed{2.0f, 1.1f, 4.0f, 3.0f};
+  room.Walls()
+      .Box(bed.min_x, bed.min_z, bed.max_x, bed.max_z, 0.6f)
+      .Box(1.4f, 0.0f, 2.0f, 1.1f, 0.5f)
+      .Box(4.0f, 0.0f, 4.6f, 1.1f, 0.5f);
+  auto mesh = BuildOrDie(room, Agent(0.25f));
+  ASSERT_NE(mesh, nullptr);
+  const Vec3 goal(3.0f, 0.6f, 1.5f);  // 0.4 m from the strip side, 1 m from the ends
+  auto path = mesh->FindPath(Vec3(1, 0, 5), goal);
+  ASSERT_TRUE(path.ok()) << path.status();
+  EXPECT_FALSE(path->partial);
+  EXPECT_GT(path->waypoints.back().z(), bed.min_z);  // not in the strip behind the bed
+  EXPECT_LE(path->goal_distance, 1.0f + 0.25f + 0.2f);
+  ExpectSoundPath(*path, room, 0.25f);
+
+  // A goal standing on the strip's own floor is unreachable: partial.
+  auto into_pocket = mesh->FindPath(Vec3(1, 0, 5), Vec3(3.0f, 0.0f, 0.55f));
+  ASSERT_TRUE(into_pocket.ok()) << into_pocket.status();
+  EXPECT_TRUE(into_pocket->partial);
+}
+
 TEST(FindPathTest, RejectsStartOutsideTheSceneOrNotFiniteNamingStart) {
   auto mesh = BuildOrDie(BoxRoom(), Agent(0.25f));
   ASSERT_NE(mesh, nullptr);
