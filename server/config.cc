@@ -1,0 +1,67 @@
+#include "server/config.h"
+
+#include <climits>
+#include <cmath>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace samp::server {
+namespace {
+
+absl::Status Positive(const char* field, size_t value) {
+  if (value == 0) return absl::InvalidArgumentError(absl::StrCat(field, ": must be > 0, got 0"));
+  return absl::OkStatus();
+}
+
+absl::Status InRange(const char* field, long long value, long long lo, long long hi) {
+  if (value < lo || value > hi) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": must be in [", lo, ", ", hi, "], got ", value));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ServerConfig::Validate() const {
+  if (host.empty()) return absl::InvalidArgumentError("host: must not be empty");
+  if (absl::Status s = InRange("port", port, 0, 65535); !s.ok()) return s;
+  if (absl::Status s = InRange("worker_threads", worker_threads, 1, 256); !s.ok()) return s;
+  if (absl::Status s = Positive("worker_queue_size", worker_queue_size); !s.ok()) return s;
+  if (absl::Status s = Positive("scene_store_bytes", scene_store_bytes); !s.ok()) return s;
+  if (!std::isfinite(shutdown_grace_seconds) || shutdown_grace_seconds < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "shutdown_grace_seconds: must be finite and >= 0, got ", shutdown_grace_seconds));
+  }
+  // gRPC takes the message size as an int.
+  if (limits.max_message_bytes == 0 || limits.max_message_bytes > size_t{INT_MAX}) {
+    return absl::InvalidArgumentError(absl::StrCat("limits.max_message_bytes: must be in [1, ",
+                                                   INT_MAX, "], got ", limits.max_message_bytes));
+  }
+  const std::pair<const char*, size_t> sizes[] = {
+      {"limits.max_objects", limits.max_objects},
+      {"limits.max_file_bytes", limits.max_file_bytes},
+      {"limits.max_object_triangles", limits.max_object_triangles},
+      {"limits.max_scene_triangles", limits.max_scene_triangles},
+      {"limits.max_occupancy_cells", limits.max_occupancy_cells},
+      {"limits.max_nav_heightfield_cells", limits.max_nav_heightfield_cells},
+      {"limits.max_agent_variants", limits.max_agent_variants},
+  };
+  for (const auto& [field, value] : sizes) {
+    if (absl::Status s = Positive(field, value); !s.ok()) return s;
+  }
+  // The ranges Detour accepts (nav::PathLimits).
+  if (absl::Status s =
+          InRange("limits.max_path_search_nodes", limits.max_path_search_nodes, 4, 65535);
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = InRange("limits.max_path_waypoints", limits.max_path_waypoints, 2, 65535);
+      !s.ok()) {
+    return s;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace samp::server

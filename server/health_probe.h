@@ -1,0 +1,29 @@
+// A client for the standard gRPC health service (grpc.health.v1.Health/Check):
+// what samp-healthcheck runs for container and Kubernetes probes.
+#ifndef SAMP_SERVER_HEALTH_PROBE_H_
+#define SAMP_SERVER_HEALTH_PROBE_H_
+
+#include <string>
+#include <string_view>
+
+#include "absl/status/statusor.h"
+
+namespace samp::server {
+
+// grpc.health.v1.HealthCheckResponse.ServingStatus.
+enum class ServingStatus { kUnknown, kServing, kNotServing, kServiceUnknown };
+
+std::string_view ServingStatusName(ServingStatus status);
+
+// Asks the server at `address` ("host:port", plaintext) for the status of
+// `service` ("" = the whole server), waiting at most `timeout_seconds` (> 0)
+// in total, connection included. Errors: the call's status, e.g. Unavailable
+// (nothing listening, or the server is shutting down), DeadlineExceeded,
+// NotFound (the server does not know `service`), InvalidArgument (bad
+// timeout).
+absl::StatusOr<ServingStatus> CheckHealth(const std::string& address, const std::string& service,
+                                          double timeout_seconds);
+
+}  // namespace samp::server
+
+#endif  // SAMP_SERVER_HEALTH_PROBE_H_

@@ -1,0 +1,128 @@
+// samp-server: the SAMP motion service. Flags fill a ServerConfig (defaults
+// are ServerConfig's); SIGTERM or SIGINT drains and stops it (health turns
+// NOT_SERVING, calls in flight get --shutdown_grace_seconds), then it exits 0.
+#include <pthread.h>
+#include <signal.h>
+
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "server/config.h"
+#include "server/server.h"
+
+namespace {
+
+const samp::server::ServerConfig kDefaults;
+constexpr uint64_t kMiB = uint64_t{1} << 20;
+
+}  // namespace
+
+ABSL_FLAG(std::string, host, kDefaults.host, "Address to listen on.");
+ABSL_FLAG(int, port, kDefaults.port, "Port to listen on; 0 picks a free one (printed at start).");
+ABSL_FLAG(int, worker_threads, kDefaults.worker_threads,
+          "Threads for heavy work (mesh import, scene and navmesh builds).");
+ABSL_FLAG(uint64_t, worker_queue, kDefaults.worker_queue_size,
+          "Tasks that may wait for a worker; beyond it calls fail RESOURCE_EXHAUSTED.");
+ABSL_FLAG(uint64_t, scene_store_mb, kDefaults.scene_store_bytes / kMiB,
+          "Memory for stored scenes (MiB); least recently used scenes are evicted beyond it.");
+ABSL_FLAG(double, shutdown_grace_seconds, kDefaults.shutdown_grace_seconds,
+          "After SIGTERM, how long calls in flight may take before they are cancelled.");
+ABSL_FLAG(uint64_t, max_message_mb, kDefaults.limits.max_message_bytes / kMiB,
+          "Largest request (MiB).");
+ABSL_FLAG(uint64_t, max_objects, kDefaults.limits.max_objects, "Objects per scene.");
+ABSL_FLAG(uint64_t, max_file_mb, kDefaults.limits.max_file_bytes / kMiB,
+          "Largest mesh file (MiB).");
+ABSL_FLAG(uint64_t, max_object_triangles, kDefaults.limits.max_object_triangles,
+          "Triangles of one object's mesh.");
+ABSL_FLAG(uint64_t, max_scene_triangles, kDefaults.limits.max_scene_triangles,
+          "Triangles of all objects of a scene.");
+ABSL_FLAG(uint64_t, max_occupancy_cells, kDefaults.limits.max_occupancy_cells,
+          "Cells of a scene's occupancy field (extent / cell size, cubed).");
+ABSL_FLAG(uint64_t, max_nav_heightfield_cells, kDefaults.limits.max_nav_heightfield_cells,
+          "Columns of one navigation mesh's Recast heightfield.");
+ABSL_FLAG(int, max_path_search_nodes, kDefaults.limits.max_path_search_nodes,
+          "A* nodes one PlanPath may expand; a search cut short returns a partial path.");
+ABSL_FLAG(int, max_path_waypoints, kDefaults.limits.max_path_waypoints,
+          "Waypoints of one path; a longer path is cut and partial.");
+ABSL_FLAG(uint64_t, max_agent_variants, kDefaults.limits.max_agent_variants,
+          "Navigation meshes per scene (one per agent size asked for).");
+
+namespace {
+
+samp::server::ServerConfig ConfigFromFlags() {
+  samp::server::ServerConfig config;
+  config.host = absl::GetFlag(FLAGS_host);
+  config.port = absl::GetFlag(FLAGS_port);
+  config.worker_threads = absl::GetFlag(FLAGS_worker_threads);
+  config.worker_queue_size = absl::GetFlag(FLAGS_worker_queue);
+  config.scene_store_bytes = absl::GetFlag(FLAGS_scene_store_mb) * kMiB;
+  config.shutdown_grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
+  samp::server::RequestLimits& limits = config.limits;
+  limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) * kMiB;
+  limits.max_objects = absl::GetFlag(FLAGS_max_objects);
+  limits.max_file_bytes = absl::GetFlag(FLAGS_max_file_mb) * kMiB;
+  limits.max_object_triangles = absl::GetFlag(FLAGS_max_object_triangles);
+  limits.max_scene_triangles = absl::GetFlag(FLAGS_max_scene_triangles);
+  limits.max_occupancy_cells = absl::GetFlag(FLAGS_max_occupancy_cells);
+  limits.max_nav_heightfield_cells = absl::GetFlag(FLAGS_max_nav_heightfield_cells);
+  limits.max_path_search_nodes = absl::GetFlag(FLAGS_max_path_search_nodes);
+  limits.max_path_waypoints = absl::GetFlag(FLAGS_max_path_waypoints);
+  limits.max_agent_variants = absl::GetFlag(FLAGS_max_agent_variants);
+  return config;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage("The SAMP motion service (gRPC, samp.v1.MotionService).");
+  absl::ParseCommandLine(argc, argv);
+  const samp::server::ServerConfig config = ConfigFromFlags();
+  if (absl::Status valid = config.Validate(); !valid.ok()) {
+    std::fprintf(stderr, "samp-server: invalid flags: %s\n", valid.ToString().c_str());
+    return 2;
+  }
+
+  // Blocked before any thread starts, so every thread inherits the mask and
+  // the signals are only ever received by sigwait below: no work happens in a
+  // signal handler.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  // An ignored signal is discarded even while blocked, so sigwait would never
+  // see it; shells start background jobs with SIGINT ignored.
+  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGINT, SIG_DFL);
+
+  absl::StatusOr<std::unique_ptr<samp::server::Server>> server =
+      samp::server::Server::Start(config);
+  if (!server.ok()) {
+    std::fprintf(stderr, "samp-server: %s\n", server.status().ToString().c_str());
+    return 1;
+  }
+  // Scripts and tests read the port from this line when --port=0.
+  std::printf("samp-server listening on %s:%d\n", config.host.c_str(), (*server)->port());
+  std::fflush(stdout);
+
+  std::thread stopper([&] {
+    int signal_number = 0;
+    sigwait(&stop_signals, &signal_number);
+    std::fprintf(stderr, "samp-server: signal %d, draining (grace %.1f s)\n", signal_number,
+                 config.shutdown_grace_seconds);
+    // Further signals stay blocked and pending: a second SIGTERM does not cut
+    // the grace period short (SIGKILL does).
+    (*server)->Shutdown(config.shutdown_grace_seconds);
+  });
+  (*server)->Wait();
+  stopper.join();
+  server->reset();
+  std::fprintf(stderr, "samp-server: stopped\n");
+  return 0;
+}

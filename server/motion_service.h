@@ -1,0 +1,65 @@
+// samp.v1.MotionService over gRPC's callback API. Thin: decode and validate
+// on the RPC thread, do heavy work (mesh import, scene and navmesh builds) on
+// the worker pool, encode, finish. CreateSession, CloseSession, SampleGoals
+// and StepFrames are not provided yet: the generated base class answers them
+// UNIMPLEMENTED.
+#ifndef SAMP_SERVER_MOTION_SERVICE_H_
+#define SAMP_SERVER_MOTION_SERVICE_H_
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
+#include "samp/v1/samp.grpc.pb.h"
+#include "server/config.h"
+#include "server/deferred_call.h"
+#include "server/scene_store.h"
+#include "server/worker_pool.h"
+
+namespace samp::server {
+
+class MotionService final : public samp::v1::MotionService::CallbackService {
+ public:
+  // Receives one line per SetScene (no newline). Called from any thread.
+  using LogSink = std::function<void(const std::string& line)>;
+
+  // `store` and `pool` must outlive the service, and the pool must be drained
+  // (WorkerPool::Shutdown) before the service is destroyed: its tasks call
+  // back into the service.
+  MotionService(const RequestLimits& limits, SceneStore* store, WorkerPool* pool, LogSink log);
+
+  grpc::ServerUnaryReactor* SetScene(grpc::CallbackServerContext* context,
+                                     const samp::v1::SetSceneRequest* request,
+                                     samp::v1::SetSceneResponse* response) override;
+  grpc::ServerUnaryReactor* PlanPath(grpc::CallbackServerContext* context,
+                                     const samp::v1::PlanPathRequest* request,
+                                     samp::v1::PlanPathResponse* response) override;
+
+ private:
+  // Runs on the pool: import, repair, voxelise, build the default navmesh,
+  // store, then answer the builder and every call waiting for the same id.
+  void BuildScene(const std::string& id, const samp::v1::SetSceneRequest* request,
+                  const std::shared_ptr<DeferredCall>& call);
+  // Finishes the builder and the waiters of `id`.
+  void FinishBuild(const std::string& id, const std::shared_ptr<DeferredCall>& builder,
+                   const grpc::Status& status, samp::v1::SetSceneResponse* response);
+
+  const RequestLimits limits_;
+  SceneStore* const store_;
+  WorkerPool* const pool_;
+  const LogSink log_;
+
+  // Scenes being built, by id, with the calls that asked for the same scene
+  // meanwhile: they share the one build instead of repeating it.
+  absl::Mutex building_mu_;
+  std::unordered_map<std::string, std::vector<std::shared_ptr<DeferredCall>>> building_
+      ABSL_GUARDED_BY(building_mu_);
+};
+
+}  // namespace samp::server
+
+#endif  // SAMP_SERVER_MOTION_SERVICE_H_

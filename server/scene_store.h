@@ -1,0 +1,111 @@
+// The server's scenes: content-addressed, shared, evicted least recently used
+// under a memory limit.
+#ifndef SAMP_SERVER_SCENE_STORE_H_
+#define SAMP_SERVER_SCENE_STORE_H_
+
+#include <cstddef>
+#include <list>
+#include <memory>
+#include <set>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <utility>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "core/nav/navmesh.h"
+#include "core/scene/scene.h"
+#include "samp/v1/samp.pb.h"
+
+namespace samp::server {
+
+// The id of the scene `request` describes: "sc_" + the first 32 hex digits of
+// SHA-256 over a format tag and the request's deterministic protobuf
+// serialization. Equal requests get equal ids on every replica of the same
+// version; requests that differ in any field (even an explicit default versus
+// an unset one) get different ids.
+std::string SceneIdFor(const samp::v1::SetSceneRequest& request);
+
+// The agent sizes a scene has navmeshes for, rounded to 1 cm like
+// nav::NavMeshSet rounds them, so PlanPath can tell a query that only reads a
+// navmesh (microseconds) from one that must build it first (milliseconds or
+// more). Rounding that disagreed with NavMeshSet's would only misroute a
+// query, never change its answer. Thread-safe.
+class BuiltAgents {
+ public:
+  bool Contains(const nav::AgentParams& agent) const;
+  void Add(const nav::AgentParams& agent);
+
+ private:
+  static std::pair<long, long> Key(const nav::AgentParams& agent);
+  mutable absl::Mutex mu_;
+  std::set<std::pair<long, long>> keys_ ABSL_GUARDED_BY(mu_);  // radius, height in cm
+};
+
+// One stored scene. Immutable except for the navmesh set, which builds agent
+// variants on demand, and the record of them; both are thread-safe.
+struct StoredScene {
+  std::string id;
+  std::shared_ptr<const scene::Scene> scene;
+  std::shared_ptr<nav::NavMeshSet> navmeshes;
+  mutable BuiltAgents built_agents;
+};
+
+// Bytes a stored scene occupies: the scene plus every navmesh built so far.
+size_t MemoryBytesOf(const StoredScene& stored);
+
+// Thread-safe. The mutex is held only for map operations; callers keep the
+// shared_ptrs they got, so eviction never invalidates work in progress (an
+// evicted scene lives until its last user drops it, but no longer counts).
+class SceneStore {
+ public:
+  explicit SceneStore(size_t capacity_bytes);
+
+  // The scene, marked most recently used; nullptr if absent (never stored, or
+  // evicted).
+  std::shared_ptr<const StoredScene> Get(std::string_view id);
+
+  // Stores `scene` as `bytes` big and marks it most recently used, evicting
+  // least recently used scenes until everything fits. If a scene with the
+  // same id is already present, keeps and returns that one instead (ids are
+  // content hashes, so both are the same scene). Error ResourceExhausted when
+  // `bytes` exceeds the whole capacity (nothing is evicted then).
+  absl::StatusOr<std::shared_ptr<const StoredScene>> Insert(
+      std::shared_ptr<const StoredScene> scene, size_t bytes);
+
+  // Records that scene `id` now occupies `bytes` (it built a navmesh for a
+  // new agent size) and evicts other scenes, least recently used first, until
+  // everything fits again. The scene itself is never evicted by its own
+  // growth. No-op if `id` is absent.
+  void Resize(std::string_view id, size_t bytes);
+
+  size_t capacity_bytes() const { return capacity_bytes_; }
+  size_t used_bytes() const;
+  size_t size() const;
+  // Scenes evicted since construction.
+  size_t evictions() const;
+
+ private:
+  struct Entry {
+    std::shared_ptr<const StoredScene> scene;
+    size_t bytes;
+    std::list<std::string>::iterator lru_position;
+  };
+
+  // Evicts from the least recently used end, sparing `keep`, until used <=
+  // capacity or only `keep` is left.
+  void EvictLocked(std::string_view keep) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  const size_t capacity_bytes_;
+  mutable absl::Mutex mu_;
+  std::unordered_map<std::string, Entry> entries_ ABSL_GUARDED_BY(mu_);
+  std::list<std::string> lru_ ABSL_GUARDED_BY(mu_);  // front = most recently used
+  size_t used_bytes_ ABSL_GUARDED_BY(mu_) = 0;
+  size_t evictions_ ABSL_GUARDED_BY(mu_) = 0;
+};
+
+}  // namespace samp::server
+
+#endif  // SAMP_SERVER_SCENE_STORE_H_

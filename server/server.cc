@@ -1,0 +1,134 @@
+#include "server/server.h"
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "grpc/grpc.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "grpcpp/security/server_credentials.h"
+#include "grpcpp/server.h"
+#include "grpcpp/server_builder.h"
+#include "server/motion_service.h"
+#include "server/scene_store.h"
+#include "server/worker_pool.h"
+
+namespace samp::server {
+namespace {
+
+// The reflection plugin registers a process-wide factory that every later
+// ServerBuilder uses; registering it twice would add the service twice.
+void EnableReflectionOnce() {
+  static const bool enabled = [] {
+    grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+    return true;
+  }();
+  (void)enabled;
+}
+
+void LogToStderr(const std::string& line) {
+  // One write per line, so lines from several threads do not interleave.
+  const std::string with_newline = line + "\n";
+  std::fwrite(with_newline.data(), 1, with_newline.size(), stderr);
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+struct Server::Impl {
+  explicit Impl(const ServerConfig& c)
+      : config(c),
+        pool(c.worker_threads, c.worker_queue_size),
+        store(c.scene_store_bytes),
+        service(c.limits, &store, &pool, LogToStderr) {}
+
+  const ServerConfig config;
+  // Declaration order is destruction order reversed: the gRPC server goes
+  // first, then the service it calls, then what the service uses.
+  WorkerPool pool;
+  SceneStore store;
+  MotionService service;
+  std::unique_ptr<grpc::Server> server;
+  int port = 0;
+
+  absl::Mutex mu;
+  bool shutdown_started ABSL_GUARDED_BY(mu) = false;
+  bool shutdown_done ABSL_GUARDED_BY(mu) = false;
+};
+
+absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& config) {
+  if (absl::Status valid = config.Validate(); !valid.ok()) return valid;
+  auto impl = std::make_unique<Impl>(config);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  EnableReflectionOnce();
+  grpc::ServerBuilder builder;
+  const std::string address = absl::StrCat(config.host, ":", config.port);
+  // The service answers on a trusted network behind the load balancer; TLS,
+  // where wanted, terminates there.
+  builder.AddListeningPort(address, grpc::InsecureServerCredentials(), &impl->port);
+  // gRPC sets SO_REUSEPORT by default, which would let a second server (a
+  // stale process, a typo in a port) share the port and take half the calls.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.SetMaxReceiveMessageSize(static_cast<int>(config.limits.max_message_bytes));
+  builder.RegisterService(&impl->service);
+  impl->server = builder.BuildAndStart();
+  if (impl->server == nullptr || impl->port == 0) {
+    if (impl->server != nullptr) impl->server->Shutdown();
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on ", address, " (address in use, or not a local address?)"));
+  }
+  grpc::HealthCheckServiceInterface* health = impl->server->GetHealthCheckService();
+  health->SetServingStatus(kServiceName, true);
+  health->SetServingStatus("", true);
+  return std::unique_ptr<Server>(new Server(std::move(impl)));
+}
+
+Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Server::~Server() { Shutdown(impl_->config.shutdown_grace_seconds); }
+
+int Server::port() const { return impl_->port; }
+
+void Server::Shutdown(double grace_seconds) {
+  {
+    absl::MutexLock lock(&impl_->mu);
+    if (impl_->shutdown_started) {
+      auto done = [this]() ABSL_SHARED_LOCKS_REQUIRED(impl_->mu) { return impl_->shutdown_done; };
+      impl_->mu.Await(absl::Condition(&done));
+      return;
+    }
+    impl_->shutdown_started = true;
+  }
+  // Load balancers and Watch-ing clients see NOT_SERVING first; the freeze
+  // (HealthCheckServiceInterface::Shutdown) keeps it from flipping back.
+  grpc::HealthCheckServiceInterface* health = impl_->server->GetHealthCheckService();
+  health->SetServingStatus(kServiceName, false);
+  health->SetServingStatus("", false);
+  health->Shutdown();
+  // New calls get UNAVAILABLE from here on; calls in flight get the grace
+  // period, then are cancelled. Calls still queued for the pool finish with
+  // CANCELLED at once; a build already running finishes first.
+  const auto grace = std::chrono::duration_cast<std::chrono::system_clock::duration>(
+      std::chrono::duration<double>(grace_seconds > 0 ? grace_seconds : 0));
+  impl_->server->Shutdown(std::chrono::system_clock::now() + grace);
+  // Every queued task has an answered or cancelled call now; draining runs
+  // them (they see the cancellation and return).
+  impl_->pool.Shutdown();
+  {
+    absl::MutexLock lock(&impl_->mu);
+    impl_->shutdown_done = true;
+  }
+}
+
+void Server::Wait() {
+  absl::MutexLock lock(&impl_->mu);
+  auto done = [this]() ABSL_SHARED_LOCKS_REQUIRED(impl_->mu) { return impl_->shutdown_done; };
+  impl_->mu.Await(absl::Condition(&done));
+}
+
+}  // namespace samp::server

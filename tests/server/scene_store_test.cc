@@ -1,0 +1,151 @@
+#include "server/scene_store.h"
+
+#include <memory>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/server/test_scenes.h"
+
+namespace samp::server {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::MatchesRegex;
+
+// The store only needs ids: the entries here carry no scene.
+std::shared_ptr<const StoredScene> Entry(const std::string& id) {
+  auto entry = std::make_shared<StoredScene>();
+  entry->id = id;
+  return entry;
+}
+
+TEST(SceneIdTest, IsShortHexOfTheContent) {
+  EXPECT_THAT(SceneIdFor(testing::BoxRoom()), MatchesRegex("sc_[0-9a-f]{32}"));
+}
+
+TEST(SceneIdTest, IsStableForEqualRequests) {
+  // Built twice, independently: same bytes, same id.
+  EXPECT_EQ(SceneIdFor(testing::BoxRoom()), SceneIdFor(testing::BoxRoom()));
+  samp::v1::SetSceneRequest parsed;
+  ASSERT_TRUE(parsed.ParseFromString(testing::BoxRoom().SerializeAsString()));
+  EXPECT_EQ(SceneIdFor(parsed), SceneIdFor(testing::BoxRoom()));
+}
+
+TEST(SceneIdTest, ChangesWithAnyField) {
+  const std::string base = SceneIdFor(testing::BoxRoom());
+  samp::v1::SetSceneRequest cell = testing::BoxRoom();
+  cell.set_occupancy_cell_size(0.1f);
+  samp::v1::SetSceneRequest renamed = testing::BoxRoom();
+  renamed.mutable_objects(1)->set_id("box");
+  samp::v1::SetSceneRequest nudged = testing::BoxRoom();
+  nudged.mutable_objects(1)->mutable_mesh()->mutable_triangles()->set_positions(0, -1.0001f);
+  EXPECT_NE(SceneIdFor(cell), base);
+  EXPECT_NE(SceneIdFor(renamed), base);
+  EXPECT_NE(SceneIdFor(nudged), base);
+}
+
+TEST(SceneStoreTest, GetReturnsWhatWasInserted) {
+  SceneStore store(100);
+  EXPECT_EQ(store.Get("a"), nullptr);
+  auto a = Entry("a");
+  ASSERT_TRUE(store.Insert(a, 10).ok());
+  EXPECT_EQ(store.Get("a"), a);
+  EXPECT_EQ(store.used_bytes(), 10u);
+  EXPECT_EQ(store.size(), 1u);
+}
+
+TEST(SceneStoreTest, EvictsLeastRecentlyUsedFirst) {
+  SceneStore store(100);
+  ASSERT_TRUE(store.Insert(Entry("a"), 40).ok());
+  ASSERT_TRUE(store.Insert(Entry("b"), 40).ok());
+  ASSERT_NE(store.Get("a"), nullptr);  // now b is the least recently used
+  ASSERT_TRUE(store.Insert(Entry("c"), 40).ok());
+  EXPECT_NE(store.Get("a"), nullptr);
+  EXPECT_EQ(store.Get("b"), nullptr);
+  EXPECT_NE(store.Get("c"), nullptr);
+  EXPECT_EQ(store.used_bytes(), 80u);
+  EXPECT_EQ(store.evictions(), 1u);
+
+  // Order now (most recent first): c, a. A big scene evicts both, oldest
+  // first, and stays.
+  ASSERT_TRUE(store.Insert(Entry("d"), 100).ok());
+  EXPECT_EQ(store.size(), 1u);
+  EXPECT_NE(store.Get("d"), nullptr);
+  EXPECT_EQ(store.evictions(), 3u);
+}
+
+TEST(SceneStoreTest, EvictsOnlyAsMuchAsNeeded) {
+  SceneStore store(100);
+  for (const char* id : {"a", "b", "c", "d"}) ASSERT_TRUE(store.Insert(Entry(id), 25).ok());
+  ASSERT_TRUE(store.Insert(Entry("e"), 30).ok());  // needs 30: a and b go
+  EXPECT_EQ(store.Get("a"), nullptr);
+  EXPECT_EQ(store.Get("b"), nullptr);
+  EXPECT_NE(store.Get("c"), nullptr);
+  EXPECT_NE(store.Get("d"), nullptr);
+  EXPECT_NE(store.Get("e"), nullptr);
+  EXPECT_EQ(store.used_bytes(), 80u);
+}
+
+TEST(SceneStoreTest, SceneLargerThanCapacityIsRejectedWithoutEvicting) {
+  SceneStore store(100);
+  ASSERT_TRUE(store.Insert(Entry("a"), 60).ok());
+  absl::StatusOr<std::shared_ptr<const StoredScene>> big = store.Insert(Entry("big"), 101);
+  EXPECT_EQ(big.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(big.status().message(), HasSubstr("101 bytes"));
+  EXPECT_NE(store.Get("a"), nullptr);
+  EXPECT_EQ(store.Get("big"), nullptr);
+}
+
+TEST(SceneStoreTest, InsertingAPresentIdKeepsTheStoredScene) {
+  SceneStore store(100);
+  auto first = Entry("a");
+  ASSERT_TRUE(store.Insert(first, 10).ok());
+  absl::StatusOr<std::shared_ptr<const StoredScene>> again = store.Insert(Entry("a"), 10);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, first);
+  EXPECT_EQ(store.used_bytes(), 10u);
+}
+
+TEST(SceneStoreTest, EvictedScenesLiveOnWhileInUse) {
+  SceneStore store(50);
+  ASSERT_TRUE(store.Insert(Entry("a"), 40).ok());
+  std::shared_ptr<const StoredScene> held = store.Get("a");
+  ASSERT_TRUE(store.Insert(Entry("b"), 40).ok());
+  EXPECT_EQ(store.Get("a"), nullptr);
+  ASSERT_NE(held, nullptr);
+  EXPECT_EQ(held->id, "a");
+  EXPECT_EQ(store.used_bytes(), 40u);  // the evicted one no longer counts
+}
+
+TEST(SceneStoreTest, GrowingSceneEvictsOthersButNotItself) {
+  SceneStore store(100);
+  ASSERT_TRUE(store.Insert(Entry("a"), 30).ok());
+  ASSERT_TRUE(store.Insert(Entry("b"), 30).ok());
+  store.Resize("b", 80);  // b built a navmesh for a new agent size
+  EXPECT_EQ(store.Get("a"), nullptr);
+  EXPECT_NE(store.Get("b"), nullptr);
+  EXPECT_EQ(store.used_bytes(), 80u);
+  store.Resize("b", 120);  // over capacity on its own: kept, nothing else left
+  EXPECT_NE(store.Get("b"), nullptr);
+  EXPECT_EQ(store.used_bytes(), 120u);
+  store.Resize("gone", 10);  // absent: no-op
+  EXPECT_EQ(store.size(), 1u);
+}
+
+TEST(BuiltAgentsTest, MatchesSizesToTheCentimetre) {
+  BuiltAgents built;
+  nav::AgentParams agent;
+  EXPECT_FALSE(built.Contains(agent));
+  built.Add(agent);
+  EXPECT_TRUE(built.Contains(agent));
+  nav::AgentParams close = agent;
+  close.radius += 0.001f;
+  EXPECT_TRUE(built.Contains(close));
+  nav::AgentParams wider = agent;
+  wider.radius += 0.02f;
+  EXPECT_FALSE(built.Contains(wider));
+}
+
+}  // namespace
+}  // namespace samp::server
