@@ -3,14 +3,16 @@
 #include <openssl/evp.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <utility>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/io/coded_stream.h"
-#include "google/protobuf/io/zero_copy_stream_impl_lite.h"
+#include "google/protobuf/io/zero_copy_stream.h"
 
 namespace samp::server {
 namespace {
@@ -21,35 +23,68 @@ namespace {
 constexpr std::string_view kIdFormat = "samp.v1.SetSceneRequest/1\n";
 constexpr size_t kIdHexDigits = 32;  // 128 bits: collisions are not a concern
 
-std::string DeterministicBytes(const samp::v1::SetSceneRequest& request) {
-  std::string bytes;
+// Feeds everything written to it into a digest, in chunks, so that hashing a
+// request does not need a second copy of it (requests may be hundreds of MB).
+class DigestStream final : public google::protobuf::io::ZeroCopyOutputStream {
+ public:
+  explicit DigestStream(EVP_MD_CTX* ctx) : ctx_(ctx) {}
+
+  bool Next(void** data, int* size) override {
+    Flush();
+    *data = buffer_;
+    *size = sizeof(buffer_);
+    pending_ = sizeof(buffer_);
+    return ok_;
+  }
+  void BackUp(int count) override { pending_ -= count; }
+  int64_t ByteCount() const override { return static_cast<int64_t>(hashed_ + pending_); }
+
+  // Hashes what is still buffered; false if any digest update failed.
+  bool Flush() {
+    if (pending_ > 0) {
+      ok_ = ok_ && EVP_DigestUpdate(ctx_, buffer_, pending_) == 1;
+      hashed_ += pending_;
+      pending_ = 0;
+    }
+    return ok_;
+  }
+
+ private:
+  EVP_MD_CTX* const ctx_;
+  char buffer_[64 << 10];
+  size_t pending_ = 0;  // bytes of buffer_ handed out and not backed up
+  size_t hashed_ = 0;
+  bool ok_ = true;
+};
+
+// SHA-256 over kIdFormat and the deterministic serialization of `request`.
+bool Digest(const samp::v1::SetSceneRequest& request, EVP_MD_CTX* ctx, unsigned char* digest,
+            unsigned int* digest_size) {
+  if (EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) != 1 ||
+      EVP_DigestUpdate(ctx, kIdFormat.data(), kIdFormat.size()) != 1) {
+    return false;
+  }
+  auto stream = std::make_unique<DigestStream>(ctx);  // 64 KiB: not on the stack
   {
-    google::protobuf::io::StringOutputStream raw(&bytes);
-    google::protobuf::io::CodedOutputStream coded(&raw);
+    google::protobuf::io::CodedOutputStream coded(stream.get());
     // Map fields and unknown-field order would otherwise be unspecified.
     coded.SetSerializationDeterministic(true);
-    request.SerializeToCodedStream(&coded);
-  }  // the coded stream flushes into `bytes` when destroyed
-  return bytes;
+    if (!request.SerializeToCodedStream(&coded)) return false;
+  }  // the coded stream hands back its unused buffer when destroyed
+  return stream->Flush() && EVP_DigestFinal_ex(ctx, digest, digest_size) == 1;
 }
 
 }  // namespace
 
 std::string SceneIdFor(const samp::v1::SetSceneRequest& request) {
-  const std::string bytes = DeterministicBytes(request);
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int digest_size = 0;
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-  // SHA-256 cannot fail on valid in-memory input; a failure here means a
-  // broken OpenSSL installation, which no request can fix.
-  if (ctx == nullptr || EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) != 1 ||
-      EVP_DigestUpdate(ctx, kIdFormat.data(), kIdFormat.size()) != 1 ||
-      EVP_DigestUpdate(ctx, bytes.data(), bytes.size()) != 1 ||
-      EVP_DigestFinal_ex(ctx, digest, &digest_size) != 1) {
-    EVP_MD_CTX_free(ctx);
-    std::abort();
-  }
+  const bool ok = ctx != nullptr && Digest(request, ctx, digest, &digest_size);
   EVP_MD_CTX_free(ctx);
+  // SHA-256 of in-memory bytes cannot fail; if it does, OpenSSL is broken and
+  // no request could be answered correctly.
+  if (!ok) std::abort();
   const std::string hex =
       absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(digest), digest_size));
   return absl::StrCat("sc_", hex.substr(0, kIdHexDigits));

@@ -1,8 +1,11 @@
 #include "server/scene_store.h"
 
+#include <openssl/evp.h>
+
 #include <memory>
 #include <string>
 
+#include "absl/strings/escaping.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/test_scenes.h"
@@ -22,6 +25,33 @@ std::shared_ptr<const StoredScene> Entry(const std::string& id) {
 
 TEST(SceneIdTest, IsShortHexOfTheContent) {
   EXPECT_THAT(SceneIdFor(testing::BoxRoom()), MatchesRegex("sc_[0-9a-f]{32}"));
+}
+
+// SHA-256 of the id's format tag and the request's serialization, the
+// straightforward way.
+std::string ReferenceId(const samp::v1::SetSceneRequest& request) {
+  const std::string bytes = "samp.v1.SetSceneRequest/1\n" + request.SerializeAsString();
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int size = 0;
+  EXPECT_EQ(EVP_Digest(bytes.data(), bytes.size(), digest, &size, EVP_sha256(), nullptr), 1);
+  return "sc_" + absl::BytesToHexString(absl::string_view(reinterpret_cast<char*>(digest), size))
+                     .substr(0, 32);
+}
+
+TEST(SceneIdTest, IsSha256OfTheSerializedRequest) {
+  EXPECT_EQ(SceneIdFor(testing::BoxRoom()), ReferenceId(testing::BoxRoom()));
+  // Larger than the hasher's 64 KiB chunks.
+  samp::v1::SetSceneRequest big = testing::BoxRoom();
+  samp::v1::TriangleArrays* t = big.mutable_objects(1)->mutable_mesh()->mutable_triangles();
+  for (int i = 0; i < 100000; ++i) t->add_positions(0.001f * i);
+  EXPECT_EQ(SceneIdFor(big), ReferenceId(big));
+}
+
+// Replicas of one version, and a rolling update that keeps the scheme, must
+// agree on ids. This pins the scheme; change it (and kIdFormat) only on
+// purpose.
+TEST(SceneIdTest, IsPinnedForTheBoxRoom) {
+  EXPECT_EQ(SceneIdFor(testing::BoxRoom()), "sc_0c3b8cd0f1aa63af38a1e66e8b19392d");
 }
 
 TEST(SceneIdTest, IsStableForEqualRequests) {
