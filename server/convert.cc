@@ -45,13 +45,6 @@ absl::Status CheckFinite(float value, absl::string_view path) {
   return absl::OkStatus();
 }
 
-// A client-sent string, quoted and shortened for an error message.
-std::string Quoted(absl::string_view s) {
-  constexpr size_t kShown = 40;
-  std::string shown = absl::CHexEscape(s.substr(0, kShown));
-  return absl::StrCat("'", shown, s.size() > kShown ? "...'" : "'");
-}
-
 absl::Status CheckObjectId(absl::string_view id, absl::string_view path) {
   bool ok = !id.empty() && id.size() <= kMaxIdLength;
   for (char c : id) {
@@ -60,7 +53,7 @@ absl::Status CheckObjectId(absl::string_view id, absl::string_view path) {
   }
   if (!ok) {
     return Invalid(path, absl::StrCat("must be 1 to ", kMaxIdLength,
-                                      " characters of [A-Za-z0-9_.-], got ", Quoted(id)));
+                                      " characters of [A-Za-z0-9_.-], got ", QuoteForError(id)));
   }
   return absl::OkStatus();
 }
@@ -301,9 +294,9 @@ absl::Status ValidateSetSceneRequest(const samp::v1::SetSceneRequest& request,
     SAMP_RETURN_IF_ERROR(CheckObject(object, path).status());
     auto [it, inserted] = first_index.emplace(object.id(), i);
     if (!inserted) {
-      return Invalid(
-          absl::StrCat(path, ".id"),
-          absl::StrCat(Quoted(object.id()), " is already the id of objects[", it->second, "]"));
+      return Invalid(absl::StrCat(path, ".id"),
+                     absl::StrCat(QuoteForError(object.id()), " is already the id of objects[",
+                                  it->second, "]"));
     }
     SAMP_ASSIGN_OR_RETURN(size_t triangles,
                           CheckMeshShape(object.mesh(), absl::StrCat(path, ".mesh"), limits));
@@ -409,6 +402,11 @@ void ToProto(const nav::Path& path, samp::v1::PlanPathResponse* out) {
   out->set_length(path.length);
   out->set_partial(path.partial);
   out->set_goal_distance(path.goal_distance);
+}
+
+std::string QuoteForError(absl::string_view s) {
+  constexpr size_t kShown = 40;
+  return absl::StrCat("'", absl::CHexEscape(s.substr(0, kShown)), s.size() > kShown ? "...'" : "'");
 }
 
 grpc::Status ToGrpcStatus(const absl::Status& status) {

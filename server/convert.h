@@ -8,6 +8,7 @@
 #ifndef SAMP_SERVER_CONVERT_H_
 #define SAMP_SERVER_CONVERT_H_
 
+#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -90,6 +91,10 @@ void ToProto(const geometry::Vec3& v, samp::v1::Vec3* out);
 void ToProto(const scene::Scene& scene, samp::v1::SetSceneResponse* out);
 
 void ToProto(const nav::Path& path, samp::v1::PlanPathResponse* out);
+
+// A client-sent string for an error message: quoted, escaped, and cut after
+// 40 characters ("'abc'", "'0123...'"), so errors never echo megabytes.
+std::string QuoteForError(absl::string_view s);
 
 // ---- status ----------------------------------------------------------------
 

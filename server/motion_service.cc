@@ -23,8 +23,8 @@ grpc::ServerUnaryReactor* Finished(grpc::CallbackServerContext* context,
 
 grpc::Status NotFound(const std::string& scene_id) {
   return grpc::Status(grpc::StatusCode::NOT_FOUND,
-                      absl::StrCat("scene_id: no scene '", scene_id,
-                                   "' on this server (never uploaded, or evicted to free "
+                      absl::StrCat("scene_id: no scene ", QuoteForError(scene_id),
+                                   " on this server (never uploaded, or evicted to free "
                                    "memory); upload it again with SetScene"));
 }
 

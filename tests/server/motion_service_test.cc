@@ -1,6 +1,7 @@
 // MotionService through a real in-process server and a real channel.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -387,6 +388,34 @@ TEST_F(SetSceneTest, SceneLargerThanTheStoreIsResourceExhausted) {
             grpc::StatusCode::NOT_FOUND);
 }
 
+TEST_F(SetSceneTest, ClientsGivingUpMidBuildLeaveTheServerHealthy) {
+  // One worker and eight distinct uploads with a 1 ms deadline: some calls
+  // are cancelled while queued, some while building, some answer late.
+  ServerConfig config = TestConfig();
+  config.worker_threads = 1;
+  StartServer(config);
+  constexpr int kUploads = 8;
+  std::vector<grpc::Status> statuses(kUploads);
+  std::vector<std::thread> clients;
+  for (int i = 0; i < kUploads; ++i) {
+    clients.emplace_back([&, i] {
+      samp::v1::SetSceneRequest request = BoxRoomWithEnclosure();
+      request.mutable_objects(1)->mutable_transform()->mutable_translation()->set_x(0.01f * i);
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(1));
+      samp::v1::SetSceneResponse response;
+      statuses[i] = stub_->SetScene(&context, request, &response);
+    });
+  }
+  for (std::thread& t : clients) t.join();
+  for (const grpc::Status& status : statuses) {
+    EXPECT_THAT(status.error_code(),
+                ::testing::AnyOf(grpc::StatusCode::OK, grpc::StatusCode::DEADLINE_EXCEEDED))
+        << Describe(status);
+  }
+  ExpectStillServes();
+}
+
 // ---------------------------------------------------------------- PlanPath
 
 using PlanPathTest = ServerTest;
@@ -435,6 +464,11 @@ TEST_F(PlanPathTest, UnknownSceneIsNotFound) {
   EXPECT_CODE(PlanPath(PathRequest("sc_0123456789abcdef0123456789abcdef", V(0, 0, 0), V(1, 0, 1)),
                        &response),
               grpc::StatusCode::NOT_FOUND, "scene_id");
+  // A huge id is not echoed back whole.
+  const grpc::Status status =
+      PlanPath(PathRequest(std::string(100000, 'x'), V(0, 0, 0), V(1, 0, 1)), &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_LT(status.error_message().size(), 300u);
   ExpectStillServes();
 }
 
