@@ -5,6 +5,7 @@
 # SIGTERM (graceful drain) at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 scripts/install-deps.sh
 cmake --preset release >/dev/null

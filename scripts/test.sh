@@ -6,13 +6,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
+# Let ccache share hits between checkouts in different folders (CI clones).
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 scripts/install-deps.sh
 
 fuzz_seconds="${SAMP_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then
   cmake --preset fuzz >/dev/null
-  cmake --build --preset fuzz -j "$jobs"
+  cmake --build --preset fuzz -j "$jobs" --target mesh_import_fuzzer
   SAMP_FUZZ_SECONDS="$fuzz_seconds" ctest --test-dir build/fuzz --output-on-failure
 fi
 

@@ -15,3 +15,10 @@ add_executable(mesh_import_fuzzer mesh_import_fuzzer.cc)
 target_compile_options(mesh_import_fuzzer PRIVATE -fsanitize=fuzzer ${SAMP_FUZZ_FLAGS})
 target_link_options(mesh_import_fuzzer PRIVATE -fsanitize=fuzzer ${SAMP_FUZZ_FLAGS})
 target_link_libraries(mesh_import_fuzzer PRIVATE samp::scene)
+
+# A bounded run for CI (scripts/test.sh): SAMP_FUZZ_SECONDS (default 60).
+# New inputs go to a corpus in the build tree; the committed seeds stay as
+# they are.
+add_test(NAME fuzz.mesh_import
+  COMMAND sh -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/corpus-work' && exec '$<TARGET_FILE:mesh_import_fuzzer>' -max_total_time=\${SAMP_FUZZ_SECONDS:-60} -rss_limit_mb=2048 -print_final_stats=1 -dict='${CMAKE_CURRENT_SOURCE_DIR}/mesh_import.dict' '${CMAKE_CURRENT_BINARY_DIR}/corpus-work' '${CMAKE_CURRENT_SOURCE_DIR}/corpus'")
+set_tests_properties(fuzz.mesh_import PROPERTIES TIMEOUT 900)

@@ -129,9 +129,11 @@ TEST(ImportTest, RejectsFilesOverTheByteLimitBeforeParsing) {
 }
 
 // The Sweet Home 3D CC0 library (Debian package sweethome3d-furniture),
-// unpacked to /tmp/sh3f as the task notes describe.
+// unpacked at configure time by tests/core/scene/CMakeLists.txt.
+const std::string kLibraryRoot = SAMP_CC0_MODELS_DIR;
+
 std::string ReadLibraryFile(const std::string& relative) {
-  std::ifstream in("/tmp/sh3f/blendswap-cc-0/" + relative, std::ios::binary);
+  std::ifstream in(kLibraryRoot + "/" + relative, std::ios::binary);
   if (!in) return "";
   std::stringstream ss;
   ss << in.rdbuf();
@@ -140,7 +142,7 @@ std::string ReadLibraryFile(const std::string& relative) {
 
 TEST(ImportObjTest, ReadsTheSweetHome3dSofa) {
   const std::string bytes = ReadLibraryFile("sofa2/sofa2.obj");
-  if (bytes.empty()) GTEST_SKIP() << "/tmp/sh3f/blendswap-cc-0/sofa2/sofa2.obj not present";
+  if (bytes.empty()) GTEST_SKIP() << kLibraryRoot << "/sofa2/sofa2.obj not present";
   const auto mesh = Import(MeshFormat::kObj, bytes);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
   // 6138 `v` lines; 6585 triangles and 1961 quads (two triangles each).
@@ -153,7 +155,7 @@ TEST(ImportObjTest, ReadsTheSweetHome3dSofa) {
 
 TEST(ImportObjTest, ReadsLibraryModelsThatContainPolylines) {
   const std::string bytes = ReadLibraryFile("pianoBench/pianoBench.obj");
-  if (bytes.empty()) GTEST_SKIP() << "/tmp/sh3f/blendswap-cc-0/pianoBench not present";
+  if (bytes.empty()) GTEST_SKIP() << kLibraryRoot << "/pianoBench not present";
   const auto mesh = Import(MeshFormat::kObj, bytes);
   ASSERT_TRUE(mesh.ok()) << mesh.status();
   EXPECT_EQ(mesh->vertices.size(), 9554u);
@@ -161,7 +163,7 @@ TEST(ImportObjTest, ReadsLibraryModelsThatContainPolylines) {
 }
 
 TEST(ImportObjTest, ReadsEveryModelOfTheCc0Library) {
-  const std::filesystem::path root = "/tmp/sh3f/blendswap-cc-0";
+  const std::filesystem::path root = kLibraryRoot;
   if (!std::filesystem::is_directory(root)) GTEST_SKIP() << root << " not present";
   int models = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {

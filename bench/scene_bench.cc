@@ -1,0 +1,305 @@
+// SetScene, PlanPath and interaction-grid benchmarks on the demo room and on
+// a 200k-triangle scene.
+//
+//   build/release/bench/scene_bench --benchmark_format=json
+//
+// Latency benchmarks report p50/p99 in microseconds as counters (computed from
+// every timed call), because a mean hides the tail a game server feels.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "samp/client/client.h"
+#include "core/furniture/catalog.h"
+#include "core/furniture/demo_room.h"
+#include "core/nav/navmesh.h"
+#include "core/scene/scene.h"
+#include "server/server.h"
+
+namespace {
+
+using samp::geometry::Vec3;
+
+// The demo room's objects, loaded once (catalog reading is not what SetScene
+// costs: clients send meshes).
+const std::vector<samp::furniture::PlacedObject>& DemoRoom() {
+  static const auto* room = [] {
+    auto catalog = samp::furniture::Catalog::Open(std::string(samp::furniture::kDefaultCc0Library));
+    if (!catalog.ok()) {
+      std::fprintf(stderr, "cannot open the furniture library: %s\n",
+                   std::string(catalog.status().message()).c_str());
+      std::abort();
+    }
+    auto objects = samp::furniture::BuildDemoRoom(**catalog);
+    if (!objects.ok()) std::abort();
+    return new std::vector<samp::furniture::PlacedObject>(*std::move(objects));
+  }();
+  return *room;
+}
+
+// A unit sphere subdivided `levels` times: 20 * 4^levels triangles.
+samp::scene::TriangleMesh Icosphere(int levels, float radius) {
+  samp::scene::TriangleMesh mesh;
+  const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
+  for (const Vec3& v : {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0),
+                        Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t),
+                        Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)}) {
+    mesh.vertices.push_back(v.normalized() * radius);
+  }
+  mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::vector<std::array<uint32_t, 3>> next;
+    for (const auto& tri : mesh.triangles) {
+      uint32_t mid[3];
+      for (int e = 0; e < 3; ++e) {
+        const Vec3 m = (mesh.vertices[tri[e]] + mesh.vertices[tri[(e + 1) % 3]]).normalized();
+        mid[e] = static_cast<uint32_t>(mesh.vertices.size());
+        mesh.vertices.push_back(m * radius);  // not shared: repair welds them
+      }
+      next.push_back({tri[0], mid[0], mid[2]});
+      next.push_back({tri[1], mid[1], mid[0]});
+      next.push_back({tri[2], mid[2], mid[1]});
+      next.push_back({mid[0], mid[1], mid[2]});
+    }
+    mesh.triangles = std::move(next);
+  }
+  return mesh;
+}
+
+std::vector<samp::scene::ObjectInput> DemoInputs() {
+  return samp::furniture::ToObjectInputs(DemoRoom());
+}
+
+// The demo room plus 12 finely tessellated boulders: ~200k triangles.
+std::vector<samp::scene::ObjectInput> LargeInputs() {
+  std::vector<samp::scene::ObjectInput> inputs = DemoInputs();
+  size_t triangles = 0;
+  for (const auto& in : inputs) triangles += in.local_mesh.triangles.size();
+  int n = 0;
+  while (triangles < 200'000) {
+    samp::scene::ObjectInput rock;
+    rock.id = "boulder_" + std::to_string(n);
+    rock.category = samp::scene::ObjectCategory::kObstacle;
+    rock.local_mesh = Icosphere(5, 0.15f);  // 20480 triangles
+    rock.pose = samp::geometry::YawTranslation(0, Vec3(-3.5f + 0.6f * n, 0.15f, -2.7f));
+    triangles += rock.local_mesh.triangles.size();
+    inputs.push_back(std::move(rock));
+    ++n;
+  }
+  return inputs;
+}
+
+void BuildSceneAndNavMesh(benchmark::State& state,
+                          const std::vector<samp::scene::ObjectInput>& inputs) {
+  size_t triangles = 0;
+  for (auto _ : state) {
+    auto scene = samp::scene::Scene::Build(inputs, {});
+    if (!scene.ok()) {
+      state.SkipWithError(std::string(scene.status().message()).c_str());
+      return;
+    }
+    auto navmesh = samp::nav::NavMesh::Build(samp::nav::NavInputFromScene(**scene), {});
+    if (!navmesh.ok()) {
+      state.SkipWithError(std::string(navmesh.status().message()).c_str());
+      return;
+    }
+    triangles = (*scene)->triangle_count();
+    benchmark::DoNotOptimize(navmesh);
+  }
+  state.counters["triangles"] = static_cast<double>(triangles);
+}
+
+// Scene::Build (repair, occupancy field, grids) + the default navmesh: the
+// core of SetScene.
+void BM_BuildScene_DemoRoom(benchmark::State& state) {
+  BuildSceneAndNavMesh(state, DemoInputs());
+}
+BENCHMARK(BM_BuildScene_DemoRoom)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+void BM_BuildScene_200kTriangles(benchmark::State& state) {
+  BuildSceneAndNavMesh(state, LargeInputs());
+}
+BENCHMARK(BM_BuildScene_200kTriangles)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A local server and client for the end-to-end benchmarks.
+struct Loopback {
+  std::unique_ptr<samp::server::Server> server;
+  std::unique_ptr<samp::client::Client> client;
+  static Loopback& Get() {
+    static Loopback* loop = [] {
+      samp::server::ServerConfig config;
+      config.host = "127.0.0.1";
+      config.port = 0;
+      auto server = samp::server::Server::Start(config);
+      if (!server.ok()) std::abort();
+      auto* l = new Loopback;
+      l->server = *std::move(server);
+      l->client = samp::client::Client::Connect("127.0.0.1:" + std::to_string(l->server->port()));
+      return l;
+    }();
+    return *loop;
+  }
+};
+
+samp::client::SceneSpec ToSpec(const std::vector<samp::scene::ObjectInput>& inputs) {
+  samp::client::SceneSpec spec;
+  for (const auto& in : inputs) {
+    samp::client::ObjectSpec obj;
+    obj.id = in.id;
+    obj.category = static_cast<samp::client::ObjectCategory>(in.category);
+    samp::client::TriangleArrays arrays;
+    for (const Vec3& v : in.local_mesh.vertices) {
+      arrays.positions.insert(arrays.positions.end(), {v.x(), v.y(), v.z()});
+    }
+    for (const auto& t : in.local_mesh.triangles) {
+      arrays.indices.insert(arrays.indices.end(), {t[0], t[1], t[2]});
+    }
+    obj.mesh = std::move(arrays);
+    const Vec3 p = in.pose.translation();
+    const samp::geometry::Quat q(in.pose.rotation());
+    obj.translation = {p.x(), p.y(), p.z()};
+    obj.rotation = {q.x(), q.y(), q.z(), q.w()};
+    spec.objects.push_back(std::move(obj));
+  }
+  return spec;
+}
+
+// SetScene through gRPC on loopback: serialisation, hashing, validation,
+// import, Scene::Build and the navmesh. Each iteration renames one object so
+// that the content hash differs and the server really builds.
+void SetSceneOverGrpc(benchmark::State& state, samp::client::SceneSpec spec) {
+  Loopback& loop = Loopback::Get();
+  // Google Benchmark calls this function several times: keep names unique
+  // across calls.
+  static int64_t round = 0;
+  double server_seconds = 0;
+  for (auto _ : state) {
+    spec.objects[0].id = "floor_" + std::to_string(round++);
+    auto info = loop.client->SetScene(spec);
+    if (!info.ok() || info.value().already_present) {
+      state.SkipWithError(info.ok() ? "scene unexpectedly present" : info.error().message.c_str());
+      return;
+    }
+    server_seconds += info.value().build_seconds;
+  }
+  state.counters["server_build_ms"] = benchmark::Counter(
+      1000 * server_seconds / static_cast<double>(state.iterations()));
+}
+
+void BM_SetScene_DemoRoom_Grpc(benchmark::State& state) { SetSceneOverGrpc(state, ToSpec(DemoInputs())); }
+BENCHMARK(BM_SetScene_DemoRoom_Grpc)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SetScene_200kTriangles_Grpc(benchmark::State& state) {
+  SetSceneOverGrpc(state, ToSpec(LargeInputs()));
+}
+BENCHMARK(BM_SetScene_200kTriangles_Grpc)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Random floor points of the demo room, away from the walls.
+std::vector<Vec3> RandomFloorPoints(size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> x(-3.6f, 3.6f), z(-2.6f, 2.6f);
+  std::vector<Vec3> points;
+  for (size_t i = 0; i < n; ++i) points.emplace_back(x(rng), 0.0f, z(rng));
+  return points;
+}
+
+void ReportPercentiles(benchmark::State& state, std::vector<double> micros) {
+  if (micros.empty()) return;
+  std::sort(micros.begin(), micros.end());
+  auto at = [&](double q) { return micros[static_cast<size_t>(q * (micros.size() - 1))]; };
+  state.counters["p50_us"] = at(0.50);
+  state.counters["p99_us"] = at(0.99);
+  state.counters["max_us"] = micros.back();
+}
+
+template <typename Fn>
+void TimedLoop(benchmark::State& state, Fn&& call) {
+  std::vector<double> micros;
+  micros.reserve(1 << 16);
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto begin = std::chrono::steady_clock::now();
+    call(i++);
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - begin)
+            .count());
+  }
+  ReportPercentiles(state, std::move(micros));
+}
+
+// PlanPath in process: NavMesh::FindPath between random floor points (some
+// land in furniture and are snapped; some are partial).
+void BM_PlanPath_InProcess(benchmark::State& state) {
+  static auto scene = samp::scene::Scene::Build(DemoInputs(), {});
+  static auto navmesh = samp::nav::NavMesh::Build(samp::nav::NavInputFromScene(**scene), {});
+  const std::vector<Vec3> points = RandomFloorPoints(4096, 7);
+  size_t errors = 0;
+  TimedLoop(state, [&](size_t i) {
+    auto path = (*navmesh)->FindPath(points[i % 4096], points[(i * 7 + 1) % 4096]);
+    if (!path.ok()) ++errors;
+    benchmark::DoNotOptimize(path);
+  });
+  state.counters["errors"] = static_cast<double>(errors);
+}
+BENCHMARK(BM_PlanPath_InProcess)->Unit(benchmark::kMicrosecond);
+
+// PlanPath through gRPC on loopback (client library -> server -> navmesh).
+void BM_PlanPath_Grpc(benchmark::State& state) {
+  Loopback& loop = Loopback::Get();
+  static const std::string scene_id = [&] {
+    auto info = loop.client->SetScene(ToSpec(DemoInputs()));
+    return info.ok() ? info.value().scene_id : std::string();
+  }();
+  const std::vector<Vec3> points = RandomFloorPoints(4096, 7);
+  size_t errors = 0;
+  TimedLoop(state, [&](size_t i) {
+    const Vec3& a = points[i % 4096];
+    const Vec3& b = points[(i * 7 + 1) % 4096];
+    auto path = loop.client->PlanPath(scene_id, {a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()});
+    if (!path.ok()) ++errors;
+  });
+  state.counters["errors"] = static_cast<double>(errors);
+}
+BENCHMARK(BM_PlanPath_Grpc)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// One interaction-grid query (2048 floats) relative to a moving character root.
+void BM_InteractionGridQuery(benchmark::State& state) {
+  static auto scene = samp::scene::Scene::Build(DemoInputs(), {});
+  const samp::scene::InteractionGrid* grid = nullptr;
+  for (const auto& obj : (*scene)->objects()) {
+    if (obj.grid) {
+      grid = &*obj.grid;
+      break;
+    }
+  }
+  if (grid == nullptr) {
+    state.SkipWithError("no interactable object");
+    return;
+  }
+  std::vector<float> out(samp::scene::InteractionGrid::kSize);
+  const std::vector<Vec3> points = RandomFloorPoints(1024, 3);
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto frame = samp::geometry::YawTranslation(0.01f * static_cast<float>(i), points[i % 1024]);
+    grid->Query(frame, absl::MakeSpan(out));
+    benchmark::DoNotOptimize(out.data());
+    ++i;
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_InteractionGridQuery)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
