@@ -9,7 +9,7 @@ export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 scripts/install-deps.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target samp-server samp-healthcheck samp
+cmake --build --preset release --target samp-server samp-healthcheck samp | grep -v "^\[" || true
 
 bin=build/release
 log=$(mktemp)
@@ -27,7 +27,7 @@ done
 [ -n "$port" ] || { cat "$log"; echo "samp-server did not report its port" >&2; exit 1; }
 "$bin/server/samp-healthcheck" --address="127.0.0.1:$port" --timeout_seconds=10
 
-"$bin/client/samp" demo --server "127.0.0.1:$port"
+"$bin/client/cli/samp" demo --server "127.0.0.1:$port"
 
 kill -TERM $server_pid
 wait $server_pid
