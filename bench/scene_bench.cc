@@ -17,11 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "samp/client/client.h"
+#include "client/cli/scene_spec.h"
 #include "core/furniture/catalog.h"
 #include "core/furniture/demo_room.h"
 #include "core/nav/navmesh.h"
 #include "core/scene/scene.h"
+#include "samp/client/client.h"
 #include "server/server.h"
 
 namespace {
@@ -77,27 +78,29 @@ samp::scene::TriangleMesh Icosphere(int levels, float radius) {
   return mesh;
 }
 
-std::vector<samp::scene::ObjectInput> DemoInputs() {
-  return samp::furniture::ToObjectInputs(DemoRoom());
-}
-
-// The demo room plus 12 finely tessellated boulders: ~200k triangles.
-std::vector<samp::scene::ObjectInput> LargeInputs() {
-  std::vector<samp::scene::ObjectInput> inputs = DemoInputs();
+// The demo room plus finely tessellated boulders along the south wall: ~200k
+// triangles.
+std::vector<samp::furniture::PlacedObject> LargeRoom() {
+  std::vector<samp::furniture::PlacedObject> objects = DemoRoom();
   size_t triangles = 0;
-  for (const auto& in : inputs) triangles += in.local_mesh.triangles.size();
-  int n = 0;
-  while (triangles < 200'000) {
-    samp::scene::ObjectInput rock;
+  for (const auto& object : objects) triangles += object.local_mesh.triangles.size();
+  for (int n = 0; triangles < 200'000; ++n) {
+    samp::furniture::PlacedObject rock;
     rock.id = "boulder_" + std::to_string(n);
     rock.category = samp::scene::ObjectCategory::kObstacle;
     rock.local_mesh = Icosphere(5, 0.15f);  // 20480 triangles
     rock.pose = samp::geometry::YawTranslation(0, Vec3(-3.5f + 0.6f * n, 0.15f, -2.7f));
     triangles += rock.local_mesh.triangles.size();
-    inputs.push_back(std::move(rock));
-    ++n;
+    objects.push_back(std::move(rock));
   }
-  return inputs;
+  return objects;
+}
+
+std::vector<samp::scene::ObjectInput> DemoInputs() {
+  return samp::furniture::ToObjectInputs(DemoRoom());
+}
+std::vector<samp::scene::ObjectInput> LargeInputs() {
+  return samp::furniture::ToObjectInputs(LargeRoom());
 }
 
 void BuildSceneAndNavMesh(benchmark::State& state,
@@ -122,10 +125,11 @@ void BuildSceneAndNavMesh(benchmark::State& state,
 
 // Scene::Build (repair, occupancy field, grids) + the default navmesh: the
 // core of SetScene.
-void BM_BuildScene_DemoRoom(benchmark::State& state) {
-  BuildSceneAndNavMesh(state, DemoInputs());
-}
-BENCHMARK(BM_BuildScene_DemoRoom)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+void BM_BuildScene_DemoRoom(benchmark::State& state) { BuildSceneAndNavMesh(state, DemoInputs()); }
+BENCHMARK(BM_BuildScene_DemoRoom)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_BuildScene_200kTriangles(benchmark::State& state) {
   BuildSceneAndNavMesh(state, LargeInputs());
@@ -152,29 +156,6 @@ struct Loopback {
   }
 };
 
-samp::client::SceneSpec ToSpec(const std::vector<samp::scene::ObjectInput>& inputs) {
-  samp::client::SceneSpec spec;
-  for (const auto& in : inputs) {
-    samp::client::ObjectSpec obj;
-    obj.id = in.id;
-    obj.category = static_cast<samp::client::ObjectCategory>(in.category);
-    samp::client::TriangleArrays arrays;
-    for (const Vec3& v : in.local_mesh.vertices) {
-      arrays.positions.insert(arrays.positions.end(), {v.x(), v.y(), v.z()});
-    }
-    for (const auto& t : in.local_mesh.triangles) {
-      arrays.indices.insert(arrays.indices.end(), {t[0], t[1], t[2]});
-    }
-    obj.mesh = std::move(arrays);
-    const Vec3 p = in.pose.translation();
-    const samp::geometry::Quat q(in.pose.rotation());
-    obj.translation = {p.x(), p.y(), p.z()};
-    obj.rotation = {q.x(), q.y(), q.z(), q.w()};
-    spec.objects.push_back(std::move(obj));
-  }
-  return spec;
-}
-
 // SetScene through gRPC on loopback: serialisation, hashing, validation,
 // import, Scene::Build and the navmesh. Each iteration renames one object so
 // that the content hash differs and the server really builds.
@@ -193,15 +174,17 @@ void SetSceneOverGrpc(benchmark::State& state, samp::client::SceneSpec spec) {
     }
     server_seconds += info.value().build_seconds;
   }
-  state.counters["server_build_ms"] = benchmark::Counter(
-      1000 * server_seconds / static_cast<double>(state.iterations()));
+  state.counters["server_build_ms"] =
+      benchmark::Counter(1000 * server_seconds / static_cast<double>(state.iterations()));
 }
 
-void BM_SetScene_DemoRoom_Grpc(benchmark::State& state) { SetSceneOverGrpc(state, ToSpec(DemoInputs())); }
+void BM_SetScene_DemoRoom_Grpc(benchmark::State& state) {
+  SetSceneOverGrpc(state, samp::cli::ToSceneSpec(DemoRoom()));
+}
 BENCHMARK(BM_SetScene_DemoRoom_Grpc)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_SetScene_200kTriangles_Grpc(benchmark::State& state) {
-  SetSceneOverGrpc(state, ToSpec(LargeInputs()));
+  SetSceneOverGrpc(state, samp::cli::ToSceneSpec(LargeRoom()));
 }
 BENCHMARK(BM_SetScene_200kTriangles_Grpc)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -258,7 +241,7 @@ BENCHMARK(BM_PlanPath_InProcess)->Unit(benchmark::kMicrosecond);
 void BM_PlanPath_Grpc(benchmark::State& state) {
   Loopback& loop = Loopback::Get();
   static const std::string scene_id = [&] {
-    auto info = loop.client->SetScene(ToSpec(DemoInputs()));
+    auto info = loop.client->SetScene(samp::cli::ToSceneSpec(DemoRoom()));
     return info.ok() ? info.value().scene_id : std::string();
   }();
   const std::vector<Vec3> points = RandomFloorPoints(4096, 7);
@@ -291,7 +274,8 @@ void BM_InteractionGridQuery(benchmark::State& state) {
   const std::vector<Vec3> points = RandomFloorPoints(1024, 3);
   size_t i = 0;
   for (auto _ : state) {
-    const auto frame = samp::geometry::YawTranslation(0.01f * static_cast<float>(i), points[i % 1024]);
+    const auto frame =
+        samp::geometry::YawTranslation(0.01f * static_cast<float>(i), points[i % 1024]);
     grid->Query(frame, absl::MakeSpan(out));
     benchmark::DoNotOptimize(out.data());
     ++i;

@@ -10,6 +10,7 @@
 #include "absl/strings/str_join.h"
 #include "client/cli/args.h"
 #include "client/cli/print.h"
+#include "client/cli/scene_spec.h"
 #include "core/furniture/catalog.h"
 #include "core/furniture/demo_room.h"
 
@@ -29,55 +30,7 @@ constexpr float kFreeClearance = 0.4f;  // metres
 // How far outside the room the deliberately bad goal lies.
 constexpr float kOutsideMargin = 5.0f;  // metres
 
-client::ObjectCategory ToClient(scene::ObjectCategory category) {
-  switch (category) {
-    case scene::ObjectCategory::kFloor:
-      return client::ObjectCategory::kFloor;
-    case scene::ObjectCategory::kWall:
-      return client::ObjectCategory::kWall;
-    case scene::ObjectCategory::kObstacle:
-      return client::ObjectCategory::kObstacle;
-    case scene::ObjectCategory::kChair:
-      return client::ObjectCategory::kChair;
-    case scene::ObjectCategory::kArmchair:
-      return client::ObjectCategory::kArmchair;
-    case scene::ObjectCategory::kStool:
-      return client::ObjectCategory::kStool;
-    case scene::ObjectCategory::kBench:
-      return client::ObjectCategory::kBench;
-    case scene::ObjectCategory::kSofa:
-      return client::ObjectCategory::kSofa;
-    case scene::ObjectCategory::kLShapedSofa:
-      return client::ObjectCategory::kLShapedSofa;
-    case scene::ObjectCategory::kBed:
-      return client::ObjectCategory::kBed;
-    case scene::ObjectCategory::kTable:
-      return client::ObjectCategory::kTable;
-  }
-  return client::ObjectCategory::kObstacle;
-}
-
 client::Vec3 ToClient(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-
-client::ObjectSpec ToSpec(const furniture::PlacedObject& object) {
-  client::ObjectSpec spec;
-  spec.id = object.id;
-  spec.category = ToClient(object.category);
-  client::TriangleArrays triangles;
-  triangles.positions.reserve(3 * object.local_mesh.vertices.size());
-  for (const geometry::Vec3& v : object.local_mesh.vertices) {
-    triangles.positions.insert(triangles.positions.end(), {v.x(), v.y(), v.z()});
-  }
-  triangles.indices.reserve(3 * object.local_mesh.triangles.size());
-  for (const auto& t : object.local_mesh.triangles) {
-    triangles.indices.insert(triangles.indices.end(), t.begin(), t.end());
-  }
-  spec.mesh = std::move(triangles);
-  spec.translation = ToClient(object.pose.translation());
-  const geometry::Quat q(object.pose.rotation());
-  spec.rotation = {q.x(), q.y(), q.z(), q.w()};
-  return spec;
-}
 
 geometry::Aabb WorldBounds(const furniture::PlacedObject& object) {
   geometry::Aabb bounds;
@@ -157,10 +110,9 @@ class Demo {
       return 1;
     }
     objects_ = *std::move(room);
-    client::SceneSpec scene;
+    const client::SceneSpec scene = ToSceneSpec(objects_);
     size_t triangles = 0;
     for (const furniture::PlacedObject& object : objects_) {
-      scene.objects.push_back(ToSpec(object));
       triangles += object.local_mesh.triangles.size();
     }
     out_ << absl::StrFormat("demo room: %d objects, %d triangles, built in %.3f s from %s\n",
@@ -168,8 +120,8 @@ class Demo {
     for (const furniture::PlacedObject& object : objects_) {
       const geometry::Aabb b = WorldBounds(object);
       out_ << absl::StrFormat("  %-14s %-13s %s .. %s\n", object.id,
-                              CategoryName(ToClient(object.category)), FormatVec3(ToClient(b.min)),
-                              FormatVec3(ToClient(b.max)));
+                              CategoryName(ToClientCategory(object.category)),
+                              FormatVec3(ToClient(b.min)), FormatVec3(ToClient(b.max)));
     }
 
     out_ << "\n== upload\n";
