@@ -1,0 +1,429 @@
+// NavMesh::Build: the Recast pipeline over one tile, in named stages:
+// heightfield (walkable, then obstacle triangles) and its span filters ->
+// compact heightfield eroded by the exact agent radius -> regions ->
+// contours -> polygon mesh -> detail mesh -> Detour tile, plus the corridor
+// search's portal graph. The queries are in navmesh.cc.
+#include <DetourNavMesh.h>
+#include <DetourNavMeshBuilder.h>
+#include <DetourStatus.h>
+#include <Recast.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "core/base/status_macros.h"
+#include "core/nav/navmesh.h"
+#include "core/nav/navmesh_internal.h"
+
+namespace samp::nav {
+
+using internal::BuildPortalGraph;
+using internal::CheckRange;
+using internal::Format;
+using internal::RcPtr;
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Build parameters that are not part of the public options.
+
+// Clearance. A path that stays on the mesh must keep the agent radius from
+// every obstacle. Three things could bring it closer, and each is handled:
+// (1) Voxelisation: Recast marks every cell column an obstacle triangle
+//     overlaps, so the solid cells cover each obstacle's footprint.
+// (2) Erosion: rcErodeWalkableArea measures a chamfer (2-3) distance between
+//     cell centres, which overestimates diagonal distances, so near a convex
+//     corner it keeps cells whose edges lie ~0.94 radius from the solid cell;
+//     and the mesh outline runs along cell edges, not centres. ErodeToRadius
+//     instead removes every walkable cell whose square lies closer than the
+//     radius to the square of any non-walkable cell (exact Euclidean distance
+//     between squares). The outline of what remains is then at least the
+//     radius from every solid cell.
+// (3) Contour simplification may move edges up to its max error inwards; we
+//     use 0 (no simplification: the outline follows the cell edges exactly).
+// Together these give the guarantee without an extra margin. A margin would
+// cost a whole cell (radius / 3) on walls aligned with the grid, enough to
+// close a 0.8 m door to the default 0.25 m agent; the tests measure the
+// clearance instead.
+// Contour simplification tolerance, in cells (Recast compares it with
+// distances in cell units, although its header says world units).
+constexpr float kContourMaxErrorCells = 0.0f;
+// The mesh outline is made of whole cells, so it can bulge up to a cell
+// diagonal beyond the ideal radius offset around obstacle corners, and every
+// detour grows with the cell size. Capping the automatic cell size (at the
+// default agent's radius / 3) keeps paths of wide agents within a few percent
+// of the shortest; cells stay larger than a narrow agent's.
+constexpr float kMaxAutoCellSize = 0.25f / 3.0f;  // metres
+// Regions smaller than this are dropped: only voxel noise is that small; a
+// genuine pocket (a fenced-in area) must survive so that a goal inside it is
+// reported as unreachable instead of being snapped outside.
+constexpr float kMinRegionArea = 0.02f;  // m^2
+// Regions smaller than this are merged into a neighbour (fewer polygons).
+constexpr float kMergeRegionArea = 0.5f;  // m^2
+// Detail mesh: sample the heightfield every few cells; stay within one voxel.
+constexpr float kDetailSampleDistCells = 6.0f;
+constexpr float kDetailSampleMaxErrorCells = 1.0f;  // in cell heights
+
+constexpr unsigned short kWalkFlag = 1;  // every polygon carries it
+
+// Removes (sets RC_NULL_AREA on) every walkable span whose cell square lies
+// closer than `radius_cells` to the square of a cell that has no connected
+// walkable span: a walkable span missing a neighbour, or whose neighbour is
+// not walkable, borders such a cell. Distances come from a vector distance
+// transform (two raster passes propagating the nearest such cell through
+// span connections, so stacked floors stay separate); the distance between
+// squares whose cells are (dx, dz) apart is |(max(|dx| - 1, 0), max(|dz| - 1, 0))|.
+void ErodeToRadius(float radius_cells, rcCompactHeightfield& chf) {
+  const int w = chf.width;
+  const int h = chf.height;
+  constexpr int kNone = std::numeric_limits<int>::min();
+  std::vector<int> source_x(chf.spanCount, kNone);
+  std::vector<int> source_z(chf.spanCount, kNone);
+  std::vector<float> distance2(chf.spanCount, geometry::kInfinity);
+  const auto square_distance2 = [](int dx, int dz) {
+    const float ex = static_cast<float>(std::max(std::abs(dx) - 1, 0));
+    const float ez = static_cast<float>(std::max(std::abs(dz) - 1, 0));
+    return ex * ex + ez * ez;
+  };
+  const auto neighbour = [&](int x, int z, int span, int dir) {
+    const rcCompactSpan& s = chf.spans[span];
+    if (rcGetCon(s, dir) == RC_NOT_CONNECTED) return -1;
+    const int nx = x + rcGetDirOffsetX(dir);
+    const int nz = z + rcGetDirOffsetY(dir);
+    return static_cast<int>(chf.cells[nx + nz * w].index) + rcGetCon(s, dir);
+  };
+  for (int z = 0; z < h; ++z) {
+    for (int x = 0; x < w; ++x) {
+      const rcCompactCell& c = chf.cells[x + z * w];
+      for (int i = static_cast<int>(c.index), end = static_cast<int>(c.index + c.count); i < end;
+           ++i) {
+        if (chf.areas[i] == RC_NULL_AREA) continue;
+        for (int dir = 0; dir < 4; ++dir) {
+          const int n = neighbour(x, z, i, dir);
+          if (n < 0 || chf.areas[n] == RC_NULL_AREA) {
+            source_x[i] = x + rcGetDirOffsetX(dir);
+            source_z[i] = z + rcGetDirOffsetY(dir);
+            distance2[i] = 0.0f;
+            break;
+          }
+        }
+      }
+    }
+  }
+  // Offers span n's nearest source to span i at cell (x, z).
+  const auto offer = [&](int i, int x, int z, int n) {
+    if (n < 0 || source_x[n] == kNone) return;
+    const float d2 = square_distance2(source_x[n] - x, source_z[n] - z);
+    if (d2 < distance2[i]) {
+      distance2[i] = d2;
+      source_x[i] = source_x[n];
+      source_z[i] = source_z[n];
+    }
+  };
+  // Direction pairs for the diagonal neighbours: (first step, second step).
+  // Directions: 0 = -x, 1 = +z, 2 = +x, 3 = -z.
+  const auto sweep_row = [&](int z, bool forward, bool upper_half) {
+    for (int k = 0; k < w; ++k) {
+      const int x = forward ? k : w - 1 - k;
+      const rcCompactCell& c = chf.cells[x + z * w];
+      for (int i = static_cast<int>(c.index), end = static_cast<int>(c.index + c.count); i < end;
+           ++i) {
+        if (chf.areas[i] == RC_NULL_AREA) continue;
+        const int along = forward ? 0 : 2;      // the cell just visited in this row
+        const int across = upper_half ? 3 : 1;  // the row visited before
+        offer(i, x, z, neighbour(x, z, i, along));
+        const int prev_row = neighbour(x, z, i, across);
+        offer(i, x, z, prev_row);
+        if (prev_row >= 0) {
+          const int pz = z + rcGetDirOffsetY(across);
+          offer(i, x, z, neighbour(x, pz, prev_row, 0));
+          offer(i, x, z, neighbour(x, pz, prev_row, 2));
+        }
+      }
+    }
+  };
+  for (int z = 0; z < h; ++z) {  // pass 1: rows upwards, each swept both ways
+    sweep_row(z, /*forward=*/true, /*upper_half=*/true);
+    sweep_row(z, /*forward=*/false, /*upper_half=*/true);
+  }
+  for (int z = h - 1; z >= 0; --z) {  // pass 2: rows downwards
+    sweep_row(z, /*forward=*/false, /*upper_half=*/false);
+    sweep_row(z, /*forward=*/true, /*upper_half=*/false);
+  }
+  const float threshold2 = radius_cells * radius_cells;
+  for (int i = 0; i < chf.spanCount; ++i) {
+    if (distance2[i] < threshold2) chf.areas[i] = RC_NULL_AREA;
+  }
+}
+
+// Recast reports failures through its context's log: keep the errors so
+// that the Status can carry them.
+class RecastContext : public rcContext {
+ public:
+  RecastContext() : rcContext(/*state=*/true) { enableTimer(false); }
+  const std::string& errors() const { return errors_; }
+
+ protected:
+  void doLog(const rcLogCategory category, const char* msg, const int len) override {
+    if (category != RC_LOG_ERROR) return;
+    if (!errors_.empty()) errors_ += "; ";
+    errors_.append(msg, static_cast<size_t>(std::max(len, 0)));
+  }
+
+ private:
+  std::string errors_;
+};
+
+absl::Status StageFailed(const char* stage, const RecastContext& ctx) {
+  return absl::InternalError(absl::StrCat("navmesh build: ", stage, " failed",
+                                          ctx.errors().empty() ? "" : ": ", ctx.errors()));
+}
+
+absl::Status ValidateOptions(const NavBuildOptions& options) {
+  if (options.cell_size != 0.0f) {
+    SAMP_RETURN_IF_ERROR(CheckRange("options.cell_size", options.cell_size, 0.01f, 0.5f));
+  }
+  SAMP_RETURN_IF_ERROR(CheckRange("options.cell_height", options.cell_height, 0.01f, 0.1f));
+  if (options.max_heightfield_cells == 0) {
+    return absl::InvalidArgumentError("options.max_heightfield_cells: must be > 0");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateMesh(const char* field, const scene::TriangleMesh& mesh) {
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!geometry::IsFinite(mesh.vertices[i])) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".vertices[", i, "]: not finite ", Format(mesh.vertices[i])));
+    }
+  }
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (uint32_t index : mesh.triangles[i]) {
+      if (index >= mesh.vertices.size()) {
+        return absl::InvalidArgumentError(absl::StrCat(field, ".triangles[", i, "]: index ", index,
+                                                       " >= ", mesh.vertices.size(), " vertices"));
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+// Recast wants flat float/int arrays.
+struct FlatMesh {
+  std::vector<float> vertices;  // x, y, z per vertex
+  std::vector<int> triangles;   // 3 indices per triangle
+  int vertex_count() const { return static_cast<int>(vertices.size() / 3); }
+  int triangle_count() const { return static_cast<int>(triangles.size() / 3); }
+};
+
+FlatMesh Flatten(const scene::TriangleMesh& mesh) {
+  FlatMesh flat;
+  flat.vertices.reserve(mesh.vertices.size() * 3);
+  for (const Vec3& v : mesh.vertices) {
+    flat.vertices.insert(flat.vertices.end(), {v.x(), v.y(), v.z()});
+  }
+  flat.triangles.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles) {
+    for (uint32_t index : t) flat.triangles.push_back(static_cast<int>(index));
+  }
+  return flat;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(const NavInput& input,
+                                                              const AgentParams& agent,
+                                                              const NavBuildOptions& options) {
+  SAMP_RETURN_IF_ERROR(ValidateAgent(agent));
+  SAMP_RETURN_IF_ERROR(ValidateOptions(options));
+  SAMP_RETURN_IF_ERROR(ValidateMesh("input.walkable", input.walkable));
+  SAMP_RETURN_IF_ERROR(ValidateMesh("input.obstacles", input.obstacles));
+  if (input.walkable.triangles.empty()) {
+    return absl::InvalidArgumentError("input.walkable: no triangles");
+  }
+  if (input.bounds.Empty() || !geometry::IsFinite(input.bounds.min) ||
+      !geometry::IsFinite(input.bounds.max)) {
+    return absl::InvalidArgumentError("input.bounds: empty or not finite");
+  }
+
+  const float cs = options.cell_size > 0.0f ? options.cell_size
+                                            : std::min(agent.radius / 3.0f, kMaxAutoCellSize);
+  const float ch = options.cell_height;
+  // Recast stores span heights in the compact heightfield in 8 bits.
+  const int walkable_height = static_cast<int>(std::ceil(agent.height / ch));
+  if (walkable_height > 255) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "options.cell_height: %g m is too fine for agent.height %g m (at most 255 cells)", ch,
+        agent.height));
+  }
+  const int walkable_climb = static_cast<int>(std::floor(agent.max_climb / ch));
+  // Erosion radius in cells; the tolerance keeps radius / (radius / 3) from
+  // rounding above 3 (a cell exactly one radius away is kept).
+  const float erosion_cells = agent.radius / cs - 1e-3f;
+  float bmin[3] = {input.bounds.min.x(), input.bounds.min.y(), input.bounds.min.z()};
+  float bmax[3] = {input.bounds.max.x(), input.bounds.max.y(), input.bounds.max.z()};
+  // Room above the highest surface, so its spans are not clipped.
+  bmax[1] += agent.height;
+  // Count in double: a huge scene with a fine cell must not overflow int.
+  const double width_d = std::ceil((static_cast<double>(bmax[0]) - bmin[0]) / cs);
+  const double depth_d = std::ceil((static_cast<double>(bmax[2]) - bmin[2]) / cs);
+  const double columns = std::max(width_d, 1.0) * std::max(depth_d, 1.0);
+  if (columns > static_cast<double>(options.max_heightfield_cells)) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "navmesh heightfield: %.0f x %.0f cells of %g m exceed options.max_heightfield_cells (%d)",
+        width_d, depth_d, cs, options.max_heightfield_cells));
+  }
+  int width = 0;
+  int depth = 0;
+  rcCalcGridSize(bmin, bmax, cs, &width, &depth);
+  width = std::max(width, 1);
+  depth = std::max(depth, 1);
+
+  RecastContext ctx;
+
+  // Stage 1: heightfield. Walkable triangles first: when spans of a column
+  // merge within walkable_climb of each other, Recast keeps the larger area
+  // id, so a floor triangle rasterised after a seat would make the seat top
+  // walkable. Obstacles rasterised afterwards only ever override.
+  RcPtr<rcHeightfield> solid(rcAllocHeightfield());
+  if (solid == nullptr) return absl::ResourceExhaustedError("navmesh heightfield: out of memory");
+  if (!rcCreateHeightfield(&ctx, *solid, width, depth, bmin, bmax, cs, ch)) {
+    return StageFailed("rcCreateHeightfield", ctx);
+  }
+  {
+    const FlatMesh walkable = Flatten(input.walkable);
+    std::vector<unsigned char> areas(walkable.triangle_count(), RC_NULL_AREA);
+    rcMarkWalkableTriangles(&ctx, agent.max_slope_deg, walkable.vertices.data(),
+                            walkable.vertex_count(), walkable.triangles.data(),
+                            walkable.triangle_count(), areas.data());
+    if (!rcRasterizeTriangles(&ctx, walkable.vertices.data(), walkable.vertex_count(),
+                              walkable.triangles.data(), areas.data(), walkable.triangle_count(),
+                              *solid, walkable_climb)) {
+      return StageFailed("rasterising input.walkable", ctx);
+    }
+  }
+  if (!input.obstacles.triangles.empty()) {
+    const FlatMesh obstacles = Flatten(input.obstacles);
+    std::vector<unsigned char> areas(obstacles.triangle_count(), RC_NULL_AREA);
+    if (!rcRasterizeTriangles(&ctx, obstacles.vertices.data(), obstacles.vertex_count(),
+                              obstacles.triangles.data(), areas.data(), obstacles.triangle_count(),
+                              *solid, walkable_climb)) {
+      return StageFailed("rasterising input.obstacles", ctx);
+    }
+  }
+  rcFilterLowHangingWalkableObstacles(&ctx, walkable_climb, *solid);
+  rcFilterLedgeSpans(&ctx, walkable_height, walkable_climb, *solid);
+  rcFilterWalkableLowHeightSpans(&ctx, walkable_height, *solid);
+
+  // Stage 2: compact heightfield, eroded by the agent radius.
+  RcPtr<rcCompactHeightfield> chf(rcAllocCompactHeightfield());
+  if (chf == nullptr) return absl::ResourceExhaustedError("navmesh: out of memory");
+  if (!rcBuildCompactHeightfield(&ctx, walkable_height, walkable_climb, *solid, *chf)) {
+    return StageFailed("rcBuildCompactHeightfield", ctx);
+  }
+  solid.reset();
+  ErodeToRadius(erosion_cells, *chf);
+
+  // Stage 3: regions (watershed over the distance field).
+  if (!rcBuildDistanceField(&ctx, *chf)) return StageFailed("rcBuildDistanceField", ctx);
+  const int min_region = std::max(1, static_cast<int>(kMinRegionArea / (cs * cs)));
+  const int merge_region = std::max(1, static_cast<int>(kMergeRegionArea / (cs * cs)));
+  if (!rcBuildRegions(&ctx, *chf, /*borderSize=*/0, min_region, merge_region)) {
+    return StageFailed("rcBuildRegions", ctx);
+  }
+
+  // Stage 4: contours and polygons.
+  RcPtr<rcContourSet> contours(rcAllocContourSet());
+  if (contours == nullptr) return absl::ResourceExhaustedError("navmesh: out of memory");
+  // No edge tessellation: the corridor search samples long portals itself.
+  if (!rcBuildContours(&ctx, *chf, kContourMaxErrorCells, /*maxEdgeLen=*/0, *contours,
+                       /*buildFlags=*/0)) {
+    return StageFailed("rcBuildContours", ctx);
+  }
+  RcPtr<rcPolyMesh> polys(rcAllocPolyMesh());
+  if (polys == nullptr) return absl::ResourceExhaustedError("navmesh: out of memory");
+  if (!rcBuildPolyMesh(&ctx, *contours, DT_VERTS_PER_POLYGON, *polys)) {
+    // The one data-dependent failure: a tile holds at most 65535 vertices.
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "navmesh build: rcBuildPolyMesh failed (scene too large or too detailed for one tile)",
+        ctx.errors().empty() ? "" : ": ", ctx.errors()));
+  }
+  if (polys->npolys == 0) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "input.walkable: no navigable floor for agent.radius %g m, agent.height %g m "
+        "(floor too small, too steep, too low or covered by obstacles)",
+        agent.radius, agent.height));
+  }
+  RcPtr<rcPolyMeshDetail> detail(rcAllocPolyMeshDetail());
+  if (detail == nullptr) return absl::ResourceExhaustedError("navmesh: out of memory");
+  if (!rcBuildPolyMeshDetail(&ctx, *polys, *chf, kDetailSampleDistCells * cs,
+                             kDetailSampleMaxErrorCells * ch, *detail)) {
+    return StageFailed("rcBuildPolyMeshDetail", ctx);
+  }
+  chf.reset();
+  contours.reset();
+
+  // Stage 5: Detour tile.
+  for (int i = 0; i < polys->npolys; ++i) polys->flags[i] = kWalkFlag;
+  dtNavMeshCreateParams params;
+  std::memset(&params, 0, sizeof(params));
+  params.verts = polys->verts;
+  params.vertCount = polys->nverts;
+  params.polys = polys->polys;
+  params.polyAreas = polys->areas;
+  params.polyFlags = polys->flags;
+  params.polyCount = polys->npolys;
+  params.nvp = polys->nvp;
+  params.detailMeshes = detail->meshes;
+  params.detailVerts = detail->verts;
+  params.detailVertsCount = detail->nverts;
+  params.detailTris = detail->tris;
+  params.detailTriCount = detail->ntris;
+  params.walkableHeight = agent.height;
+  params.walkableRadius = agent.radius;
+  params.walkableClimb = agent.max_climb;
+  rcVcopy(params.bmin, polys->bmin);
+  rcVcopy(params.bmax, polys->bmax);
+  params.cs = cs;
+  params.ch = ch;
+  params.buildBvTree = true;
+  unsigned char* data = nullptr;
+  int data_size = 0;
+  if (!dtCreateNavMeshData(&params, &data, &data_size)) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "navmesh build: dtCreateNavMeshData failed (%d vertices, %d polygons: over one tile's "
+        "limits)",
+        polys->nverts, polys->npolys));
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->nav.reset(dtAllocNavMesh());
+  if (impl->nav == nullptr) {
+    dtFree(data);
+    return absl::ResourceExhaustedError("navmesh: out of memory");
+  }
+  // With DT_TILE_FREE_DATA the navmesh owns `data` once init succeeds.
+  if (dtStatusFailed(impl->nav->init(data, data_size, DT_TILE_FREE_DATA))) {
+    dtFree(data);
+    return absl::InternalError(
+        absl::StrFormat("navmesh build: dtNavMesh::init failed for %d polygons", polys->npolys));
+  }
+  impl->data_bytes = static_cast<size_t>(data_size);
+  impl->polygon_count = polys->npolys;
+  impl->bounds = input.bounds;
+  impl->graph = BuildPortalGraph(*impl->nav);
+  impl->filter.setIncludeFlags(kWalkFlag);
+  impl->filter.setExcludeFlags(0);
+  return std::unique_ptr<const NavMesh>(new NavMesh(agent, std::move(impl)));
+}
+
+}  // namespace samp::nav
