@@ -22,23 +22,36 @@ done
 if ldd "$binary" | grep -q 'not found'; then
   ldd "$binary" | grep 'not found'; echo "FAIL: unresolved libraries"; exit 1
 fi
+mapfile -t libs < <(ldd "$binary" | awk '/=>/ {print $3} !/=>/ && $1 ~ /^\// {print $1}' | sort -u)
+[ ${#libs[@]} -gt 0 ] || { echo "FAIL: ldd listed no libraries"; exit 1; }
+
+# Owner of every path dpkg knows, in one dpkg call (one call per library
+# takes ~0.4 s each). With merged /usr a library may be registered under
+# /lib, /usr/lib or its resolved name: ask for all of them.
+candidates() {
+  local lib=$1
+  printf '%s\n' "$lib" "$(readlink -f "$lib")" "${lib/#\/lib\//\/usr\/lib\/}" "${lib/#\/usr\/lib\//\/lib\/}"
+}
+declare -A owner_of=()
+while IFS= read -r line; do
+  owner=${line%%: *}
+  owner_of[${line#*: }]=${owner%%:*}
+done < <(for lib in "${libs[@]}"; do candidates "$lib"; done | sort -u | xargs dpkg -S 2>/dev/null || true)
+
 status=0
-checked=0
-while read -r lib; do
-  [ -n "$lib" ] || continue
+for lib in "${libs[@]}"; do
   owner=""
-  for candidate in "$lib" "$(readlink -f "$lib")" "${lib/#\/lib\//\/usr\/lib\/}" "${lib/#\/usr\/lib\//\/lib\/}"; do
-    owner=$(dpkg -S "$candidate" 2>/dev/null | head -1 | cut -d: -f1) && [ -n "$owner" ] && break
-  done
+  while IFS= read -r candidate; do
+    owner=${owner_of[$candidate]:-}
+    [ -n "$owner" ] && break
+  done < <(candidates "$lib")
   if [ -z "$owner" ]; then
     echo "FAIL: no Debian package owns $lib"; status=1; continue
   fi
   if ! grep -qx "$owner" <<<"$closure"; then
     echo "FAIL: $lib comes from '$owner', which the image does not install"; status=1
   fi
-  checked=$((checked + 1))
-done < <(ldd "$binary" | awk '/=>/ {print $3} !/=>/ && $1 ~ /^\// {print $1}' | sort -u)
+done
 
-[ $checked -gt 0 ] || { echo "FAIL: ldd listed no libraries"; exit 1; }
-[ $status -eq 0 ] && echo "OK: $checked shared libraries, all provided by ${#runtime[@]} runtime packages"
+[ $status -eq 0 ] && echo "OK: ${#libs[@]} shared libraries, all provided by ${#runtime[@]} runtime packages"
 exit $status
