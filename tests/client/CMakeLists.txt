@@ -10,10 +10,14 @@ set_tests_properties(client.exports_only_public_api PROPERTIES TIMEOUT 60)
 # Installs the client component into a temporary prefix and builds
 # tests/consumer against it (tests/CMakeLists.txt does not add that folder:
 # it is a separate project on purpose).
-add_test(NAME client.consumer_package
-  COMMAND bash "${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh"
-    "${CMAKE_COMMAND}" "${PROJECT_BINARY_DIR}" "${CMAKE_GENERATOR}" "${PROJECT_VERSION}")
-set_tests_properties(client.consumer_package PROPERTIES TIMEOUT 300)
+# Not in sanitizer builds: an instrumented library needs its sanitizer
+# runtime loaded first, which a plain consumer program does not do.
+if(NOT SAMP_SANITIZE)
+  add_test(NAME client.consumer_package
+    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh"
+      "${CMAKE_COMMAND}" "${PROJECT_BINARY_DIR}" "${CMAKE_GENERATOR}" "${PROJECT_VERSION}")
+  set_tests_properties(client.consumer_package PROPERTIES TIMEOUT 300)
+endif()
 
 # Integration: the library over a real channel to an in-process server.
 samp_add_test(samp_client_test SOURCES client_test.cc LIBS samp::client samp::server)

@@ -1,6 +1,9 @@
 # Tests for core/nav.
 add_library(samp_nav_test_support STATIC nav_test_support.cc)
 target_link_libraries(samp_nav_test_support PUBLIC samp::nav)
+# The grid A* reference is test support, not code under test: optimise it in
+# every build so that the debug + sanitizer tests finish in minutes.
+target_compile_options(samp_nav_test_support PRIVATE -O2)
 
 samp_add_test(navmesh_test
   SOURCES navmesh_test.cc
