@@ -30,6 +30,10 @@ absl::Status ServerConfig::Validate() const {
   if (absl::Status s = InRange("worker_threads", worker_threads, 1, 256); !s.ok()) return s;
   if (absl::Status s = Positive("worker_queue_size", worker_queue_size); !s.ok()) return s;
   if (absl::Status s = Positive("scene_store_bytes", scene_store_bytes); !s.ok()) return s;
+  if (!(shutdown_notice_seconds >= 0 && shutdown_notice_seconds <= 300)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "shutdown_notice_seconds: must be in [0, 300], got ", shutdown_notice_seconds));
+  }
   if (!std::isfinite(shutdown_grace_seconds) || shutdown_grace_seconds < 0) {
     return absl::InvalidArgumentError(absl::StrCat(
         "shutdown_grace_seconds: must be finite and >= 0, got ", shutdown_grace_seconds));

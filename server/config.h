@@ -39,7 +39,11 @@ struct ServerConfig {
   // [Limit: > 0] tasks waiting for a worker; beyond it: RESOURCE_EXHAUSTED.
   size_t worker_queue_size = 64;
   size_t scene_store_bytes = size_t{4} << 30;  // [Limit: > 0] LRU-evicted beyond this
-  double shutdown_grace_seconds = 10.0;        // [Units: s] [Limit: >= 0] drain time after SIGTERM
+  // After SIGTERM the health service says NOT_SERVING at once, but calls are
+  // still accepted for this long, so that load balancers and probes see the
+  // change and stop routing here before new calls would be refused.
+  double shutdown_notice_seconds = 0.0;  // [Units: s] [Limit: 0 .. 300]
+  double shutdown_grace_seconds = 10.0;  // [Units: s] [Limit: >= 0] drain time after SIGTERM
   RequestLimits limits;
 
   // Errors name the field, e.g. "port: must be in [0, 65535], got -1".

@@ -1,6 +1,7 @@
 // samp-server: the SAMP motion service. Flags fill a ServerConfig (defaults
 // are ServerConfig's); SIGTERM or SIGINT drains and stops it (health turns
-// NOT_SERVING, calls in flight get --shutdown_grace_seconds), then it exits 0.
+// NOT_SERVING, calls are still accepted for --shutdown_notice_seconds, then
+// calls in flight get --shutdown_grace_seconds), then it exits 0.
 #include <pthread.h>
 #include <signal.h>
 
@@ -31,6 +32,9 @@ ABSL_FLAG(uint64_t, worker_queue, kDefaults.worker_queue_size,
           "Tasks that may wait for a worker; beyond it calls fail RESOURCE_EXHAUSTED.");
 ABSL_FLAG(uint64_t, scene_store_mb, kDefaults.scene_store_bytes / kMiB,
           "Memory for stored scenes (MiB); least recently used scenes are evicted beyond it.");
+ABSL_FLAG(double, shutdown_notice_seconds, kDefaults.shutdown_notice_seconds,
+          "After SIGTERM, how long the server keeps accepting calls while its health "
+          "service already reports NOT_SERVING (time for load balancers to notice).");
 ABSL_FLAG(double, shutdown_grace_seconds, kDefaults.shutdown_grace_seconds,
           "After SIGTERM, how long calls in flight may take before they are cancelled.");
 ABSL_FLAG(uint64_t, max_message_mb, kDefaults.limits.max_message_bytes / kMiB,
@@ -62,6 +66,7 @@ samp::server::ServerConfig ConfigFromFlags() {
   config.worker_threads = absl::GetFlag(FLAGS_worker_threads);
   config.worker_queue_size = absl::GetFlag(FLAGS_worker_queue);
   config.scene_store_bytes = absl::GetFlag(FLAGS_scene_store_mb) * kMiB;
+  config.shutdown_notice_seconds = absl::GetFlag(FLAGS_shutdown_notice_seconds);
   config.shutdown_grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
   samp::server::RequestLimits& limits = config.limits;
   limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) * kMiB;
@@ -114,8 +119,8 @@ int main(int argc, char** argv) {
   std::thread stopper([&] {
     int signal_number = 0;
     sigwait(&stop_signals, &signal_number);
-    std::fprintf(stderr, "samp-server: signal %d, draining (grace %.1f s)\n", signal_number,
-                 config.shutdown_grace_seconds);
+    std::fprintf(stderr, "samp-server: signal %d, draining (notice %.1f s, grace %.1f s)\n",
+                 signal_number, config.shutdown_notice_seconds, config.shutdown_grace_seconds);
     // Further signals stay blocked and pending: a second SIGTERM does not cut
     // the grace period short (SIGKILL does).
     (*server)->Shutdown(config.shutdown_grace_seconds);

@@ -7,6 +7,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "grpc/grpc.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -109,6 +111,8 @@ void Server::Shutdown(double grace_seconds) {
   grpc::HealthCheckServiceInterface* health = impl_->server->GetHealthCheckService();
   health->SetServingStatus(kServiceName, false);
   health->SetServingStatus("", false);
+  // Still serving: whoever routes by health has this long to move away.
+  absl::SleepFor(absl::Seconds(impl_->config.shutdown_notice_seconds));
   health->Shutdown();
   // New calls get UNAVAILABLE from here on; calls in flight get the grace
   // period, then are cancelled. Calls still queued for the pool finish with

@@ -17,8 +17,8 @@ spec:
       labels:
         app.kubernetes.io/name: samp-server
     spec:
-      # SIGTERM starts the drain (NOT_SERVING, finish in-flight calls); give it
-      # longer than the server's --shutdown_grace_seconds (10 s).
+      # SIGTERM starts the drain (NOT_SERVING, then finish in-flight calls):
+      # longer than --shutdown_notice_seconds + --shutdown_grace_seconds.
       terminationGracePeriodSeconds: 20
       securityContext:
         runAsNonRoot: true
@@ -28,7 +28,10 @@ spec:
       containers:
         - name: samp-server
           image: samp-server:0.1.0
-          args: ["--host=0.0.0.0", "--port=50051"]
+          # On SIGTERM: NOT_SERVING for 5 s while still serving (probes and the
+          # Service notice), then 10 s for calls in flight.
+          args: ["--host=0.0.0.0", "--port=50051", "--shutdown_notice_seconds=5",
+                 "--shutdown_grace_seconds=10"]
           ports:
             - name: grpc
               containerPort: 50051

@@ -138,6 +138,25 @@ TEST_F(DeployManifestTest, PortsAgreeWithTheServerDefault) {
             container_["ports"][0]["name"].as<std::string>());
 }
 
+TEST_F(DeployManifestTest, PodOutlivesTheServersDrain) {
+  samp::server::ServerConfig defaults;
+  double notice = defaults.shutdown_notice_seconds;
+  double grace = defaults.shutdown_grace_seconds;
+  for (const auto& arg : container_["args"]) {
+    const std::string a = arg.as<std::string>();
+    if (absl::StartsWith(a, "--shutdown_notice_seconds=")) {
+      ASSERT_TRUE(absl::SimpleAtod(a.substr(a.find('=') + 1), &notice)) << a;
+    }
+    if (absl::StartsWith(a, "--shutdown_grace_seconds=")) {
+      ASSERT_TRUE(absl::SimpleAtod(a.substr(a.find('=') + 1), &grace)) << a;
+    }
+  }
+  EXPECT_GT(notice, 0) << "without a notice period, routers see refusals before NOT_SERVING";
+  EXPECT_GT(docs_["Deployment"]["spec"]["template"]["spec"]["terminationGracePeriodSeconds"]
+                .as<double>(),
+            notice + grace);
+}
+
 TEST_F(DeployManifestTest, ProbesAskForTheServiceName) {
   const std::string name = samp::server::kServiceName;
   EXPECT_EQ(container_["readinessProbe"]["grpc"]["service"].as<std::string>(), name);

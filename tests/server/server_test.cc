@@ -71,6 +71,28 @@ TEST_F(LifecycleTest, HealthTurnsNotServingWhenShutdownBegins) {
   EXPECT_FALSE(after.ok() && *after == ServingStatus::kServing);
 }
 
+TEST_F(LifecycleTest, KeepsServingThroughTheShutdownNotice) {
+  ServerConfig config = TestConfig();
+  config.shutdown_notice_seconds = 1.0;
+  StartServer(config);
+  std::thread stopper([this] { server_->Shutdown(/*grace_seconds=*/0.5); });
+  // Health says NOT_SERVING at once ...
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  absl::StatusOr<ServingStatus> health;
+  do {
+    health = CheckHealth(address(), kServiceName, 2);
+  } while (health.ok() && *health == ServingStatus::kServing &&
+           std::chrono::steady_clock::now() < deadline);
+  ASSERT_TRUE(health.ok()) << health.status();
+  EXPECT_EQ(*health, ServingStatus::kNotServing);
+  // ... but calls are still answered during the notice ...
+  samp::v1::SetSceneResponse response;
+  EXPECT_TRUE(SetScene(BoxRoom(), &response).ok());
+  stopper.join();
+  // ... and refused once it is over.
+  EXPECT_EQ(SetScene(BoxRoom(), &response).error_code(), grpc::StatusCode::UNAVAILABLE);
+}
+
 TEST_F(LifecycleTest, CallsAfterShutdownFailUnavailable) {
   server_->Shutdown(0.5);
   samp::v1::SetSceneResponse response;
