@@ -37,36 +37,29 @@ target_link_libraries(samp-healthcheck
   PRIVATE samp::health_probe
   PRIVATE absl::flags absl::flags_parse absl::flags_usage)
 
-# The service needs core's scene and nav; skip it (keeping the tree
-# configurable) until those targets exist.
-if(TARGET samp::scene AND TARGET samp::nav)
-  add_library(samp_server_lib STATIC
-    config.cc
-    convert.cc
-    deferred_call.cc
-    motion_service.cc
-    scene_store.cc
-    server.cc
-    worker_pool.cc)
-  add_library(samp::server ALIAS samp_server_lib)
-  target_link_libraries(samp_server_lib
-    PUBLIC samp::base
-    PUBLIC absl::status absl::statusor absl::synchronization absl::time
-    PRIVATE absl::flat_hash_map absl::strings absl::str_format
-    PRIVATE samp::proto
-    PRIVATE samp::scene
-    PRIVATE samp::nav
-    PRIVATE gRPC::grpc++
-    PRIVATE gRPC::grpc++_reflection
-    PRIVATE OpenSSL::Crypto)
+add_library(samp_server_lib STATIC
+  config.cc
+  convert.cc
+  deferred_call.cc
+  motion_service.cc
+  scene_store.cc
+  server.cc
+  worker_pool.cc)
+add_library(samp::server ALIAS samp_server_lib)
+target_link_libraries(samp_server_lib
+  PUBLIC samp::base
+  PUBLIC absl::status absl::statusor absl::synchronization absl::time
+  PRIVATE absl::flat_hash_map absl::strings absl::str_format
+  PRIVATE samp::proto
+  PRIVATE samp::scene
+  PRIVATE samp::nav
+  PRIVATE gRPC::grpc++
+  PRIVATE gRPC::grpc++_reflection
+  PRIVATE OpenSSL::Crypto)
 
-  add_executable(samp-server main.cc)
-  target_link_libraries(samp-server
-    PRIVATE samp::server
-    PRIVATE absl::flags absl::flags_parse absl::flags_usage)
+add_executable(samp-server main.cc)
+target_link_libraries(samp-server
+  PRIVATE samp::server
+  PRIVATE absl::flags absl::flags_parse absl::flags_usage)
 
-  install(TARGETS samp-server samp-healthcheck RUNTIME DESTINATION bin)
-else()
-  message(STATUS "server: samp::scene or samp::nav not defined yet; samp::server skipped")
-  install(TARGETS samp-healthcheck RUNTIME DESTINATION bin)
-endif()
+install(TARGETS samp-server samp-healthcheck RUNTIME DESTINATION bin)

@@ -10,7 +10,7 @@ target_compile_definitions(deploy_manifest_test PRIVATE
 
 # What the image ships is a release build: a sanitizer build links its
 # runtimes (libasan, libubsan), which the image rightly does not install.
-if(TARGET samp-server AND NOT SAMP_SANITIZE)
+if(NOT SAMP_SANITIZE)
 add_test(NAME deploy.RuntimePackagesCoverServerLibraries
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_libs.sh"
           "$<TARGET_FILE:samp-server>" "${PROJECT_SOURCE_DIR}/scripts/runtime-packages.txt"
