@@ -379,6 +379,19 @@ float MaxBoneLengthError(const Skeleton& skeleton, const JointPositions& positio
   return worst;
 }
 
+void ImposeBoneLengths(const Skeleton& skeleton, JointPositions* positions) {
+  const JointPositions input = *positions;
+  JointPositions& out = *positions;
+  for (int i = 1; i < kJointCount; ++i) {
+    const Joint j = JointAt(i);
+    const int p = Parent(j);
+    Vec3 dir = input[i] - input[p];
+    const float n = dir.allFinite() ? dir.norm() : 0.0f;
+    dir = n > 1e-9f ? Vec3(dir / n) : skeleton.RestOffset(j).normalized();
+    out[i] = out[p] + dir * skeleton.BoneLength(j);
+  }
+}
+
 Eigen::Matrix3f ToMatrix(const Quat& rotation) { return rotation.normalized().toRotationMatrix(); }
 
 Quat FromMatrix(const Eigen::Matrix3f& matrix) {

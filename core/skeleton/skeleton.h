@@ -180,6 +180,13 @@ Pose ToLocal(const GlobalPose& global);
 // metres; the bone-length check of the studio.
 float MaxBoneLengthError(const Skeleton& skeleton, const JointPositions& positions);
 
+// Re-imposes the skeleton's bone lengths on predicted joint positions
+// (method.md's run-time step 3), parents first: each joint moves along the
+// direction it had from its parent in the input to exactly BoneLength from
+// its (already corrected) parent; the pelvis stays. A zero-length input bone
+// takes the rest direction. Allocation-free.
+void ImposeBoneLengths(const Skeleton& skeleton, JointPositions* positions);
+
 // ---------------------------------------------------------------------------
 // Rotation conversions
 

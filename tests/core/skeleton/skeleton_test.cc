@@ -201,6 +201,31 @@ TEST(KinematicsTest, ForwardKinematicsRotatesChildrenAboutTheJoint) {
   EXPECT_NEAR(MaxBoneLengthError(*sk, stretched), 0.01f, 1e-4f);
 }
 
+TEST(KinematicsTest, ImposeBoneLengthsRestoresLengthsAndKeepsDirections) {
+  absl::StatusOr<Skeleton> sk = Skeleton::Create();
+  ASSERT_TRUE(sk.ok());
+  std::mt19937 rng(13);
+  std::normal_distribution<float> noise(0.0f, 0.02f);
+  const GlobalPose g = ForwardKinematics(*sk, RandomPose(*sk, rng, 1.0f));
+  JointPositions noisy = g.positions;
+  for (Vec3& p : noisy) p += Vec3(noise(rng), noise(rng), noise(rng));
+  noisy[Index(Joint::kHead)] = noisy[Index(Joint::kNeck)];  // a zero-length bone
+  ASSERT_GT(MaxBoneLengthError(*sk, noisy), 0.01f);
+  JointPositions fixed = noisy;
+  ImposeBoneLengths(*sk, &fixed);
+  EXPECT_LT(MaxBoneLengthError(*sk, fixed), 1e-5f);
+  EXPECT_EQ(fixed[0], noisy[0]);
+  const Vec3 dir = (noisy[Index(Joint::kLeftElbow)] - noisy[Index(Joint::kLeftShoulder)]);
+  const Vec3 fixed_dir = fixed[Index(Joint::kLeftElbow)] - fixed[Index(Joint::kLeftShoulder)];
+  EXPECT_TRUE(fixed_dir.normalized().isApprox(dir.normalized(), 1e-5f));
+  EXPECT_TRUE((fixed[Index(Joint::kHead)] - fixed[Index(Joint::kNeck)])
+                  .isApprox(Vec3(0, sk->BoneLength(Joint::kHead), 0), 1e-5f));
+  // Exact input is left as it is.
+  JointPositions exact = g.positions;
+  ImposeBoneLengths(*sk, &exact);
+  for (int i = 0; i < kJointCount; ++i) EXPECT_LT((exact[i] - g.positions[i]).norm(), 1e-5f);
+}
+
 TEST(RotationTest, MatrixRoundTrip) {
   std::mt19937 rng(3);
   for (int i = 0; i < 100; ++i) {
@@ -276,6 +301,7 @@ TEST(RootFrameTest, FollowsYawAndPelvisAndIgnoresTilt) {
     EXPECT_NEAR(f.y(), 0.0f, 1e-6f);
     EXPECT_TRUE(f.isApprox(Vec3(std::sin(yaw), 0.0f, std::cos(yaw)), 1e-4f)) << yaw;
     EXPECT_NEAR(RootYaw(root), yaw, 1e-4f);
+    EXPECT_NEAR(RootYaw(geometry::YawTranslation(yaw, Vec3::Zero())), yaw, 1e-5f);
     EXPECT_TRUE((root.linear() * Vec3::UnitY()).isApprox(Vec3::UnitY(), 1e-6f));
     EXPECT_NEAR(root.linear().determinant(), 1.0f, 1e-5f);
   }
