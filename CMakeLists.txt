@@ -33,6 +33,7 @@ add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(tools)
 
 if(SAMP_BUILD_TESTS OR SAMP_BUILD_FUZZERS)
   enable_testing()

@@ -70,12 +70,13 @@ struct Bvh {
 // Bounds on untrusted input; every size read from a file is checked against
 // these before anything is allocated for it.
 struct BvhLimits {
-  int max_joints = 1024;            // ROOT + JOINTs
-  int max_channels_per_joint = 6;   // each of the 6 channel kinds at most once
-  int max_frames = 1'000'000;       // "Frames:"
-  int64_t max_values = 64'000'000;  // frames * channels (256 MB of floats)
-  int max_line_length = 1 << 20;    // bytes; one frame is one line
-  double max_frame_time = 10.0;     // seconds
+  int max_joints = 1024;                      // ROOT + JOINTs
+  int max_channels_per_joint = 6;             // each of the 6 channel kinds at most once
+  int max_frames = 1'000'000;                 // "Frames:"
+  int64_t max_values = 64'000'000;            // frames * channels (256 MB of floats)
+  int max_line_length = 1 << 20;              // bytes; one frame is one line
+  double max_frame_time = 10.0;               // seconds
+  int64_t max_file_bytes = int64_t{1} << 30;  // [Units: bytes] ReadBvhFile only
 };
 
 // Parses a whole file. Errors are InvalidArgument (malformed input, message

@@ -314,8 +314,14 @@ absl::StatusOr<Bvh> ParseBvh(std::string_view text, const BvhLimits& limits) {
 }
 
 absl::StatusOr<Bvh> ReadBvhFile(const std::string& path, const BvhLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return absl::NotFoundError(absl::StrCat("cannot open BVH file ", path));
+  const std::streamoff size = in.tellg();
+  if (size < 0 || size > limits.max_file_bytes) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "BVH file ", path, " is larger than max_file_bytes = ", limits.max_file_bytes));
+  }
+  in.seekg(0);
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) return absl::DataLossError(absl::StrCat("cannot read BVH file ", path));

@@ -1,0 +1,2 @@
+# Developer commands (not part of the deployed service).
+add_subdirectory(clip_picture)
