@@ -97,4 +97,16 @@ absl::StatusOr<Bvh> ExportBvh(const skeleton::Skeleton& skeleton,
   return bvh;
 }
 
+absl::StatusOr<Bvh> ExportClipBvh(const clip::Clip& clip, const ExportOptions& options) {
+  if (absl::Status valid = clip::ValidateClip(clip); !valid.ok()) return valid;
+  absl::StatusOr<skeleton::Skeleton> skeleton = skeleton::Skeleton::Create(clip.proportions);
+  if (!skeleton.ok()) return skeleton.status();
+  std::vector<skeleton::Pose> poses;
+  poses.reserve(clip.frames.size());
+  for (const clip::Frame& frame : clip.frames) poses.push_back(skeleton::ToLocal(frame.joints));
+  ExportOptions at_clip_rate = options;
+  at_clip_rate.frame_rate = clip.frame_rate;
+  return ExportBvh(*skeleton, poses, at_clip_rate);
+}
+
 }  // namespace samp::bvh

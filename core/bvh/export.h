@@ -7,6 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/bvh/bvh.h"
+#include "core/clip/clip.h"
 #include "core/skeleton/skeleton.h"
 
 namespace samp::bvh {
@@ -29,6 +30,15 @@ struct ExportOptions {
 absl::StatusOr<Bvh> ExportBvh(const skeleton::Skeleton& skeleton,
                               const std::vector<skeleton::Pose>& poses,
                               const ExportOptions& options = {});
+
+// A clip as BVH: the skeleton of clip.proportions, the clip's frame rate
+// (options.frame_rate is ignored) and each frame's local rotations
+// (skeleton::ToLocal of its joints). Joint positions are reproduced exactly
+// when the clip's bone lengths are those of its proportions (the studio's
+// clips are, within the 1 mm bone-length check). Errors: those of
+// Skeleton::Create and ExportBvh, and InvalidArgument for a clip failing
+// clip::ValidateClip.
+absl::StatusOr<Bvh> ExportClipBvh(const clip::Clip& clip, const ExportOptions& options = {});
 
 }  // namespace samp::bvh
 

@@ -1,11 +1,12 @@
 // samp-clip-picture: draws a motion clip as an SVG (top-down root path and a
 // strip of side-view stick figures), so a person can see it without a 3D
-// viewer. Reads BVH: our own export (joint names "pelvis", ..., metres) or the
-// CMU cgspeed conversion ("Hips", ..., CMU units), retargeted onto our 22
-// joints at 30 fps.
+// viewer. Reads a clip file (docs/clip-format.md, recognised by its
+// "SAMPCLIP" magic) or BVH: our own export (joint names "pelvis", ...,
+// metres) or the CMU cgspeed conversion ("Hips", ..., CMU units), retargeted
+// onto our 22 joints at 30 fps.
 //
 //   samp-clip-picture [--figures=12] [--mapping=auto|cmu|samp]
-//                     [--metres_per_unit=X] [--title=T] INPUT.bvh OUTPUT.svg
+//                     [--metres_per_unit=X] [--title=T] INPUT OUTPUT.svg
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "absl/flags/usage.h"
 #include "core/bvh/bvh.h"
 #include "core/bvh/retarget.h"
+#include "core/clip/clip.h"
 #include "core/clip_picture/clip_picture.h"
 #include "core/skeleton/skeleton.h"
 
@@ -27,41 +29,65 @@ ABSL_FLAG(double, metres_per_unit, 0.0,
           "length unit of the BVH in metres; 0 = 0.056444 for cmu, 1 for samp");
 ABSL_FLAG(std::string, title, "", "title line (default: the input path)");
 
-int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
-      "Draws a BVH clip as SVG: samp-clip-picture [flags] INPUT.bvh OUTPUT.svg");
-  std::vector<char*> args = absl::ParseCommandLine(argc, argv);
-  if (args.size() != 3) {
-    std::fprintf(stderr, "usage: samp-clip-picture [flags] INPUT.bvh OUTPUT.svg\n");
-    return 2;
-  }
-  const std::string input = args[1], output = args[2];
+namespace {
 
-  absl::StatusOr<samp::bvh::Bvh> bvh = samp::bvh::ReadBvhFile(input);
-  if (!bvh.ok()) {
-    std::fprintf(stderr, "samp-clip-picture: %s\n", bvh.status().ToString().c_str());
-    return 1;
+struct Motion {
+  std::vector<samp::skeleton::GlobalPose> frames;
+  double frame_rate = 30.0;
+};
+
+bool IsClipFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, sizeof(magic));
+  return in.gcount() == 8 && std::string(magic, 8) == "SAMPCLIP";
+}
+
+absl::StatusOr<Motion> LoadMotion(const std::string& input) {
+  Motion motion;
+  if (IsClipFile(input)) {
+    absl::StatusOr<samp::clip::Clip> clip = samp::clip::ReadClipFile(input);
+    if (!clip.ok()) return clip.status();
+    for (const samp::clip::Frame& frame : clip->frames) motion.frames.push_back(frame.joints);
+    motion.frame_rate = clip->frame_rate;
+    return motion;
   }
+  absl::StatusOr<samp::bvh::Bvh> bvh = samp::bvh::ReadBvhFile(input);
+  if (!bvh.ok()) return bvh.status();
   std::string mapping_name = absl::GetFlag(FLAGS_mapping);
   if (mapping_name == "auto") {
     mapping_name = bvh->joints[0].name == "pelvis" ? "samp" : "cmu";
   }
   if (mapping_name != "cmu" && mapping_name != "samp") {
-    std::fprintf(stderr, "samp-clip-picture: --mapping must be auto, cmu or samp\n");
-    return 2;
+    return absl::InvalidArgumentError("--mapping: must be auto, cmu or samp");
   }
   const bool cmu = mapping_name == "cmu";
   samp::bvh::RetargetOptions options;
   const double unit = absl::GetFlag(FLAGS_metres_per_unit);
   options.metres_per_unit = unit > 0.0 ? static_cast<float>(unit) : (cmu ? 0.056444f : 1.0f);
-
   absl::StatusOr<samp::skeleton::Skeleton> skeleton = samp::skeleton::Skeleton::Create();
-  if (!skeleton.ok()) {
-    std::fprintf(stderr, "samp-clip-picture: %s\n", skeleton.status().ToString().c_str());
-    return 1;
-  }
-  absl::StatusOr<samp::bvh::RetargetedMotion> motion = samp::bvh::Retarget(
+  if (!skeleton.ok()) return skeleton.status();
+  absl::StatusOr<samp::bvh::RetargetedMotion> retargeted = samp::bvh::Retarget(
       *bvh, cmu ? samp::bvh::CmuMapping() : samp::bvh::SampMapping(), *skeleton, options);
+  if (!retargeted.ok()) return retargeted.status();
+  motion.frames = std::move(retargeted->frames);
+  motion.frame_rate = retargeted->frame_rate;
+  return motion;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "Draws a BVH clip as SVG: samp-clip-picture [flags] INPUT OUTPUT.svg");
+  std::vector<char*> args = absl::ParseCommandLine(argc, argv);
+  if (args.size() != 3) {
+    std::fprintf(stderr, "usage: samp-clip-picture [flags] INPUT OUTPUT.svg\n");
+    return 2;
+  }
+  const std::string input = args[1], output = args[2];
+
+  absl::StatusOr<Motion> motion = LoadMotion(input);
   if (!motion.ok()) {
     std::fprintf(stderr, "samp-clip-picture: %s\n", motion.status().ToString().c_str());
     return 1;

@@ -104,5 +104,40 @@ TEST(ExportBvhTest, RejectsBadInput) {
               ::testing::HasSubstr("poses[1].root_position"));
 }
 
+TEST(ExportClipBvhTest, ReproducesTheClipsJointsAtItsFrameRate) {
+  skeleton::Proportions proportions;
+  proportions.height = 1.84f;
+  proportions.leg_ratio = 1.08f;
+  absl::StatusOr<skeleton::Skeleton> s = skeleton::Skeleton::Create(proportions);
+  ASSERT_TRUE(s.ok());
+  clip::Clip clip;
+  clip.proportions = proportions;
+  clip.frame_rate = 30.0f;
+  for (const skeleton::Pose& pose : RandomMotion(*s, 20)) {
+    clip::Frame frame;
+    frame.joints = skeleton::ForwardKinematics(*s, pose);
+    frame.root = skeleton::RootFrame(frame.joints, 0.0f);
+    clip.frames.push_back(frame);
+  }
+  absl::StatusOr<Bvh> bvh = ExportClipBvh(clip);
+  ASSERT_TRUE(bvh.ok()) << bvh.status();
+  EXPECT_EQ(bvh->num_frames, 20);
+  absl::StatusOr<Bvh> back = ParseBvh(*WriteBvh(*bvh));
+  ASSERT_TRUE(back.ok()) << back.status();
+  RetargetOptions options;
+  options.metres_per_unit = 1.0f;
+  absl::StatusOr<RetargetedMotion> motion = Retarget(*back, SampMapping(), *s, options);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  ASSERT_EQ(motion->frames.size(), clip.frames.size());
+  for (size_t f = 0; f < clip.frames.size(); ++f) {
+    for (int j = 0; j < skeleton::kJointCount; ++j) {
+      EXPECT_LT((motion->frames[f].positions[j] - clip.frames[f].joints.positions[j]).norm(),
+                1e-3f);
+    }
+  }
+  clip.frame_rate = -1.0f;
+  EXPECT_FALSE(ExportClipBvh(clip).ok());
+}
+
 }  // namespace
 }  // namespace samp::bvh
