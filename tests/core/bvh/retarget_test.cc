@@ -142,6 +142,23 @@ TEST_F(CmuImportTest, LocalPosesReproduceTheGlobalRotations) {
   EXPECT_LT((fk.positions[0] - motion_->frames[300].positions[0]).norm(), 1e-5);
 }
 
+TEST(CmuImportOtherClipTest, MapsAndResamples0103) {
+  // 01_03 sits next to 01_01 in the same Debian package.
+  std::string path = SAMP_CMU_01_01_BVH;
+  path.replace(path.rfind("01_01"), 5, "01_03");
+  absl::StatusOr<Bvh> bvh = ReadBvhFile(path);
+  ASSERT_TRUE(bvh.ok()) << bvh.status();
+  absl::StatusOr<skeleton::Skeleton> s = skeleton::Skeleton::Create();
+  ASSERT_TRUE(s.ok());
+  absl::StatusOr<RetargetedMotion> motion = Retarget(*bvh, CmuMapping(), *s);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  EXPECT_EQ(bvh->num_frames, 4511);
+  EXPECT_EQ(motion->frames.size(), 1128u);  // 4510 / 4 + 1
+  const float pelvis = motion->frames[0].positions[Index(Joint::kPelvis)].y();
+  EXPECT_GT(pelvis, 0.8f);
+  EXPECT_LT(pelvis, 1.1f);
+}
+
 TEST(RetargetTest, NamesTheMissingSourceJoint) {
   absl::StatusOr<Bvh> bvh = ParseBvh(
       "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n"
