@@ -30,6 +30,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SampDependencies)
 
 add_subdirectory(core)
+add_subdirectory(studio)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)
