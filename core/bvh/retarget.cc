@@ -105,6 +105,13 @@ const JointMapping& SampMapping() {
   return *mapping;
 }
 
+RetargetOptions CmuRetargetOptions() {
+  RetargetOptions options;
+  options.metres_per_unit = 0.056444f;
+  options.first_frame = 1;
+  return options;
+}
+
 absl::StatusOr<RetargetedMotion> Retarget(const Bvh& source, const JointMapping& mapping,
                                           const skeleton::Skeleton& target,
                                           const RetargetOptions& options) {
@@ -120,6 +127,10 @@ absl::StatusOr<RetargetedMotion> Retarget(const Bvh& source, const JointMapping&
   absl::Status valid = ValidateBvh(source);
   if (!valid.ok()) return valid;
   if (source.num_frames == 0) return absl::InvalidArgumentError("source: BVH has no frames");
+  if (options.first_frame < 0 || options.first_frame >= source.num_frames) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.first_frame: must be in [0, ", source.num_frames - 1, "]"));
+  }
 
   std::array<ResolvedSource, kJointCount> resolved;
   for (Joint j : skeleton::AllJoints()) {
@@ -169,7 +180,8 @@ absl::StatusOr<RetargetedMotion> Retarget(const Bvh& source, const JointMapping&
                        : geometry::Quat::Identity();
   }
 
-  const double duration = (source.num_frames - 1) * source.frame_time;
+  const int first = options.first_frame;
+  const double duration = (source.num_frames - 1 - first) * source.frame_time;
   const double count = std::floor(duration * options.frame_rate + 1e-6) + 1.0;
   if (count > options.max_output_frames) {
     return absl::ResourceExhaustedError(
@@ -183,7 +195,7 @@ absl::StatusOr<RetargetedMotion> Retarget(const Bvh& source, const JointMapping&
   out.frames.resize(frames);
   out.poses.resize(frames);
   for (int k = 0; k < frames; ++k) {
-    const double s = k / options.frame_rate / source.frame_time;
+    const double s = first + k / options.frame_rate / source.frame_time;
     int i0 = static_cast<int>(std::floor(s + 1e-6));
     if (i0 > source.num_frames - 1) i0 = source.num_frames - 1;
     float w = static_cast<float>(s - i0);

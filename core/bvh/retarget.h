@@ -42,14 +42,21 @@ const JointMapping& CmuMapping();
 const JointMapping& SampMapping();
 
 struct RetargetOptions {
-  float metres_per_unit = 0.056444f;  // [Units: m per file unit] [Limit: > 0] CMU's
-  double frame_rate = 30.0;           // [Units: Hz] [Limit: 1 .. 1000] output rate
-  int max_output_frames = 1'000'000;  // [Limit: > 0]
+  float metres_per_unit = 1.0f;     // [Units: m per file unit] [Limit: > 0]
+  double frame_rate = 30.0;         // [Units: Hz] [Limit: 1 .. 1000] output rate
+  int first_frame = 0;              // [Limit: 0 .. num_frames - 1] source frame of output 0
+  int max_output_frames = 108'000;  // [Limit: > 0] one hour at 30 fps
 };
 
-// Motion on our 22 joints, at options.frame_rate, starting at the source's
-// first frame; frame k is the source at time k / frame_rate (linear / slerp
-// interpolation between source frames), up to the source's last frame.
+// Options for the cgspeed CMU files: CMU units (0.056444 m), and frame 0
+// skipped because cgspeed wrote a synthetic T-pose there (round angles,
+// legs straightened) before the captured motion.
+RetargetOptions CmuRetargetOptions();
+
+// Motion on our 22 joints, at options.frame_rate, starting at source frame
+// options.first_frame; frame k is the source at time k / frame_rate after it
+// (linear / slerp interpolation between source frames), up to the source's
+// last frame.
 struct RetargetedMotion {
   double frame_rate = 30.0;
   // Per frame: our joints' world positions (metres, the source's own bone

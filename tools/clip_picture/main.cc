@@ -62,9 +62,10 @@ absl::StatusOr<Motion> LoadMotion(const std::string& input) {
     return absl::InvalidArgumentError("--mapping: must be auto, cmu or samp");
   }
   const bool cmu = mapping_name == "cmu";
-  samp::bvh::RetargetOptions options;
+  samp::bvh::RetargetOptions options =
+      cmu ? samp::bvh::CmuRetargetOptions() : samp::bvh::RetargetOptions();
   const double unit = absl::GetFlag(FLAGS_metres_per_unit);
-  options.metres_per_unit = unit > 0.0 ? static_cast<float>(unit) : (cmu ? 0.056444f : 1.0f);
+  if (unit > 0.0) options.metres_per_unit = static_cast<float>(unit);
   absl::StatusOr<samp::skeleton::Skeleton> skeleton = samp::skeleton::Skeleton::Create();
   if (!skeleton.ok()) return skeleton.status();
   absl::StatusOr<samp::bvh::RetargetedMotion> retargeted = samp::bvh::Retarget(

@@ -29,7 +29,8 @@ class CmuImportTest : public ::testing::Test {
     absl::StatusOr<skeleton::Skeleton> s = skeleton::Skeleton::Create();
     ASSERT_TRUE(s.ok()) << s.status();
     skeleton_ = new skeleton::Skeleton(*s);
-    absl::StatusOr<RetargetedMotion> motion = Retarget(*source_, CmuMapping(), *skeleton_);
+    absl::StatusOr<RetargetedMotion> motion =
+        Retarget(*source_, CmuMapping(), *skeleton_, CmuRetargetOptions());
     ASSERT_TRUE(motion.ok()) << motion.status();
     motion_ = new RetargetedMotion(*std::move(motion));
   }
@@ -53,11 +54,12 @@ TEST_F(CmuImportTest, FindsASourceJointForEveryJoint) {
 TEST_F(CmuImportTest, ResamplesTo30FramesPerSecond) {
   EXPECT_EQ(source_->num_frames, 2752);
   EXPECT_EQ(motion_->frame_rate, 30.0);
-  // 2752 frames at 120 fps span 2751/120 s: 688 frames at 30 fps.
+  // Frame 0 (cgspeed's T-pose) is skipped; frames 1..2751 span 2750/120 s:
+  // 688 frames at 30 fps.
   EXPECT_EQ(motion_->frames.size(), 688u);
   EXPECT_EQ(motion_->poses.size(), 688u);
-  // Frame k is source frame 4k.
-  const BvhGlobalPose source = EvaluateFrame(*source_, 400);
+  // Frame k is source frame 1 + 4k.
+  const BvhGlobalPose source = EvaluateFrame(*source_, 401);
   EXPECT_LT((motion_->frames[100].positions[0] - 0.056444f * source.positions[0]).norm(), 1e-4);
 }
 
@@ -150,10 +152,10 @@ TEST(CmuImportOtherClipTest, MapsAndResamples0103) {
   ASSERT_TRUE(bvh.ok()) << bvh.status();
   absl::StatusOr<skeleton::Skeleton> s = skeleton::Skeleton::Create();
   ASSERT_TRUE(s.ok());
-  absl::StatusOr<RetargetedMotion> motion = Retarget(*bvh, CmuMapping(), *s);
+  absl::StatusOr<RetargetedMotion> motion = Retarget(*bvh, CmuMapping(), *s, CmuRetargetOptions());
   ASSERT_TRUE(motion.ok()) << motion.status();
   EXPECT_EQ(bvh->num_frames, 4511);
-  EXPECT_EQ(motion->frames.size(), 1128u);  // 4510 / 4 + 1
+  EXPECT_EQ(motion->frames.size(), 1128u);  // frames 1..4510: 4509 / 4 + 1
   const float pelvis = motion->frames[0].positions[Index(Joint::kPelvis)].y();
   EXPECT_GT(pelvis, 0.8f);
   EXPECT_LT(pelvis, 1.1f);
@@ -179,6 +181,17 @@ TEST(RetargetTest, RejectsBadOptions) {
   options.metres_per_unit = 0.0f;
   EXPECT_THAT(Retarget(empty, CmuMapping(), *s, options).status().message(),
               HasSubstr("metres_per_unit"));
+  options = {};
+  options.frame_rate = 0.0;
+  EXPECT_THAT(Retarget(empty, CmuMapping(), *s, options).status().message(),
+              HasSubstr("frame_rate"));
+  absl::StatusOr<Bvh> one_frame = ParseBvh(
+      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 1 Yposition\n"
+      "End Site\n{\nOFFSET 0 1 0\n}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n17\n");
+  ASSERT_TRUE(one_frame.ok()) << one_frame.status();
+  options = CmuRetargetOptions();
+  EXPECT_THAT(Retarget(*one_frame, CmuMapping(), *s, options).status().message(),
+              HasSubstr("options.first_frame"));
   options = {};
   options.frame_rate = 0.0;
   EXPECT_THAT(Retarget(empty, CmuMapping(), *s, options).status().message(),
