@@ -160,6 +160,9 @@ absl::StatusOr<RetargetedMotion> Retarget(const Bvh& source, const JointMapping&
   // Rest alignment: rotation taking our rest bone direction onto the
   // source's rest bone direction, so that source rotation * alignment turns
   // our rest bone the way the source turns its own.
+  // Source world -> our world; rotations are conjugated by it.
+  const Eigen::Matrix3f to_ours = geometry::ToYUp(options.up_axis);
+  const geometry::Quat to_ours_q(to_ours);
   const BvhGlobalPose source_rest = EvaluateRest(source);
   const std::array<int, kJointCount> child = BoneChild();
   std::array<geometry::Quat, kJointCount> alignment;
@@ -168,12 +171,13 @@ absl::StatusOr<RetargetedMotion> Retarget(const Bvh& source, const JointMapping&
     geometry::Vec3 ours, theirs;
     if (child[i] >= 0) {
       ours = target.RestPosition(JointAt(child[i])) - target.RestPosition(j);
-      theirs = SourcePosition(source_rest, resolved[child[i]]) -
-               SourcePosition(source_rest, resolved[i]);
+      theirs = to_ours * (SourcePosition(source_rest, resolved[child[i]]) -
+                          SourcePosition(source_rest, resolved[i]));
     } else {
       const int p = skeleton::Parent(j);
       ours = target.RestPosition(j) - target.RestPosition(JointAt(p));
-      theirs = SourcePosition(source_rest, resolved[i]) - SourcePosition(source_rest, resolved[p]);
+      theirs = to_ours * (SourcePosition(source_rest, resolved[i]) -
+                          SourcePosition(source_rest, resolved[p]));
     }
     alignment[i] = (ours.norm() > 1e-6f && theirs.norm() > 1e-6f)
                        ? geometry::Quat::FromTwoVectors(ours, theirs)
@@ -206,10 +210,10 @@ absl::StatusOr<RetargetedMotion> Retarget(const Bvh& source, const JointMapping&
     for (int j = 0; j < kJointCount; ++j) {
       const geometry::Vec3 pa = SourcePosition(a, resolved[j]);
       const geometry::Vec3 pb = SourcePosition(b, resolved[j]);
-      g.positions[j] = options.metres_per_unit * ((1.0f - w) * pa + w * pb);
+      g.positions[j] = options.metres_per_unit * (to_ours * ((1.0f - w) * pa + w * pb));
       const int r = resolved[j].rotation_from;
       const geometry::Quat q = a.rotations[r].slerp(w, b.rotations[r]);
-      g.rotations[j] = (q * alignment[j]).normalized();
+      g.rotations[j] = (to_ours_q * q * to_ours_q.conjugate() * alignment[j]).normalized();
     }
     out.poses[k] = skeleton::ToLocal(g);
   }

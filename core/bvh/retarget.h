@@ -46,6 +46,9 @@ struct RetargetOptions {
   double frame_rate = 30.0;         // [Units: Hz] [Limit: 1 .. 1000] output rate
   int first_frame = 0;              // [Limit: 0 .. num_frames - 1] source frame of output 0
   int max_output_frames = 108'000;  // [Limit: > 0] one hour at 30 fps
+  // The source's up axis. kZ: the file is Z up with the character facing -Y
+  // (Blender's front view); it is turned into ours by geometry::ToYUp.
+  geometry::UpAxis up_axis = geometry::UpAxis::kY;
 };
 
 // Options for the cgspeed CMU files: CMU units (0.056444 m), and frame 0

@@ -161,6 +161,77 @@ TEST(CmuImportOtherClipTest, MapsAndResamples0103) {
   EXPECT_LT(pelvis, 1.1f);
 }
 
+// The same motion in a Z-up world facing -Y: every offset and position turned
+// by ToYUp(kZ)^-1 and every joint rotation conjugated by it.
+Bvh ToZUp(const Bvh& y_up) {
+  const Eigen::Matrix3f back = geometry::ToYUp(geometry::UpAxis::kZ).transpose();
+  const geometry::Quat back_q(back);
+  Bvh z_up = y_up;
+  for (BvhJoint& j : z_up.joints) {
+    j.offset = back * j.offset;
+    if (j.end_site) *j.end_site = back * *j.end_site;
+  }
+  for (int f = 0; f < z_up.num_frames; ++f) {
+    int channel = 0;
+    for (const BvhJoint& j : z_up.joints) {
+      std::vector<Channel> rotation_order;
+      std::vector<float> angles;
+      std::vector<int> rotation_index;
+      geometry::Vec3 position = geometry::Vec3::Zero();
+      std::vector<int> position_index(3, -1);
+      for (Channel c : j.channels) {
+        const int i = f * z_up.NumChannels() + channel++;
+        const int axis = static_cast<int>(c) % 3;
+        if (c <= Channel::kZposition) {
+          position[axis] = z_up.motion[i];
+          position_index[axis] = i;
+        } else {
+          rotation_order.push_back(c);
+          angles.push_back(z_up.motion[i]);
+          rotation_index.push_back(i);
+        }
+      }
+      if (position_index[0] >= 0) {
+        const geometry::Vec3 turned = back * position;
+        for (int a = 0; a < 3; ++a) z_up.motion[position_index[a]] = turned[a];
+      }
+      if (rotation_order.size() == 3) {
+        const geometry::Quat r = back_q * EulerToQuat(rotation_order, angles) * back_q.conjugate();
+        const std::vector<float> turned = QuatToEuler(rotation_order, r);
+        for (int a = 0; a < 3; ++a) z_up.motion[rotation_index[a]] = turned[a];
+      }
+    }
+  }
+  return z_up;
+}
+
+TEST_F(CmuImportTest, ConvertsAZUpSourceToOurAxes) {
+  const Bvh z_up = ToZUp(*source_);
+  RetargetOptions options = CmuRetargetOptions();
+  options.up_axis = geometry::UpAxis::kZ;
+  absl::StatusOr<RetargetedMotion> motion = Retarget(z_up, CmuMapping(), *skeleton_, options);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  ASSERT_EQ(motion->frames.size(), motion_->frames.size());
+  // Read as if it were Y up, the same file puts the body elsewhere: the
+  // option is what makes the difference.
+  absl::StatusOr<RetargetedMotion> unconverted =
+      Retarget(z_up, CmuMapping(), *skeleton_, CmuRetargetOptions());
+  ASSERT_TRUE(unconverted.ok());
+  EXPECT_GT((unconverted->frames[0].positions[Index(Joint::kHead)] -
+             motion_->frames[0].positions[Index(Joint::kHead)])
+                .norm(),
+            0.5f);
+  for (size_t k = 0; k < motion->frames.size(); k += 7) {
+    for (int j = 0; j < skeleton::kJointCount; ++j) {
+      EXPECT_LT((motion->frames[k].positions[j] - motion_->frames[k].positions[j]).norm(), 1e-4)
+          << k << " " << j;
+      EXPECT_LT(motion->frames[k].rotations[j].angularDistance(motion_->frames[k].rotations[j]),
+                1e-3)
+          << k << " " << j;
+    }
+  }
+}
+
 TEST(RetargetTest, NamesTheMissingSourceJoint) {
   absl::StatusOr<Bvh> bvh = ParseBvh(
       "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n"
