@@ -1,0 +1,8 @@
+# Tests for studio/: the quality checks and the samp-studio command.
+add_library(samp_studio_synthetic_clips STATIC synthetic_clips.cc)
+target_link_libraries(samp_studio_synthetic_clips
+  PUBLIC samp::clip samp::skeleton)
+
+samp_add_test(studio_checks_test
+  SOURCES checks_test.cc
+  LIBS samp::studio_checks samp_studio_synthetic_clips)
