@@ -6,7 +6,7 @@
 // onto our 22 joints at 30 fps.
 //
 //   samp-clip-picture [--figures=12] [--mapping=auto|cmu|samp]
-//                     [--metres_per_unit=X] [--title=T] INPUT OUTPUT.svg
+//                     [--metres_per_unit=X] [--up=y|z] [--title=T] INPUT OUTPUT.svg
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -27,6 +27,7 @@ ABSL_FLAG(std::string, mapping, "auto",
           "joint names of the BVH: cmu (cgspeed), samp (our export) or auto (by the root's name)");
 ABSL_FLAG(double, metres_per_unit, 0.0,
           "length unit of the BVH in metres; 0 = 0.056444 for cmu, 1 for samp");
+ABSL_FLAG(std::string, up, "y", "up axis of the BVH: y, or z (Z up, facing -Y)");
 ABSL_FLAG(std::string, title, "", "title line (default: the input path)");
 
 namespace {
@@ -64,6 +65,12 @@ absl::StatusOr<Motion> LoadMotion(const std::string& input) {
   const bool cmu = mapping_name == "cmu";
   samp::bvh::RetargetOptions options =
       cmu ? samp::bvh::CmuRetargetOptions() : samp::bvh::RetargetOptions();
+  const std::string up = absl::GetFlag(FLAGS_up);
+  if (up == "z") {
+    options.up_axis = samp::geometry::UpAxis::kZ;
+  } else if (up != "y") {
+    return absl::InvalidArgumentError("--up: must be y or z");
+  }
   const double unit = absl::GetFlag(FLAGS_metres_per_unit);
   if (unit > 0.0) options.metres_per_unit = static_cast<float>(unit);
   absl::StatusOr<samp::skeleton::Skeleton> skeleton = samp::skeleton::Skeleton::Create();
