@@ -1,7 +1,7 @@
 // BVH (Biovision Hierarchy) motion files: a strict, bounded parser for
 // untrusted bytes, a writer, and evaluation of frames to global transforms.
 // Generic over skeletons; retargeting onto the project's 22 joints lives in
-// cmu_retarget.h and export of our skeleton in skeleton_export.h.
+// retarget.h and export of our skeleton and clips in export.h.
 //
 // Conventions of this implementation (BVH has no formal specification):
 // - Lengths are in the file's own units (no scaling here); rotations in
