@@ -6,3 +6,10 @@ target_link_libraries(samp_studio_synthetic_clips
 samp_add_test(studio_checks_test
   SOURCES checks_test.cc
   LIBS samp::studio_checks samp_studio_synthetic_clips)
+
+samp_add_test(studio_command_test
+  SOURCES studio_command_test.cc
+  LIBS samp_studio_synthetic_clips)
+add_dependencies(studio_command_test samp-studio)
+target_compile_definitions(studio_command_test
+  PRIVATE SAMP_STUDIO_BINARY="$<TARGET_FILE:samp-studio>")
