@@ -53,23 +53,25 @@ constexpr PaperApd kPaperApd[] = {
 
 const char* Verdict(bool pass) { return pass ? "PASS" : "FAIL"; }
 
-void PrintReport(const ClipReport& r) {
-  std::printf("  foot skating         %7.3f %% of %lld frames       target < %.0f %%   %s\n",
+void PrintReport(const ClipReport& r, const samp::studio::CheckOptions& options) {
+  std::printf("  foot skating         %7.3f %% of %lld frames   target < %.0f %%   %s\n",
               100.0 * r.skating.Share(), static_cast<long long>(r.skating.frames_with_velocity),
               100.0 * samp::studio::kMaxSkatingShare, Verdict(r.skating.Passes()));
-  std::printf("  bone length error    %7.3f mm max                target < %.0f mm   %s\n",
+  std::printf("  bone length error    %7.3f mm max   target < %.0f mm   %s\n",
               1e3 * r.bones.max_error_m, 1e3 * samp::studio::kMaxBoneLengthError,
               Verdict(r.bones.Passes()));
   std::printf(
-      "  feet below floor     %7lld frames beyond 1 cm, deepest %.2f cm   target none   %s\n",
+      "  feet below floor     %7lld frames beyond %.1f cm, deepest %.2f cm   target none   %s\n",
       static_cast<long long>(r.below_floor.frames_beyond_tolerance),
-      100.0 * r.below_floor.deepest_m, Verdict(r.below_floor.Passes()));
-  std::printf(
-      "  joint limits         %7lld frame-joints beyond tolerance, worst %.2f deg (%s)"
-      "   target none   %s\n",
-      static_cast<long long>(r.limits.violations), r.limits.worst_deg,
-      std::string(samp::skeleton::JointName(r.limits.worst_joint)).c_str(),
-      Verdict(r.limits.Passes()));
+      100.0 * options.below_floor_tolerance, 100.0 * r.below_floor.deepest_m,
+      Verdict(r.below_floor.Passes()));
+  std::printf("  joint limits         %7lld frame-joints beyond %.1f deg, worst %.2f deg",
+              static_cast<long long>(r.limits.violations), options.limit_tolerance_deg,
+              r.limits.worst_deg);
+  if (r.limits.worst_deg > 0.0) {
+    std::printf(" (%s)", std::string(samp::skeleton::JointName(r.limits.worst_joint)).c_str());
+  }
+  std::printf("   target none   %s\n", Verdict(r.limits.Passes()));
   if (r.jerk.samples == 0) {
     std::printf("  pelvis jerk          n/a (fewer than 4 frames)   no target\n");
   } else {
@@ -144,7 +146,7 @@ int RunCheck(const std::vector<std::string>& args) {
       }
       std::printf("clip %s (%lld frames at %g fps)\n", path.c_str(),
                   static_cast<long long>(report->frames), clip->frame_rate);
-      PrintReport(*report);
+      PrintReport(*report, options);
       all_pass = all_pass && report->Passes();
       reports.push_back(*report);
       clips[g].push_back(*std::move(clip));
@@ -153,7 +155,7 @@ int RunCheck(const std::vector<std::string>& args) {
   const ClipReport overall = samp::studio::CombineReports(reports);
   std::printf("overall (%zu clips, %lld frames)\n", reports.size(),
               static_cast<long long>(overall.frames));
-  PrintReport(overall);
+  PrintReport(overall, options);
 
   for (size_t g = 0; g < groups.size(); ++g) {
     if (clips[g].size() < 2) continue;
