@@ -213,7 +213,9 @@ TEST(JointLimitTest, ClampingLandsInsideAndKeepsValidRotations) {
       const Quat c = ClampToLimits(j, q);
       EXPECT_NEAR(c.norm(), 1.0f, 1e-5f);
       EXPECT_LT(LimitViolation(j, c), 0.05f) << JointName(j);
-      if (LimitViolation(j, q) == 0.0f) EXPECT_LT(c.angularDistance(q), 1e-3f) << JointName(j);
+      if (LimitViolation(j, q) == 0.0f) {
+        EXPECT_LT(c.angularDistance(q), 1e-3f) << JointName(j);
+      }
     }
   }
   const Quat hyper = About(Vec3::UnitX(), -20);

@@ -104,9 +104,15 @@ TEST(SkeletonTest, RestPoseStandsOnTheFloorFacingPlusZWithLeftOnPlusX) {
   ASSERT_TRUE(sk.ok());
   EXPECT_NEAR(sk->RestPosition(Joint::kPelvis).y(), 0.95f, 0.02f);
   for (Joint j : AllJoints()) {
-    if (SideOf(j) == Side::kLeft) EXPECT_GT(sk->RestPosition(j).x(), 0.05f) << JointName(j);
-    if (SideOf(j) == Side::kRight) EXPECT_LT(sk->RestPosition(j).x(), -0.05f) << JointName(j);
-    if (SideOf(j) == Side::kCentre) EXPECT_EQ(sk->RestPosition(j).x(), 0.0f) << JointName(j);
+    if (SideOf(j) == Side::kLeft) {
+      EXPECT_GT(sk->RestPosition(j).x(), 0.05f) << JointName(j);
+    }
+    if (SideOf(j) == Side::kRight) {
+      EXPECT_LT(sk->RestPosition(j).x(), -0.05f) << JointName(j);
+    }
+    if (SideOf(j) == Side::kCentre) {
+      EXPECT_EQ(sk->RestPosition(j).x(), 0.0f) << JointName(j);
+    }
     const Vec3 m = sk->RestPosition(Mirror(j));
     EXPECT_TRUE(sk->RestPosition(j).isApprox(Vec3(-m.x(), m.y(), m.z()), 1e-6f));
     EXPECT_GE(sk->RestPosition(j).y(), 0.0f);
