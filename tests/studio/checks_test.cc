@@ -42,9 +42,23 @@ TEST(FootSkatingTest, SlowGlideBelowTheSpeedThresholdDoesNotSkate) {
   EXPECT_EQ(MeasureFootSkating(GlidingRestPose(sk, 0.4f, kFrames), sk, {}).skating_frames, 0);
 }
 
+TEST(FootSkatingTest, LiftedGlideDoesNotSkate) {
+  const Skeleton sk = Body();
+  clip::Clip clip = GlidingRestPose(sk, 1.0f, kFrames);
+  for (clip::Frame& f : clip.frames) TranslateFrame(&f, Vec3(0.0f, 0.06f, 0.0f));
+  EXPECT_EQ(MeasureFootSkating(clip, sk, {}).skating_frames, 0);
+}
+
 TEST(FootSkatingTest, PlantedStepsDoNotSkate) {
   const Skeleton sk = Body();
-  const FootSkating s = MeasureFootSkating(CleanWalk(sk, kFrames), sk, {});
+  const clip::Clip clip = CleanWalk(sk, kFrames);
+  // The feet really travel: the walk is not standing still.
+  for (Joint foot : {Joint::kLeftFoot, Joint::kRightFoot}) {
+    EXPECT_GT(clip.frames.back().joints.positions[Index(foot)].z() -
+                  clip.frames.front().joints.positions[Index(foot)].z(),
+              1.0f);
+  }
+  const FootSkating s = MeasureFootSkating(clip, sk, {});
   EXPECT_EQ(s.frames_with_velocity, kFrames - 1);
   EXPECT_EQ(s.skating_frames, 0);
   EXPECT_TRUE(s.Passes());
