@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs every test: installs what is missing, builds the release
 # preset and runs CTest (unit, integration, end-to-end, packaging, deploy
-# checks), after a bounded libFuzzer run of the mesh importers (clang).
+# checks), after bounded libFuzzer runs of the mesh and BVH parsers (clang).
 #   SAMP_FUZZ_SECONDS  seconds per fuzz target (default 60; 0 skips fuzzing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +14,7 @@ scripts/install-deps.sh
 fuzz_seconds="${SAMP_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then
   cmake --preset fuzz >/dev/null
-  cmake --build --preset fuzz -j "$jobs" --target mesh_import_fuzzer
+  cmake --build --preset fuzz -j "$jobs" --target mesh_import_fuzzer bvh_parse_fuzzer
   SAMP_FUZZ_SECONDS="$fuzz_seconds" ctest --test-dir build/fuzz --output-on-failure
 fi
 
