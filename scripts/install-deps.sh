@@ -13,12 +13,13 @@ build_packages=(
   g++ cmake ninja-build ccache pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libeigen3-dev libcgal-dev libtinygltf-dev librecast-dev
-  libminizip-dev libssl-dev
+  libminizip-dev zlib1g-dev libssl-dev
 )
 test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
   clang libclang-rt-14-dev   # libFuzzer
   sweethome3d-furniture      # the CC0 furniture of the demo scene
+  assimp-testmodels          # CMU BVH clips for the BVH import tests
   procps                     # pkill/pgrep for the end-to-end scripts
 )
 
