@@ -48,7 +48,8 @@ std::vector<Instruction> ParseDockerfile(const std::string& text) {
     }
     pending += std::string(line);
     const size_t space = pending.find(' ');
-    out.push_back({pending.substr(0, space), space == std::string::npos ? "" : pending.substr(space + 1)});
+    out.push_back(
+        {pending.substr(0, space), space == std::string::npos ? "" : pending.substr(space + 1)});
     pending.clear();
   }
   return out;
@@ -93,6 +94,14 @@ class DeployManifestTest : public ::testing::Test {
     }
     return found;
   }
+  // The value of `--flag=value` in the container's args, or "" if absent.
+  std::string ContainerArg(const std::string& flag) const {
+    for (const auto& arg : container_["args"]) {
+      const std::string a = arg.as<std::string>();
+      if (absl::StartsWith(a, flag + "=")) return a.substr(flag.size() + 1);
+    }
+    return "";
+  }
   std::string Label(const std::string& key) const {
     const std::string label = Final("LABEL");
     const size_t at = label.find(key + "=\"");
@@ -124,11 +133,7 @@ TEST_F(DeployManifestTest, PortsAgreeWithTheServerDefault) {
   EXPECT_EQ(FindArg(Final("HEALTHCHECK"), "--address"), "127.0.0.1:" + std::to_string(port));
 
   EXPECT_EQ(container_["ports"][0]["containerPort"].as<int>(), port);
-  bool args_have_port = false;
-  for (const auto& arg : container_["args"]) {
-    if (arg.as<std::string>() == "--port=" + std::to_string(port)) args_have_port = true;
-  }
-  EXPECT_TRUE(args_have_port);
+  EXPECT_EQ(ContainerArg("--port"), std::to_string(port));
   EXPECT_EQ(container_["readinessProbe"]["grpc"]["port"].as<int>(), port);
   EXPECT_EQ(container_["livenessProbe"]["grpc"]["port"].as<int>(), port);
 
@@ -142,19 +147,16 @@ TEST_F(DeployManifestTest, PodOutlivesTheServersDrain) {
   samp::server::ServerConfig defaults;
   double notice = defaults.shutdown_notice_seconds;
   double grace = defaults.shutdown_grace_seconds;
-  for (const auto& arg : container_["args"]) {
-    const std::string a = arg.as<std::string>();
-    if (absl::StartsWith(a, "--shutdown_notice_seconds=")) {
-      ASSERT_TRUE(absl::SimpleAtod(a.substr(a.find('=') + 1), &notice)) << a;
-    }
-    if (absl::StartsWith(a, "--shutdown_grace_seconds=")) {
-      ASSERT_TRUE(absl::SimpleAtod(a.substr(a.find('=') + 1), &grace)) << a;
-    }
+  if (const std::string a = ContainerArg("--shutdown_notice_seconds"); !a.empty()) {
+    ASSERT_TRUE(absl::SimpleAtod(a, &notice)) << a;
+  }
+  if (const std::string a = ContainerArg("--shutdown_grace_seconds"); !a.empty()) {
+    ASSERT_TRUE(absl::SimpleAtod(a, &grace)) << a;
   }
   EXPECT_GT(notice, 0) << "without a notice period, routers see refusals before NOT_SERVING";
-  EXPECT_GT(docs_["Deployment"]["spec"]["template"]["spec"]["terminationGracePeriodSeconds"]
-                .as<double>(),
-            notice + grace);
+  EXPECT_GT(
+      docs_["Deployment"]["spec"]["template"]["spec"]["terminationGracePeriodSeconds"].as<double>(),
+      notice + grace);
 }
 
 TEST_F(DeployManifestTest, ProbesAskForTheServiceName) {
@@ -175,7 +177,8 @@ TEST_F(DeployManifestTest, RunsAsTheImagesNonRootUser) {
   int uid = -1;
   ASSERT_TRUE(absl::SimpleAtoi(Final("USER"), &uid)) << "USER must be numeric for runAsNonRoot";
   EXPECT_NE(uid, 0);
-  const YAML::Node pod_security = docs_["Deployment"]["spec"]["template"]["spec"]["securityContext"];
+  const YAML::Node pod_security =
+      docs_["Deployment"]["spec"]["template"]["spec"]["securityContext"];
   EXPECT_TRUE(pod_security["runAsNonRoot"].as<bool>());
   EXPECT_EQ(pod_security["runAsUser"].as<int>(), uid);
   EXPECT_FALSE(container_["securityContext"]["allowPrivilegeEscalation"].as<bool>());
