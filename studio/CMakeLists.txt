@@ -1,11 +1,19 @@
-# samp::studio_checks: quality checks over recorded clips; samp-studio: the
-# studio's command line (`samp-studio check CLIP...`).
+# samp::studio_checks: quality checks over recorded clips.
 add_library(samp_studio_checks checks.cc)
 add_library(samp::studio_checks ALIAS samp_studio_checks)
 target_link_libraries(samp_studio_checks
   PUBLIC samp::clip samp::skeleton
   PRIVATE absl::strings)
 
+# samp::studio_locomotion: seeded styles, procedural locomotion and labels.
+add_library(samp_studio_locomotion
+  style.cc labels.cc root_motion.cc footsteps.cc synthesize.cc)
+add_library(samp::studio_locomotion ALIAS samp_studio_locomotion)
+target_link_libraries(samp_studio_locomotion
+  PUBLIC samp::clip samp::skeleton samp::geometry
+  PRIVATE absl::strings)
+
+# samp-studio: the studio's command line (check, record).
 add_executable(samp-studio studio_main.cc)
 target_link_libraries(samp-studio
   PRIVATE samp::studio_checks samp::clip

@@ -13,3 +13,7 @@ samp_add_test(studio_command_test
 add_dependencies(studio_command_test samp-studio)
 target_compile_definitions(studio_command_test
   PRIVATE SAMP_STUDIO_BINARY="$<TARGET_FILE:samp-studio>")
+
+samp_add_test(studio_locomotion_test
+  SOURCES locomotion_test.cc
+  LIBS samp::studio_locomotion samp::studio_checks)

@@ -1,0 +1,169 @@
+// The studio's procedural locomotion (issue 3): a character that idles,
+// walks, runs, starts, stops, turns on the spot and follows a 2D route, with
+// the gait of a hand-tuned animation system, recorded as a labelled clip.
+//
+// The pipeline is three named stages, each testable alone:
+//
+//   LocomotionScript --PlanRootMotion--> RootMotion (per-frame root path,
+//   heading and speed: what the character's body does as a whole)
+//   --PlanFootsteps--> Footsteps (gait phase, which foot is planted where)
+//   --SynthesizeLocomotion--> clip::Clip (poses by IK, labelled).
+//
+// Locomote() runs all three. Everything is deterministic: the same script,
+// style and options give bit-identical clips.
+//
+// Frames: the recording's world frame (right-handed, +Y up, metres, see
+// core/geometry). A 2D point (x, z) lies on the floor plane y =
+// floor_height. Yaw is radians about +Y, 0 = facing +Z, positive turns
+// toward +X (skeleton::RootYaw). Thread safety: pure functions over const
+// inputs.
+#ifndef SAMP_STUDIO_LOCOMOTION_H_
+#define SAMP_STUDIO_LOCOMOTION_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/clip/clip.h"
+#include "core/geometry/geometry.h"
+#include "core/skeleton/skeleton.h"
+#include "studio/style.h"
+
+namespace samp::studio {
+
+using geometry::Vec2;  // (x, z) on the floor
+
+// ---------------------------------------------------------------------------
+// The script: what the character is asked to do, in order.
+
+enum class Gait { kWalk, kRun };
+
+struct Move {
+  enum class Kind {
+    kIdle,    // stand for `duration_s`
+    kTurn,    // turn on the spot to face `yaw`
+    kFollow,  // follow `route` (after the current position) with `gait`
+  };
+  Kind kind = Kind::kIdle;
+  float duration_s = 1.0f;  // kIdle [Units: s] [Limit: 0 .. 600]
+  float yaw = 0.0f;         // kTurn [Units: rad] absolute, any finite value
+  // kFollow: waypoints (x, z) to pass through, in order, starting from where
+  // the previous move ended. [Limit: 1 .. kMaxRoutePoints]
+  std::vector<Vec2> route;
+  Gait gait = Gait::kWalk;
+  // kFollow: cruising speed; 0 = the style's walk_speed or run_speed.
+  // [Units: m/s] [Limit: 0, or 0.5 .. 1.8 walking, 2 .. 4 running]
+  float speed = 0.0f;
+};
+
+inline constexpr size_t kMaxMoves = 256;
+inline constexpr size_t kMaxRoutePoints = 1024;
+inline constexpr float kMaxScriptSeconds = 1200.0f;  // the clip's length limit
+
+struct LocomotionScript {
+  Vec2 start = Vec2::Zero();  // (x, z) of the root at frame 0
+  float start_yaw = 0.0f;     // [Units: rad]
+  float floor_height = 0.0f;  // [Units: m] world y of the floor
+  // Consecutive kFollow moves are one continuous route: the character
+  // changes gait or speed at the joint without stopping. It comes to a stop
+  // at the end of the last of them, or before a kIdle / kTurn. A kFollow
+  // whose first leg points more than 60 degrees away from the character's
+  // heading, while it stands, is preceded by a turn on the spot.
+  std::vector<Move> moves;  // [Limit: 1 .. kMaxMoves]
+  std::string sequence_id;  // [Limit: 0 .. 256 bytes] copied into the clip
+};
+
+// Errors: InvalidArgument naming the field, e.g.
+// "script.moves[2].speed: must be 0 or in [2, 4] for running, got 5".
+absl::Status ValidateScript(const LocomotionScript& script);
+
+// ---------------------------------------------------------------------------
+// Stage 1: root motion.
+
+struct RootSample {
+  Vec2 position = Vec2::Zero();  // (x, z) on the floor
+  float yaw = 0.0f;              // [Units: rad] unwrapped (continuous over frames)
+  float speed = 0.0f;            // [Units: m/s] along the route, >= 0
+  float acceleration = 0.0f;     // [Units: m/s^2] d speed / dt
+  float yaw_rate = 0.0f;         // [Units: rad/s]
+  // 0 walking, 1 running; ramps with speed when the gait is kRun so that a
+  // start from standing walks its first steps.
+  float run_weight = 0.0f;
+};
+
+struct RootMotion {
+  float frame_rate = clip::kDefaultFrameRate;
+  std::vector<RootSample> samples;  // one per frame
+};
+
+// Turns the script into per-frame root samples: routes are rounded at their
+// corners (a corner is cut by at most 0.25 m, so clearance from obstacles
+// shrinks by at most that much), speeds follow an acceleration-limited
+// profile that slows for curves and stops at the end, and the heading turns
+// toward the direction of travel at a bounded rate. Errors: those of
+// ValidateScript, and InvalidArgument "script: longer than 1200 s" when the
+// planned motion exceeds kMaxScriptSeconds.
+absl::StatusOr<RootMotion> PlanRootMotion(const LocomotionScript& script,
+                                          const LocomotionStyle& style);
+
+// ---------------------------------------------------------------------------
+// Stage 2: footsteps.
+
+// Per frame, the gait phase and each foot's state. A gait cycle is two
+// steps; phase in [0, 1) runs per cycle. The left foot is planted for local
+// phase u in [0, duty) and swings for u in [duty, 1), with u = phase for the
+// left foot and phase + 0.5 (mod 1) for the right. While the character
+// stands still the phase pauses with both feet planted.
+struct FootState {
+  bool planted = true;
+  // Planted: where. Swinging: the plant it left and the one it will land on.
+  Vec2 plant = Vec2::Zero();       // (x, z) of the ankle's ground point
+  float plant_yaw = 0.0f;          // [Units: rad] the foot's heading
+  Vec2 next_plant = Vec2::Zero();  // swinging only
+  float next_plant_yaw = 0.0f;     // swinging only
+  float swing_progress = 0.0f;     // swinging only, [0, 1)
+  float stance_progress = 0.0f;    // planted only, [0, 1]; 0 while paused
+  float swing_duration_s = 0.0f;   // swinging only
+};
+
+struct GaitFrame {
+  float phase = 0.0f;      // [0, 1)
+  float duty = 0.6f;       // stance share of the cycle, (0, 1)
+  float frequency = 0.0f;  // [Units: cycles/s] 0 while paused
+  bool stepping = false;   // false while paused (idle)
+  FootState left;
+  FootState right;
+};
+
+struct Footsteps {
+  std::vector<GaitFrame> frames;  // one per root sample
+};
+
+// Plans the steps: step frequency and stance share from speed and gait,
+// each foot landing where the root will be at the middle of its stance
+// (offset sideways by the style's step width and turned out by its toe-out),
+// steps on the spot while turning, and a closing step that brings the feet
+// side by side when the character stops.
+Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
+                        const skeleton::Skeleton& skeleton);
+
+// ---------------------------------------------------------------------------
+// Stage 3: poses and labels.
+
+// Poses every frame (pelvis bob, sway and lean, planted feet and swing
+// trajectories by two-bone IK with heel lift, counter-rotating trunk,
+// counter-phase arm swing, a stabilised head, idle breathing and weight
+// shifts) and labels it (studio/labels.h). The clip's proportions are the
+// style's; its frame rate is root.frame_rate.
+clip::Clip SynthesizeLocomotion(const RootMotion& root, const Footsteps& steps,
+                                const LocomotionStyle& style, const skeleton::Skeleton& skeleton,
+                                const LocomotionScript& script);
+
+// All three stages. Errors: those of PlanRootMotion, and of
+// skeleton::Skeleton::Create for the style's proportions.
+absl::StatusOr<clip::Clip> Locomote(const LocomotionScript& script, const LocomotionStyle& style);
+
+}  // namespace samp::studio
+
+#endif  // SAMP_STUDIO_LOCOMOTION_H_

@@ -1,0 +1,54 @@
+#include "studio/style.h"
+
+namespace samp::studio {
+
+uint64_t SeededRandom::NextBits() {
+  // SplitMix64 (Steele, Lea and Flood, 2014): a Weyl sequence through a
+  // 64-bit finaliser.
+  uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+float SeededRandom::Uniform() {
+  return static_cast<float>(NextBits() >> 40) * (1.0f / 16777216.0f);
+}
+
+LocomotionStyle DrawStyle(uint64_t seed) {
+  // Mixing the seed first keeps neighbouring seeds (1, 2, 3, ...) unrelated.
+  SeededRandom random(seed ^ 0x5a4d505354554449ull);
+  LocomotionStyle s;
+  // The order of the draws is part of the format of a seed: append new
+  // fields at the end, never reorder.
+  s.proportions.height = random.Uniform(1.55f, 1.95f);
+  s.proportions.leg_ratio = random.Uniform(0.92f, 1.08f);
+  s.proportions.arm_ratio = random.Uniform(0.92f, 1.08f);
+  s.proportions.torso_ratio = random.Uniform(0.92f, 1.08f);
+  s.proportions.shoulder_width_ratio = random.Uniform(0.92f, 1.08f);
+  s.proportions.hip_width_ratio = random.Uniform(0.92f, 1.08f);
+  s.walk_speed = random.Uniform(0.9f, 1.6f);
+  s.run_speed = random.Uniform(2.4f, 3.6f);
+  s.cadence_scale = random.Uniform(0.9f, 1.1f);
+  s.step_width = random.Uniform(0.06f, 0.14f);
+  s.toe_out_deg = random.Uniform(0.0f, 14.0f);
+  s.swing_lift = random.Uniform(0.85f, 1.2f);
+  s.bob = random.Uniform(0.7f, 1.3f);
+  s.sway = random.Uniform(0.6f, 1.4f);
+  s.hip_rotation = random.Uniform(0.6f, 1.4f);
+  s.trunk_lean_deg = random.Uniform(-2.0f, 8.0f);
+  s.head_pitch_deg = random.Uniform(-8.0f, 12.0f);
+  s.arm_swing = random.Uniform(0.5f, 1.5f);
+  s.arm_abduction_deg = random.Uniform(4.0f, 14.0f);
+  s.elbow_walk_deg = random.Uniform(8.0f, 30.0f);
+  s.elbow_run_deg = random.Uniform(70.0f, 100.0f);
+  s.acceleration = random.Uniform(0.7f, 1.3f);
+  s.turn_rate = random.Uniform(0.7f, 1.3f);
+  s.idle_shift_period_s = random.Uniform(3.0f, 8.0f);
+  s.idle_shift = random.Uniform(0.5f, 1.5f);
+  s.breath_period_s = random.Uniform(3.0f, 5.5f);
+  s.wander_seed = random.NextBits();
+  return s;
+}
+
+}  // namespace samp::studio

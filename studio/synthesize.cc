@@ -1,0 +1,477 @@
+// Stage 3 of the locomotion pipeline: poses by IK, and the labels
+// (studio/locomotion.h).
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "studio/labels.h"
+#include "studio/locomotion.h"
+#include "studio/locomotion_internal.h"
+
+namespace samp::studio {
+namespace {
+
+using internal::Clamp01;
+using internal::Forward;
+using internal::kDeg;
+using internal::kGravity;
+using internal::kPi;
+using internal::Left;
+using internal::Lerp;
+using internal::SmoothStep;
+using skeleton::Joint;
+using skeleton::Limb;
+using skeleton::Pose;
+using skeleton::Quat;
+using skeleton::Vec3;
+
+constexpr float kTwoPi = 2.0f * kPi;
+
+Quat AxisAngle(float radians, const Vec3& axis) { return Quat(Eigen::AngleAxisf(radians, axis)); }
+Quat Yaw(float radians) { return AxisAngle(radians, Vec3::UnitY()); }
+// Rotations about the character's own axes (x = left, z = forward):
+// positive pitch leans forward, positive roll lifts the left side.
+Quat Pitch(float radians) { return AxisAngle(radians, Vec3::UnitX()); }
+Quat Roll(float radians) { return AxisAngle(radians, Vec3::UnitZ()); }
+
+// Slow, smooth noise in about [-1, 1]: three sines of random frequency and
+// phase, for the idle wander of head and arms.
+class Wander {
+ public:
+  Wander() = default;
+  explicit Wander(SeededRandom* random) {
+    for (Wave& w : waves_) {
+      w.frequency = random->Uniform(0.07f, 0.35f);
+      w.phase = random->Uniform(0.0f, kTwoPi);
+      w.amplitude = random->Uniform(0.2f, 0.5f);
+    }
+  }
+  float At(float t) const {
+    float sum = 0.0f;
+    for (const Wave& w : waves_) sum += w.amplitude * std::sin(kTwoPi * w.frequency * t + w.phase);
+    return sum;
+  }
+
+ private:
+  struct Wave {
+    float frequency = 0.0f, phase = 0.0f, amplitude = 0.0f;
+  };
+  std::array<Wave, 3> waves_ = {};
+};
+
+// Where a foot is and how it is turned, for the leg IK.
+struct FootTarget {
+  Vec3 ankle;
+  Quat foot;  // the ankle joint's world rotation
+  Quat toes;  // the foot (ball) joint's world rotation
+};
+
+class Synthesizer {
+ public:
+  Synthesizer(const RootMotion& root, const Footsteps& steps, const LocomotionStyle& style,
+              const skeleton::Skeleton& sk, const LocomotionScript& script)
+      : root_(root), steps_(steps), style_(style), sk_(sk), floor_(script.floor_height) {
+    SeededRandom random(style.wander_seed);
+    for (Wander& w : wander_) w = Wander(&random);
+    shift_phase_ = random.Uniform(0.0f, kTwoPi);
+    breath_phase_ = random.Uniform(0.0f, kTwoPi);
+    const float dt = 1.0f / root.frame_rate;
+    std::vector<float> stepping(root.samples.size());
+    for (size_t i = 0; i < stepping.size(); ++i) stepping[i] = steps.frames[i].stepping ? 1 : 0;
+    activity_ = internal::Blur(stepping, 0.25f / dt);
+    const Vec3 ball = sk.RestOffset(Joint::kLeftFoot);
+    ball_offset_ = Vec3(0.0f, ball.y(), ball.z());
+  }
+
+  clip::Clip Run(const LocomotionScript& script) {
+    const size_t n = root_.samples.size();
+    // Pass 1: how much lower the pelvis must be on each frame for the legs
+    // to reach their feet; spread over neighbouring frames (a max filter
+    // then a narrower blur keeps it at or above what each frame needs).
+    std::vector<float> needed(n, 0.0f);
+    for (size_t i = 0; i < n; ++i) {
+      std::array<float, 2> pitch = {ScheduledHeelPitch(i, true), ScheduledHeelPitch(i, false)};
+      needed[i] = NeededDrop(i, pitch);
+    }
+    std::vector<float> spread(n, 0.0f);
+    constexpr int kRadius = 6;
+    for (size_t i = 0; i < n; ++i) {
+      for (int k = -kRadius; k <= kRadius; ++k) {
+        const int j = std::clamp(static_cast<int>(i) + k, 0, static_cast<int>(n) - 1);
+        spread[i] = std::max(spread[i], needed[j]);
+      }
+    }
+    extra_drop_ = internal::Blur(spread, 2.0f);
+
+    clip::Clip clip;
+    clip.proportions = sk_.proportions();
+    clip.frame_rate = root_.frame_rate;
+    clip.sequence_id = script.sequence_id;
+    clip.frames.resize(n);
+    std::vector<clip::Action> hard(n);
+    for (size_t i = 0; i < n; ++i) {
+      const Pose pose = PoseAt(i);
+      clip::Frame& f = clip.frames[i];
+      f.joints = skeleton::ForwardKinematics(sk_, pose);
+      f.root = skeleton::RootFrame(f.joints, floor_);
+      hard[i] = HardAction(i);
+    }
+    LabelOptions labels;
+    labels.floor_height = floor_;
+    LabelLocomotion(hard, sk_, labels, &clip);
+    return clip;
+  }
+
+ private:
+  float Time(size_t i) const { return static_cast<float>(i) / root_.frame_rate; }
+  const FootState& FootOf(size_t i, bool left) const {
+    return left ? steps_.frames[i].left : steps_.frames[i].right;
+  }
+
+  clip::Action HardAction(size_t i) const {
+    if (!steps_.frames[i].stepping) return clip::Action::kIdle;
+    return root_.samples[i].run_weight >= 0.5f ? clip::Action::kRun : clip::Action::kWalk;
+  }
+
+  // How much a moving gait shows (bob, sway, hip rotation): 0 standing.
+  float Gait(size_t i) const { return activity_[i] * SmoothStep(root_.samples[i].speed / 0.8f); }
+
+  // ---- pelvis ----
+
+  struct Pelvis {
+    Vec3 position;
+    Quat rotation;
+    float twist;  // yaw relative to the heading (hip rotation)
+    float list;   // roll of the gait (the swing side drops)
+  };
+
+  Pelvis PelvisAt(size_t i, float extra_drop) const {
+    const RootSample& r = root_.samples[i];
+    const GaitFrame& g = steps_.frames[i];
+    const float t = Time(i);
+    const float v = r.speed;
+    const float w = r.run_weight;
+    const float gait = Gait(i);
+    const float idle = 1.0f - activity_[i];
+    const double phase = g.phase;
+
+    // Height: knees a little unlocked standing, lower walking and running.
+    const float drop =
+        Lerp(0.006f, Lerp(0.012f + 0.012f * v, 0.05f + 0.005f * v, w), activity_[i]) + extra_drop;
+    // Bob: walking highest at mid-stance (phase 0.3 / 0.8), running lowest
+    // there; both twice per cycle.
+    const float walk_bob = -std::min(0.02f, 0.015f * v / 1.3f) *
+                           std::cos(2.0f * kTwoPi * static_cast<float>(phase - 0.05));
+    const float run_bob =
+        0.035f * std::cos(2.0f * kTwoPi * (static_cast<float>(phase) - 0.5f * g.duty - 0.25f));
+    const float bob = gait * style_.bob * Lerp(walk_bob, run_bob, w);
+    // Sway toward the stance foot (the left is planted around phase 0.3).
+    const float gait_sway = gait * style_.sway *
+                            Lerp(0.025f - 0.008f * std::min(v, 1.8f), 0.008f, w) *
+                            std::sin(kTwoPi * static_cast<float>(phase - 0.05));
+    // Idle: a slow weight shift from foot to foot.
+    const float shift = idle * style_.idle_shift * 0.03f *
+                        std::sin(kTwoPi * t / style_.idle_shift_period_s + shift_phase_);
+    // Lean into turns: the body tilts toward the centre of the curve.
+    const float turn_lean = 0.6f * std::atan(v * r.yaw_rate / kGravity);
+    const float hip_height = sk_.RestPosition(Joint::kPelvis).y();
+    const float lateral = gait_sway + shift + hip_height * std::tan(turn_lean) * 0.5f;
+
+    Pelvis p;
+    const Vec2 ground = r.position + lateral * Left(r.yaw);
+    p.position = Vec3(ground.x(), floor_ + hip_height - drop + bob, ground.y());
+    // Hip rotation: the left hip is forward at left heel strike (phase 0).
+    p.twist = -gait * style_.hip_rotation * Lerp(5.0f, 7.0f, w) * kDeg *
+              std::cos(kTwoPi * static_cast<float>(phase));
+    p.list = gait * style_.hip_rotation * Lerp(3.0f, 2.0f, w) * kDeg *
+                 std::sin(kTwoPi * static_cast<float>(phase - 0.05)) -
+             idle * shift * 1.2f;  // the unloaded side drops while idling
+    // The pelvis itself tilts little (its tilt eats into hip extension);
+    // the trunk's lean is the spine's.
+    const float pitch = 1.0f * kDeg + 0.5f * std::atan(r.acceleration / kGravity);
+    p.rotation = Yaw(r.yaw + p.twist) * Pitch(pitch) * Roll(p.list - turn_lean);
+    return p;
+  }
+
+  // ---- feet ----
+
+  float ScheduledHeelPitch(size_t i, bool left) const {
+    const FootState& s = FootOf(i, left);
+    if (!s.planted) return 0.0f;
+    const RootSample& r = root_.samples[i];
+    const float lift = Clamp01(r.speed / 1.2f) * Lerp(28.0f, 40.0f, r.run_weight) * kDeg;
+    return lift * SmoothStep((s.stance_progress - 0.5f) / 0.5f) +
+           r.run_weight * 6.0f * kDeg;  // runners land on the midfoot
+  }
+
+  // Foot placement for a planted foot turned `yaw` with its ball at
+  // `ball_ground` and the heel raised by `pitch` about the ball.
+  FootTarget Planted(const Vec2& ball_ground, float yaw, float pitch, float ball_lift) const {
+    FootTarget t;
+    t.foot = Yaw(yaw) * Pitch(pitch);
+    t.toes = Yaw(yaw);
+    const Vec3 ball(ball_ground.x(), floor_ + sk_.foot_height() + ball_lift, ball_ground.y());
+    t.ankle = ball - t.foot * ball_offset_;
+    return t;
+  }
+
+  Vec2 BallGround(const Vec2& ankle_ground, float yaw) const {
+    return ankle_ground + ball_offset_.z() * Forward(yaw);
+  }
+
+  // The foot's pitch before limits: the scheduled heel lift while planted;
+  // in the swing the lift-off pitch relaxing to flat over the first half.
+  float BasePitch(size_t i, bool left) const {
+    const FootState& s = FootOf(i, left);
+    if (s.planted) return ScheduledHeelPitch(i, left);
+    return liftoff_pitch_[left ? 0 : 1] * (1.0f - SmoothStep(s.swing_progress / 0.5f));
+  }
+
+  FootTarget FootTargetAt(size_t i, bool left, float pitch) const {
+    const FootState& s = FootOf(i, left);
+    if (s.planted) return Planted(BallGround(s.plant, s.plant_yaw), s.plant_yaw, pitch, 0.0f);
+    const RootSample& r = root_.samples[i];
+    const float u = s.swing_progress;
+    // The ball rises quickly, travels while high, and sets down late, so it
+    // never moves fast near the floor. A runner's foot kicks up behind the
+    // body first and comes through later (the thigh stays below level).
+    const float w = r.run_weight;
+    const float travel = SmoothStep((u - Lerp(0.1f, 0.15f, w)) / Lerp(0.8f, 0.75f, w));
+    const float yaw = Lerp(
+        s.plant_yaw, s.plant_yaw + internal::WrapAngle(s.next_plant_yaw - s.plant_yaw), travel);
+    const Vec2 ball =
+        BallGround(s.plant, s.plant_yaw) +
+        travel * (BallGround(s.next_plant, s.next_plant_yaw) - BallGround(s.plant, s.plant_yaw));
+    const float peak =
+        style_.swing_lift * Lerp(0.08f + 0.015f * r.speed, 0.12f + 0.03f * r.speed, w);
+    const float early = std::pow(u, Lerp(1.0f, 0.7f, w));
+    const float lift = peak * std::pow(std::sin(kPi * early), 0.4f);
+    return Planted(ball, yaw, pitch, lift);
+  }
+
+  // ---- the reach pre-pass ----
+
+  float NeededDrop(size_t i, const std::array<float, 2>& pitch) const {
+    const Pelvis p = PelvisAt(i, 0.0f);
+    const float reach =
+        0.99f * (sk_.BoneLength(Joint::kLeftKnee) + sk_.BoneLength(Joint::kLeftAnkle));
+    float needed = 0.0f;
+    for (int side = 0; side < 2; ++side) {
+      const bool left = side == 0;
+      const Joint hip_joint = left ? Joint::kLeftHip : Joint::kRightHip;
+      const Vec3 hip = p.position + p.rotation * sk_.RestOffset(hip_joint);
+      const Vec3 ankle = FootTargetAt(i, left, pitch[side]).ankle;
+      const Vec3 d = hip - ankle;
+      const float horizontal = std::hypot(d.x(), d.z());
+      if (horizontal >= reach) continue;  // the heel lift must do it
+      const float vertical = std::sqrt(reach * reach - horizontal * horizontal);
+      needed = std::max(needed, d.y() - vertical);
+    }
+    return std::clamp(needed, 0.0f, 0.15f);
+  }
+
+  // ---- the pose ----
+
+  Pose PoseAt(size_t i) {
+    const RootSample& r = root_.samples[i];
+    const float t = Time(i);
+    const float w = r.run_weight;
+    const float idle = 1.0f - activity_[i];
+    Pose pose = Pose::Rest(sk_);
+    const Pelvis pelvis = PelvisAt(i, extra_drop_[i]);
+    pose.root_position = pelvis.position;
+    auto& q = pose.local_rotations;
+    q[skeleton::Index(Joint::kPelvis)] = pelvis.rotation;
+
+    // Trunk: posture lean (the pelvis already tilts 1 degree), the chest
+    // turning against the hips with the arms, the list undone so the
+    // shoulders stay level, and breathing.
+    const float breath = std::sin(kTwoPi * t / style_.breath_period_s + breath_phase_);
+    const float spine_pitch = (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg;
+    const float spine_yaw = -1.6f * pelvis.twist;
+    const float spine_roll = -0.8f * pelvis.list;
+    constexpr std::array<float, 3> kShare = {0.4f, 0.35f, 0.25f};
+    constexpr std::array<Joint, 3> kSpine = {Joint::kSpine1, Joint::kSpine2, Joint::kSpine3};
+    for (int k = 0; k < 3; ++k) {
+      const float breathing = (k == 0 ? -0.4f : 0.6f) * kDeg * breath;
+      q[skeleton::Index(kSpine[k])] = Yaw(kShare[k] * spine_yaw) *
+                                      Pitch(kShare[k] * spine_pitch + breathing) *
+                                      Roll(kShare[k] * spine_roll);
+    }
+
+    // Feet and legs.
+    for (int side = 0; side < 2; ++side) {
+      const bool left = side == 0;
+      SolveLeg(i, left, &pose);
+    }
+
+    // Arms swing against the legs: the left arm goes back as the left foot
+    // goes forward, by how far that foot is ahead of the pelvis.
+    const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, pose);
+    const Vec2 forward = Forward(r.yaw);
+    auto ahead = [&](Joint ankle) {
+      const Vec3 d = g.positions[skeleton::Index(ankle)] - pelvis.position;
+      return Vec2(d.x(), d.z()).dot(forward);
+    };
+    const float per_metre = Lerp(45.0f, 70.0f, w) * style_.arm_swing * kDeg;
+    const float carry = w * 12.0f * kDeg;  // runners hold the arms forward
+    for (int side = 0; side < 2; ++side) {
+      const bool left = side == 0;
+      const float sign = left ? 1.0f : -1.0f;
+      const float swing = -per_metre * ahead(left ? Joint::kLeftAnkle : Joint::kRightAnkle) +
+                          carry + idle * 3.0f * kDeg * wander_[left ? 2 : 3].At(t);
+      // Lower the arm from the T-pose to the side (about +Z for the left,
+      // -Z for the right), then swing it about the body's left axis.
+      const float lower = (90.0f - style_.arm_abduction_deg - 2.0f * w) * kDeg;
+      q[skeleton::Index(left ? Joint::kLeftShoulder : Joint::kRightShoulder)] =
+          Pitch(-swing) * Roll(-sign * lower);
+      const float elbow = Lerp(style_.elbow_walk_deg, style_.elbow_run_deg, w) * kDeg +
+                          0.3f * std::max(0.0f, swing) +
+                          idle * 4.0f * kDeg * wander_[left ? 4 : 5].At(t);
+      // The elbow hinge folds the forearm forward: about -y on the left.
+      q[skeleton::Index(left ? Joint::kLeftElbow : Joint::kRightElbow)] =
+          AxisAngle(elbow, Vec3(0.0f, -sign, 0.0f));
+      q[skeleton::Index(left ? Joint::kLeftCollar : Joint::kRightCollar)] =
+          Roll(-sign * (1.5f * kDeg * breath - 2.0f * kDeg));
+      q[skeleton::Index(left ? Joint::kLeftWrist : Joint::kRightWrist)] =
+          AxisAngle(-sign * 8.0f * kDeg, Vec3::UnitZ());
+    }
+
+    // A stabilised head: it faces the heading (a little into the turn,
+    // wandering while idle) whatever the trunk does.
+    const Quat chest = g.rotations[skeleton::Index(Joint::kSpine3)];
+    const float look_yaw = r.yaw + std::clamp(0.25f * r.yaw_rate, -0.35f, 0.35f) +
+                           (0.04f + 0.12f * idle) * wander_[0].At(t);
+    const float look_pitch =
+        style_.head_pitch_deg * kDeg + (0.02f + 0.05f * idle) * wander_[1].At(t);
+    const Quat relative = chest.conjugate() * Yaw(look_yaw) * Pitch(look_pitch);
+    const Quat neck = Quat::Identity().slerp(0.5f, relative);
+    q[skeleton::Index(Joint::kNeck)] = neck;
+    q[skeleton::Index(Joint::kHead)] = neck.conjugate() * relative;
+
+    // Joints without contacts stay inside their limits; the legs were
+    // solved within theirs.
+    for (Joint j :
+         {Joint::kSpine1, Joint::kSpine2, Joint::kSpine3, Joint::kNeck, Joint::kHead,
+          Joint::kLeftCollar, Joint::kLeftShoulder, Joint::kLeftElbow, Joint::kLeftWrist,
+          Joint::kRightCollar, Joint::kRightShoulder, Joint::kRightElbow, Joint::kRightWrist}) {
+      q[skeleton::Index(j)] = skeleton::ClampToLimits(j, q[skeleton::Index(j)]);
+    }
+    return pose;
+  }
+
+  // Places one foot: two-bone IK to the ankle, then the ankle and toes
+  // turned as the foot target says. A planted foot whose ankle would bend
+  // past its limit raises its heel (pivoting about the planted ball)
+  // instead of sliding.
+  void SolveLeg(size_t i, bool left, Pose* pose) {
+    const int side = left ? 0 : 1;
+    const FootState& s = FootOf(i, left);
+    const Limb limb = left ? Limb::kLeftLeg : Limb::kRightLeg;
+    const Joint knee = left ? Joint::kLeftKnee : Joint::kRightKnee;
+    const Joint ankle = left ? Joint::kLeftAnkle : Joint::kRightAnkle;
+    const Joint toes = left ? Joint::kLeftFoot : Joint::kRightFoot;
+    const Vec3 pole = Vec3(std::sin(FootYaw(s)), 0.0f, std::cos(FootYaw(s)));
+    const Joint hip_joint = left ? Joint::kLeftHip : Joint::kRightHip;
+    const Vec3 hip = pose->root_position + pose->local_rotations[skeleton::Index(Joint::kPelvis)] *
+                                               sk_.RestOffset(hip_joint);
+    const float comfortable = 0.93f * (sk_.BoneLength(knee) + sk_.BoneLength(ankle));
+    // The leg solved for a foot pitch, and how far its ankle is then past
+    // its limit (degrees).
+    auto solve = [&](float pitch, Pose* out, float* reachable_pitch = nullptr) {
+      FootTarget target = FootTargetAt(i, left, pitch);
+      if (!s.planted) {
+        // A swinging leg stays bent: a target out of comfortable reach is
+        // pulled toward the hip (up, so the foot only clears more).
+        const Vec3 to_ankle = target.ankle - hip;
+        const float distance = to_ankle.norm();
+        if (distance > comfortable) target.ankle = hip + to_ankle * (comfortable / distance);
+      }
+      *out = *pose;
+      skeleton::SolveTwoBoneIk(sk_, limb, target.ankle, pole, out);
+      const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, *out);
+      const Quat knee_world = g.rotations[skeleton::Index(knee)];
+      Quat& ankle_local = out->local_rotations[skeleton::Index(ankle)];
+      ankle_local = knee_world.conjugate() * target.foot;
+      const float over = skeleton::LimitViolation(ankle, ankle_local);
+      ankle_local = skeleton::ClampToLimits(ankle, ankle_local);
+      if (reachable_pitch != nullptr) {
+        const Vec3 toes_dir = knee_world * ankle_local * Vec3::UnitZ();
+        *reachable_pitch = std::atan2(-toes_dir.y(), std::hypot(toes_dir.x(), toes_dir.z()));
+      }
+      out->local_rotations[skeleton::Index(toes)] =
+          skeleton::ClampToLimits(toes, (knee_world * ankle_local).conjugate() * target.toes);
+      return over;
+    };
+    // A planted ankle past its limit raises the heel about the planted ball
+    // instead, so the ball never slides to fit the leg. A swinging foot
+    // takes the nearest pitch its ankle allows, still about the ball, so
+    // the ball keeps the clearance of its swing path.
+    float pitch = BasePitch(i, left);
+    Pose best;
+    float reachable = pitch;
+    float over = solve(pitch, &best, &reachable);
+    for (int attempt = 0; !s.planted && attempt < 4 && over > 0.2f; ++attempt) {
+      pitch = reachable;
+      over = solve(pitch, &best, &reachable);
+    }
+    for (int attempt = 0; s.planted && attempt < 8 && over > 0.2f; ++attempt) {
+      Pose up;
+      const float next = pitch + (0.7f * over + 0.5f) * kDeg;
+      const float over_up = solve(next, &up);
+      if (over_up >= over) break;
+      pitch = next;
+      best = up;
+      over = over_up;
+    }
+    if (!s.planted) {
+      // A swinging leg may carry a target the hip cannot turn to (a heel
+      // kicked far behind while turning); the hip stops at its limit and
+      // the foot, in the air, follows.
+      Quat& hip_local = best.local_rotations[skeleton::Index(hip_joint)];
+      hip_local = skeleton::ClampToLimits(hip_joint, hip_local);
+    }
+    *pose = best;
+    if (s.planted) liftoff_pitch_[side] = pitch;
+  }
+
+  static float FootYaw(const FootState& s) {
+    if (s.planted) return s.plant_yaw;
+    return Lerp(s.plant_yaw, s.plant_yaw + internal::WrapAngle(s.next_plant_yaw - s.plant_yaw),
+                s.swing_progress);
+  }
+
+  const RootMotion& root_;
+  const Footsteps& steps_;
+  const LocomotionStyle& style_;
+  const skeleton::Skeleton& sk_;
+  const float floor_;
+  // Head yaw, head pitch, left and right arm, left and right elbow.
+  std::array<Wander, 6> wander_;
+  float shift_phase_ = 0.0f;
+  float breath_phase_ = 0.0f;
+  std::vector<float> activity_;
+  std::vector<float> extra_drop_;
+  Vec3 ball_offset_;
+  std::array<float, 2> liftoff_pitch_ = {0.0f, 0.0f};
+};
+
+}  // namespace
+
+clip::Clip SynthesizeLocomotion(const RootMotion& root, const Footsteps& steps,
+                                const LocomotionStyle& style, const skeleton::Skeleton& skeleton,
+                                const LocomotionScript& script) {
+  Synthesizer synthesizer(root, steps, style, skeleton, script);
+  return synthesizer.Run(script);
+}
+
+absl::StatusOr<clip::Clip> Locomote(const LocomotionScript& script, const LocomotionStyle& style) {
+  absl::StatusOr<skeleton::Skeleton> sk = skeleton::Skeleton::Create(style.proportions);
+  if (!sk.ok()) return sk.status();
+  absl::StatusOr<RootMotion> root = PlanRootMotion(script, style);
+  if (!root.ok()) return root.status();
+  const Footsteps steps = PlanFootsteps(*root, style, *sk);
+  return SynthesizeLocomotion(*root, steps, style, *sk, script);
+}
+
+}  // namespace samp::studio
