@@ -13,8 +13,19 @@ target_link_libraries(samp_studio_locomotion
   PUBLIC samp::clip samp::skeleton samp::geometry
   PRIVATE absl::strings)
 
+# --- samp::studio_scenarios (owned by the scenarios/record work) ---
+# samp::studio_scenarios: the named recording scenarios (kRoom plans its
+# routes in the demo room, hence furniture, scene and nav).
+add_library(samp_studio_scenarios scenarios.cc)
+add_library(samp::studio_scenarios ALIAS samp_studio_scenarios)
+target_link_libraries(samp_studio_scenarios
+  PUBLIC samp::studio_locomotion
+  PRIVATE samp::furniture samp::scene samp::nav
+  PRIVATE absl::strings)
+
 # samp-studio: the studio's command line (check, record).
 add_executable(samp-studio studio_main.cc)
 target_link_libraries(samp-studio
-  PRIVATE samp::studio_checks samp::clip
+  PRIVATE samp::studio_checks samp::studio_scenarios samp::studio_locomotion samp::clip
+  PRIVATE samp::clip_picture samp::bvh
   PRIVATE absl::strings)

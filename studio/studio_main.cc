@@ -1,5 +1,17 @@
-// samp-studio: the motion-capture studio's command line. For now one
-// subcommand:
+// samp-studio: the motion-capture studio's command line.
+//
+//   samp-studio record --scenario=NAME [--seed=N | --seeds=A-B]
+//                      [--route_seed=N] --out=CLIP [--picture=SVG] [--bvh=FILE]
+//
+// records the named scenario (studio/scenarios.h) performed by the style of
+// each seed (studio/style.h) with the studio's procedural locomotion, and
+// writes the clip (docs/clip-format.md), optionally a picture of it
+// (core/clip_picture) and a BVH (core/bvh/export.h). "{seed}" in a path is
+// replaced by the style seed; with --seeds every path must contain it. The
+// route is planned once per call, so the clips of one call differ only by
+// style.
+// Exit status: 0 recorded, 2 usage error, 1 a scenario, locomotion or write
+// failure.
 //
 //   samp-studio check [--floor=Y] CLIP... [--group NAME CLIP...]...
 //
@@ -9,17 +21,32 @@
 // NAME` up to the next --group, or, with no --group, all clips given (they
 // are taken to be runs of one command with different seeds). A group named
 // after an action (walk, run, sit, lie_down) also prints the paper's figures.
-//
 // Exit status: 0 when every target passes, 3 when one fails, 2 on a usage
 // error, 1 when a file cannot be read.
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
+#include "core/bvh/bvh.h"
+#include "core/bvh/export.h"
 #include "core/clip/clip.h"
+#include "core/clip_picture/clip_picture.h"
 #include "studio/checks.h"
+#include "studio/locomotion.h"
+#include "studio/scenarios.h"
+#include "studio/style.h"
 
 namespace {
 
@@ -27,11 +54,19 @@ using samp::studio::ClipReport;
 
 constexpr int kExitPass = 0;
 constexpr int kExitUnreadable = 1;
+constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitTargetFailed = 3;
 
 constexpr char kUsage[] =
-    "usage: samp-studio check [--floor=Y] CLIP... [--group NAME CLIP...]...\n"
+    "usage: samp-studio record --scenario=NAME [--seed=N | --seeds=A-B] [--route_seed=N]\n"
+    "                          --out=CLIP [--picture=SVG] [--bvh=FILE]\n"
+    "  records scenario NAME (idle, walk, run, turn, mixed, room) along the route of\n"
+    "  --route_seed (default 1), performed by the style of --seed (default 1), and\n"
+    "  writes the clip, optionally an SVG picture and a BVH. --seeds=A-B records each\n"
+    "  seed from A to B (at most 1000); every path must then contain {seed}.\n"
+    "  exit: 0 recorded, 2 usage error, 1 scenario, locomotion or write failure\n"
+    "       samp-studio check [--floor=Y] CLIP... [--group NAME CLIP...]...\n"
     "  prints foot skating, bone length error, feet below the floor, joint-limit\n"
     "  violations and pelvis jerk per clip and overall, and the diversity (APD)\n"
     "  of each group of clips (all clips when no --group is given).\n"
@@ -183,6 +218,219 @@ int RunCheck(const std::vector<std::string>& args) {
   return all_pass ? kExitPass : kExitTargetFailed;
 }
 
+// ---------------------------------------------------------------------------
+// record
+
+// One call writes at most this many clips, so that a mistyped range cannot
+// fill a disk.
+constexpr uint64_t kMaxClipsPerCall = 1000;
+constexpr char kSeedPlaceholder[] = "{seed}";
+
+struct RecordFlags {
+  samp::studio::Scenario scenario = samp::studio::Scenario::kWalk;
+  uint64_t first_seed = 1;
+  uint64_t last_seed = 1;
+  bool seed_range = false;  // --seeds given
+  uint64_t route_seed = 1;
+  std::string out;
+  std::string picture;  // "" = none
+  std::string bvh;      // "" = none
+};
+
+// The value of `--name=VALUE` if `arg` is that flag.
+std::optional<std::string> FlagValue(const std::string& arg, std::string_view name) {
+  const std::string prefix = absl::StrCat("--", std::string(name), "=");
+  if (arg.rfind(prefix, 0) != 0) return std::nullopt;
+  return arg.substr(prefix.size());
+}
+
+// An InvalidArgument status means a usage error; its message names the flag.
+absl::StatusOr<RecordFlags> ParseRecordFlags(const std::vector<std::string>& args) {
+  RecordFlags flags;
+  bool have_scenario = false, have_seed = false;
+  for (const std::string& arg : args) {
+    if (std::optional<std::string> v = FlagValue(arg, "scenario")) {
+      absl::StatusOr<samp::studio::Scenario> scenario = samp::studio::ParseScenario(*v);
+      if (!scenario.ok()) {
+        return absl::InvalidArgumentError(absl::StrCat("--", scenario.status().message()));
+      }
+      flags.scenario = *scenario;
+      have_scenario = true;
+    } else if (std::optional<std::string> v = FlagValue(arg, "seed")) {
+      if (!absl::SimpleAtoi(*v, &flags.first_seed)) {
+        return absl::InvalidArgumentError(absl::StrCat("--seed: not a non-negative integer: ", *v));
+      }
+      flags.last_seed = flags.first_seed;
+      have_seed = true;
+    } else if (std::optional<std::string> v = FlagValue(arg, "seeds")) {
+      const size_t dash = v->find('-');
+      if (dash == std::string::npos || !absl::SimpleAtoi(v->substr(0, dash), &flags.first_seed) ||
+          !absl::SimpleAtoi(v->substr(dash + 1), &flags.last_seed)) {
+        return absl::InvalidArgumentError(absl::StrCat("--seeds: must be A-B, got ", *v));
+      }
+      if (flags.first_seed > flags.last_seed) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--seeds: ", flags.first_seed, " is after ", flags.last_seed));
+      }
+      if (flags.last_seed - flags.first_seed >= kMaxClipsPerCall) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--seeds: at most ", kMaxClipsPerCall, " clips per call, got ", *v));
+      }
+      flags.seed_range = true;
+    } else if (std::optional<std::string> v = FlagValue(arg, "route_seed")) {
+      if (!absl::SimpleAtoi(*v, &flags.route_seed)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--route_seed: not a non-negative integer: ", *v));
+      }
+    } else if (std::optional<std::string> v = FlagValue(arg, "out")) {
+      flags.out = *v;
+    } else if (std::optional<std::string> v = FlagValue(arg, "picture")) {
+      flags.picture = *v;
+    } else if (std::optional<std::string> v = FlagValue(arg, "bvh")) {
+      flags.bvh = *v;
+    } else if (arg.rfind("--", 0) == 0) {
+      return absl::InvalidArgumentError(absl::StrCat("unknown option ", arg));
+    } else {
+      return absl::InvalidArgumentError(absl::StrCat("unexpected argument ", arg));
+    }
+  }
+  if (!have_scenario) return absl::InvalidArgumentError("--scenario: required");
+  if (have_seed && flags.seed_range) {
+    return absl::InvalidArgumentError("--seed and --seeds: give one of them");
+  }
+  if (flags.out.empty()) return absl::InvalidArgumentError("--out: required");
+  if (!flags.picture.empty() && !absl::EndsWithIgnoreCase(flags.picture, ".svg")) {
+    // core/clip_picture draws SVG only; a PNG would need a rasteriser.
+    return absl::InvalidArgumentError(
+        absl::StrCat("--picture: must be an .svg path (pictures are SVG), got ", flags.picture));
+  }
+  if (flags.seed_range) {
+    for (const auto& [name, path] : {std::pair<const char*, const std::string*>{"out", &flags.out},
+                                     {"picture", &flags.picture},
+                                     {"bvh", &flags.bvh}}) {
+      if (!path->empty() && !absl::StrContains(*path, kSeedPlaceholder)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--", name, ": must contain {seed} with --seeds, got ", *path));
+      }
+    }
+  }
+  return flags;
+}
+
+std::string ForSeed(const std::string& path, uint64_t seed) {
+  return absl::StrReplaceAll(path, {{kSeedPlaceholder, absl::StrCat(seed)}});
+}
+
+absl::Status WriteTextFile(const std::string& path, const std::string& contents) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << contents;
+  out.close();
+  if (!out) return absl::InternalError(absl::StrCat(path, ": cannot write"));
+  return absl::OkStatus();
+}
+
+struct ClipSummary {
+  size_t frames = 0;
+  double seconds = 0.0;     // frames / frame rate
+  double distance_m = 0.0;  // horizontal path length of the root
+  double mean_speed = 0.0;  // distance over the time from first to last frame
+};
+
+ClipSummary Summarize(const samp::clip::Clip& clip) {
+  ClipSummary summary;
+  summary.frames = clip.frames.size();
+  summary.seconds = summary.frames / static_cast<double>(clip.frame_rate);
+  for (size_t t = 1; t < clip.frames.size(); ++t) {
+    const samp::geometry::Vec3 step =
+        clip.frames[t].root.translation() - clip.frames[t - 1].root.translation();
+    summary.distance_m += std::hypot(step.x(), step.z());
+  }
+  if (summary.frames > 1) {
+    summary.mean_speed =
+        summary.distance_m / ((summary.frames - 1) / static_cast<double>(clip.frame_rate));
+  }
+  return summary;
+}
+
+// Records, and writes the files of, one clip.
+absl::Status RecordOne(const samp::studio::LocomotionScript& script, const RecordFlags& flags,
+                       uint64_t seed) {
+  const std::string sequence_id =
+      absl::StrCat(std::string(samp::studio::ScenarioName(flags.scenario)), "-route-",
+                   flags.route_seed, "-seed-", seed);
+  absl::StatusOr<samp::clip::Clip> clip =
+      samp::studio::Locomote(script, samp::studio::DrawStyle(seed));
+  if (!clip.ok()) {
+    return absl::Status(clip.status().code(),
+                        absl::StrCat(sequence_id, ": locomotion: ", clip.status().message()));
+  }
+  clip->sequence_id = sequence_id;
+  const std::string out = ForSeed(flags.out, seed);
+  if (absl::Status written = samp::clip::WriteClipFile(*clip, out); !written.ok()) {
+    return absl::Status(written.code(), absl::StrCat(out, ": ", written.message()));
+  }
+  if (!flags.picture.empty()) {
+    std::vector<samp::skeleton::GlobalPose> frames;
+    frames.reserve(clip->frames.size());
+    for (const samp::clip::Frame& frame : clip->frames) frames.push_back(frame.joints);
+    samp::clip_picture::PictureOptions options;
+    options.title = sequence_id;
+    absl::StatusOr<std::string> svg =
+        samp::clip_picture::ClipPictureSvg(frames, clip->frame_rate, options);
+    if (!svg.ok())
+      return absl::Status(svg.status().code(), absl::StrCat("picture: ", svg.status().message()));
+    if (absl::Status w = WriteTextFile(ForSeed(flags.picture, seed), *svg); !w.ok()) return w;
+  }
+  if (!flags.bvh.empty()) {
+    absl::StatusOr<samp::bvh::Bvh> bvh = samp::bvh::ExportClipBvh(*clip);
+    if (!bvh.ok())
+      return absl::Status(bvh.status().code(), absl::StrCat("bvh: ", bvh.status().message()));
+    absl::StatusOr<std::string> text = samp::bvh::WriteBvh(*bvh);
+    if (!text.ok())
+      return absl::Status(text.status().code(), absl::StrCat("bvh: ", text.status().message()));
+    if (absl::Status w = WriteTextFile(ForSeed(flags.bvh, seed), *text); !w.ok()) return w;
+  }
+  const ClipSummary summary = Summarize(*clip);
+  std::printf("%s: %zu frames, %.2f s, root travelled %.2f m, mean speed %.2f m/s -> %s\n",
+              sequence_id.c_str(), summary.frames, summary.seconds, summary.distance_m,
+              summary.mean_speed, out.c_str());
+  return absl::OkStatus();
+}
+
+int RunRecord(const std::vector<std::string>& args) {
+  absl::StatusOr<RecordFlags> flags = ParseRecordFlags(args);
+  if (!flags.ok()) {
+    std::fprintf(stderr, "samp-studio record: %s\n%s",
+                 std::string(flags.status().message()).c_str(), kUsage);
+    return kExitUsage;
+  }
+  // The route does not depend on the style seed: plan it (and, for kRoom,
+  // build the room) once for all clips of the call.
+  absl::StatusOr<samp::studio::LocomotionScript> script =
+      samp::studio::BuildScenario(flags->scenario, flags->route_seed);
+  if (!script.ok()) {
+    std::fprintf(stderr, "samp-studio record: scenario %s, route seed %llu: %s\n",
+                 std::string(samp::studio::ScenarioName(flags->scenario)).c_str(),
+                 static_cast<unsigned long long>(flags->route_seed),
+                 script.status().ToString().c_str());
+    return kExitFailure;
+  }
+  const uint64_t count = flags->last_seed - flags->first_seed + 1;
+  for (uint64_t i = 0; i < count; ++i) {
+    const uint64_t seed = flags->first_seed + i;
+    if (flags->seed_range) {
+      std::fprintf(stderr, "samp-studio record: [%llu/%llu] seed %llu -> %s\n",
+                   static_cast<unsigned long long>(i + 1), static_cast<unsigned long long>(count),
+                   static_cast<unsigned long long>(seed), ForSeed(flags->out, seed).c_str());
+    }
+    if (absl::Status recorded = RecordOne(*script, *flags, seed); !recorded.ok()) {
+      std::fprintf(stderr, "samp-studio record: %s\n", recorded.ToString().c_str());
+      return kExitFailure;
+    }
+  }
+  return kExitPass;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,6 +440,7 @@ int main(int argc, char** argv) {
   }
   const std::string command = argv[1];
   if (command == "check") return RunCheck(std::vector<std::string>(argv + 2, argv + argc));
+  if (command == "record") return RunRecord(std::vector<std::string>(argv + 2, argv + argc));
   if (command == "--help" || command == "help") {
     std::fputs(kUsage, stdout);
     return kExitPass;

@@ -14,6 +14,17 @@ add_dependencies(studio_command_test samp-studio)
 target_compile_definitions(studio_command_test
   PRIVATE SAMP_STUDIO_BINARY="$<TARGET_FILE:samp-studio>")
 
+samp_add_test(studio_scenarios_test
+  SOURCES scenarios_test.cc
+  LIBS samp::studio_scenarios samp::furniture samp::scene samp::nav)
+
+samp_add_test(studio_record_command_test
+  SOURCES record_command_test.cc
+  LIBS samp::studio_scenarios samp::studio_locomotion samp::clip samp::bvh samp::furniture)
+add_dependencies(studio_record_command_test samp-studio)
+target_compile_definitions(studio_record_command_test
+  PRIVATE SAMP_STUDIO_BINARY="$<TARGET_FILE:samp-studio>")
+
 samp_add_test(studio_locomotion_test
   SOURCES locomotion_test.cc
   LIBS samp::studio_locomotion samp::studio_checks)
