@@ -86,7 +86,8 @@ class Synthesizer {
   clip::Clip Run(const LocomotionScript& script) {
     const size_t n = root_.samples.size();
     // Pass 1: how much lower the pelvis must be on each frame for the legs
-    // to reach their feet; spread over neighbouring frames (a max filter
+    // to reach their feet (most of the walking bob: lowest in double
+    // support); spread over neighbouring frames (a max filter
     // then a narrower blur keeps it at or above what each frame needs).
     std::vector<float> needed(n, 0.0f);
     for (size_t i = 0; i < n; ++i) {
@@ -94,14 +95,14 @@ class Synthesizer {
       needed[i] = NeededDrop(i, pitch);
     }
     std::vector<float> spread(n, 0.0f);
-    constexpr int kRadius = 6;
+    constexpr int kRadius = 5;
     for (size_t i = 0; i < n; ++i) {
       for (int k = -kRadius; k <= kRadius; ++k) {
         const int j = std::clamp(static_cast<int>(i) + k, 0, static_cast<int>(n) - 1);
         spread[i] = std::max(spread[i], needed[j]);
       }
     }
-    extra_drop_ = internal::Blur(spread, 2.0f);
+    extra_drop_ = internal::Blur(spread, 1.7f);
 
     clip::Clip clip;
     clip.proportions = sk_.proportions();
@@ -157,10 +158,10 @@ class Synthesizer {
 
     // Height: knees a little unlocked standing, lower walking and running.
     const float drop =
-        Lerp(0.006f, Lerp(0.012f + 0.012f * v, 0.05f + 0.005f * v, w), activity_[i]) + extra_drop;
+        Lerp(0.006f, Lerp(0.008f + 0.004f * v, 0.05f + 0.005f * v, w), activity_[i]) + extra_drop;
     // Bob: walking highest at mid-stance (phase 0.3 / 0.8), running lowest
     // there; both twice per cycle.
-    const float walk_bob = -std::min(0.02f, 0.015f * v / 1.3f) *
+    const float walk_bob = -std::min(0.012f, 0.008f * v / 1.3f) *
                            std::cos(2.0f * kTwoPi * static_cast<float>(phase - 0.05));
     const float run_bob =
         0.035f * std::cos(2.0f * kTwoPi * (static_cast<float>(phase) - 0.5f * g.duty - 0.25f));
