@@ -2,18 +2,24 @@
 // issue 3 on generated clips, and the behaviour each stage promises.
 #include "studio/locomotion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "studio/checks.h"
+#include "studio/labels.h"
 #include "studio/style.h"
 
 namespace samp::studio {
 namespace {
 
 constexpr float kPi = 3.14159265f;
+using geometry::Vec3;
 
 Move Idle(float seconds) {
   Move m;
@@ -97,6 +103,176 @@ TEST(LocomotionTest, TurnOnTheSpotMeetsQualityTargets) {
 }
 TEST(LocomotionTest, MixedGaitsMeetQualityTargets) {
   for (uint64_t seed : {1, 2}) ExpectQualityTargets(Record(MixedScript(), seed));
+}
+
+TEST(LocomotionTest, SameSeedGivesIdenticalBytesAndOtherSeedsDiffer) {
+  const absl::StatusOr<std::string> a = clip::WriteClip(Record(WalkScript(), 7));
+  const absl::StatusOr<std::string> b = clip::WriteClip(Record(WalkScript(), 7));
+  const absl::StatusOr<std::string> c = clip::WriteClip(Record(WalkScript(), 8));
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  EXPECT_EQ(*a, *b);
+  EXPECT_NE(*a, *c);
+}
+
+TEST(LocomotionTest, FollowsTheRouteAndStopsAtItsEnd) {
+  const clip::Clip clip = Record(WalkScript(), 3);
+  ASSERT_FALSE(clip.frames.empty());
+  const Vec3 end = clip.frames.back().root.translation();
+  EXPECT_NEAR(end.x(), -1.0f, 0.05f);
+  EXPECT_NEAR(end.z(), 11.0f, 0.05f);
+  // Every route corner is passed within the corner rounding (0.25 m) plus
+  // the sway of the pelvis.
+  for (const Vec2& corner : {Vec2(0, 4), Vec2(3, 7), Vec2(3, 10)}) {
+    float nearest = 1e9f;
+    for (const clip::Frame& f : clip.frames) {
+      const Vec3 p = f.root.translation();
+      nearest = std::min(nearest, (Vec2(p.x(), p.z()) - corner).norm());
+    }
+    EXPECT_LT(nearest, 0.32f) << corner.transpose();
+  }
+}
+
+// Horizontal root speed from frame t - 1 to t + 1, m/s.
+float RootSpeed(const clip::Clip& clip, size_t t) {
+  const Vec3 d = clip.frames[t + 1].root.translation() - clip.frames[t - 1].root.translation();
+  return std::hypot(d.x(), d.z()) * clip.frame_rate / 2.0f;
+}
+
+TEST(LocomotionTest, CruisesAtTheStylesWalkingAndRunningSpeeds) {
+  for (uint64_t seed : {1, 2, 3, 4}) {
+    const LocomotionStyle style = DrawStyle(seed);
+    for (const auto& [script, cruise] :
+         {std::pair{WalkScript(), style.walk_speed}, std::pair{RunScript(), style.run_speed}}) {
+      absl::StatusOr<clip::Clip> clip = Locomote(script, style);
+      ASSERT_TRUE(clip.ok());
+      // The median speed over the moving frames is the cruise (the pelvis
+      // sways, so frames differ a little).
+      std::vector<float> speeds;
+      for (size_t t = 1; t + 1 < clip->frames.size(); ++t) {
+        const float v = RootSpeed(*clip, t);
+        if (v > 0.5f * cruise) speeds.push_back(v);
+      }
+      ASSERT_FALSE(speeds.empty());
+      std::nth_element(speeds.begin(), speeds.begin() + speeds.size() / 2, speeds.end());
+      EXPECT_NEAR(speeds[speeds.size() / 2], cruise, 0.12f * cruise) << script.sequence_id;
+    }
+  }
+}
+
+TEST(LocomotionTest, TurnsOnTheSpotWithoutTravelling) {
+  LocomotionScript script;
+  script.moves = {Idle(0.5f), Turn(kPi * 0.9f), Idle(1.0f)};
+  const clip::Clip clip = Record(script, 4);
+  const float start = skeleton::RootYaw(clip.frames.front().root);
+  const float end = skeleton::RootYaw(clip.frames.back().root);
+  EXPECT_NEAR(std::remainder(end - start, 2 * kPi), kPi * 0.9f, 0.1f);
+  float farthest = 0.0f;
+  for (const clip::Frame& f : clip.frames) {
+    farthest = std::max(farthest, f.root.translation().norm());
+  }
+  EXPECT_LT(farthest, 0.12f);  // sway and weight shift only
+  // It stepped: the feet were re-planted under the turned body.
+  const Vec3 left_start =
+      clip.frames.front().joints.positions[skeleton::Index(skeleton::Joint::kLeftFoot)];
+  const Vec3 left_end =
+      clip.frames.back().joints.positions[skeleton::Index(skeleton::Joint::kLeftFoot)];
+  EXPECT_GT((left_end - left_start).norm(), 0.1f);
+}
+
+TEST(LocomotionTest, IdleShiftsWeightWithBothFeetPlanted) {
+  LocomotionScript script;
+  script.moves = {Idle(8.0f)};
+  const clip::Clip clip = Record(script, 5);
+  float min_x = 1e9f, max_x = -1e9f;
+  for (const clip::Frame& f : clip.frames) {
+    const float x = f.joints.positions[0].x();
+    min_x = std::min(min_x, x);
+    max_x = std::max(max_x, x);
+    EXPECT_EQ(f.actions[static_cast<int>(clip::Action::kIdle)], 1.0f);
+    EXPECT_EQ(f.contacts[static_cast<int>(clip::ContactPoint::kLeftAnkle)], 1.0f);
+    EXPECT_EQ(f.contacts[static_cast<int>(clip::ContactPoint::kRightAnkle)], 1.0f);
+  }
+  EXPECT_GT(max_x - min_x, 0.01f);
+  const Vec3 foot_start =
+      clip.frames.front().joints.positions[skeleton::Index(skeleton::Joint::kRightFoot)];
+  const Vec3 foot_end =
+      clip.frames.back().joints.positions[skeleton::Index(skeleton::Joint::kRightFoot)];
+  EXPECT_LT((foot_end - foot_start).norm(), 1e-4f);
+}
+
+TEST(LocomotionTest, LabelsFollowMethodMd) {
+  const clip::Clip clip = Record(MixedScript(), 6);
+  const size_t ahead = 30;  // 1 s at 30 fps
+  bool saw_walk = false, saw_run = false, saw_blend = false, saw_flight = false;
+  for (size_t t = 0; t < clip.frames.size(); ++t) {
+    const clip::Frame& f = clip.frames[t];
+    float sum = 0.0f;
+    for (float w : f.actions) sum += w;
+    EXPECT_NEAR(sum, 1.0f, 1e-5f);
+    saw_walk |= f.actions[static_cast<int>(clip::Action::kWalk)] == 1.0f;
+    saw_run |= f.actions[static_cast<int>(clip::Action::kRun)] == 1.0f;
+    saw_blend |= f.actions[static_cast<int>(clip::Action::kWalk)] > 0.2f &&
+                 f.actions[static_cast<int>(clip::Action::kRun)] > 0.2f;
+    saw_flight |= f.contacts[3] == 0.0f && f.contacts[4] == 0.0f;
+    EXPECT_EQ(f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)], 0.0f);
+    // The goal is the root 1 s ahead (the last root beyond the end).
+    const clip::Frame& future = clip.frames[std::min(t + ahead, clip.frames.size() - 1)];
+    EXPECT_TRUE(f.goal.position.isApprox(future.root.translation(), 1e-5f));
+    EXPECT_EQ(f.goal.action, future.actions);
+    EXPECT_FALSE(f.target.has_value());
+  }
+  EXPECT_TRUE(saw_walk);
+  EXPECT_TRUE(saw_run);
+  EXPECT_TRUE(saw_blend);   // soft weights over the walk-run transition
+  EXPECT_TRUE(saw_flight);  // running has flight phases
+}
+
+TEST(LocomotionTest, SoftActionWeightsBlendLinearlyOverTheWindow) {
+  std::vector<clip::Action> hard(30, clip::Action::kIdle);
+  for (size_t t = 15; t < hard.size(); ++t) hard[t] = clip::Action::kWalk;
+  // 0.2 s at 30 fps: a 7-frame moving average centred on each frame.
+  const std::vector<clip::ActionWeights> soft = SoftActionWeights(hard, 30.0f, 0.2f);
+  EXPECT_FLOAT_EQ(soft[0][0], 1.0f);
+  EXPECT_FLOAT_EQ(soft[15][1], 4.0f / 7.0f);
+  EXPECT_FLOAT_EQ(soft[14][1], 3.0f / 7.0f);
+  EXPECT_FLOAT_EQ(soft[29][1], 1.0f);
+}
+
+TEST(LocomotionTest, RejectsBadScriptsNamingTheField) {
+  LocomotionScript script = WalkScript();
+  script.moves[1].speed = 5.0f;
+  absl::Status s = ValidateScript(script);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), ::testing::HasSubstr("script.moves[1].speed"));
+  script = WalkScript();
+  script.moves[1].route[2].x() = std::nanf("");
+  EXPECT_THAT(ValidateScript(script).message(), ::testing::HasSubstr("script.moves[1].route[2]"));
+  script = WalkScript();
+  script.moves[0].duration_s = -1.0f;
+  EXPECT_THAT(ValidateScript(script).message(), ::testing::HasSubstr("moves[0].duration_s"));
+  script.moves.clear();
+  EXPECT_THAT(ValidateScript(script).message(), ::testing::HasSubstr("script.moves"));
+  script = WalkScript();
+  script.moves = {Idle(590.0f), Idle(590.0f), Idle(590.0f)};
+  EXPECT_THAT(Locomote(script, DrawStyle(1)).status().message(),
+              ::testing::HasSubstr("longer than 1200 s"));
+}
+
+TEST(LocomotionTest, StylesVaryWithinTheirRangesAndRepeatPerSeed) {
+  const LocomotionStyle a = DrawStyle(11);
+  const LocomotionStyle b = DrawStyle(11);
+  const LocomotionStyle c = DrawStyle(12);
+  EXPECT_EQ(a.walk_speed, b.walk_speed);
+  EXPECT_EQ(a.wander_seed, b.wander_seed);
+  EXPECT_NE(a.walk_speed, c.walk_speed);
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    const LocomotionStyle s = DrawStyle(seed);
+    EXPECT_TRUE(skeleton::ValidateProportions(s.proportions).ok());
+    EXPECT_GE(s.walk_speed, 0.9f);
+    EXPECT_LT(s.walk_speed, 1.6f);
+    EXPECT_GE(s.run_speed, 2.4f);
+    EXPECT_LT(s.run_speed, 3.6f);
+  }
 }
 
 }  // namespace
