@@ -59,9 +59,7 @@ struct Foot {
 
 namespace internal {
 
-FootPlacement HomePlacement(const RootSample& sample, bool left, const LocomotionStyle& style,
-                            const skeleton::Skeleton& skeleton) {
-  (void)skeleton;
+FootPlacement HomePlacement(const RootSample& sample, bool left, const LocomotionStyle& style) {
   const float side = left ? 1.0f : -1.0f;
   // Toes turn outward: the left foot toward +yaw (the character's left).
   return FootPlacement{sample.position + side * style.step_width * Left(sample.yaw),
@@ -109,7 +107,7 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
 
   std::array<Foot, 2> feet = {Foot{true, 0.0, {}}, Foot{false, 0.5, {}}};
   for (Foot& f : feet) {
-    const FootPlacement home = internal::HomePlacement(root.samples[0], f.left, style, skeleton);
+    const FootPlacement home = internal::HomePlacement(root.samples[0], f.left, style);
     f.state.plant = home.position;
     f.state.plant_yaw = home.yaw;
   }
@@ -120,7 +118,7 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
 
   auto feet_near = [&](size_t i, float distance, float yaw) {
     for (const Foot& f : feet) {
-      const FootPlacement home = internal::HomePlacement(root.samples[i], f.left, style, skeleton);
+      const FootPlacement home = internal::HomePlacement(root.samples[i], f.left, style);
       const Vec2 plant = f.state.planted ? f.state.plant : f.state.next_plant;
       const float plant_yaw = f.state.planted ? f.state.plant_yaw : f.state.next_plant_yaw;
       if (!Near(plant, plant_yaw, home, distance, yaw)) return false;
@@ -188,7 +186,7 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
         const float touchdown_frame = static_cast<float>(i) + (1.0f - u) / f_cycle * fps;
         const float mid_stance = touchdown_frame + kPlantAt * timing.duty / f_cycle * fps;
         const FootPlacement target =
-            internal::HomePlacement(SampleAt(root, mid_stance), f.left, style, skeleton);
+            internal::HomePlacement(SampleAt(root, mid_stance), f.left, style);
         s.next_plant = target.position;
         s.next_plant_yaw = target.yaw;
       }

@@ -141,8 +141,8 @@ struct Footsteps {
 };
 
 // Plans the steps: step frequency and stance share from speed and gait,
-// each foot landing where the root will be at the middle of its stance
-// (offset sideways by the style's step width and turned out by its toe-out),
+// each foot landing where the root will be 40 % into its stance (offset
+// sideways by the style's step width and turned out by its toe-out),
 // steps on the spot while turning, and a closing step that brings the feet
 // side by side when the character stops.
 Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,

@@ -43,8 +43,7 @@ struct FootPlacement {
   Vec2 position;
   float yaw;
 };
-FootPlacement HomePlacement(const RootSample& sample, bool left, const LocomotionStyle& style,
-                            const skeleton::Skeleton& skeleton);
+FootPlacement HomePlacement(const RootSample& sample, bool left, const LocomotionStyle& style);
 
 // Gait timing at a root sample: steps per second and the stance share.
 struct GaitTiming {
