@@ -147,17 +147,22 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
       }
     }
 
+    // Touchdowns first, so that a lift-off below sees both feet as they
+    // stand on this frame.
     for (Foot& f : feet) {
-      const double foot_phase = phase + f.offset;
-      const double cycle = std::floor(foot_phase);
-      const float u = static_cast<float>(foot_phase - cycle);
       FootState& s = f.state;
-      if (!s.planted && cycle > f.lifted_cycle) {
+      if (!s.planted && std::floor(phase + f.offset) > f.lifted_cycle) {
         // The phase wrapped: touchdown on the planned spot.
         s.planted = true;
         s.plant = s.next_plant;
         s.plant_yaw = s.next_plant_yaw;
       }
+    }
+    for (Foot& f : feet) {
+      const double foot_phase = phase + f.offset;
+      const double cycle = std::floor(foot_phase);
+      const float u = static_cast<float>(foot_phase - cycle);
+      FootState& s = f.state;
       // A foot left too far behind the body (while slowing from a run,
       // say) lifts early rather than over-extending the hip; walking only
       // while the other foot stands, unless it is far behind.

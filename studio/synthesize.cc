@@ -432,6 +432,18 @@ class Synthesizer {
       Quat& hip_local = best.local_rotations[skeleton::Index(hip_joint)];
       hip_local = skeleton::ClampToLimits(hip_joint, hip_local);
     }
+    // A limit that turned the foot (or the clamped hip) may have brought it
+    // into the floor: lift the ankle by the depth and solve once more.
+    const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, best);
+    const float ankle_sole = g.positions[skeleton::Index(ankle)].y() - sk_.ankle_height();
+    const float ball_sole = g.positions[skeleton::Index(toes)].y() - sk_.foot_height();
+    const float depth = floor_ - std::min(ankle_sole, ball_sole);
+    if (depth > 0.003f) {
+      const Vec3 lifted = g.positions[skeleton::Index(ankle)] + Vec3(0.0f, depth, 0.0f);
+      skeleton::SolveTwoBoneIk(sk_, limb, lifted, pole, &best);
+      Quat& ankle_local = best.local_rotations[skeleton::Index(ankle)];
+      ankle_local = skeleton::ClampToLimits(ankle, ankle_local);
+    }
     *pose = best;
     if (s.planted) liftoff_pitch_[side] = pitch;
   }
