@@ -53,8 +53,8 @@ std::vector<ActionWeights> SoftActionWeights(const std::vector<Action>& hard, fl
   return soft;
 }
 
-void LabelLocomotion(const std::vector<Action>& hard, const skeleton::Skeleton& sk,
-                     const LabelOptions& options, clip::Clip* clip) {
+void LabelClip(const std::vector<Action>& hard, const std::vector<LabelHints>& hints,
+               const skeleton::Skeleton& sk, const LabelOptions& options, clip::Clip* clip) {
   const std::vector<ActionWeights> soft =
       SoftActionWeights(hard, clip->frame_rate, options.action_blend_s);
   const size_t n = clip->frames.size();
@@ -62,18 +62,32 @@ void LabelLocomotion(const std::vector<Action>& hard, const skeleton::Skeleton& 
       static_cast<size_t>(std::lround(options.goal_horizon_s * clip->frame_rate));
   for (size_t t = 0; t < n; ++t) {
     clip::Frame& f = clip->frames[t];
+    const LabelHints& hint = hints[t];
     f.actions = soft[t];
     f.contacts = {0, 0, 0, 0, 0};
     f.contacts[static_cast<int>(ContactPoint::kLeftAnkle)] =
         FootContact(*clip, t, Joint::kLeftAnkle, Joint::kLeftFoot, sk, options);
     f.contacts[static_cast<int>(ContactPoint::kRightAnkle)] =
         FootContact(*clip, t, Joint::kRightAnkle, Joint::kRightFoot, sk, options);
-    const clip::Frame& ahead = clip->frames[std::min(t + horizon, n - 1)];
-    f.goal.position = ahead.root.translation();
-    f.goal.forward = ahead.root.linear() * Vec3::UnitZ();
-    f.goal.action = soft[std::min(t + horizon, n - 1)];
-    f.target.reset();
+    f.contacts[static_cast<int>(ContactPoint::kPelvis)] = hint.pelvis_contact ? 1.0f : 0.0f;
+    f.contacts[static_cast<int>(ContactPoint::kLeftWrist)] = hint.left_wrist_contact ? 1.0f : 0.0f;
+    f.contacts[static_cast<int>(ContactPoint::kRightWrist)] =
+        hint.right_wrist_contact ? 1.0f : 0.0f;
+    if (hint.goal.has_value()) {
+      f.goal = *hint.goal;
+    } else {
+      const clip::Frame& ahead = clip->frames[std::min(t + horizon, n - 1)];
+      f.goal.position = ahead.root.translation();
+      f.goal.forward = ahead.root.linear() * Vec3::UnitZ();
+      f.goal.action = soft[std::min(t + horizon, n - 1)];
+    }
+    f.target = hint.target;
   }
+}
+
+void LabelLocomotion(const std::vector<Action>& hard, const skeleton::Skeleton& sk,
+                     const LabelOptions& options, clip::Clip* clip) {
+  LabelClip(hard, std::vector<LabelHints>(clip->frames.size()), sk, options, clip);
 }
 
 }  // namespace samp::studio

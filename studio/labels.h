@@ -8,6 +8,7 @@
 #ifndef SAMP_STUDIO_LABELS_H_
 #define SAMP_STUDIO_LABELS_H_
 
+#include <optional>
 #include <vector>
 
 #include "core/clip/clip.h"
@@ -33,6 +34,24 @@ struct LabelOptions {
 // (clamped at the ends of the clip). Returns one weight vector per frame.
 std::vector<clip::ActionWeights> SoftActionWeights(const std::vector<clip::Action>& hard,
                                                    float frame_rate, float blend_s);
+
+// What the synthesiser knows of a frame beyond its joints: contacts with
+// furniture, and the interaction goal and target while one is under way.
+struct LabelHints {
+  bool pelvis_contact = false;
+  bool left_wrist_contact = false;
+  bool right_wrist_contact = false;
+  // When set, the frame's goal (method.md: during an approach or sit, the
+  // pelvis pose shortly after first seat contact) instead of the root 1 s
+  // ahead.
+  std::optional<clip::Goal> goal;
+  std::optional<clip::TargetObject> target;
+};
+
+// As LabelLocomotion, with per-frame hints (one per frame): pelvis and wrist
+// contacts, goal and target from the hints where given.
+void LabelClip(const std::vector<clip::Action>& hard, const std::vector<LabelHints>& hints,
+               const skeleton::Skeleton& skeleton, const LabelOptions& options, clip::Clip* clip);
 
 // Fills every frame's actions, contacts and goal from its joints and root
 // (which must already be set) and the per-frame hard actions (one per

@@ -39,11 +39,48 @@ using geometry::Vec2;  // (x, z) on the floor
 
 enum class Gait { kWalk, kRun };
 
+// The object a kSit / kLie move uses, in world coordinates.
+struct InteractionTarget {
+  std::string object_id;  // [Limit: 1 .. 256 bytes] copied into the clip's target
+  geometry::Rigid object_transform = geometry::Rigid::Identity();  // object -> world
+  // The pelvis joint when seated or lying (furniture::InteractionGoal in
+  // world coordinates) and, sitting, the direction faced; lying, the
+  // direction from the pelvis toward the head. Horizontal.
+  geometry::Vec3 goal_position = geometry::Vec3::Zero();  // [Units: m]
+  geometry::Vec3 goal_forward = geometry::Vec3::UnitZ();
+  float surface_height = 0.0f;  // [Units: m] world y of the seat or mattress top
+  // Lying only: the bed's edge the character sits on first, as the seated
+  // pelvis there, facing out of the bed.
+  geometry::Vec3 edge_position = geometry::Vec3::Zero();
+  geometry::Vec3 edge_forward = geometry::Vec3::UnitZ();
+};
+
+// How a character sits: posture, then where the hands rest, then the legs.
+enum class SitPosture { kUpright, kLeanBack, kLeanForward };
+enum class SitHands { kLap, kKnees, kSeat };
+enum class SitLegs { kTucked, kForward, kWide };
+enum class LieSide { kBack, kLeft, kRight };
+
+struct SitStyle {
+  SitPosture posture = SitPosture::kUpright;
+  SitHands hands = SitHands::kLap;
+  SitLegs legs = SitLegs::kTucked;
+  // Sitting down: the hands reach for the seat beside the hips first.
+  bool hands_support = false;
+};
+
 struct Move {
   enum class Kind {
     kIdle,    // stand for `duration_s`
     kTurn,    // turn on the spot to face `yaw`
     kFollow,  // follow `route` (after the current position) with `gait`
+    // Walk `route` (ending in front of the seat; empty: straight there),
+    // turn to face away from it, sit down, stay seated `duration_s`, stand
+    // up. The character ends standing in front of the seat.
+    kSit,
+    // As kSit on the target's edge, then lie down along the bed, stay
+    // `duration_s`, sit up and stand up.
+    kLie,
   };
   Kind kind = Kind::kIdle;
   float duration_s = 1.0f;  // kIdle [Units: s] [Limit: 0 .. 600]
@@ -55,6 +92,10 @@ struct Move {
   // kFollow: cruising speed; 0 = the style's walk_speed or run_speed.
   // [Units: m/s] [Limit: 0, or 0.5 .. 1.8 walking, 2 .. 4 running]
   float speed = 0.0f;
+  // kSit / kLie.
+  InteractionTarget target;
+  SitStyle sit_style;
+  LieSide lie_side = LieSide::kBack;
 };
 
 inline constexpr size_t kMaxMoves = 256;
@@ -90,11 +131,32 @@ struct RootSample {
   // 0 walking, 1 running; ramps with speed when the gait is kRun so that a
   // start from standing walks its first steps.
   float run_weight = 0.0f;
+  // The interaction this frame belongs to (an index into
+  // RootMotion::interactions), -1 for plain locomotion.
+  int interaction = -1;
+};
+
+// The frames of one kSit / kLie move, half-open ranges in frame indices:
+// approach [approach_begin, sit_begin): walking to the seat and turning;
+// sitting down [sit_begin, seated_begin); seated [seated_begin, rise_begin),
+// which for kLie holds lying down [lie_begin, lying_begin), lying
+// [lying_begin, getup_begin) and sitting up [getup_begin, getup_end);
+// standing up [rise_begin, end).
+struct InteractionSpan {
+  Move::Kind kind = Move::Kind::kSit;
+  InteractionTarget target;
+  SitStyle sit_style;
+  LieSide lie_side = LieSide::kBack;
+  Vec2 stand_point = Vec2::Zero();  // where the root stands before sitting
+  size_t approach_begin = 0, sit_begin = 0, seated_begin = 0;
+  size_t lie_begin = 0, lying_begin = 0, getup_begin = 0, getup_end = 0;
+  size_t rise_begin = 0, end = 0;
 };
 
 struct RootMotion {
   float frame_rate = clip::kDefaultFrameRate;
   std::vector<RootSample> samples;  // one per frame
+  std::vector<InteractionSpan> interactions;
 };
 
 // Turns the script into per-frame root samples: routes are rounded at their

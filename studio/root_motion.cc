@@ -231,8 +231,63 @@ class RootBuilder {
     return CheckLength();
   }
 
+  // kSit / kLie: walk to the stand point in front of the seat, turn to
+  // face away from it, then hold the root still while the body sits (and
+  // lies) and stands up again; the span records which frames do what.
+  absl::Status Interact(const Move& m) {
+    InteractionSpan span;
+    span.kind = m.kind;
+    span.target = m.target;
+    span.sit_style = m.sit_style;
+    span.lie_side = m.lie_side;
+    const bool lie = m.kind == Move::Kind::kLie;
+    const geometry::Vec3 seat = lie ? m.target.edge_position : m.target.goal_position;
+    const geometry::Vec3 facing = lie ? m.target.edge_forward : m.target.goal_forward;
+    const Vec2 forward = Vec2(facing.x(), facing.z()).normalized();
+    // The feet stand a little less than a thigh in front of the seated
+    // pelvis, so sitting down folds the knees past a right angle.
+    const skeleton::Proportions& p = style_.proportions;
+    const float thigh = 0.40f * p.height / 1.75f * p.leg_ratio;
+    span.stand_point = Vec2(seat.x(), seat.z()) + 0.8f * thigh * forward;
+    span.approach_begin = samples_.size();
+    std::vector<RoutePoint> route;
+    for (const Vec2& q : m.route) route.push_back(RoutePoint{q, style_.walk_speed, false});
+    route.push_back(RoutePoint{span.stand_point, style_.walk_speed, false});
+    if (absl::Status s = Follow(std::move(route)); !s.ok()) return s;
+    if (absl::Status s = TurnTo(YawOf(forward)); !s.ok()) return s;
+    if (absl::Status s = Idle(0.2f); !s.ok()) return s;
+    // Durations scale with the style's briskness.
+    const float brisk = style_.acceleration;
+    auto hold = [&](float seconds) { return Idle(seconds); };
+    span.sit_begin = samples_.size();
+    if (absl::Status s = hold(1.5f / brisk); !s.ok()) return s;
+    span.seated_begin = samples_.size();
+    if (lie) {
+      if (absl::Status s = hold(0.5f); !s.ok()) return s;
+      span.lie_begin = samples_.size();
+      if (absl::Status s = hold(2.4f / brisk); !s.ok()) return s;
+      span.lying_begin = samples_.size();
+      if (absl::Status s = hold(m.duration_s); !s.ok()) return s;
+      span.getup_begin = samples_.size();
+      if (absl::Status s = hold(2.4f / brisk); !s.ok()) return s;
+      span.getup_end = samples_.size();
+      if (absl::Status s = hold(0.4f); !s.ok()) return s;
+    } else {
+      if (absl::Status s = hold(m.duration_s); !s.ok()) return s;
+      span.lie_begin = span.lying_begin = span.getup_begin = span.getup_end = samples_.size();
+    }
+    span.rise_begin = samples_.size();
+    if (absl::Status s = hold(1.4f / brisk); !s.ok()) return s;
+    span.end = samples_.size();
+    const int index = static_cast<int>(interactions_.size());
+    for (size_t f = span.approach_begin; f < span.end; ++f) samples_[f].interaction = index;
+    interactions_.push_back(std::move(span));
+    return absl::OkStatus();
+  }
+
   absl::StatusOr<RootMotion> Finish() {
     RootMotion motion;
+    motion.interactions = std::move(interactions_);
     motion.frame_rate = clip::kDefaultFrameRate;
     const size_t n = samples_.size();
     std::vector<float> run(n);
@@ -330,6 +385,7 @@ class RootBuilder {
   Vec2 position_;
   float yaw_;
   std::vector<RootSample> samples_;
+  std::vector<InteractionSpan> interactions_;
 };
 
 }  // namespace
@@ -428,6 +484,54 @@ absl::Status ValidateScript(const LocomotionScript& script) {
         }
         break;
       }
+      case Move::Kind::kSit:
+      case Move::Kind::kLie: {
+        if (!(m.duration_s >= 0.0f && m.duration_s <= kMaxIdleSeconds)) {
+          return FieldError(name + ".duration_s", absl::StrFormat("must be in [0, %g], got %g",
+                                                                  kMaxIdleSeconds, m.duration_s));
+        }
+        if (m.route.size() > kMaxRoutePoints) {
+          return FieldError(name + ".route", absl::StrFormat("must hold at most %d points, got %d",
+                                                             kMaxRoutePoints, m.route.size()));
+        }
+        for (size_t k = 0; k < m.route.size(); ++k) {
+          if (!FiniteWithin(m.route[k], kMaxCoordinate)) {
+            return FieldError(absl::StrFormat("%s.route[%d]", name, k),
+                              absl::StrFormat("must be finite, within %g m", kMaxCoordinate));
+          }
+        }
+        const InteractionTarget& t = m.target;
+        if (t.object_id.empty() || t.object_id.size() > clip::kMaxIdBytes) {
+          return FieldError(name + ".target.object_id",
+                            absl::StrFormat("must be 1 to %d bytes", clip::kMaxIdBytes));
+        }
+        if (!t.object_transform.matrix().allFinite()) {
+          return FieldError(name + ".target.object_transform", "must be finite");
+        }
+        const bool lie = m.kind == Move::Kind::kLie;
+        struct Checked {
+          const char* field;
+          const geometry::Vec3& value;
+          bool direction;
+        };
+        for (const Checked& c : {Checked{"goal_position", t.goal_position, false},
+                                 Checked{"goal_forward", t.goal_forward, true},
+                                 Checked{"edge_position", t.edge_position, false},
+                                 Checked{"edge_forward", t.edge_forward, true}}) {
+          if (!lie && (c.field[0] == 'e')) continue;
+          const std::string field = absl::StrCat(name, ".target.", c.field);
+          if (!c.value.allFinite() || c.value.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+            return FieldError(field, "must be finite, within 1e4 m");
+          }
+          if (c.direction && std::hypot(c.value.x(), c.value.z()) < 0.5f) {
+            return FieldError(field, "must be a horizontal direction");
+          }
+        }
+        if (!FiniteWithin(t.surface_height, kMaxCoordinate)) {
+          return FieldError(name + ".target.surface_height", "must be finite");
+        }
+        break;
+      }
       default:
         return FieldError(name + ".kind", "unknown move kind");
     }
@@ -448,6 +552,9 @@ absl::StatusOr<RootMotion> PlanRootMotion(const LocomotionScript& script,
       ++i;
     } else if (m.kind == Move::Kind::kTurn) {
       status = builder.TurnTo(m.yaw);
+      ++i;
+    } else if (m.kind == Move::Kind::kSit || m.kind == Move::Kind::kLie) {
+      status = builder.Interact(m);
       ++i;
     } else {
       // Consecutive follows are one continuous route.

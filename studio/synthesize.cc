@@ -110,16 +110,18 @@ class Synthesizer {
     clip.sequence_id = script.sequence_id;
     clip.frames.resize(n);
     std::vector<clip::Action> hard(n);
+    std::vector<LabelHints> hints(n);
     for (size_t i = 0; i < n; ++i) {
       const Pose pose = PoseAt(i);
       clip::Frame& f = clip.frames[i];
       f.joints = skeleton::ForwardKinematics(sk_, pose);
       f.root = skeleton::RootFrame(f.joints, floor_);
       hard[i] = HardAction(i);
+      hints[i] = Hints(i, f.joints);
     }
     LabelOptions labels;
     labels.floor_height = floor_;
-    LabelLocomotion(hard, sk_, labels, &clip);
+    LabelClip(hard, hints, sk_, labels, &clip);
     return clip;
   }
 
@@ -130,8 +132,48 @@ class Synthesizer {
   }
 
   clip::Action HardAction(size_t i) const {
+    const int index = root_.samples[i].interaction;
+    if (index >= 0) {
+      const InteractionSpan& span = root_.interactions[static_cast<size_t>(index)];
+      if (i >= span.lie_begin && i < span.getup_end) return clip::Action::kLieDown;
+      if (i >= span.sit_begin) return clip::Action::kSit;
+    }
     if (!steps_.frames[i].stepping) return clip::Action::kIdle;
     return root_.samples[i].run_weight >= 0.5f ? clip::Action::kRun : clip::Action::kWalk;
+  }
+
+  // Contacts with the furniture, and the interaction goal and target, from
+  // the span a frame belongs to: the goal is the seated (or lying) pelvis
+  // from the approach until halfway up again, the object stays targeted
+  // until the character is nearly upright.
+  LabelHints Hints(size_t i, const skeleton::GlobalPose& joints) const {
+    LabelHints h;
+    const SitBlend sit = BlendAt(i);
+    if (sit.span == nullptr) return h;
+    const InteractionSpan& span = *sit.span;
+    const bool lie = span.kind == Move::Kind::kLie;
+    const float surface = span.target.surface_height;
+    h.pelvis_contact = sit.down >= 0.97f;
+    auto on_surface = [&](Joint wrist) {
+      return std::fabs(joints.positions[skeleton::Index(wrist)].y() - surface) < 0.06f &&
+             (sit.support > 0.8f ||
+              (sit.settle > 0.95f && span.sit_style.hands == SitHands::kSeat) || sit.lie > 0.95f);
+    };
+    h.left_wrist_contact = on_surface(Joint::kLeftWrist);
+    h.right_wrist_contact = on_surface(Joint::kRightWrist);
+    const size_t goal_end = span.rise_begin + (span.end - span.rise_begin) / 2;
+    if (i < goal_end) {
+      clip::Goal goal;
+      goal.position = span.target.goal_position;
+      goal.forward = span.target.goal_forward;
+      goal.action = {0, 0, 0, 0, 0};
+      goal.action[static_cast<int>(lie ? clip::Action::kLieDown : clip::Action::kSit)] = 1.0f;
+      h.goal = goal;
+    }
+    if (i < span.rise_begin + 3 * (span.end - span.rise_begin) / 4) {
+      h.target = clip::TargetObject{span.target.object_id, span.target.object_transform};
+    }
+    return h;
   }
 
   // How much a moving gait shows (bob, sway, hip rotation): 0 standing.
@@ -279,7 +321,9 @@ class Synthesizer {
     const float w = r.run_weight;
     const float idle = 1.0f - activity_[i];
     Pose pose = Pose::Rest(sk_);
-    const Pelvis pelvis = PelvisAt(i, extra_drop_[i]);
+    const SitBlend sit = BlendAt(i);
+    Pelvis pelvis = PelvisAt(i, extra_drop_[i]);
+    if (sit.span != nullptr) SeatPelvis(sit, &pelvis);
     pose.root_position = pelvis.position;
     auto& q = pose.local_rotations;
     q[skeleton::Index(Joint::kPelvis)] = pelvis.rotation;
@@ -288,7 +332,8 @@ class Synthesizer {
     // turning against the hips with the arms, the list undone so the
     // shoulders stay level, and breathing.
     const float breath = std::sin(kTwoPi * t / style_.breath_period_s + breath_phase_);
-    const float spine_pitch = (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg;
+    const float spine_pitch =
+        (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg + sit.lean + sit.settle * SeatedLean(sit);
     const float spine_yaw = -1.6f * pelvis.twist;
     const float spine_roll = -0.8f * pelvis.list;
     constexpr std::array<float, 3> kShare = {0.4f, 0.35f, 0.25f};
@@ -338,13 +383,16 @@ class Synthesizer {
           AxisAngle(-sign * 8.0f * kDeg, Vec3::UnitZ());
     }
 
+    if (sit.span != nullptr) PlaceHands(sit, g, &pose);
+
     // A stabilised head: it faces the heading (a little into the turn,
     // wandering while idle) whatever the trunk does.
-    const Quat chest = g.rotations[skeleton::Index(Joint::kSpine3)];
+    const Quat chest =
+        skeleton::ForwardKinematics(sk_, pose).rotations[skeleton::Index(Joint::kSpine3)];
     const float look_yaw = r.yaw + std::clamp(0.25f * r.yaw_rate, -0.35f, 0.35f) +
                            (0.04f + 0.12f * idle) * wander_[0].At(t);
     const float look_pitch =
-        style_.head_pitch_deg * kDeg + (0.02f + 0.05f * idle) * wander_[1].At(t);
+        style_.head_pitch_deg * kDeg + (0.02f + 0.05f * idle) * wander_[1].At(t) + 0.3f * sit.lean;
     const Quat relative = chest.conjugate() * Yaw(look_yaw) * Pitch(look_pitch);
     const Quat neck = Quat::Identity().slerp(0.5f, relative);
     q[skeleton::Index(Joint::kNeck)] = neck;
@@ -358,7 +406,224 @@ class Synthesizer {
           Joint::kRightCollar, Joint::kRightShoulder, Joint::kRightElbow, Joint::kRightWrist}) {
       q[skeleton::Index(j)] = skeleton::ClampToLimits(j, q[skeleton::Index(j)]);
     }
+    if (sit.lie > 0.0f) BlendToLying(sit, &pose);
     return pose;
+  }
+
+  // ---- sitting and lying ----
+
+  // Where frame i is in its interaction, as blend weights.
+  struct SitBlend {
+    const InteractionSpan* span = nullptr;
+    float back = 0.0f;     // horizontal progress of the pelvis to the seat
+    float down = 0.0f;     // vertical progress
+    float lean = 0.0f;     // extra forward lean of the trunk [rad]
+    float settle = 0.0f;   // seated posture and hands
+    float support = 0.0f;  // hands on the seat while sitting down or rising
+    float lie = 0.0f;      // 0 seated on the edge .. 1 lying
+  };
+
+  SitBlend BlendAt(size_t i) const {
+    SitBlend b;
+    const int index = root_.samples[i].interaction;
+    if (index < 0) return b;
+    const InteractionSpan& span = root_.interactions[static_cast<size_t>(index)];
+    b.span = &span;
+    auto progress = [i](size_t begin, size_t end) {
+      return end > begin ? Clamp01((static_cast<float>(i) - static_cast<float>(begin)) /
+                                   static_cast<float>(end - begin))
+                         : 1.0f;
+    };
+    const float lean_peak = 34.0f * kDeg;
+    const bool support = span.sit_style.hands_support || span.sit_style.hands == SitHands::kSeat;
+    if (i < span.sit_begin) return b;
+    if (i < span.seated_begin) {
+      // Sitting down: the hips go back first, the trunk leans forward to
+      // keep the weight over the feet, then the pelvis lowers onto the seat
+      // and the trunk straightens.
+      const float u = progress(span.sit_begin, span.seated_begin);
+      b.back = SmoothStep(u / 0.8f);
+      b.down = SmoothStep((u - 0.1f) / 0.85f);
+      b.lean = lean_peak * std::sin(kPi * std::min(1.0f, 1.1f * u));
+      b.settle = SmoothStep((u - 0.6f) / 0.4f);
+      b.support = support ? std::sin(kPi * u) : 0.0f;
+    } else if (i < span.rise_begin) {
+      b.back = b.down = b.settle = 1.0f;
+      if (span.kind == Move::Kind::kLie) {
+        if (i < span.lying_begin) {
+          b.lie = SmoothStep(progress(span.lie_begin, span.lying_begin));
+        } else if (i < span.getup_begin) {
+          b.lie = 1.0f;
+        } else {
+          b.lie = 1.0f - SmoothStep(progress(span.getup_begin, span.getup_end));
+        }
+      }
+    } else {
+      // Standing up: lean forward over the feet first, then rise.
+      const float u = progress(span.rise_begin, span.end);
+      b.back = 1.0f - SmoothStep((u - 0.25f) / 0.75f);
+      b.down = 1.0f - SmoothStep((u - 0.2f) / 0.8f);
+      b.lean = lean_peak * 1.05f * std::sin(kPi * std::min(1.0f, 1.2f * u));
+      b.settle = 1.0f - SmoothStep(u / 0.3f);
+      b.support = support ? std::sin(kPi * std::min(1.0f, 1.5f * u)) : 0.0f;
+    }
+    return b;
+  }
+
+  // The seated pelvis of a span: on the seat (or the bed's edge), facing
+  // away from it, tilted back as people sit.
+  Pelvis SeatedPelvis(const InteractionSpan& span) const {
+    const bool lie = span.kind == Move::Kind::kLie;
+    const Vec3& seat = lie ? span.target.edge_position : span.target.goal_position;
+    const Vec3& facing = lie ? span.target.edge_forward : span.target.goal_forward;
+    Pelvis p;
+    p.position = seat;
+    float tilt = 12.0f;
+    if (span.sit_style.posture == SitPosture::kLeanBack) tilt = 20.0f;
+    if (span.sit_style.posture == SitPosture::kLeanForward) tilt = 4.0f;
+    p.rotation = Yaw(internal::YawOf(Vec2(facing.x(), facing.z()))) * Pitch(-tilt * kDeg);
+    p.twist = p.list = 0.0f;
+    return p;
+  }
+
+  // The trunk's lean on the seat relative to the locomotion posture: upright
+  // undoes the pelvis tilt, leaning back rests on the backrest.
+  float SeatedLean(const SitBlend& sit) const {
+    if (sit.span == nullptr) return 0.0f;
+    switch (sit.span->sit_style.posture) {
+      case SitPosture::kUpright:
+        return 10.0f * kDeg;
+      case SitPosture::kLeanBack:
+        return 4.0f * kDeg;
+      case SitPosture::kLeanForward:
+        return 18.0f * kDeg;
+    }
+    return 0.0f;
+  }
+
+  void SeatPelvis(const SitBlend& sit, Pelvis* pelvis) const {
+    const Pelvis seated = SeatedPelvis(*sit.span);
+    pelvis->position.x() = Lerp(pelvis->position.x(), seated.position.x(), sit.back);
+    pelvis->position.z() = Lerp(pelvis->position.z(), seated.position.z(), sit.back);
+    pelvis->position.y() = Lerp(pelvis->position.y(), seated.position.y(), sit.down);
+    pelvis->rotation = pelvis->rotation.slerp(sit.down, seated.rotation);
+    pelvis->twist *= 1.0f - sit.down;
+    pelvis->list *= 1.0f - sit.down;
+  }
+
+  // Hands: on the lap, the knees or the seat beside the hips once seated,
+  // and on the seat while sitting down or rising if the style supports.
+  void PlaceHands(const SitBlend& sit, const skeleton::GlobalPose& g, Pose* pose) const {
+    const SitStyle& style = sit.span->sit_style;
+    const float rest = sit.settle;
+    const Quat pelvis_rotation = pose->local_rotations[skeleton::Index(Joint::kPelvis)];
+    const Vec3 up = Vec3::UnitY();
+    for (int side = 0; side < 2; ++side) {
+      const bool left = side == 0;
+      const float sign = left ? 1.0f : -1.0f;
+      const Joint hip = left ? Joint::kLeftHip : Joint::kRightHip;
+      const Joint knee = left ? Joint::kLeftKnee : Joint::kRightKnee;
+      const Joint wrist = left ? Joint::kLeftWrist : Joint::kRightWrist;
+      const Vec3 hip_p = g.positions[skeleton::Index(hip)];
+      const Vec3 knee_p = g.positions[skeleton::Index(knee)];
+      const Vec3 lateral = pelvis_rotation * Vec3(sign, 0.0f, 0.0f);
+      const Vec3 seat_spot = hip_p + 0.16f * lateral + 0.04f * (pelvis_rotation * Vec3::UnitZ());
+      const Vec3 on_seat(seat_spot.x(), sit.span->target.surface_height + 0.03f, seat_spot.z());
+      Vec3 seated_target;
+      switch (style.hands) {
+        case SitHands::kLap:
+          seated_target = hip_p + 0.55f * (knee_p - hip_p) + 0.07f * up - 0.05f * lateral;
+          break;
+        case SitHands::kKnees:
+          seated_target = knee_p + 0.06f * up - 0.02f * lateral;
+          break;
+        case SitHands::kSeat:
+          seated_target = on_seat;
+          break;
+      }
+      const Vec3 current = g.positions[skeleton::Index(wrist)];
+      Vec3 target = current + rest * (seated_target - current);
+      target += sit.support * (on_seat - target);
+      if (rest <= 0.0f && sit.support <= 0.0f) continue;
+      // Elbows point back and out.
+      const Vec3 pole = pelvis_rotation * Vec3(0.6f * sign, -0.3f, -1.0f);
+      skeleton::SolveTwoBoneIk(sk_, left ? Limb::kLeftArm : Limb::kRightArm, target, pole, pose);
+    }
+  }
+
+  // The lying pose of a span: along the bed from the pelvis toward the
+  // head, on the back or a side, legs nearly straight (curled on a side).
+  Pose LyingPose(const InteractionSpan& span) const {
+    Pose p = Pose::Rest(sk_);
+    const Vec3 toward_head =
+        Vec3(span.target.goal_forward.x(), 0.0f, span.target.goal_forward.z()).normalized();
+    const Vec3 up = Vec3::UnitY();
+    Vec3 body_front = up;  // where the chest faces
+    float hip_flex = 10.0f, knee_flex = 12.0f, lift = 0.0f;
+    if (span.lie_side != LieSide::kBack) {
+      // On the left side the left of the body is down: its front is
+      // (body left) x (body up) = (-up or +up) x toward_head.
+      const Vec3 body_left = span.lie_side == LieSide::kLeft ? Vec3(-up) : up;
+      body_front = body_left.cross(toward_head);
+      hip_flex = 45.0f;
+      knee_flex = 60.0f;
+      lift = 0.05f;  // the hip is wider than the back is deep
+    }
+    p.root_position = span.target.goal_position + Vec3(0.0f, lift, 0.0f);
+    auto& q = p.local_rotations;
+    q[skeleton::Index(Joint::kPelvis)] = skeleton::RotationFromAxes(body_front, toward_head);
+    for (Joint hip : {Joint::kLeftHip, Joint::kRightHip}) {
+      q[skeleton::Index(hip)] = Pitch(-hip_flex * kDeg);
+    }
+    for (Joint knee : {Joint::kLeftKnee, Joint::kRightKnee}) {
+      q[skeleton::Index(knee)] = Pitch(knee_flex * kDeg);
+    }
+    for (Joint ankle : {Joint::kLeftAnkle, Joint::kRightAnkle}) {
+      q[skeleton::Index(ankle)] = Pitch(20.0f * kDeg);  // relaxed feet point away
+    }
+    q[skeleton::Index(Joint::kNeck)] = Pitch(12.0f * kDeg);  // on a pillow
+    for (int side = 0; side < 2; ++side) {
+      const float sign = side == 0 ? 1.0f : -1.0f;
+      const bool curled = span.lie_side != LieSide::kBack;
+      q[skeleton::Index(side == 0 ? Joint::kLeftShoulder : Joint::kRightShoulder)] =
+          Pitch(curled ? -40.0f * kDeg : 0.0f) * Roll(-sign * 75.0f * kDeg);
+      q[skeleton::Index(side == 0 ? Joint::kLeftElbow : Joint::kRightElbow)] =
+          AxisAngle((curled ? 60.0f : 15.0f) * kDeg, Vec3(0.0f, -sign, 0.0f));
+    }
+    for (Joint j : skeleton::AllJoints()) {
+      if (j != Joint::kPelvis) {
+        q[skeleton::Index(j)] = skeleton::ClampToLimits(j, q[skeleton::Index(j)]);
+      }
+    }
+    return p;
+  }
+
+  // From seated on the edge to lying, in three overlapping stages: the
+  // legs fold up off the floor (the feet rise almost straight up), the
+  // trunk reclines and turns along the bed while the pelvis slides onto it,
+  // then the legs stretch out. Getting up runs the same path backwards.
+  void BlendToLying(const SitBlend& sit, Pose* pose) const {
+    const Pose lying = LyingPose(*sit.span);
+    const float fold = SmoothStep(sit.lie / 0.3f);
+    const float trunk = SmoothStep((sit.lie - 0.2f) / 0.6f);
+    const float stretch = SmoothStep((sit.lie - 0.7f) / 0.3f);
+    pose->root_position += trunk * (lying.root_position - pose->root_position);
+    for (Joint j : skeleton::AllJoints()) {
+      Quat& q = pose->local_rotations[skeleton::Index(j)];
+      const Quat& target = lying.local_rotations[skeleton::Index(j)];
+      const bool hip = j == Joint::kLeftHip || j == Joint::kRightHip;
+      const bool knee = j == Joint::kLeftKnee || j == Joint::kRightKnee;
+      const bool foot = j == Joint::kLeftAnkle || j == Joint::kRightAnkle ||
+                        j == Joint::kLeftFoot || j == Joint::kRightFoot;
+      if (hip || knee) {
+        const Quat folded = hip ? Pitch(-100.0f * kDeg) : Pitch(110.0f * kDeg);
+        q = q.slerp(fold, folded).slerp(stretch, target);
+      } else if (foot) {
+        q = q.slerp(fold, target);
+      } else {
+        q = q.slerp(trunk, target);
+      }
+    }
   }
 
   // Places one foot: two-bone IK to the ankle, then the ankle and toes

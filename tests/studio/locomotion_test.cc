@@ -275,5 +275,115 @@ TEST(LocomotionTest, StylesVaryWithinTheirRangesAndRepeatPerSeed) {
   }
 }
 
+// A chair-like seat at the origin (seat top 0.45 m, entered from +Z) and a
+// bed-like surface beside it, as a furniture::InteractionGoal would give.
+Move SitOn(SitStyle style, float seconds) {
+  Move m;
+  m.kind = Move::Kind::kSit;
+  m.duration_s = seconds;
+  m.target.object_id = "test-chair";
+  m.target.surface_height = 0.45f;
+  m.target.goal_position = Vec3(0.0f, 0.57f, 0.0f);
+  m.target.goal_forward = Vec3::UnitZ();
+  m.sit_style = style;
+  return m;
+}
+Move LieOn(LieSide side, float seconds) {
+  Move m;
+  m.kind = Move::Kind::kLie;
+  m.duration_s = seconds;
+  m.target.object_id = "test-bed";
+  m.target.surface_height = 0.5f;
+  m.target.goal_position = Vec3(-0.5f, 0.6f, 0.0f);
+  m.target.goal_forward = -Vec3::UnitX();
+  m.target.edge_position = Vec3(-0.3f, 0.62f, 0.7f);
+  m.target.edge_forward = Vec3::UnitZ();
+  m.lie_side = side;
+  return m;
+}
+LocomotionScript InteractionScript(const Move& interaction) {
+  LocomotionScript s;
+  s.start = Vec2(1.0f, 3.0f);
+  s.start_yaw = kPi;
+  s.moves = {Idle(1.0f), interaction, Follow({{2.0f, 2.5f}}, Gait::kWalk), Idle(1.0f)};
+  s.sequence_id = "test-interaction";
+  return s;
+}
+
+TEST(InteractionTest, SittingAndLyingMeetQualityTargets) {
+  uint64_t seed = 20;
+  for (SitHands hands : {SitHands::kLap, SitHands::kKnees, SitHands::kSeat}) {
+    for (SitPosture posture : {SitPosture::kUpright, SitPosture::kLeanBack}) {
+      ExpectQualityTargets(Record(InteractionScript(SitOn({posture, hands}, 2.0f)), ++seed));
+    }
+  }
+  for (LieSide side : {LieSide::kBack, LieSide::kLeft, LieSide::kRight}) {
+    ExpectQualityTargets(Record(InteractionScript(LieOn(side, 2.0f)), ++seed));
+  }
+}
+
+TEST(InteractionTest, SeatedPelvisReachesTheGoalAndLabelsSay) {
+  const Move sit = SitOn({}, 3.0f);
+  const clip::Clip clip = Record(InteractionScript(sit), 31);
+  size_t seated = 0, reached = 0;
+  bool goal_before_sitting = false;
+  for (const clip::Frame& f : clip.frames) {
+    const bool sitting = f.actions[static_cast<int>(clip::Action::kSit)] == 1.0f;
+    if (f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] == 1.0f) {
+      ++seated;
+      const Vec3 pelvis = f.joints.positions[0];
+      const float facing = std::acos(
+          std::clamp((f.root.linear() * Vec3::UnitZ()).dot(sit.target.goal_forward), -1.0f, 1.0f));
+      if ((pelvis - sit.target.goal_position).norm() < 0.05f && facing < 5.0f * kPi / 180.0f) {
+        ++reached;
+      }
+      EXPECT_TRUE(f.target.has_value());
+    }
+    if (f.goal.position.isApprox(sit.target.goal_position) &&
+        f.actions[static_cast<int>(clip::Action::kWalk)] == 1.0f) {
+      goal_before_sitting = true;  // the approach already aims at the seat
+    }
+    (void)sitting;
+  }
+  EXPECT_GT(seated, 60u);  // 3 s seated at 30 fps, less the settling
+  EXPECT_EQ(reached, seated);
+  EXPECT_TRUE(goal_before_sitting);
+  // It walks off afterwards and the object is no longer targeted.
+  EXPECT_FALSE(clip.frames.back().target.has_value());
+  EXPECT_EQ(clip.frames.back().actions[static_cast<int>(clip::Action::kIdle)], 1.0f);
+}
+
+TEST(InteractionTest, LyingPutsThePelvisOnTheBedAlongIt) {
+  const Move lie = LieOn(LieSide::kBack, 3.0f);
+  const clip::Clip clip = Record(InteractionScript(lie), 32);
+  size_t lying = 0;
+  for (const clip::Frame& f : clip.frames) {
+    if (f.actions[static_cast<int>(clip::Action::kLieDown)] < 1.0f) continue;
+    const Vec3 pelvis = f.joints.positions[0];
+    const Vec3 head = f.joints.positions[skeleton::Index(skeleton::Joint::kHead)];
+    if ((pelvis - lie.target.goal_position).norm() < 0.05f) {
+      ++lying;
+      // Head toward goal_forward, at about the height of the pelvis.
+      EXPECT_GT((head - pelvis).normalized().dot(lie.target.goal_forward), 0.9f);
+    }
+  }
+  EXPECT_GT(lying, 60u);
+}
+
+TEST(InteractionTest, RejectsABadTargetNamingTheField) {
+  LocomotionScript script = InteractionScript(SitOn({}, 1.0f));
+  script.moves[1].target.object_id.clear();
+  EXPECT_THAT(ValidateScript(script).message(),
+              ::testing::HasSubstr("script.moves[1].target.object_id"));
+  script = InteractionScript(SitOn({}, 1.0f));
+  script.moves[1].target.goal_forward = Vec3::UnitY();
+  EXPECT_THAT(ValidateScript(script).message(),
+              ::testing::HasSubstr("script.moves[1].target.goal_forward"));
+  script = InteractionScript(LieOn(LieSide::kBack, 1.0f));
+  script.moves[1].target.edge_position.x() = std::nanf("");
+  EXPECT_THAT(ValidateScript(script).message(),
+              ::testing::HasSubstr("script.moves[1].target.edge_position"));
+}
+
 }  // namespace
 }  // namespace samp::studio
