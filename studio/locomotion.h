@@ -53,12 +53,22 @@ struct InteractionTarget {
   // pelvis there, facing out of the bed.
   geometry::Vec3 edge_position = geometry::Vec3::Zero();
   geometry::Vec3 edge_forward = geometry::Vec3::UnitZ();
+  // Optional seat features (0 = none): armrest tops beside the goal, and a
+  // footrest rung of a high stool. [Units: m, world heights; half_width
+  // from the goal to each armrest's middle]
+  float armrest_height = 0.0f;
+  float armrest_half_width = 0.0f;
+  float rung_height = 0.0f;
 };
 
 // How a character sits: posture, then where the hands rest, then the legs.
 enum class SitPosture { kUpright, kLeanBack, kLeanForward };
-enum class SitHands { kLap, kKnees, kSeat };
-enum class SitLegs { kTucked, kForward, kWide };
+// kArmrests falls back to kSeat on a target without armrests.
+enum class SitHands { kLap, kKnees, kSeat, kArmrests, kCrossed };
+// Once seated the feet may move: stretched forward, apart, or the right leg
+// crossed over the left. On a seat too high for the floor the feet hang, or
+// rest on the target's rung when it has one.
+enum class SitLegs { kTucked, kForward, kWide, kCrossed };
 enum class LieSide { kBack, kLeft, kRight };
 
 struct SitStyle {

@@ -148,6 +148,7 @@ class RootBuilder {
         max_frames_(static_cast<size_t>(kMaxScriptSeconds * clip::kDefaultFrameRate)) {
     position_ = script.start;
     yaw_ = script.start_yaw;
+    floor_height_ = script.floor_height;
     Push(position_, yaw_, 0.0f, 0.0f);
   }
 
@@ -244,11 +245,15 @@ class RootBuilder {
     const geometry::Vec3 seat = lie ? m.target.edge_position : m.target.goal_position;
     const geometry::Vec3 facing = lie ? m.target.edge_forward : m.target.goal_forward;
     const Vec2 forward = Vec2(facing.x(), facing.z()).normalized();
-    // The feet stand a little less than a thigh in front of the seated
-    // pelvis, so sitting down folds the knees past a right angle.
+    // The feet stand about a thigh in front of the seated pelvis, so sitting
+    // down folds the knees to about a right angle.
     const skeleton::Proportions& p = style_.proportions;
     const float thigh = 0.40f * p.height / 1.75f * p.leg_ratio;
-    span.stand_point = Vec2(seat.x(), seat.z()) + 0.8f * thigh * forward;
+    // Low seats need the feet further forward (the seated shin stays near
+    // vertical), high ones less.
+    const float seat_height = m.target.surface_height - floor_height_;
+    const float reach = std::clamp(0.8f + 1.3f * (0.45f - seat_height), 0.7f, 1.1f);
+    span.stand_point = Vec2(seat.x(), seat.z()) + reach * thigh * forward;
     span.approach_begin = samples_.size();
     std::vector<RoutePoint> route;
     for (const Vec2& q : m.route) route.push_back(RoutePoint{q, style_.walk_speed, false});
@@ -384,6 +389,7 @@ class RootBuilder {
   const size_t max_frames_;
   Vec2 position_;
   float yaw_;
+  float floor_height_ = 0.0f;
   std::vector<RootSample> samples_;
   std::vector<InteractionSpan> interactions_;
 };

@@ -348,7 +348,7 @@ class Synthesizer {
     // Feet and legs.
     for (int side = 0; side < 2; ++side) {
       const bool left = side == 0;
-      SolveLeg(i, left, &pose);
+      SolveLeg(i, left, sit, &pose);
     }
 
     // Arms swing against the legs: the left arm goes back as the left foot
@@ -421,6 +421,7 @@ class Synthesizer {
     float settle = 0.0f;   // seated posture and hands
     float support = 0.0f;  // hands on the seat while sitting down or rising
     float lie = 0.0f;      // 0 seated on the edge .. 1 lying
+    float legs = 0.0f;     // 0 feet where they stood .. 1 seated leg style
   };
 
   SitBlend BlendAt(size_t i) const {
@@ -449,6 +450,14 @@ class Synthesizer {
       b.support = support ? std::sin(kPi * u) : 0.0f;
     } else if (i < span.rise_begin) {
       b.back = b.down = b.settle = 1.0f;
+      // The feet move to the seated style after settling and come back
+      // before rising (0.7 s each way, less on short sits).
+      const float fps = root_.frame_rate;
+      const float in = (static_cast<float>(i) - static_cast<float>(span.seated_begin)) / fps;
+      const float out = (static_cast<float>(span.rise_begin) - static_cast<float>(i)) / fps;
+      if (span.kind == Move::Kind::kSit) {
+        b.legs = SmoothStep((in - 0.2f) / 0.7f) * SmoothStep((out - 0.1f) / 0.7f);
+      }
       if (span.kind == Move::Kind::kLie) {
         if (i < span.lying_begin) {
           b.lie = SmoothStep(progress(span.lie_begin, span.lying_begin));
@@ -540,6 +549,25 @@ class Synthesizer {
         case SitHands::kSeat:
           seated_target = on_seat;
           break;
+        case SitHands::kArmrests: {
+          const InteractionTarget& t = sit.span->target;
+          if (t.armrest_height > 0.0f) {
+            const Vec3 rest = t.goal_position + t.armrest_half_width * lateral +
+                              0.12f * (pelvis_rotation * Vec3::UnitZ());
+            seated_target = Vec3(rest.x(), t.armrest_height + 0.03f, rest.z());
+          } else {
+            seated_target = on_seat;
+          }
+          break;
+        }
+        case SitHands::kCrossed: {
+          // Forearms folded across the belly: each wrist in front of the
+          // other side's hip.
+          const Vec3 belly = g.positions[skeleton::Index(Joint::kSpine1)] +
+                             0.2f * (pelvis_rotation * Vec3::UnitZ()) + 0.05f * up;
+          seated_target = belly - 0.1f * lateral + (left ? 0.02f : -0.02f) * up;
+          break;
+        }
       }
       const Vec3 current = g.positions[skeleton::Index(wrist)];
       Vec3 target = current + rest * (seated_target - current);
@@ -630,7 +658,7 @@ class Synthesizer {
   // turned as the foot target says. A planted foot whose ankle would bend
   // past its limit raises its heel (pivoting about the planted ball)
   // instead of sliding.
-  void SolveLeg(size_t i, bool left, Pose* pose) {
+  void SolveLeg(size_t i, bool left, const SitBlend& sit, Pose* pose) {
     const int side = left ? 0 : 1;
     const FootState& s = FootOf(i, left);
     const Limb limb = left ? Limb::kLeftLeg : Limb::kRightLeg;
@@ -673,6 +701,11 @@ class Synthesizer {
     // instead, so the ball never slides to fit the leg. A swinging foot
     // takes the nearest pitch its ankle allows, still about the ball, so
     // the ball keeps the clearance of its swing path.
+    if (sit.span != nullptr && i >= sit.span->sit_begin &&
+        (sit.legs > 0.0f || SeatAboveReach(*sit.span))) {
+      SeatedLeg(i, left, sit, pose);
+      return;
+    }
     float pitch = BasePitch(i, left);
     Pose best;
     float reachable = pitch;
@@ -711,6 +744,101 @@ class Synthesizer {
     }
     *pose = best;
     if (s.planted) liftoff_pitch_[side] = pitch;
+  }
+
+  // A seat the standing feet cannot reach from once seated (bar stools):
+  // the hip would be more than 0.95 of the leg above the floor.
+  bool SeatAboveReach(const InteractionSpan& span) const {
+    const float leg = sk_.BoneLength(Joint::kLeftKnee) + sk_.BoneLength(Joint::kLeftAnkle);
+    const float hip = span.target.goal_position.y() + sk_.RestOffset(Joint::kLeftHip).y();
+    return hip - floor_ - sk_.ankle_height() > 0.95f * leg;
+  }
+
+  // The ankle of a seated leg in its style: the planted spot (kTucked),
+  // stretched forward, apart, or crossed over the other knee; on a seat
+  // above reach the feet hang below the knees or rest on the rung. Moving
+  // there the foot lifts off the floor first, so it never drags.
+  void SeatedLeg(size_t i, bool left, const SitBlend& sit, Pose* pose) const {
+    const InteractionSpan& span = *sit.span;
+    const FootState& s = FootOf(i, left);
+    const Limb limb = left ? Limb::kLeftLeg : Limb::kRightLeg;
+    const Joint knee = left ? Joint::kLeftKnee : Joint::kRightKnee;
+    const Joint ankle = left ? Joint::kLeftAnkle : Joint::kRightAnkle;
+    const Joint toes = left ? Joint::kLeftFoot : Joint::kRightFoot;
+    const float sign = left ? 1.0f : -1.0f;
+    const Pelvis seated = SeatedPelvis(span);
+    const float seat_yaw =
+        internal::YawOf(Vec2(span.target.goal_forward.x(), span.target.goal_forward.z()));
+    const Vec3 forward(std::sin(seat_yaw), 0.0f, std::cos(seat_yaw));
+    const Vec3 lateral(std::cos(seat_yaw), 0.0f, -std::sin(seat_yaw));  // the body's left
+    const float leg = sk_.BoneLength(Joint::kLeftKnee) + sk_.BoneLength(Joint::kLeftAnkle);
+    const Vec3 planted = Planted(BallGround(s.plant, s.plant_yaw), s.plant_yaw, 0.0f, 0.0f).ankle;
+    const float ground = floor_ + sk_.ankle_height();
+    Vec3 styled = planted;
+    const Vec3 base(seated.position.x(), ground, seated.position.z());
+    switch (span.sit_style.legs) {
+      case SitLegs::kTucked:
+        break;
+      case SitLegs::kForward:
+        styled = base + 0.8f * leg * forward + sign * 0.1f * lateral;
+        break;
+      case SitLegs::kWide:
+        styled = base + 0.45f * leg * forward + sign * 0.3f * lateral;
+        break;
+      case SitLegs::kCrossed:
+        if (!left) {
+          // The right ankle rests beside the left shin, below the knee.
+          const Vec3 left_knee = seated.position +
+                                 0.5f * sk_.BoneLength(Joint::kLeftKnee) * forward +
+                                 sk_.RestOffset(Joint::kLeftHip).x() * lateral;
+          styled = left_knee + 0.35f * sk_.BoneLength(Joint::kLeftAnkle) * forward +
+                   0.05f * lateral + Vec3(0.0f, -0.05f, 0.0f);
+        }
+        break;
+    }
+    if (SeatAboveReach(span)) {
+      const Vec3 knee_p = seated.position + sk_.RestOffset(Joint::kLeftHip).y() * Vec3::UnitY() +
+                          sign * sk_.RestOffset(Joint::kLeftHip).x() * lateral +
+                          0.95f * sk_.BoneLength(Joint::kLeftKnee) * forward;
+      const float hang = span.target.rung_height > 0.0f
+                             ? span.target.rung_height + sk_.ankle_height()
+                             : knee_p.y() - 0.95f * sk_.BoneLength(Joint::kLeftAnkle);
+      styled = Vec3(knee_p.x(), std::max(hang, ground), knee_p.z()) - 0.05f * forward;
+    }
+    // Standing up and sitting down the feet are on their planted spots;
+    // on a high seat they leave them as the pelvis settles.
+    const float weight = SeatAboveReach(span) ? std::max(sit.legs, sit.down) : sit.legs;
+    Vec3 target = planted + weight * (styled - planted);
+    target.y() +=
+        0.1f * std::sqrt(std::sin(kPi * weight)) * std::min(1.5f, (styled - planted).norm() / 0.3f);
+    const Vec3 pole = forward + 0.5f * Vec3::UnitY();
+    // The leg is off the floor or barely loaded: it stays within its limits
+    // (a crossed leg lands where its hip allows), and if the limits bring
+    // the foot down into the floor the target rises by the depth.
+    const Pose before = *pose;
+    const Quat flat = Yaw(s.plant_yaw);
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      *pose = before;
+      skeleton::SolveTwoBoneIk(sk_, limb, target, pole, pose);
+      for (Joint j : {left ? Joint::kLeftHip : Joint::kRightHip, knee}) {
+        Quat& q = pose->local_rotations[skeleton::Index(j)];
+        q = skeleton::ClampToLimits(j, q);
+      }
+      // The foot keeps its heading, flat where the ankle allows.
+      const skeleton::GlobalPose placed = skeleton::ForwardKinematics(sk_, *pose);
+      const Quat knee_world = placed.rotations[skeleton::Index(knee)];
+      Quat& ankle_local = pose->local_rotations[skeleton::Index(ankle)];
+      ankle_local = skeleton::ClampToLimits(ankle, knee_world.conjugate() * flat);
+      const Quat ankle_world = knee_world * ankle_local;
+      pose->local_rotations[skeleton::Index(toes)] =
+          skeleton::ClampToLimits(toes, ankle_world.conjugate() * flat);
+      const Vec3 ankle_p = placed.positions[skeleton::Index(ankle)];
+      const Vec3 ball_p = ankle_p + ankle_world * sk_.RestOffset(toes);
+      const float depth =
+          floor_ - std::min(ankle_p.y() - sk_.ankle_height(), ball_p.y() - sk_.foot_height());
+      if (depth <= 0.003f) break;
+      target.y() += depth + 0.005f;
+    }
   }
 
   static float FootYaw(const FootState& s) {

@@ -322,6 +322,25 @@ TEST(InteractionTest, SittingAndLyingMeetQualityTargets) {
   }
 }
 
+// Seat heights from a low stool to a bar stool, each leg style (crossed
+// legs on seats of 0.4 m and more), hands on armrests and folded.
+TEST(InteractionTest, SeatHeightsAndLegStylesMeetQualityTargets) {
+  uint64_t seed = 40;
+  for (float seat : {0.35f, 0.45f, 0.6f, 0.78f}) {
+    for (SitLegs legs : {SitLegs::kTucked, SitLegs::kForward, SitLegs::kWide, SitLegs::kCrossed}) {
+      if (legs == SitLegs::kCrossed && seat < 0.4f) continue;
+      Move sit = SitOn({SitPosture::kUpright, SitHands::kArmrests, legs}, 2.0f);
+      sit.target.surface_height = seat;
+      sit.target.goal_position.y() = seat + 0.12f;
+      sit.target.armrest_height = seat + 0.2f;
+      sit.target.armrest_half_width = 0.28f;
+      if (seat > 0.7f) sit.target.rung_height = 0.3f;
+      if (seed % 2 == 0) sit.sit_style.hands = SitHands::kCrossed;
+      ExpectQualityTargets(Record(InteractionScript(sit), ++seed));
+    }
+  }
+}
+
 TEST(InteractionTest, SeatedPelvisReachesTheGoalAndLabelsSay) {
   const Move sit = SitOn({}, 3.0f);
   const clip::Clip clip = Record(InteractionScript(sit), 31);
