@@ -136,7 +136,63 @@ absl::StatusOr<ClipReport> CheckClip(const Clip& clip, const CheckOptions& optio
   report.below_floor = MeasureFeetBelowFloor(clip, *skeleton, options);
   report.limits = MeasureJointLimitViolations(clip, options);
   report.jerk = MeasurePelvisJerk(clip);
+  report.goals = MeasureGoalReached(clip, options);
   return report;
+}
+
+GoalReached MeasureGoalReached(const Clip& clip, const CheckOptions& options) {
+  GoalReached result;
+  const size_t n = clip.frames.size();
+  const int sit = static_cast<int>(clip::Action::kSit);
+  const int lie = static_cast<int>(clip::Action::kLieDown);
+  // Seated or lying on an object toward a goal asking for that action
+  // (sitting on a bed's edge on the way to lying is not it).
+  auto engaged = [&](size_t t) {
+    const clip::Frame& f = clip.frames[t];
+    return f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] == 1.0f &&
+           ((f.actions[sit] == 1.0f && f.goal.action[sit] == 1.0f) ||
+            (f.actions[lie] == 1.0f && f.goal.action[lie] == 1.0f));
+  };
+  const size_t hold = std::max<size_t>(1, static_cast<size_t>(std::lround(0.5f * clip.frame_rate)));
+  for (size_t begin = 0; begin < n;) {
+    if (!engaged(begin)) {
+      ++begin;
+      continue;
+    }
+    const geometry::Vec3 goal = clip.frames[begin].goal.position;
+    size_t end = begin;
+    while (end < n && engaged(end) && clip.frames[end].goal.position.isApprox(goal, 1e-4f)) ++end;
+    size_t streak = 0, best_streak = 0;
+    double closest = 1e9, closest_angle = 180.0;
+    for (size_t t = begin; t < end; ++t) {
+      const clip::Frame& f = clip.frames[t];
+      const geometry::Vec3& pelvis = f.joints.positions[skeleton::Index(skeleton::Joint::kPelvis)];
+      geometry::Vec3 facing = f.root.linear() * geometry::Vec3::UnitZ();
+      if (f.actions[lie] == 1.0f) {
+        facing = f.joints.positions[skeleton::Index(skeleton::Joint::kHead)] - pelvis;
+      }
+      const geometry::Vec2 a(facing.x(), facing.z());
+      const geometry::Vec2 b(f.goal.forward.x(), f.goal.forward.z());
+      const double cosine = a.norm() > 0 && b.norm() > 0
+                                ? static_cast<double>(a.normalized().dot(b.normalized()))
+                                : -1.0;
+      const double angle = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / 3.14159265358979;
+      const double distance = (pelvis - f.goal.position).norm();
+      if (distance < closest) {
+        closest = distance;
+        closest_angle = angle;
+      }
+      const bool on_goal = distance <= options.goal_distance_m && angle <= options.goal_angle_deg;
+      streak = on_goal ? streak + 1 : 0;
+      best_streak = std::max(best_streak, streak);
+    }
+    ++result.interactions;
+    if (best_streak >= std::min(hold, end - begin)) ++result.reached;
+    result.worst_distance_m = std::max(result.worst_distance_m, closest);
+    result.worst_angle_deg = std::max(result.worst_angle_deg, closest_angle);
+    begin = end;
+  }
+  return result;
 }
 
 ClipReport CombineReports(const std::vector<ClipReport>& reports) {
@@ -154,6 +210,10 @@ ClipReport CombineReports(const std::vector<ClipReport>& reports) {
       all.limits.worst_deg = r.limits.worst_deg;
       all.limits.worst_joint = r.limits.worst_joint;
     }
+    all.goals.interactions += r.goals.interactions;
+    all.goals.reached += r.goals.reached;
+    all.goals.worst_distance_m = std::max(all.goals.worst_distance_m, r.goals.worst_distance_m);
+    all.goals.worst_angle_deg = std::max(all.goals.worst_angle_deg, r.goals.worst_angle_deg);
     jerk_sum += r.jerk.mean * static_cast<double>(r.jerk.samples);
     all.jerk.samples += r.jerk.samples;
     all.jerk.max = std::max(all.jerk.max, r.jerk.max);

@@ -32,6 +32,8 @@ struct CheckOptions {
   float skate_min_speed = 0.5f;         // [Units: m/s] horizontal speed of a skating foot
   float below_floor_tolerance = 0.01f;  // [Units: m] depth that still counts as on the floor
   float limit_tolerance_deg = 0.5f;     // [Units: deg] LimitViolation that still counts as inside
+  float goal_distance_m = 0.05f;        // [Units: m] pelvis to goal, "reached"
+  float goal_angle_deg = 5.0f;          // [Units: deg] facing vs goal forward, "reached"
 };
 
 // The targets of issue 3.
@@ -98,6 +100,24 @@ struct PelvisJerk {
 };
 PelvisJerk MeasurePelvisJerk(const clip::Clip& clip);
 
+// Goal reached (issue 4): an interaction is a maximal run of frames with
+// pelvis contact 1, the same goal, and a sit or lie_down weight of 1 where
+// the goal asks for that action (sitting on a bed's edge on the way to
+// lying is not one). A frame is on the goal when the pelvis lies within
+// goal_distance_m of the goal position and faces within goal_angle_deg of
+// its forward: sitting, the root's forward; lying, the horizontal direction
+// from the pelvis to the head. The interaction reaches its goal when it
+// holds on it for 0.5 s (or all of a shorter run). Target: all do.
+struct GoalReached {
+  int64_t interactions = 0;
+  int64_t reached = 0;
+  // Over interactions, the largest closest approach (and the angle there).
+  double worst_distance_m = 0.0;
+  double worst_angle_deg = 0.0;
+  bool Passes() const { return reached == interactions; }
+};
+GoalReached MeasureGoalReached(const clip::Clip& clip, const CheckOptions& options);
+
 // Everything above for one clip.
 struct ClipReport {
   int64_t frames = 0;
@@ -106,8 +126,10 @@ struct ClipReport {
   FeetBelowFloor below_floor;
   JointLimitViolations limits;
   PelvisJerk jerk;
+  GoalReached goals;
   bool Passes() const {
-    return skating.Passes() && bones.Passes() && below_floor.Passes() && limits.Passes();
+    return skating.Passes() && bones.Passes() && below_floor.Passes() && limits.Passes() &&
+           goals.Passes();
   }
 };
 // Errors: InvalidArgument from skeleton::Skeleton::Create of the clip's

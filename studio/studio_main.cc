@@ -107,6 +107,14 @@ void PrintReport(const ClipReport& r, const samp::studio::CheckOptions& options)
     std::printf(" (%s)", std::string(samp::skeleton::JointName(r.limits.worst_joint)).c_str());
   }
   std::printf("   target none   %s\n", Verdict(r.limits.Passes()));
+  if (r.goals.interactions > 0) {
+    std::printf(
+        "  goal reached         %lld of %lld interactions (worst closest %.1f cm, %.1f deg)   "
+        "target all within %.0f cm and %.0f deg   %s\n",
+        static_cast<long long>(r.goals.reached), static_cast<long long>(r.goals.interactions),
+        100.0 * r.goals.worst_distance_m, r.goals.worst_angle_deg, 100.0 * options.goal_distance_m,
+        options.goal_angle_deg, Verdict(r.goals.Passes()));
+  }
   if (r.jerk.samples == 0) {
     std::printf("  pelvis jerk          n/a (fewer than 4 frames)   no target\n");
   } else {

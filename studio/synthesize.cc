@@ -595,7 +595,7 @@ class Synthesizer {
       body_front = body_left.cross(toward_head);
       hip_flex = 45.0f;
       knee_flex = 60.0f;
-      lift = 0.05f;  // the hip is wider than the back is deep
+      lift = 0.0f;  // the goal is the pelvis, whichever side it lies on
     }
     p.root_position = span.target.goal_position + Vec3(0.0f, lift, 0.0f);
     auto& q = p.local_rotations;

@@ -90,6 +90,8 @@ void ExpectQualityTargets(const clip::Clip& clip) {
   EXPECT_TRUE(r->bones.Passes());
   EXPECT_TRUE(r->below_floor.Passes());
   EXPECT_TRUE(r->limits.Passes());
+  EXPECT_TRUE(r->goals.Passes()) << r->goals.reached << " of " << r->goals.interactions
+                                 << " interactions reach their goal";
 }
 
 TEST(LocomotionTest, WalkMeetsQualityTargets) {
@@ -365,6 +367,14 @@ TEST(InteractionTest, SeatedPelvisReachesTheGoalAndLabelsSay) {
     (void)sitting;
   }
   EXPECT_GT(seated, 60u);  // 3 s seated at 30 fps, less the settling
+  const absl::StatusOr<ClipReport> report = CheckClip(clip);
+  ASSERT_TRUE(report.ok());
+  EXPECT_EQ(report->goals.interactions, 1);
+  EXPECT_EQ(report->goals.reached, 1);
+  // A goal moved 10 cm away is no longer reached.
+  clip::Clip moved = clip;
+  for (clip::Frame& f : moved.frames) f.goal.position.x() += 0.1f;
+  EXPECT_EQ(MeasureGoalReached(moved, {}).reached, 0);
   EXPECT_EQ(reached, seated);
   EXPECT_TRUE(goal_before_sitting);
   // It walks off afterwards and the object is no longer targeted.
