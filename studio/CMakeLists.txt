@@ -7,7 +7,7 @@ target_link_libraries(samp_studio_checks
 
 # samp::studio_locomotion: seeded styles, procedural locomotion and labels.
 add_library(samp_studio_locomotion
-  style.cc labels.cc root_motion.cc footsteps.cc synthesize.cc)
+  style.cc labels.cc root_motion.cc footsteps.cc synthesize.cc augment.cc)
 add_library(samp::studio_locomotion ALIAS samp_studio_locomotion)
 target_link_libraries(samp_studio_locomotion
   PUBLIC samp::clip samp::skeleton samp::geometry

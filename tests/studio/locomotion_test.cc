@@ -11,6 +11,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "studio/augment.h"
 #include "studio/checks.h"
 #include "studio/labels.h"
 #include "studio/style.h"
@@ -412,6 +413,35 @@ TEST(InteractionTest, RejectsABadTargetNamingTheField) {
   script.moves[1].target.edge_position.x() = std::nanf("");
   EXPECT_THAT(ValidateScript(script).message(),
               ::testing::HasSubstr("script.moves[1].target.edge_position"));
+}
+
+TEST(AugmentTest, ScaledSeatsAreRefittedKeepingContacts) {
+  const LocomotionScript script = InteractionScript(SitOn({}, 2.0f));
+  const LocomotionStyle style = DrawStyle(50);
+  for (const Vec3& scale : {Vec3(1, 0.8f, 1), Vec3(1.2f, 1.25f, 0.9f), Vec3(0.9f, 1.4f, 1.1f)}) {
+    absl::StatusOr<InteractionTarget> target = ScaleTarget(script.moves[1].target, scale);
+    ASSERT_TRUE(target.ok()) << target.status();
+    EXPECT_NEAR(target->surface_height, 0.45f * scale.y(), 1e-5f);
+    EXPECT_NEAR(target->goal_position.y() - target->surface_height, 0.12f, 1e-5f);
+    absl::StatusOr<LocomotionScript> refit = Retarget(script, 1, *target, "-scaled");
+    ASSERT_TRUE(refit.ok());
+    absl::StatusOr<clip::Clip> clip = Locomote(*refit, style);
+    ASSERT_TRUE(clip.ok());
+    EXPECT_EQ(clip->sequence_id, "test-interaction-scaled");
+    ExpectQualityTargets(*clip);
+    // The pelvis rests on the new seat.
+    bool seated = false;
+    for (const clip::Frame& f : clip->frames) {
+      if (f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] == 1.0f) {
+        seated = true;
+        EXPECT_NEAR(f.joints.positions[0].y(), target->goal_position.y(), 0.02f);
+      }
+    }
+    EXPECT_TRUE(seated);
+  }
+  EXPECT_THAT(ScaleTarget(script.moves[1].target, Vec3(3, 1, 1)).status().message(),
+              ::testing::HasSubstr("scale"));
+  EXPECT_FALSE(Retarget(script, 0, script.moves[1].target, "").ok());  // an idle move
 }
 
 }  // namespace
