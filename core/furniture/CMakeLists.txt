@@ -1,10 +1,12 @@
 # samp::furniture: Sweet Home 3D furniture libraries (a zip of OBJ models and a
-# Java properties catalog) and the demo room built from them.
+# Java properties catalog), the demo room built from them, and the studio's
+# furniture library (seats.h: categories, interaction goals, held-out set).
 add_library(samp_furniture
   catalog.cc
   catalog_entries.cc
   demo_room.cc
   properties.cc
+  seats.cc
   zip_archive.cc
 )
 add_library(samp::furniture ALIAS samp_furniture)

@@ -1,7 +1,10 @@
 #include "core/furniture/catalog.h"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <utility>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -56,6 +59,32 @@ absl::StatusOr<std::string> Catalog::ReadFile(std::string_view path_in_zip) cons
   return zip_->ReadFile(path_in_zip);
 }
 
+namespace {
+
+// Vertices that no triangle uses would still count in the bounds, and so
+// distort the rescale: bed3's OBJ keeps ~80 stray vertices 3 m from the bed,
+// which squashed it to half its depth. Keeps the used ones in their order.
+scene::TriangleMesh DropUnusedVertices(scene::TriangleMesh mesh) {
+  constexpr uint32_t kUnused = ~uint32_t{0};
+  std::vector<uint32_t> remap(mesh.vertices.size(), kUnused);
+  for (const std::array<uint32_t, 3>& triangle : mesh.triangles) {
+    for (uint32_t index : triangle) remap[index] = 0;
+  }
+  uint32_t kept = 0;
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (remap[i] == kUnused) continue;
+    remap[i] = kept;
+    mesh.vertices[kept++] = mesh.vertices[i];
+  }
+  mesh.vertices.resize(kept);
+  for (std::array<uint32_t, 3>& triangle : mesh.triangles) {
+    for (uint32_t& index : triangle) index = remap[index];
+  }
+  return mesh;
+}
+
+}  // namespace
+
 absl::StatusOr<scene::TriangleMesh> Catalog::LoadModel(const CatalogEntry& entry) const {
   auto context = [&](const absl::Status& status) {
     return absl::Status(status.code(), absl::StrFormat("model of entry %d ('%s'): %s", entry.index,
@@ -70,7 +99,7 @@ absl::StatusOr<scene::TriangleMesh> Catalog::LoadModel(const CatalogEntry& entry
   absl::StatusOr<scene::TriangleMesh> imported =
       scene::ImportMeshFile(scene::MeshFormat::kObj, *bytes, import_limits);
   if (!imported.ok()) return context(imported.status());
-  scene::TriangleMesh mesh = *std::move(imported);
+  scene::TriangleMesh mesh = DropUnusedVertices(*std::move(imported));
   if (!entry.model_rotation.isIdentity()) {
     Eigen::Affine3f rotation = Eigen::Affine3f::Identity();
     rotation.linear() = entry.model_rotation;

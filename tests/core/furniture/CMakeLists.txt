@@ -21,3 +21,6 @@ samp_add_test(furniture_catalog_test
 samp_add_test(furniture_demo_room_test
   SOURCES demo_room_test.cc
   LIBS samp::furniture samp_furniture_test_zip)
+samp_add_test(furniture_seats_test
+  SOURCES seats_test.cc
+  LIBS samp::furniture)
