@@ -23,9 +23,10 @@ target_link_libraries(samp_studio_scenarios
   PRIVATE samp::furniture samp::scene samp::nav
   PRIVATE absl::strings)
 
-# samp-studio: the studio's command line (check, record).
+# samp-studio: the studio's command line (check, record, furniture).
 add_executable(samp-studio studio_main.cc)
 target_link_libraries(samp-studio
   PRIVATE samp::studio_checks samp::studio_scenarios samp::studio_locomotion samp::clip
   PRIVATE samp::clip_picture samp::bvh
-  PRIVATE absl::strings)
+  PRIVATE samp::furniture samp::scene
+  PRIVATE absl::strings absl::str_format)

@@ -23,10 +23,20 @@
 // after an action (walk, run, sit, lie_down) also prints the paper's figures.
 // Exit status: 0 when every target passes, 3 when one fails, 2 on a usage
 // error, 1 when a file cannot be read.
+//
+//   samp-studio furniture [--library=PATH]
+//
+// builds the furniture library (core/furniture/seats.h) from a Sweet Home 3D
+// library (default: Debian's CC0 one) and prints each item (short id,
+// category, size, goals, held-out flag, why its goals could not be found),
+// the excluded entries and a summary per category (docs/furniture.md).
+// Exit status: 0 listed, 2 usage error, 1 the library cannot be read.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -38,11 +48,15 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_replace.h"
 #include "core/bvh/bvh.h"
 #include "core/bvh/export.h"
 #include "core/clip/clip.h"
 #include "core/clip_picture/clip_picture.h"
+#include "core/furniture/catalog.h"
+#include "core/furniture/seats.h"
+#include "core/scene/object_category.h"
 #include "studio/checks.h"
 #include "studio/locomotion.h"
 #include "studio/scenarios.h"
@@ -70,7 +84,12 @@ constexpr char kUsage[] =
     "  prints foot skating, bone length error, feet below the floor, joint-limit\n"
     "  violations and pelvis jerk per clip and overall, and the diversity (APD)\n"
     "  of each group of clips (all clips when no --group is given).\n"
-    "  exit: 0 all targets pass, 3 a target fails, 2 usage error, 1 unreadable file\n";
+    "  exit: 0 all targets pass, 3 a target fails, 2 usage error, 1 unreadable file\n"
+    "       samp-studio furniture [--library=PATH]\n"
+    "  lists the furniture library built from PATH (default: Debian's CC0 library):\n"
+    "  per item its category, size, goals, held-out flag and goal failure; then the\n"
+    "  excluded entries and a summary per category.\n"
+    "  exit: 0 listed, 2 usage error, 1 unreadable library\n";
 
 struct Group {
   std::string name;  // empty: the clips given before any --group
@@ -439,6 +458,106 @@ int RunRecord(const std::vector<std::string>& args) {
   return kExitPass;
 }
 
+// ---------------------------------------------------------------------------
+// furniture
+
+std::string GoalCounts(const samp::furniture::FurnitureItem& item) {
+  int sit = 0, lie = 0, any = 0;
+  for (const samp::furniture::InteractionGoal& goal : item.goals) {
+    if (goal.action == samp::furniture::GoalAction::kSit) ++sit;
+    if (goal.action == samp::furniture::GoalAction::kLie) ++lie;
+    if (goal.any_direction) ++any;
+  }
+  std::string counts = absl::StrCat(sit, " sit, ", lie, " lie");
+  if (any > 0) absl::StrAppend(&counts, " (", any, " any direction)");
+  return counts;
+}
+
+int RunFurniture(const std::vector<std::string>& args) {
+  std::string path(samp::furniture::kDefaultCc0Library);
+  for (const std::string& arg : args) {
+    if (std::optional<std::string> v = FlagValue(arg, "library")) {
+      path = *v;
+    } else {
+      std::fprintf(stderr, "samp-studio furniture: unexpected argument %s\n%s", arg.c_str(),
+                   kUsage);
+      return kExitUsage;
+    }
+  }
+  absl::StatusOr<std::unique_ptr<samp::furniture::Catalog>> catalog =
+      samp::furniture::Catalog::Open(path);
+  if (!catalog.ok()) {
+    std::fprintf(stderr, "samp-studio furniture: %s: %s\n", path.c_str(),
+                 catalog.status().ToString().c_str());
+    return kExitUnreadable;
+  }
+  absl::StatusOr<samp::furniture::FurnitureLibrary> library =
+      samp::furniture::BuildFurnitureLibrary(**catalog);
+  if (!library.ok()) {
+    std::fprintf(stderr, "samp-studio furniture: %s: %s\n", path.c_str(),
+                 library.status().ToString().c_str());
+    return kExitUnreadable;
+  }
+  std::printf("library %s: %zu entries, %zu items, %zu excluded\n", path.c_str(),
+              (*catalog)->entries().size(), library->items.size(), library->excluded.size());
+  // One row per item: id, category, size, goals, held out, goal failure.
+  constexpr char kRow[] = "%-22s %-16s %-20s %-30s %-8s %s\n";
+  std::printf(kRow, "id", "category", "size w x d x h (m)", "goals", "held out", "goal failure");
+  struct Tally {
+    int items = 0, with_goals = 0, held_out = 0, sit = 0, lie = 0, failed = 0;
+  };
+  // Keyed by the category CategoriseEntry gave, so that failures count
+  // where they belong.
+  std::map<samp::scene::ObjectCategory, Tally> tallies;
+  for (const samp::furniture::FurnitureItem& item : library->items) {
+    const samp::geometry::Vec3 size = item.bounds.Size();
+    std::string category(samp::scene::CategoryName(item.catalog_category));
+    if (item.category != item.catalog_category) {
+      absl::StrAppend(&category, "->", std::string(samp::scene::CategoryName(item.category)));
+    }
+    const bool seat = samp::scene::IsInteractable(item.catalog_category);
+    std::printf(kRow, item.short_id.c_str(), category.c_str(),
+                absl::StrFormat("%.2f x %.2f x %.2f", size.x(), size.z(), size.y()).c_str(),
+                seat ? GoalCounts(item).c_str() : "-", item.held_out ? "yes" : "-",
+                item.goal_failure.c_str());
+    Tally& tally = tallies[item.catalog_category];
+    ++tally.items;
+    tally.with_goals += !item.goals.empty();
+    tally.held_out += item.held_out;
+    tally.failed += !item.goal_failure.empty();
+    for (const samp::furniture::InteractionGoal& goal : item.goals) {
+      (goal.action == samp::furniture::GoalAction::kSit ? tally.sit : tally.lie) += 1;
+    }
+  }
+  std::printf("excluded (%zu):\n", library->excluded.size());
+  for (const std::string& why : library->excluded) std::printf("  %s\n", why.c_str());
+  std::printf("summary by category:\n");
+  std::printf("  %-14s %6s %11s %9s %10s %10s %7s\n", "category", "items", "with goals", "held out",
+              "sit goals", "lie goals", "failed");
+  Tally total;
+  for (const auto& [category, tally] : tallies) {
+    std::printf("  %-14s %6d %11d %9d %10d %10d %7d\n",
+                std::string(samp::scene::CategoryName(category)).c_str(), tally.items,
+                tally.with_goals, tally.held_out, tally.sit, tally.lie, tally.failed);
+    total.items += tally.items;
+    total.with_goals += tally.with_goals;
+    total.held_out += tally.held_out;
+    total.sit += tally.sit;
+    total.lie += tally.lie;
+    total.failed += tally.failed;
+  }
+  std::printf("  %-14s %6d %11d %9d %10d %10d %7d\n", "total", total.items, total.with_goals,
+              total.held_out, total.sit, total.lie, total.failed);
+  std::printf("goals could not be found for (kept as obstacles):\n");
+  for (const samp::furniture::FurnitureItem& item : library->items) {
+    if (item.goal_failure.empty()) continue;
+    std::printf("  %s (%s): %s\n", item.short_id.c_str(),
+                std::string(samp::scene::CategoryName(item.catalog_category)).c_str(),
+                item.goal_failure.c_str());
+  }
+  return kExitPass;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -449,6 +568,9 @@ int main(int argc, char** argv) {
   const std::string command = argv[1];
   if (command == "check") return RunCheck(std::vector<std::string>(argv + 2, argv + argc));
   if (command == "record") return RunRecord(std::vector<std::string>(argv + 2, argv + argc));
+  if (command == "furniture") {
+    return RunFurniture(std::vector<std::string>(argv + 2, argv + argc));
+  }
   if (command == "--help" || command == "help") {
     std::fputs(kUsage, stdout);
     return kExitPass;
