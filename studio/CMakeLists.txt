@@ -30,3 +30,12 @@ target_link_libraries(samp-studio
   PRIVATE samp::clip_picture samp::bvh
   PRIVATE samp::furniture samp::scene
   PRIVATE absl::strings absl::str_format)
+
+# --- samp::studio_rooms (owned by the rooms/penetration work) ---
+# samp::studio_rooms: procedurally furnished rooms (furniture library,
+# scene, navmesh) and body-versus-scene penetration of clips.
+add_library(samp_studio_rooms rooms.cc penetration.cc)
+add_library(samp::studio_rooms ALIAS samp_studio_rooms)
+target_link_libraries(samp_studio_rooms
+  PUBLIC samp::studio_locomotion samp::furniture samp::scene samp::nav samp::clip samp::skeleton
+  PRIVATE absl::strings)

@@ -75,17 +75,21 @@ struct RoomOptions {
   // stand point: no other piece may cover it. [Units: m] [Limit: 0 .. 1]
   float approach_half_size = 0.3f;
 
-  // The walking character the navmesh is built for, and the stand point:
-  // the root's position before sitting, this far in front of the seated
-  // pelvis (what PlanRootMotion uses for a 1.75 m body: 0.8 thigh lengths).
+  // The walking character the navmesh is built for, and the thigh length
+  // of the body whose stand points are checked (a 1.75 m body's). The
+  // stand point is where the root stands before sitting: in front of the
+  // seated pelvis by PlanRootMotion's rule, clamp(0.8 + 1.3 (0.45 - seat
+  // height), 0.7, 1.1) thigh lengths (low seats farther, high ones nearer).
   nav::AgentParams agent = {0.25f, 1.8f, 0.2f, 45.0f};
-  float stand_distance = 0.32f;  // [Units: m] [Limit: 0.1 .. 1]
+  float thigh_length = 0.40f;  // [Units: m] [Limit: 0.1 .. 1]
   // A goal is reachable when the navmesh path from the start ends within
   // this distance of its stand point (a stand point next to a seat lies
-  // closer to the furniture than the agent radius, off the navmesh) and
-  // the straight step from there to the stand point keeps `step_clearance`
-  // from every other piece. [Units: m] [Limit: 0 .. 1]
-  float max_approach_gap = 0.35f;
+  // closer to the furniture than the agent radius, off the navmesh; on a
+  // deep seat it lies under the seat's front), in front of it (within 60
+  // degrees of the facing), and the straight step from there to the stand
+  // point keeps `step_clearance` from every other piece and the walls.
+  // [Units: m] [Limit: 0 .. 1]
+  float max_approach_gap = 0.45f;
   float step_clearance = 0.10f;  // [Units: m] [Limit: 0 .. 0.5]
   // Lying: where the character sits on the bed's edge first: the pelvis
   // `edge_inset` inside the edge, `edge_height` above the mattress top.
@@ -96,8 +100,8 @@ struct RoomOptions {
   int free_points = 16;  // [Limit: 0 .. 1024]
   // Work bounds: random poses tried per piece, and whole layouts tried
   // before GenerateRoom gives up (ResourceExhausted).
-  int max_pose_tries = 200;    // [Limit: 1 .. 100000]
-  int max_layout_tries = 8;    // [Limit: 1 .. 1000]
+  int max_pose_tries = 200;  // [Limit: 1 .. 100000]
+  int max_layout_tries = 8;  // [Limit: 1 .. 1000]
   scene::SceneBuildOptions scene_options;
 };
 
@@ -107,8 +111,8 @@ absl::Status ValidateRoomOptions(const RoomOptions& options);
 
 // Lying: a place on the bed's edge to sit on before lying down.
 struct EdgeSeat {
-  geometry::Vec3 position = geometry::Vec3::Zero();  // seated pelvis, world
-  geometry::Vec3 forward = geometry::Vec3::UnitZ();  // out of the bed, horizontal unit
+  geometry::Vec3 position = geometry::Vec3::Zero();        // seated pelvis, world
+  geometry::Vec3 forward = geometry::Vec3::UnitZ();        // out of the bed, horizontal unit
   geometry::Vec2 stand_point = geometry::Vec2::Zero();     // (x, z) in front of it
   geometry::Vec2 approach_point = geometry::Vec2::Zero();  // where the navmesh path ends
 };
@@ -122,8 +126,9 @@ struct RoomGoal {
   // room drew (one whose stand point is reachable). Lie: toward the head.
   geometry::Vec3 forward = geometry::Vec3::UnitZ();
   float surface_height = 0.0f;  // world y of the seat or mattress top
-  // Sit: where the root stands before sitting (position + stand_distance *
-  // forward on the floor) and where the navmesh path toward it ends.
+  // Sit: where the root stands before sitting (in front of `position`
+  // along `forward`, see RoomOptions::thigh_length) and where the navmesh
+  // path toward it ends. Lie: those of the first edge seat.
   geometry::Vec2 stand_point = geometry::Vec2::Zero();
   geometry::Vec2 approach_point = geometry::Vec2::Zero();
   // Lie: the reachable edge seats (one or two: a side blocked by a
@@ -132,13 +137,13 @@ struct RoomGoal {
 };
 
 struct RoomPiece {
-  std::string id;  // the scene object's id, e.g. "p2_chair2"
+  std::string id;         // the scene object's id, e.g. "p2_chair2"
   size_t item_index = 0;  // into FurnitureLibrary::items
   std::string short_id;   // the catalog's
   scene::ObjectCategory category = scene::ObjectCategory::kObstacle;  // as built in the scene
   bool held_out = false;
   geometry::Rigid pose = geometry::Rigid::Identity();  // local -> world (a yaw and a floor point)
-  float yaw = 0.0f;  // [Units: rad] of `pose`
+  float yaw = 0.0f;                                    // [Units: rad] of `pose`
   std::vector<RoomGoal> goals;  // interactable pieces: every goal reachable, never empty
 };
 

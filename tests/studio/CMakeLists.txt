@@ -28,3 +28,12 @@ target_compile_definitions(studio_record_command_test
 samp_add_test(studio_locomotion_test
   SOURCES locomotion_test.cc
   LIBS samp::studio_locomotion samp::studio_checks)
+
+# --- rooms and penetration (owned by the rooms/penetration work) ---
+samp_add_test(studio_rooms_test
+  SOURCES rooms_test.cc
+  LIBS samp::studio_rooms samp::furniture samp::scene samp::nav absl::strings)
+
+samp_add_test(studio_penetration_test
+  SOURCES penetration_test.cc
+  LIBS samp::studio_rooms samp::scene samp::skeleton samp::clip)

@@ -1,0 +1,141 @@
+// Body-versus-scene penetration of recorded clips (issue 4: "no body part
+// inside the furniture beyond a small tolerance, measured"): the body is a
+// set of capsules along its bones, and a frame penetrates when some
+// capsule reaches deeper into the scene's geometry than its tolerance.
+//
+// Depth of a capsule: its axis is sampled every `sample_spacing` metres;
+// at a sample point p with radius r the capsule reaches
+//   r + PenetrationDepth(p)   if the scene's occupancy says p is inside,
+//   r - SurfaceDistance(p)    otherwise
+// into the geometry (negative: clear of it). Scene::PenetrationDepth only
+// reports points of interior occupancy cells (more than ~0.87 cells from
+// every surface), so an axis point that lies inside a solid but within that
+// band of its surface is measured as outside, r - d instead of r + d: the
+// depth is then underestimated by 2 d, but a capsule whose axis enters a
+// solid is still caught (its samples near the surface give r - d > 0) and
+// one that is clear of everything is never reported. The floor takes no
+// part (Scene excludes FLOOR objects), so feet standing on it do not count.
+//
+// The capsule table (radii for a 1.75 m body, scaled by height / 1.75):
+//   pelvis -> hips                 0.07  pelvis girdle
+//   hip -> knee                    0.07  thigh
+//   knee -> ankle                  0.05  shin
+//   ankle -> foot                  0.04  foot
+//   pelvis -> spine1 -> spine2 -> spine3   0.12  lower and upper torso
+//   spine3 -> neck                 0.08  upper chest into the neck
+//   spine3 -> collar               0.06  collar
+//   collar -> shoulder             0.05  shoulder
+//   shoulder -> elbow              0.045 upper arm
+//   elbow -> wrist                 0.04  forearm (and hand)
+//   neck -> head                   0.05  neck
+//   head                           0.10  sphere about the head joint
+// The radii are those of a slim adult's flesh: the seated pelvis goal is
+// 0.1 m above the seat and the hips 0.05 below the pelvis, so sitting
+// rests the girdle and thighs about 2 cm deep on the seat.
+//
+// Contacts: the body rests ON the furniture while seated or lying, with
+// soft tissue and cushions giving way; those capsules are allowed
+// `contact_tolerance` instead of `tolerance`, by the clip's labels:
+// - pelvis contact (> 0.5): the girdle, thighs and torso (the back may
+//   rest against a backrest);
+// - lying (kLieDown weight > 0.5 with pelvis contact): every capsule;
+// - a wrist contact: that forearm; an ankle contact with the ankle more
+//   than 0.15 m above the floor (a foot on a rung): that foot and shin.
+//
+// Thread safety: pure functions; the scene is only queried (thread-safe).
+#ifndef SAMP_STUDIO_PENETRATION_H_
+#define SAMP_STUDIO_PENETRATION_H_
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/clip/clip.h"
+#include "core/scene/scene.h"
+#include "core/skeleton/skeleton.h"
+
+namespace samp::studio {
+
+// Which body part a capsule models; sets its contact rule above.
+enum class BodyPart {
+  kGirdle,
+  kThigh,
+  kShin,
+  kFoot,
+  kTorso,
+  kChest,
+  kCollar,
+  kShoulder,
+  kUpperArm,
+  kForearm,
+  kNeck,
+  kHead,
+};
+
+// One capsule: the segment between two joints (equal for a sphere).
+struct BodyCapsule {
+  skeleton::Joint from = skeleton::Joint::kPelvis;
+  skeleton::Joint to = skeleton::Joint::kPelvis;
+  BodyPart part = BodyPart::kTorso;
+  float radius = 0.0f;  // [Units: m] for a 1.75 m body
+};
+
+inline constexpr int kBodyCapsuleCount = 22;
+// The table above, left before right; the index is the capsule id reports use.
+const std::array<BodyCapsule, kBodyCapsuleCount>& BodyCapsules();
+// "left_thigh", "head", ... for reports.
+std::string CapsuleName(int capsule);
+
+struct PenetrationOptions {
+  // Depth a capsule may reach into geometry before its frame counts.
+  float tolerance = 0.01f;          // [Units: m] [Limit: 0 .. 0.2]
+  float contact_tolerance = 0.03f;  // [Units: m] [Limit: 0 .. 0.2] resting capsules
+  // false: every capsule gets `tolerance`, contacts or not.
+  bool allow_contacts = true;
+  float sample_spacing = 0.05f;  // [Units: m] [Limit: 0.005 .. 0.5] along each axis
+};
+
+// Errors: InvalidArgument naming the field ("penetration_options.tolerance:
+// must be in [0, 0.2], got -1").
+absl::Status ValidatePenetrationOptions(const PenetrationOptions& options);
+
+// The deepest capsule (by depth beyond its tolerance) of a clip or pool.
+struct WorstPenetration {
+  float depth = 0.0f;      // [Units: m] how far the capsule reaches in (> 0)
+  float tolerance = 0.0f;  // [Units: m] the tolerance it had
+  int capsule = -1;        // into BodyCapsules(); -1: nothing touched geometry
+  size_t frame = 0;
+  size_t clip = 0;  // pooled results only: index of the clip
+};
+
+struct ClipPenetration {
+  size_t frames = 0;
+  size_t penetrating_frames = 0;  // some capsule deeper than its tolerance
+  // Frames where some capsule had the contact tolerance (seated, lying,
+  // hands or feet resting on furniture), and those of them that penetrate.
+  size_t contact_frames = 0;
+  size_t penetrating_contact_frames = 0;
+  // Per capsule: frames where it was deeper than its tolerance.
+  std::array<size_t, kBodyCapsuleCount> frames_per_capsule = {};
+  WorstPenetration worst;  // largest depth - tolerance, even if under it
+  // penetrating_frames / frames, 0 for an empty clip.
+  float PenetratingShare() const;
+};
+
+// Measures `clip` against `scene` (the room it was recorded in; the clip's
+// own proportions scale the radii). Errors: those of
+// ValidatePenetrationOptions and skeleton::ValidateProportions.
+absl::StatusOr<ClipPenetration> MeasurePenetration(const clip::Clip& clip,
+                                                   const scene::Scene& scene,
+                                                   const PenetrationOptions& options = {});
+
+// Sums over clips: frame counts add, the worst is the worst of all
+// (`clip` set to its index in `clips`).
+ClipPenetration PoolPenetration(absl::Span<const ClipPenetration> clips);
+
+}  // namespace samp::studio
+
+#endif  // SAMP_STUDIO_PENETRATION_H_
