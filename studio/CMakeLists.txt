@@ -39,3 +39,13 @@ add_library(samp::studio_rooms ALIAS samp_studio_rooms)
 target_link_libraries(samp_studio_rooms
   PUBLIC samp::studio_locomotion samp::furniture samp::scene samp::nav samp::clip samp::skeleton
   PRIVATE absl::strings)
+
+# samp::studio_generate: the MotionNet and GoalNet datasets from clips in
+# generated rooms (`samp-studio generate`).
+add_library(samp_studio_generate generate.cc generate_command.cc)
+add_library(samp::studio_generate ALIAS samp_studio_generate)
+target_link_libraries(samp_studio_generate
+  PUBLIC samp::studio_rooms samp::studio_checks samp::studio_locomotion samp::furniture
+  PRIVATE samp::model samp::scene samp::nav samp::clip Threads::Threads
+  PRIVATE absl::strings absl::str_format)
+target_link_libraries(samp-studio PRIVATE samp::studio_generate)

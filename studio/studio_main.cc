@@ -58,6 +58,7 @@
 #include "core/furniture/seats.h"
 #include "core/scene/object_category.h"
 #include "studio/checks.h"
+#include "studio/generate_command.h"
 #include "studio/locomotion.h"
 #include "studio/scenarios.h"
 #include "studio/style.h"
@@ -563,16 +564,21 @@ int RunFurniture(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fputs(kUsage, stderr);
+    std::fputs(samp::studio::kGenerateUsage, stderr);
     return kExitUsage;
   }
   const std::string command = argv[1];
   if (command == "check") return RunCheck(std::vector<std::string>(argv + 2, argv + argc));
   if (command == "record") return RunRecord(std::vector<std::string>(argv + 2, argv + argc));
+  if (command == "generate") {
+    return samp::studio::RunGenerate(std::vector<std::string>(argv + 2, argv + argc));
+  }
   if (command == "furniture") {
     return RunFurniture(std::vector<std::string>(argv + 2, argv + argc));
   }
   if (command == "--help" || command == "help") {
     std::fputs(kUsage, stdout);
+    std::fputs(samp::studio::kGenerateUsage, stdout);
     return kExitPass;
   }
   std::fprintf(stderr, "samp-studio: unknown command %s\n%s", command.c_str(), kUsage);

@@ -37,3 +37,7 @@ samp_add_test(studio_rooms_test
 samp_add_test(studio_penetration_test
   SOURCES penetration_test.cc
   LIBS samp::studio_rooms samp::scene samp::skeleton samp::clip)
+
+samp_add_test(studio_generate_test
+  SOURCES generate_test.cc
+  LIBS samp::studio_generate samp::model samp::furniture)

@@ -1,0 +1,470 @@
+#include "studio/generate.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <thread>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "core/model/dataset.h"
+#include "core/model/feature_layout.h"
+#include "core/model/motion_state.h"
+#include "core/scene/interaction_grid.h"
+#include "core/scene/scene.h"
+#include "studio/style.h"
+
+namespace samp::studio {
+namespace {
+
+using geometry::Vec3;
+using model::FeatureLayout;
+
+constexpr float kPi = 3.14159265358979f;
+constexpr int kMaxPathTries = 8;  // goals or destinations tried per clip
+constexpr int kMaxFailedRooms = 20;
+
+absl::Status FieldError(const std::string& field, const std::string& what) {
+  return absl::InvalidArgumentError(absl::StrCat("generate_options.", field, ": ", what));
+}
+
+uint64_t Mix(uint64_t a, uint64_t b) {
+  SeededRandom random(a * 0x9e3779b97f4a7c15ull ^ (b + 0x632be59bd9b4e019ull));
+  return random.NextBits();
+}
+
+Move IdleFor(float seconds) {
+  Move m;
+  m.kind = Move::Kind::kIdle;
+  m.duration_s = seconds;
+  return m;
+}
+
+// The navmesh path from `from` to `to` as route points after the start, or
+// nothing when the path is partial (the destination is not reachable).
+std::optional<std::vector<Vec2>> Route(const nav::NavMesh& navmesh, const Vec2& from,
+                                       const Vec2& to) {
+  absl::StatusOr<nav::Path> path =
+      navmesh.FindPath(Vec3(from.x(), 0.0f, from.y()), Vec3(to.x(), 0.0f, to.y()));
+  if (!path.ok() || path->partial) return std::nullopt;
+  std::vector<Vec2> route;
+  for (size_t i = 1; i < path->waypoints.size(); ++i) {
+    route.emplace_back(path->waypoints[i].x(), path->waypoints[i].z());
+  }
+  if (route.empty()) route.push_back(to);
+  return route;
+}
+
+SitStyle DrawSitStyle(SeededRandom* random, float seat_height) {
+  SitStyle style;
+  style.posture = static_cast<SitPosture>(std::min(2, static_cast<int>(random->Uniform() * 3)));
+  style.hands = static_cast<SitHands>(std::min(4, static_cast<int>(random->Uniform() * 5)));
+  int legs = std::min(3, static_cast<int>(random->Uniform() * 4));
+  // Crossed legs need a seat of 0.4 m or more (studio/locomotion tests).
+  if (legs == static_cast<int>(SitLegs::kCrossed) && seat_height < 0.4f) legs = 0;
+  style.legs = static_cast<SitLegs>(legs);
+  style.hands_support = random->Uniform() < 0.4f;
+  return style;
+}
+
+// One clip's results, computed on a worker and written in clip order.
+struct ClipResult {
+  absl::Status status;
+  std::string sequence_id;
+  std::string object_id;
+  scene::ObjectCategory category = scene::ObjectCategory::kObstacle;
+  clip::Clip clip;
+  ClipReport report;
+  ClipPenetration penetration;
+  std::vector<float> x, y, interaction;  // frames x 647, 647, 2048
+  std::array<uint64_t, clip::kActionCount> actions = {};
+};
+
+// X, Y and I of every frame but the last (Y needs the next frame). I is the
+// target object's grid relative to the frame's root, or the empty grid.
+absl::Status EncodeClipFrames(const clip::Clip& clip, const Room& room, ClipResult* out) {
+  const size_t frames = clip.frames.size() < 2 ? 0 : clip.frames.size() - 1;
+  out->x.resize(frames * FeatureLayout::kMotionSize);
+  out->y.resize(frames * FeatureLayout::kMotionSize);
+  out->interaction.resize(frames * FeatureLayout::kInteractionSize);
+  for (size_t t = 0; t < frames; ++t) {
+    absl::Span<float> x(out->x.data() + t * FeatureLayout::kMotionSize, FeatureLayout::kMotionSize);
+    absl::Span<float> y(out->y.data() + t * FeatureLayout::kMotionSize, FeatureLayout::kMotionSize);
+    absl::Span<float> i(out->interaction.data() + t * FeatureLayout::kInteractionSize,
+                        FeatureLayout::kInteractionSize);
+    if (absl::Status s = model::EncodeTrainingPair(clip, t, x, y); !s.ok()) return s;
+    const clip::Frame& f = clip.frames[t];
+    const scene::SceneObject* object =
+        f.target.has_value() ? room.scene->FindObject(f.target->id) : nullptr;
+    if (object != nullptr && object->grid.has_value()) {
+      object->grid->Query(f.root, i);
+    } else {
+      model::FillEmptyInteraction(i);
+    }
+    const auto strongest = std::max_element(f.actions.begin(), f.actions.end());
+    ++out->actions[static_cast<size_t>(strongest - f.actions.begin())];
+  }
+  return absl::OkStatus();
+}
+
+ClipResult MakeClip(const Room& room, uint64_t clip_index, uint64_t seed) {
+  ClipResult r;
+  absl::StatusOr<PlannedClip> plan = PlanClip(room, clip_index, seed);
+  if (!plan.ok()) {
+    r.status = plan.status();
+    return r;
+  }
+  r.sequence_id = plan->script.sequence_id;
+  r.object_id = plan->object_id;
+  absl::StatusOr<clip::Clip> clip = Locomote(plan->script, plan->style);
+  if (!clip.ok()) {
+    r.status = clip.status();
+    return r;
+  }
+  r.clip = *std::move(clip);
+  absl::StatusOr<ClipReport> report = CheckClip(r.clip);
+  absl::StatusOr<ClipPenetration> penetration = MeasurePenetration(r.clip, *room.scene);
+  if (!report.ok() || !penetration.ok()) {
+    r.status = report.ok() ? penetration.status() : report.status();
+    return r;
+  }
+  r.report = *report;
+  r.penetration = *penetration;
+  for (const RoomPiece& piece : room.interactables) {
+    if (piece.short_id == r.object_id) r.category = piece.category;
+  }
+  r.status = EncodeClipFrames(r.clip, room, &r);
+  return r;
+}
+
+// Runs `count` clips of `room` on `threads` workers; results by index.
+std::vector<ClipResult> MakeClips(const Room& room, uint64_t first_index, int count, uint64_t seed,
+                                  int threads) {
+  std::vector<ClipResult> results(static_cast<size_t>(count));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int k = next++; k < count; k = next++) {
+      results[static_cast<size_t>(k)] =
+          MakeClip(room, first_index + static_cast<uint64_t>(k), seed);
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < std::min(threads, count); ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  return results;
+}
+
+void PrintProgress(std::FILE* out, uint64_t done, uint64_t total, uint64_t rooms, double seconds) {
+  if (out == nullptr) return;
+  constexpr int kWidth = 30;
+  const double share = std::min(1.0, static_cast<double>(done) / static_cast<double>(total));
+  const int filled = static_cast<int>(share * kWidth);
+  const double eta = share > 0.0 ? seconds * (1.0 - share) / share : 0.0;
+  std::fprintf(out, "\rgenerate [%s%s] %3.0f%% %llu/%llu frames, %llu rooms, %.0f s, ETA %.0f s ",
+               std::string(static_cast<size_t>(filled), '#').c_str(),
+               std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), 100.0 * share,
+               static_cast<unsigned long long>(done), static_cast<unsigned long long>(total),
+               static_cast<unsigned long long>(rooms), seconds, eta);
+  std::fflush(out);
+}
+
+// GoalNet samples of one library item: its interaction grid relative to its
+// centre, scaled along x, y, z by factors in [0.8, 1.2] (the paper's
+// augmentation), with one of its goals scaled alike. Occupancy is per cell,
+// so a scaled object keeps its cells' values while their centres stretch.
+absl::Status AddGoalSamples(const furniture::FurnitureItem& item, uint32_t object, int samples,
+                            uint64_t seed, model::GoalDatasetWriter* writer) {
+  scene::ObjectInput input;
+  input.id = "object";
+  input.category = item.category;
+  input.local_mesh = item.mesh;
+  std::vector<scene::ObjectInput> inputs;
+  inputs.push_back(std::move(input));
+  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
+      scene::Scene::Build(std::move(inputs), scene::SceneBuildOptions{});
+  if (!scene.ok()) return scene.status();
+  const scene::SceneObject& built = (*scene)->objects().front();
+  if (!built.grid.has_value()) {
+    return absl::InternalError(absl::StrCat(item.short_id, ": no interaction grid"));
+  }
+  const scene::InteractionGrid& grid = *built.grid;
+  const Vec3 centre = grid.box_to_world().translation();
+  SeededRandom random(Mix(seed, std::hash<std::string>{}(item.short_id)));
+  std::array<float, FeatureLayout::kInteractionSize> features;
+  std::array<float, FeatureLayout::kGoalNetGoalSize> goal_features;
+  for (int s = 0; s < samples; ++s) {
+    const Vec3 scale(random.Uniform(0.8f, 1.2f), random.Uniform(0.8f, 1.2f),
+                     random.Uniform(0.8f, 1.2f));
+    const furniture::InteractionGoal& goal = item.goals[static_cast<size_t>(s) % item.goals.size()];
+    const scene::InteractionGrid scaled(geometry::Rigid::Identity(),
+                                        grid.half_extents().cwiseProduct(scale), grid.occupancy());
+    scaled.Query(geometry::Rigid::Identity(), absl::MakeSpan(features));
+    const Vec3 position = (goal.position - centre).cwiseProduct(scale);
+    Vec3 forward = goal.forward.cwiseQuotient(scale);
+    if (goal.any_direction) {
+      const float yaw = random.Uniform(-kPi, kPi);
+      forward = Vec3(std::sin(yaw), 0.0f, std::cos(yaw));
+    }
+    forward.y() = 0.0f;
+    forward.normalize();
+    model::EncodeGoalNetGoal(position, forward, geometry::Rigid::Identity(),
+                             absl::MakeSpan(goal_features));
+    if (absl::Status st = writer->AddSample(object, scale, features, goal_features); !st.ok()) {
+      return st;
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateGenerateOptions(const GenerateOptions& o) {
+  if (o.out_dir.empty()) return FieldError("out_dir", "must not be empty");
+  if (o.target_frames < 100 || o.target_frames > 2'000'000) {
+    return FieldError("target_frames",
+                      absl::StrFormat("must be in [100, 2000000], got %d", o.target_frames));
+  }
+  if (o.clips_per_room < 1 || o.clips_per_room > 100) {
+    return FieldError("clips_per_room",
+                      absl::StrFormat("must be in [1, 100], got %d", o.clips_per_room));
+  }
+  if (o.test_room_every < 2 || o.test_room_every > 100) {
+    return FieldError("test_room_every",
+                      absl::StrFormat("must be in [2, 100], got %d", o.test_room_every));
+  }
+  if (o.goal_samples_per_object < 1 || o.goal_samples_per_object > 100'000) {
+    return FieldError("goal_samples_per_object",
+                      absl::StrFormat("must be in [1, 100000], got %d", o.goal_samples_per_object));
+  }
+  if (o.threads < 1 || o.threads > 64) {
+    return FieldError("threads", absl::StrFormat("must be in [1, 64], got %d", o.threads));
+  }
+  return ValidateRoomOptions(o.room);
+}
+
+absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint64_t seed) {
+  if (room.free_points.empty()) {
+    return absl::FailedPreconditionError("room: has no free floor points");
+  }
+  SeededRandom random(Mix(Mix(seed, room.seed), clip_index));
+  PlannedClip out;
+  out.style = DrawStyle(random.NextBits());
+  auto pick_free = [&] {
+    return room.free_points[std::min(
+        room.free_points.size() - 1,
+        static_cast<size_t>(random.Uniform() * static_cast<float>(room.free_points.size())))];
+  };
+  LocomotionScript& s = out.script;
+  s.start = pick_free();
+  s.start_yaw = random.Uniform(-kPi, kPi);
+  s.sequence_id = absl::StrFormat("gen-s%d-r%d-c%d", seed, room.seed, clip_index);
+  s.moves.push_back(IdleFor(random.Uniform(0.5f, 1.5f)));
+  Vec2 here = s.start;
+
+  auto walk_to = [&](const Vec2& to, bool may_run) -> bool {
+    std::optional<std::vector<Vec2>> route = Route(*room.navmesh, here, to);
+    if (!route.has_value()) return false;
+    Move m;
+    m.kind = Move::Kind::kFollow;
+    m.route = *std::move(route);
+    float length = 0.0f;
+    Vec2 p = here;
+    for (const Vec2& q : m.route) {
+      length += (q - p).norm();
+      p = q;
+    }
+    // Running only where there is room to speed up and slow down.
+    m.gait = may_run && length > 4.0f && random.Uniform() < 0.5f ? Gait::kRun : Gait::kWalk;
+    s.moves.push_back(std::move(m));
+    here = to;
+    return true;
+  };
+
+  const bool tour = room.interactables.empty() || clip_index % 4 == 3;
+  if (tour) {
+    const int legs = 2 + static_cast<int>(random.Uniform() * 3);
+    for (int leg = 0; leg < legs; ++leg) {
+      for (int attempt = 0; attempt < kMaxPathTries; ++attempt) {
+        const Vec2 to = pick_free();
+        if ((to - here).norm() > 1.0f && walk_to(to, true)) break;
+      }
+      if (random.Uniform() < 0.4f) s.moves.push_back(IdleFor(random.Uniform(0.5f, 2.0f)));
+    }
+  } else {
+    bool planned = false;
+    for (int attempt = 0; attempt < kMaxPathTries && !planned; ++attempt) {
+      const RoomPiece& piece = room.interactables[std::min(
+          room.interactables.size() - 1,
+          static_cast<size_t>(random.Uniform() * static_cast<float>(room.interactables.size())))];
+      const RoomGoal& goal = piece.goals[std::min(
+          piece.goals.size() - 1,
+          static_cast<size_t>(random.Uniform() * static_cast<float>(piece.goals.size())))];
+      absl::StatusOr<InteractionTarget> target = ToInteractionTarget(piece, goal, here);
+      if (!target.ok()) continue;
+      // The approach ends where the navmesh path toward the stand point
+      // ends (for lying, at the edge seat ToInteractionTarget chose).
+      Vec2 approach = goal.approach_point;
+      Vec2 stand = goal.stand_point;
+      if (goal.action == furniture::GoalAction::kLie) {
+        for (const EdgeSeat& edge : goal.edges) {
+          if (edge.position.isApprox(target->edge_position, 1e-4f)) {
+            approach = edge.approach_point;
+            stand = edge.stand_point;
+          }
+        }
+      }
+      std::optional<std::vector<Vec2>> route = Route(*room.navmesh, here, approach);
+      if (!route.has_value()) continue;
+      Move m;
+      m.kind = goal.action == furniture::GoalAction::kLie ? Move::Kind::kLie : Move::Kind::kSit;
+      m.route = *std::move(route);
+      m.target = *std::move(target);
+      m.sit_style = DrawSitStyle(&random, m.target.surface_height);
+      m.lie_side = static_cast<LieSide>(std::min(2, static_cast<int>(random.Uniform() * 3)));
+      m.duration_s =
+          m.kind == Move::Kind::kLie ? random.Uniform(3.0f, 8.0f) : random.Uniform(2.0f, 6.0f);
+      s.moves.push_back(std::move(m));
+      here = stand;
+      out.object_id = piece.short_id;
+      planned = true;
+    }
+    if (!planned) {
+      return absl::NotFoundError(absl::StrFormat("room %d clip %d: no reachable goal in %d tries",
+                                                 room.seed, clip_index, kMaxPathTries));
+    }
+    for (int attempt = 0; attempt < kMaxPathTries; ++attempt) {
+      const Vec2 to = pick_free();
+      if ((to - here).norm() > 1.0f && walk_to(to, true)) break;
+    }
+  }
+  s.moves.push_back(IdleFor(random.Uniform(0.5f, 1.5f)));
+  return out;
+}
+
+absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrary& library,
+                                                const GenerateOptions& options,
+                                                std::FILE* progress) {
+  if (absl::Status s = ValidateGenerateOptions(options); !s.ok()) return s;
+  const auto started = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
+  std::error_code error;
+  std::filesystem::create_directories(options.out_dir, error);
+  if (error) {
+    return absl::InternalError(absl::StrCat(options.out_dir, ": ", error.message()));
+  }
+  if (options.write_clips) std::filesystem::create_directories(options.out_dir + "/clips", error);
+
+  GenerateReport report;
+  report.motion_path = options.out_dir + "/motionnet.sampds";
+  report.goal_path = options.out_dir + "/goalnet.sampds";
+  absl::StatusOr<std::unique_ptr<model::MotionDatasetWriter>> motion =
+      model::MotionDatasetWriter::Create(report.motion_path);
+  if (!motion.ok()) return motion.status();
+
+  std::vector<ClipReport> reports;
+  std::vector<ClipPenetration> penetrations;
+  // Catalog objects used: short id -> (category, split).
+  std::map<std::string, std::pair<scene::ObjectCategory, model::Split>> objects;
+  uint64_t room_index = 0;
+  int failed_rooms = 0;
+  while (report.frames < options.target_frames) {
+    RoomOptions room_options = options.room;
+    const bool test = room_index % static_cast<uint64_t>(options.test_room_every) ==
+                      static_cast<uint64_t>(options.test_room_every - 1);
+    room_options.split = test ? ItemSplit::kHeldOut : ItemSplit::kTraining;
+    const uint64_t room_seed = Mix(options.seed, room_index);
+    ++room_index;
+    absl::StatusOr<Room> room = GenerateRoom(library, room_seed, room_options);
+    if (!room.ok()) {
+      if (absl::IsResourceExhausted(room.status()) && ++failed_rooms < kMaxFailedRooms) continue;
+      return room.status();
+    }
+    failed_rooms = 0;
+    ++report.rooms;
+    const model::Split split = test ? model::Split::kTest : model::Split::kTrain;
+    std::vector<ClipResult> clips =
+        MakeClips(*room, 0, options.clips_per_room, options.seed, options.threads);
+    for (ClipResult& c : clips) {
+      if (!c.status.ok()) {
+        if (absl::IsNotFound(c.status)) continue;  // a clip with no reachable goal: skip it
+        return c.status;
+      }
+      absl::StatusOr<uint32_t> sequence =
+          (*motion)->BeginSequence(c.sequence_id, c.object_id, split);
+      if (!sequence.ok()) return sequence.status();
+      const size_t frames = c.x.size() / FeatureLayout::kMotionSize;
+      for (size_t t = 0; t < frames; ++t) {
+        absl::Status added = (*motion)->AddFrame(
+            absl::MakeConstSpan(c.x.data() + t * FeatureLayout::kMotionSize,
+                                FeatureLayout::kMotionSize),
+            absl::MakeConstSpan(c.y.data() + t * FeatureLayout::kMotionSize,
+                                FeatureLayout::kMotionSize),
+            absl::MakeConstSpan(c.interaction.data() + t * FeatureLayout::kInteractionSize,
+                                FeatureLayout::kInteractionSize));
+        if (!added.ok()) return added;
+      }
+      report.frames += frames;
+      (test ? report.test_frames : report.train_frames) += frames;
+      for (int a = 0; a < clip::kActionCount; ++a) report.frames_per_action[a] += c.actions[a];
+      ++report.clips;
+      reports.push_back(c.report);
+      penetrations.push_back(c.penetration);
+      if (!c.object_id.empty()) objects[c.object_id] = {c.category, split};
+      if (options.write_clips) {
+        absl::Status written = clip::WriteClipFile(
+            c.clip, absl::StrCat(options.out_dir, "/clips/", c.sequence_id, ".sampclip"));
+        if (!written.ok()) return written;
+      }
+    }
+    PrintProgress(progress, report.frames, options.target_frames, report.rooms, elapsed());
+  }
+  absl::StatusOr<model::MotionDatasetSummary> motion_summary = (*motion)->Finish();
+  if (!motion_summary.ok()) return motion_summary.status();
+  if (progress != nullptr) std::fprintf(progress, "\n");
+
+  // GoalNet: every seat and bed with goals, in its split.
+  absl::StatusOr<std::unique_ptr<model::GoalDatasetWriter>> goals =
+      model::GoalDatasetWriter::Create(report.goal_path);
+  if (!goals.ok()) return goals.status();
+  std::map<scene::ObjectCategory, GenerateReport::CategoryCount> categories;
+  for (const auto& [id, used] : objects) {
+    GenerateReport::CategoryCount& c = categories[used.first];
+    c.category = used.first;
+    (used.second == model::Split::kTrain ? c.train_objects : c.test_objects) += 1;
+  }
+  for (const furniture::FurnitureItem& item : library.items) {
+    if (item.goals.empty()) continue;
+    const model::Split split = item.held_out ? model::Split::kTest : model::Split::kTrain;
+    absl::StatusOr<uint32_t> object = (*goals)->AddObject(item.short_id, split);
+    if (!object.ok()) return object.status();
+    if (absl::Status s = AddGoalSamples(item, *object, options.goal_samples_per_object,
+                                        options.seed, goals->get());
+        !s.ok()) {
+      return s;
+    }
+    ++report.goal_objects;
+    GenerateReport::CategoryCount& c = categories[item.category];
+    c.category = item.category;
+    c.goal_samples += static_cast<uint64_t>(options.goal_samples_per_object);
+  }
+  absl::StatusOr<model::GoalDatasetSummary> goal_summary = (*goals)->Finish();
+  if (!goal_summary.ok()) return goal_summary.status();
+  report.goal_samples = goal_summary->samples;
+  report.goal_train_samples = goal_summary->train_samples;
+  report.goal_test_samples = goal_summary->test_samples;
+  for (const auto& [category, count] : categories) report.categories.push_back(count);
+  report.quality = CombineReports(reports);
+  report.penetration = PoolPenetration(penetrations);
+  report.seconds = elapsed();
+  return report;
+}
+
+}  // namespace samp::studio
