@@ -1357,7 +1357,8 @@ absl::Status CheckGoal(const scene::TriangleMesh& mesh, ObjectCategory category,
 }
 
 const std::vector<std::string_view>& HeldOutIds() {
-  // About one in five seats or beds of each category of the CC0 library,
+  // 7 of the CC0 library's 30 seats and beds: about one in five, and one
+  // of each small category (2 sofas, 3 armchairs, 3 L-shaped sofas),
   // chosen once (docs/furniture.md); never change it once data exists, or
   // training sets and test sets mix.
   static const auto* const kIds = new std::vector<std::string_view>{

@@ -131,8 +131,8 @@ absl::Status CheckGoal(const scene::TriangleMesh& mesh, scene::ObjectCategory ca
                        const InteractionGoal& goal);
 
 // The fixed held-out set: short ids of CC0 seats and beds reserved for
-// testing (about 1 in 5 per category, at least one chair, sofa and bed;
-// chosen once and written in seats.cc).
+// testing (7 of 30, about 1 in 5, with at least one chair, sofa and bed;
+// chosen once and written in seats.cc). Thread-safe.
 const std::vector<std::string_view>& HeldOutIds();
 
 // Loads every entry, categorises it, finds and checks goals. Errors only for
