@@ -60,6 +60,31 @@ std::optional<std::vector<Vec2>> Route(const nav::NavMesh& navmesh, const Vec2& 
   return route;
 }
 
+// The seat's front edge and backrest around a seated pelvis, measured in
+// the room: points just under the seat surface walk forward until they
+// leave the geometry; points at chest height walk back until they meet it.
+void MeasureSeat(const scene::Scene& scene, InteractionTarget* target, bool lie) {
+  const Vec3& pelvis = lie ? target->edge_position : target->goal_position;
+  const Vec3& facing = lie ? target->edge_forward : target->goal_forward;
+  const Vec3 forward = Vec3(facing.x(), 0.0f, facing.z()).normalized();
+  constexpr float kStep = 0.02f;
+  for (float d = 0.0f; d <= 1.0f; d += kStep) {
+    const Vec3 p = Vec3(pelvis.x(), target->surface_height - 0.02f, pelvis.z()) + d * forward;
+    if (scene.PenetrationDepth(p) == 0.0f && scene.SurfaceDistance(p) > 0.03f) {
+      target->seat_front = d;
+      break;
+    }
+  }
+  if (lie) return;
+  for (float d = 0.0f; d <= 0.8f; d += kStep) {
+    const Vec3 p = pelvis + Vec3(0.0f, 0.25f, 0.0f) - d * forward;
+    if (scene.PenetrationDepth(p) > 0.0f || scene.SurfaceDistance(p) < 0.02f) {
+      target->back_distance = std::max(d, kStep);
+      break;
+    }
+  }
+}
+
 SitStyle DrawSitStyle(SeededRandom* random, float seat_height) {
   SitStyle style;
   style.posture = static_cast<SitPosture>(std::min(2, static_cast<int>(random->Uniform() * 3)));
@@ -325,6 +350,7 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
       m.kind = goal.action == furniture::GoalAction::kLie ? Move::Kind::kLie : Move::Kind::kSit;
       m.route = *std::move(route);
       m.target = *std::move(target);
+      MeasureSeat(*room.scene, &m.target, m.kind == Move::Kind::kLie);
       m.sit_style = DrawSitStyle(&random, m.target.surface_height);
       m.lie_side = static_cast<LieSide>(std::min(2, static_cast<int>(random.Uniform() * 3)));
       m.duration_s =

@@ -59,6 +59,12 @@ struct InteractionTarget {
   float armrest_height = 0.0f;
   float armrest_half_width = 0.0f;
   float rung_height = 0.0f;
+  // Optional seat geometry (0 = unknown), horizontal distances from the
+  // seated pelvis (for kLie, the edge seat's): to the seat's front edge
+  // along the facing direction (the feet stand beyond it) and to the
+  // backrest behind it (the back rests against it; sitting only).
+  float seat_front = 0.0f;     // [Units: m]
+  float back_distance = 0.0f;  // [Units: m]
 };
 
 // How a character sits: posture, then where the hands rest, then the legs.

@@ -242,18 +242,44 @@ class RootBuilder {
     span.sit_style = m.sit_style;
     span.lie_side = m.lie_side;
     const bool lie = m.kind == Move::Kind::kLie;
-    const geometry::Vec3 seat = lie ? m.target.edge_position : m.target.goal_position;
     const geometry::Vec3 facing = lie ? m.target.edge_forward : m.target.goal_forward;
     const Vec2 forward = Vec2(facing.x(), facing.z()).normalized();
-    // The feet stand about a thigh in front of the seated pelvis, so sitting
-    // down folds the knees to about a right angle.
     const skeleton::Proportions& p = style_.proportions;
-    const float thigh = 0.40f * p.height / 1.75f * p.leg_ratio;
-    // Low seats need the feet further forward (the seated shin stays near
-    // vertical), high ones less.
-    const float seat_height = m.target.surface_height - floor_height_;
+    const float scale = p.height / 1.75f;
+    // The pelvis rests where this body's thighs (or back, lying) lie on the
+    // surface, not in it: the goal's height is raised to that if lower, and
+    // it moves off a backrest closer than the back's thickness. The span's
+    // target is what the labels report as the goal.
+    const float sit_clearance = 0.13f * scale;
+    const float lie_clearance = (m.lie_side == LieSide::kBack ? 0.12f : 0.16f) * scale;
+    InteractionTarget& t = span.target;
+    if (lie) {
+      t.goal_position.y() = std::max(t.goal_position.y(), t.surface_height + lie_clearance);
+      t.edge_position.y() = std::max(t.edge_position.y(), t.surface_height + sit_clearance);
+    } else {
+      t.goal_position.y() = std::max(t.goal_position.y(), t.surface_height + sit_clearance);
+      const float back_clearance = 0.13f * scale;
+      if (t.back_distance > 0.0f && t.back_distance < back_clearance) {
+        const float push = back_clearance - t.back_distance;
+        t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
+        t.back_distance = back_clearance;
+        t.seat_front = std::max(0.0f, t.seat_front - push);
+      }
+      if (t.back_distance > 0.0f && t.back_distance < 0.25f * scale &&
+          span.sit_style.posture == SitPosture::kLeanBack) {
+        span.sit_style.posture = SitPosture::kUpright;  // no room to lean back
+      }
+    }
+    // The feet stand about a thigh in front of the seated pelvis, so sitting
+    // down folds the knees to about a right angle; low seats need the feet
+    // further forward (the seated shin stays near vertical), high ones less;
+    // and never with the calves inside a deep seat: beyond its front edge.
+    const geometry::Vec3& seat = lie ? t.edge_position : t.goal_position;
+    const float thigh = 0.40f * scale * p.leg_ratio;
+    const float seat_height = t.surface_height - floor_height_;
     const float reach = std::clamp(0.8f + 1.3f * (0.45f - seat_height), 0.7f, 1.1f);
-    span.stand_point = Vec2(seat.x(), seat.z()) + reach * thigh * forward;
+    const float stand = std::max(reach * thigh, t.seat_front + 0.1f * scale);
+    span.stand_point = Vec2(seat.x(), seat.z()) + stand * forward;
     span.approach_begin = samples_.size();
     std::vector<RoutePoint> route;
     for (const Vec2& q : m.route) route.push_back(RoutePoint{q, style_.walk_speed, false});

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -347,25 +348,32 @@ TEST(InteractionTest, SeatHeightsAndLegStylesMeetQualityTargets) {
 TEST(InteractionTest, SeatedPelvisReachesTheGoalAndLabelsSay) {
   const Move sit = SitOn({}, 3.0f);
   const clip::Clip clip = Record(InteractionScript(sit), 31);
+  // The labelled goal: the target's, raised where this body's thighs rest
+  // on the seat (the goal's xz and facing are the target's).
+  std::optional<Vec3> goal;
+  for (const clip::Frame& f : clip.frames) {
+    if (f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] == 1.0f) goal = f.goal.position;
+  }
+  ASSERT_TRUE(goal.has_value());
+  EXPECT_NEAR(goal->x(), sit.target.goal_position.x(), 1e-5f);
+  EXPECT_NEAR(goal->z(), sit.target.goal_position.z(), 1e-5f);
+  EXPECT_GE(goal->y(), sit.target.goal_position.y() - 1e-5f);
+  EXPECT_LE(goal->y(), sit.target.surface_height + 0.15f);
   size_t seated = 0, reached = 0;
   bool goal_before_sitting = false;
   for (const clip::Frame& f : clip.frames) {
-    const bool sitting = f.actions[static_cast<int>(clip::Action::kSit)] == 1.0f;
     if (f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] == 1.0f) {
       ++seated;
       const Vec3 pelvis = f.joints.positions[0];
       const float facing = std::acos(
           std::clamp((f.root.linear() * Vec3::UnitZ()).dot(sit.target.goal_forward), -1.0f, 1.0f));
-      if ((pelvis - sit.target.goal_position).norm() < 0.05f && facing < 5.0f * kPi / 180.0f) {
-        ++reached;
-      }
+      if ((pelvis - *goal).norm() < 0.05f && facing < 5.0f * kPi / 180.0f) ++reached;
       EXPECT_TRUE(f.target.has_value());
     }
-    if (f.goal.position.isApprox(sit.target.goal_position) &&
+    if (f.goal.position.isApprox(*goal) &&
         f.actions[static_cast<int>(clip::Action::kWalk)] == 1.0f) {
       goal_before_sitting = true;  // the approach already aims at the seat
     }
-    (void)sitting;
   }
   EXPECT_GT(seated, 60u);  // 3 s seated at 30 fps, less the settling
   const absl::StatusOr<ClipReport> report = CheckClip(clip);
