@@ -265,6 +265,15 @@ class RootBuilder {
         t.back_distance = back_clearance;
         t.seat_front = std::max(0.0f, t.seat_front - push);
       }
+      // On a deep seat the knees must clear the front edge, or the shins
+      // would pass through the seat: sit nearer the front.
+      const float knee_room = 0.7f * 0.40f * scale * p.leg_ratio;
+      if (t.seat_front > knee_room) {
+        const float push = t.seat_front - knee_room;
+        t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
+        t.seat_front = knee_room;
+        if (t.back_distance > 0.0f) t.back_distance += push;
+      }
       if (t.back_distance > 0.0f && t.back_distance < 0.25f * scale &&
           span.sit_style.posture == SitPosture::kLeanBack) {
         span.sit_style.posture = SitPosture::kUpright;  // no room to lean back
@@ -278,7 +287,7 @@ class RootBuilder {
     const float thigh = 0.40f * scale * p.leg_ratio;
     const float seat_height = t.surface_height - floor_height_;
     const float reach = std::clamp(0.8f + 1.3f * (0.45f - seat_height), 0.7f, 1.1f);
-    const float stand = std::max(reach * thigh, t.seat_front + 0.1f * scale);
+    const float stand = std::max(reach * thigh, t.seat_front + 0.15f * scale);
     span.stand_point = Vec2(seat.x(), seat.z()) + stand * forward;
     span.approach_begin = samples_.size();
     std::vector<RoutePoint> route;

@@ -155,7 +155,7 @@ class Synthesizer {
     const float surface = span.target.surface_height;
     h.pelvis_contact = sit.down >= 0.97f;
     auto on_surface = [&](Joint wrist) {
-      return std::fabs(joints.positions[skeleton::Index(wrist)].y() - surface) < 0.06f &&
+      return std::fabs(joints.positions[skeleton::Index(wrist)].y() - surface) < 0.09f &&
              (sit.support > 0.8f ||
               (sit.settle > 0.95f && span.sit_style.hands == SitHands::kSeat) || sit.lie > 0.95f);
     };
@@ -537,7 +537,8 @@ class Synthesizer {
       const Vec3 knee_p = g.positions[skeleton::Index(knee)];
       const Vec3 lateral = pelvis_rotation * Vec3(sign, 0.0f, 0.0f);
       const Vec3 seat_spot = hip_p + 0.16f * lateral + 0.04f * (pelvis_rotation * Vec3::UnitZ());
-      const Vec3 on_seat(seat_spot.x(), sit.span->target.surface_height + 0.03f, seat_spot.z());
+      // The wrist rests a hand's thickness above the seat, the forearm clear.
+      const Vec3 on_seat(seat_spot.x(), sit.span->target.surface_height + 0.06f, seat_spot.z());
       Vec3 seated_target;
       switch (style.hands) {
         case SitHands::kLap:
