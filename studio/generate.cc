@@ -299,19 +299,31 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
     m.kind = Move::Kind::kFollow;
     m.route = *std::move(route);
     float length = 0.0f;
+    float sharpest = 0.0f;  // the largest turn between legs [rad]
     Vec2 p = here;
+    Vec2 heading = Vec2::Zero();
     for (const Vec2& q : m.route) {
-      length += (q - p).norm();
+      const Vec2 leg = q - p;
+      length += leg.norm();
+      if (leg.norm() > 1e-3f) {
+        if (heading.norm() > 0.0f) {
+          sharpest =
+              std::max(sharpest, std::acos(std::clamp(heading.dot(leg.normalized()), -1.0f, 1.0f)));
+        }
+        heading = leg.normalized();
+      }
       p = q;
     }
-    // Running only where there is room to speed up and slow down.
-    m.gait = may_run && length > 4.0f && random.Uniform() < 0.5f ? Gait::kRun : Gait::kWalk;
+    // Running only where there is room to speed up and slow down, and no
+    // corner a runner would have to take at walking pace.
+    m.gait = may_run && length > 3.0f && sharpest < 0.8f && random.Uniform() < 0.7f ? Gait::kRun
+                                                                                    : Gait::kWalk;
     s.moves.push_back(std::move(m));
     here = to;
     return true;
   };
 
-  const bool tour = room.interactables.empty() || clip_index % 4 == 3;
+  const bool tour = room.interactables.empty() || clip_index % 3 == 2;
   if (tour) {
     const int legs = 2 + static_cast<int>(random.Uniform() * 3);
     for (int leg = 0; leg < legs; ++leg) {
@@ -323,13 +335,35 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
     }
   } else {
     bool planned = false;
+    // Lying is rarer among a room's goals than sitting: two clips in five
+    // lie when the room has a bed (or long sofa).
+    std::vector<const RoomPiece*> lie_pieces;
+    for (const RoomPiece& piece : room.interactables) {
+      for (const RoomGoal& goal : piece.goals) {
+        if (goal.action == furniture::GoalAction::kLie) {
+          lie_pieces.push_back(&piece);
+          break;
+        }
+      }
+    }
+    const bool want_lie = !lie_pieces.empty() && random.Uniform() < 0.4f;
     for (int attempt = 0; attempt < kMaxPathTries && !planned; ++attempt) {
-      const RoomPiece& piece = room.interactables[std::min(
-          room.interactables.size() - 1,
-          static_cast<size_t>(random.Uniform() * static_cast<float>(room.interactables.size())))];
-      const RoomGoal& goal = piece.goals[std::min(
-          piece.goals.size() - 1,
-          static_cast<size_t>(random.Uniform() * static_cast<float>(piece.goals.size())))];
+      const RoomPiece& piece =
+          want_lie
+              ? *lie_pieces[std::min(
+                    lie_pieces.size() - 1,
+                    static_cast<size_t>(random.Uniform() * static_cast<float>(lie_pieces.size())))]
+              : room.interactables[std::min(
+                    room.interactables.size() - 1,
+                    static_cast<size_t>(random.Uniform() *
+                                        static_cast<float>(room.interactables.size())))];
+      std::vector<const RoomGoal*> goals;
+      for (const RoomGoal& g : piece.goals) {
+        if (!want_lie || g.action == furniture::GoalAction::kLie) goals.push_back(&g);
+      }
+      const RoomGoal& goal =
+          *goals[std::min(goals.size() - 1, static_cast<size_t>(random.Uniform() *
+                                                                static_cast<float>(goals.size())))];
       absl::StatusOr<InteractionTarget> target = ToInteractionTarget(piece, goal, here);
       if (!target.ok()) continue;
       // The approach ends where the navmesh path toward the stand point
@@ -399,6 +433,12 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   std::vector<ClipPenetration> penetrations;
   // Catalog objects used: short id -> (category, split).
   std::map<std::string, std::pair<scene::ObjectCategory, model::Split>> objects;
+  std::vector<std::string> train_items, test_items;
+  for (const furniture::FurnitureItem& item : library.items) {
+    if (item.goals.empty()) continue;
+    (item.held_out ? test_items : train_items).push_back(item.short_id);
+  }
+  uint64_t train_rooms = 0, test_rooms = 0;
   uint64_t room_index = 0;
   int failed_rooms = 0;
   while (report.frames < options.target_frames) {
@@ -406,6 +446,13 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
     const bool test = room_index % static_cast<uint64_t>(options.test_room_every) ==
                       static_cast<uint64_t>(options.test_room_every - 1);
     room_options.split = test ? ItemSplit::kHeldOut : ItemSplit::kTraining;
+    // Each room holds the next object of its split in turn, so every seat
+    // and bed of the library is used, not only the likeliest draws.
+    const std::vector<std::string>& cycle = test ? test_items : train_items;
+    if (!cycle.empty() && room_options.required_items.empty()) {
+      const uint64_t turn = test ? test_rooms++ : train_rooms++;
+      room_options.required_items = {cycle[turn % cycle.size()]};
+    }
     const uint64_t room_seed = Mix(options.seed, room_index);
     ++room_index;
     absl::StatusOr<Room> room = GenerateRoom(library, room_seed, room_options);

@@ -72,8 +72,10 @@ void PrintReport(const GenerateReport& r) {
   std::printf("  feet below floor     %lld frames beyond 1 cm, deepest %.2f cm   %s\n",
               static_cast<long long>(q.below_floor.frames_beyond_tolerance),
               100.0 * q.below_floor.deepest_m, q.below_floor.Passes() ? "PASS" : "FAIL");
-  std::printf("  joint limits         %lld frame-joints beyond 0.5 deg   %s\n",
-              static_cast<long long>(q.limits.violations), q.limits.Passes() ? "PASS" : "FAIL");
+  std::printf("  joint limits         %lld frame-joints beyond 0.5 deg (worst %.1f deg, %s)   %s\n",
+              static_cast<long long>(q.limits.violations), q.limits.worst_deg,
+              std::string(skeleton::JointName(q.limits.worst_joint)).c_str(),
+              q.limits.Passes() ? "PASS" : "FAIL");
   std::printf(
       "  goal reached         %lld of %lld interactions (worst closest %.1f cm, %.1f deg)   "
       "%s\n",

@@ -126,7 +126,8 @@ struct LocomotionScript {
   // changes gait or speed at the joint without stopping. It comes to a stop
   // at the end of the last of them, or before a kIdle / kTurn. A kFollow
   // whose first leg points more than 60 degrees away from the character's
-  // heading, while it stands, is preceded by a turn on the spot.
+  // heading, while it stands, is preceded by a turn on the spot; at a route
+  // corner sharper than 110 degrees the character stops and turns there.
   std::vector<Move> moves;  // [Limit: 1 .. kMaxMoves]
   std::string sequence_id;  // [Limit: 0 .. 256 bytes] copied into the clip
 };

@@ -29,6 +29,7 @@ constexpr float kMinRunSpeed = 2.0f, kMaxRunSpeed = 4.0f;
 constexpr float kMaxCornerDeviation = 0.25f;
 constexpr float kDenseSpacing = 0.02f;  // metres between route samples
 constexpr float kTurnInPlaceAbove = 60.0f * kDeg;
+constexpr float kStopAndTurnAbove = 110.0f * kDeg;
 // A smaller start-up heading error is absorbed over this much route.
 constexpr float kHeadingBlendDistance = 0.8f;
 constexpr float kMaxYawRate = 2.5f;      // rad/s while moving
@@ -183,6 +184,19 @@ class RootBuilder {
       if ((pts[i].position - kept.back().position).norm() >= 0.01f) kept.push_back(pts[i]);
     }
     if (kept.size() < 2) return absl::OkStatus();
+    // A corner sharper than kStopAndTurnAbove is not taken on the move: the
+    // character walks to it, stops and turns on the spot (as people do to
+    // double back), so no foot is planted far across the body.
+    for (size_t i = 1; i + 1 < kept.size(); ++i) {
+      const Vec2 in = (kept[i].position - kept[i - 1].position).normalized();
+      const Vec2 out = (kept[i + 1].position - kept[i].position).normalized();
+      if (std::acos(std::clamp(in.dot(out), -1.0f, 1.0f)) > kStopAndTurnAbove) {
+        std::vector<RoutePoint> first(kept.begin() + 1, kept.begin() + static_cast<long>(i) + 1);
+        std::vector<RoutePoint> rest(kept.begin() + static_cast<long>(i) + 1, kept.end());
+        if (absl::Status s = Follow(std::move(first)); !s.ok()) return s;
+        return Follow(std::move(rest));
+      }
+    }
 
     const float first_leg_yaw = YawOf(kept[1].position - kept[0].position);
     if (std::fabs(WrapAngle(first_leg_yaw - yaw_)) > kTurnInPlaceAbove) {

@@ -406,7 +406,15 @@ class Synthesizer {
           Joint::kRightCollar, Joint::kRightShoulder, Joint::kRightElbow, Joint::kRightWrist}) {
       q[skeleton::Index(j)] = skeleton::ClampToLimits(j, q[skeleton::Index(j)]);
     }
-    if (sit.lie > 0.0f) BlendToLying(sit, &pose);
+    if (sit.lie > 0.0f) {
+      BlendToLying(sit, &pose);
+      // Blending two poses inside the limits can pass outside them (a
+      // swing and a twist at once); off the floor every joint may be held.
+      for (Joint j : skeleton::AllJoints()) {
+        if (j != Joint::kPelvis)
+          q[skeleton::Index(j)] = skeleton::ClampToLimits(j, q[skeleton::Index(j)]);
+      }
+    }
     return pose;
   }
 
