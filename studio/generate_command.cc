@@ -113,7 +113,7 @@ const char kGenerateUsage[] =
     "                            [--write_clips] [--quiet]\n"
     "  generates the MotionNet and GoalNet datasets (docs/datasets.md) in DIR from\n"
     "  clips in procedurally furnished rooms (default 150000 frames, 400 GoalNet\n"
-    "  samples per object, 2 threads; --mini: 1500 frames, 10 samples per object,\n"
+    "  samples per object, 2 threads; --mini: 2500 frames, 10 samples per object,\n"
     "  for CI), then prints their composition and quality.\n"
     "  exit: 0 done and all targets met, 3 a target missed, 2 usage error, 1 failure\n";
 
@@ -126,7 +126,7 @@ int RunGenerate(const std::vector<std::string>& args) {
     if (arg == "--mini") mini = true;
   }
   if (mini) {
-    options.target_frames = 1500;
+    options.target_frames = 2500;
     options.clips_per_room = 2;
     options.test_room_every = 2;
     options.goal_samples_per_object = 10;
