@@ -79,12 +79,12 @@ float Distance(const Aabb& box, const Vec3& p) {
 const std::array<BodyCapsule, kBodyCapsuleCount>& BodyCapsules() {
   static const std::array<BodyCapsule, kBodyCapsuleCount> kCapsules = {{
       {Joint::kPelvis, Joint::kLeftHip, BodyPart::kGirdle, 0.07f},
-      {Joint::kLeftHip, Joint::kLeftKnee, BodyPart::kThigh, 0.07f},
-      {Joint::kLeftKnee, Joint::kLeftAnkle, BodyPart::kShin, 0.05f},
+      {Joint::kLeftHip, Joint::kLeftKnee, BodyPart::kThigh, 0.075f, 0.05f},
+      {Joint::kLeftKnee, Joint::kLeftAnkle, BodyPart::kShin, 0.05f, 0.035f},
       {Joint::kLeftAnkle, Joint::kLeftFoot, BodyPart::kFoot, 0.04f},
       {Joint::kPelvis, Joint::kRightHip, BodyPart::kGirdle, 0.07f},
-      {Joint::kRightHip, Joint::kRightKnee, BodyPart::kThigh, 0.07f},
-      {Joint::kRightKnee, Joint::kRightAnkle, BodyPart::kShin, 0.05f},
+      {Joint::kRightHip, Joint::kRightKnee, BodyPart::kThigh, 0.075f, 0.05f},
+      {Joint::kRightKnee, Joint::kRightAnkle, BodyPart::kShin, 0.05f, 0.035f},
       {Joint::kRightAnkle, Joint::kRightFoot, BodyPart::kFoot, 0.04f},
       {Joint::kPelvis, Joint::kSpine1, BodyPart::kTorso, 0.12f},
       {Joint::kSpine1, Joint::kSpine2, BodyPart::kTorso, 0.12f},
@@ -93,11 +93,11 @@ const std::array<BodyCapsule, kBodyCapsuleCount>& BodyCapsules() {
       {Joint::kSpine3, Joint::kLeftCollar, BodyPart::kCollar, 0.06f},
       {Joint::kLeftCollar, Joint::kLeftShoulder, BodyPart::kShoulder, 0.05f},
       {Joint::kLeftShoulder, Joint::kLeftElbow, BodyPart::kUpperArm, 0.045f},
-      {Joint::kLeftElbow, Joint::kLeftWrist, BodyPart::kForearm, 0.04f},
+      {Joint::kLeftElbow, Joint::kLeftWrist, BodyPart::kForearm, 0.04f, 0.03f},
       {Joint::kSpine3, Joint::kRightCollar, BodyPart::kCollar, 0.06f},
       {Joint::kRightCollar, Joint::kRightShoulder, BodyPart::kShoulder, 0.05f},
       {Joint::kRightShoulder, Joint::kRightElbow, BodyPart::kUpperArm, 0.045f},
-      {Joint::kRightElbow, Joint::kRightWrist, BodyPart::kForearm, 0.04f},
+      {Joint::kRightElbow, Joint::kRightWrist, BodyPart::kForearm, 0.04f, 0.03f},
       {Joint::kNeck, Joint::kHead, BodyPart::kNeck, 0.05f},
       {Joint::kHead, Joint::kHead, BodyPart::kHead, 0.10f},
   }};
@@ -199,7 +199,8 @@ absl::StatusOr<ClipPenetration> MeasurePenetration(const clip::Clip& clip,
     bool penetrating = false, contact = false;
     for (int c = 0; c < kBodyCapsuleCount; ++c) {
       const BodyCapsule& capsule = capsules[c];
-      const float radius = capsule.radius * scale;
+      // The largest radius bounds the early-outs; each sample uses its own.
+      const float radius = std::max(capsule.radius, capsule.EndRadius()) * scale;
       const bool rests = options.allow_contacts && IsContact(capsule, resting);
       const float tolerance = rests ? options.contact_tolerance : options.tolerance;
       contact = contact || rests;
@@ -217,7 +218,10 @@ absl::StatusOr<ClipPenetration> MeasurePenetration(const clip::Clip& clip,
       for (int s = 0; s <= segments; ++s) {
         const float t = step * s;
         if (t < clear_until) continue;
-        const Vec3 p = a + (b - a) * (static_cast<float>(s) / segments);
+        const float along = static_cast<float>(s) / segments;
+        const Vec3 p = a + (b - a) * along;
+        const float here =
+            (capsule.radius + (capsule.EndRadius() - capsule.radius) * along) * scale;
         float box_distance = geometry::kInfinity;
         for (const Aabb& box : boxes) box_distance = std::min(box_distance, Distance(box, p));
         if (box_distance >= radius) {
@@ -227,7 +231,7 @@ absl::StatusOr<ClipPenetration> MeasurePenetration(const clip::Clip& clip,
         // The same test as Scene::PenetrationDepth, with one distance query.
         const bool inside = scene.occupancy().Inside(p);
         const float d = scene.SurfaceDistance(p);
-        depth = std::max(depth, inside ? radius + d : radius - d);
+        depth = std::max(depth, inside ? here + d : here - d);
         if (!inside && d > radius) clear_until = t + d - radius;
       }
       if (!(depth > 0.0f)) continue;

@@ -18,15 +18,15 @@
 //
 // The capsule table (radii for a 1.75 m body, scaled by height / 1.75):
 //   pelvis -> hips                 0.07  pelvis girdle
-//   hip -> knee                    0.07  thigh
-//   knee -> ankle                  0.05  shin
+//   hip -> knee                    0.075 -> 0.05  thigh (tapering to the knee)
+//   knee -> ankle                  0.05 -> 0.035  shin (calf to ankle)
 //   ankle -> foot                  0.04  foot
 //   pelvis -> spine1 -> spine2 -> spine3   0.12  lower and upper torso
 //   spine3 -> neck                 0.08  upper chest into the neck
 //   spine3 -> collar               0.06  collar
 //   collar -> shoulder             0.05  shoulder
 //   shoulder -> elbow              0.045 upper arm
-//   elbow -> wrist                 0.04  forearm (and hand)
+//   elbow -> wrist                 0.04 -> 0.03  forearm (and hand)
 //   neck -> head                   0.05  neck
 //   head                           0.10  sphere about the head joint
 // The radii are those of a slim adult's flesh: the seated pelvis goal is
@@ -75,12 +75,16 @@ enum class BodyPart {
   kHead,
 };
 
-// One capsule: the segment between two joints (equal for a sphere).
+// One capsule: the segment between two joints (equal for a sphere), its
+// radius tapering linearly from `radius` at `from` to `end_radius` at `to`.
 struct BodyCapsule {
   skeleton::Joint from = skeleton::Joint::kPelvis;
   skeleton::Joint to = skeleton::Joint::kPelvis;
   BodyPart part = BodyPart::kTorso;
   float radius = 0.0f;  // [Units: m] for a 1.75 m body
+  // [Units: m] at `to`; negative (the default): the same as `radius`.
+  float end_radius = -1.0f;
+  float EndRadius() const { return end_radius < 0.0f ? radius : end_radius; }
 };
 
 inline constexpr int kBodyCapsuleCount = 22;

@@ -265,7 +265,8 @@ class RootBuilder {
     // it moves off a backrest closer than the back's thickness. The span's
     // target is what the labels report as the goal.
     const float sit_clearance = 0.13f * scale;
-    const float lie_clearance = (m.lie_side == LieSide::kBack ? 0.12f : 0.16f) * scale;
+    // On a side the shoulder, about 0.2 m out from the spine, carries the body.
+    const float lie_clearance = (m.lie_side == LieSide::kBack ? 0.12f : 0.2f) * scale;
     InteractionTarget& t = span.target;
     if (lie) {
       t.goal_position.y() = std::max(t.goal_position.y(), t.surface_height + lie_clearance);

@@ -622,10 +622,19 @@ class Synthesizer {
     for (int side = 0; side < 2; ++side) {
       const float sign = side == 0 ? 1.0f : -1.0f;
       const bool curled = span.lie_side != LieSide::kBack;
+      // On a side, the arm underneath reaches forward in front of the chest
+      // (never under the body) and the upper one rests along the flank.
+      const bool underneath = (span.lie_side == LieSide::kLeft && side == 0) ||
+                              (span.lie_side == LieSide::kRight && side == 1);
+      const float forward_swing = underneath ? 85.0f : (curled ? 20.0f : 0.0f);
       q[skeleton::Index(side == 0 ? Joint::kLeftShoulder : Joint::kRightShoulder)] =
-          Pitch(curled ? -40.0f * kDeg : 0.0f) * Roll(-sign * 75.0f * kDeg);
+          Pitch(-forward_swing * kDeg) * Roll(-sign * 75.0f * kDeg);
       q[skeleton::Index(side == 0 ? Joint::kLeftElbow : Joint::kRightElbow)] =
-          AxisAngle((curled ? 60.0f : 15.0f) * kDeg, Vec3(0.0f, -sign, 0.0f));
+          AxisAngle((underneath ? 70.0f
+                     : curled   ? 30.0f
+                                : 15.0f) *
+                        kDeg,
+                    Vec3(0.0f, -sign, 0.0f));
     }
     for (Joint j : skeleton::AllJoints()) {
       if (j != Joint::kPelvis) {
@@ -710,8 +719,11 @@ class Synthesizer {
     // instead, so the ball never slides to fit the leg. A swinging foot
     // takes the nearest pitch its ankle allows, still about the ball, so
     // the ball keeps the clearance of its swing path.
+    // Tucked feet stay planted where they stood (the planted solve below);
+    // the other styles, and seats above reach, move them.
     if (sit.span != nullptr && i >= sit.span->sit_begin &&
-        (sit.legs > 0.0f || SeatAboveReach(*sit.span))) {
+        ((sit.legs > 0.0f && sit.span->sit_style.legs != SitLegs::kTucked) ||
+         SeatAboveReach(*sit.span))) {
       SeatedLeg(i, left, sit, pose);
       return;
     }
