@@ -106,6 +106,7 @@ struct ClipResult {
   clip::Clip clip;
   ClipReport report;
   ClipPenetration penetration;
+  ContactConsistency contacts;
   std::vector<float> x, y, interaction;  // frames x 647, 647, 2048
   std::array<uint64_t, clip::kActionCount> actions = {};
 };
@@ -160,6 +161,7 @@ ClipResult MakeClip(const Room& room, uint64_t clip_index, uint64_t seed) {
   }
   r.report = *report;
   r.penetration = *penetration;
+  r.contacts = MeasureContactConsistency(r.clip, *room.scene);
   for (const RoomPiece& piece : room.interactables) {
     if (piece.short_id == r.object_id) r.category = piece.category;
   }
@@ -490,6 +492,9 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       ++report.clips;
       reports.push_back(c.report);
       penetrations.push_back(c.penetration);
+      report.contacts.labels += c.contacts.labels;
+      report.contacts.consistent += c.contacts.consistent;
+      report.contacts.frames += c.contacts.frames;
       if (!c.object_id.empty()) objects[c.object_id] = {c.category, split};
       if (options.write_clips) {
         absl::Status written = clip::WriteClipFile(

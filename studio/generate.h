@@ -79,6 +79,7 @@ struct GenerateReport {
   int goal_objects = 0;
   ClipReport quality;           // pooled over all clips
   ClipPenetration penetration;  // pooled over all clips
+  ContactConsistency contacts;  // pooled over all clips
   double seconds = 0.0;
 };
 

@@ -83,6 +83,10 @@ void PrintReport(const GenerateReport& r) {
       100.0 * q.goals.worst_distance_m, q.goals.worst_angle_deg,
       q.goals.Passes() ? "PASS" : "FAIL");
   std::printf("  pelvis jerk          mean %.1f, max %.1f m/s^3\n", q.jerk.mean, q.jerk.max);
+  std::printf(
+      "  contacts on geometry %.3f %% of %llu contact labels (%llu frames off)   target all   %s\n",
+      100.0 * r.contacts.Share(), static_cast<unsigned long long>(r.contacts.labels),
+      static_cast<unsigned long long>(r.contacts.frames), r.contacts.Passes() ? "PASS" : "FAIL");
   const ClipPenetration& p = r.penetration;
   std::printf(
       "  penetration          %.2f %% of %llu frames (worst %.1f cm beyond tolerance, %s)"
@@ -192,7 +196,7 @@ int RunGenerate(const std::vector<std::string>& args) {
     return kExitFailure;
   }
   PrintReport(*report);
-  return report->quality.Passes() ? kExitDone : kExitTargetMissed;
+  return report->quality.Passes() && report->contacts.Passes() ? kExitDone : kExitTargetMissed;
 }
 
 }  // namespace samp::studio

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -269,6 +270,47 @@ ClipPenetration PoolPenetration(absl::Span<const ClipPenetration> clips) {
     }
   }
   return pooled;
+}
+
+ContactConsistency MeasureContactConsistency(const clip::Clip& clip, const scene::Scene& scene,
+                                             float floor_height) {
+  ContactConsistency result;
+  const float scale = clip.proportions.height / kReferenceHeight;
+  for (const clip::Frame& f : clip.frames) {
+    bool frame_ok = true;
+    auto judge = [&](bool ok) {
+      ++result.labels;
+      if (ok) {
+        ++result.consistent;
+      } else {
+        frame_ok = false;
+      }
+    };
+    const auto& p = f.joints.positions;
+    if (f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] == 1.0f) {
+      judge(scene.SurfaceDistance(p[skeleton::Index(Joint::kPelvis)]) <= 0.25f * scale);
+    }
+    for (const auto& [point, joint] :
+         {std::pair{clip::ContactPoint::kLeftWrist, Joint::kLeftWrist},
+          std::pair{clip::ContactPoint::kRightWrist, Joint::kRightWrist}}) {
+      if (f.contacts[static_cast<int>(point)] == 1.0f) {
+        judge(scene.SurfaceDistance(p[skeleton::Index(joint)]) <= 0.1f);
+      }
+    }
+    // A foot touches where its ankle or its ball does (the heel lifts).
+    for (const auto& [point, ankle, ball] :
+         {std::tuple{clip::ContactPoint::kLeftAnkle, Joint::kLeftAnkle, Joint::kLeftFoot},
+          std::tuple{clip::ContactPoint::kRightAnkle, Joint::kRightAnkle, Joint::kRightFoot}}) {
+      if (f.contacts[static_cast<int>(point)] == 1.0f) {
+        const Vec3& a = p[skeleton::Index(ankle)];
+        const Vec3& b = p[skeleton::Index(ball)];
+        judge(std::min(a.y(), b.y()) - floor_height <= 0.05f + 0.1f * scale ||
+              std::min(scene.SurfaceDistance(a), scene.SurfaceDistance(b)) <= 0.1f);
+      }
+    }
+    if (!frame_ok) ++result.frames;
+  }
+  return result;
 }
 
 }  // namespace samp::studio

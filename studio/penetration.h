@@ -140,6 +140,22 @@ absl::StatusOr<ClipPenetration> MeasurePenetration(const clip::Clip& clip,
 // (`clip` set to its index in `clips`).
 ClipPenetration PoolPenetration(absl::Span<const ClipPenetration> clips);
 
+// Contacts consistent with geometry (issue 4): every contact label of 1
+// must have its body point on something. The pelvis within 0.25 m (x height
+// / 1.75) of a non-floor surface (it sits or lies on it); a wrist within
+// 0.1 m of one; a foot (the lower of its ankle and ball) within 0.05 m +
+// 0.1 m x height / 1.75 of the floor's height, or 0.1 m of a non-floor
+// surface (a rung, a bed). Labels of 0 are not judged.
+struct ContactConsistency {
+  size_t labels = 0;      // contact labels of 1 checked
+  size_t consistent = 0;  // of them, with their point on geometry
+  size_t frames = 0;      // frames with any inconsistent label
+  double Share() const { return labels == 0 ? 1.0 : static_cast<double>(consistent) / labels; }
+  bool Passes() const { return consistent == labels; }
+};
+ContactConsistency MeasureContactConsistency(const clip::Clip& clip, const scene::Scene& scene,
+                                             float floor_height = 0.0f);
+
 }  // namespace samp::studio
 
 #endif  // SAMP_STUDIO_PENETRATION_H_

@@ -544,7 +544,8 @@ class Synthesizer {
       const Vec3 hip_p = g.positions[skeleton::Index(hip)];
       const Vec3 knee_p = g.positions[skeleton::Index(knee)];
       const Vec3 lateral = pelvis_rotation * Vec3(sign, 0.0f, 0.0f);
-      const Vec3 seat_spot = hip_p + 0.16f * lateral + 0.04f * (pelvis_rotation * Vec3::UnitZ());
+      // Beside the thigh, well inside a chair's seat.
+      const Vec3 seat_spot = hip_p + 0.1f * lateral + 0.06f * (pelvis_rotation * Vec3::UnitZ());
       // The wrist rests a hand's thickness above the seat, the forearm clear.
       const Vec3 on_seat(seat_spot.x(), sit.span->target.surface_height + 0.06f, seat_spot.z());
       Vec3 seated_target;

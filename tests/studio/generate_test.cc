@@ -103,6 +103,8 @@ TEST_F(GenerateTest, WritesReadableDatasetsSplitByObject) {
   EXPECT_TRUE(report->quality.goals.Passes())
       << report->quality.goals.reached << " of " << report->quality.goals.interactions;
   EXPECT_GT(report->quality.goals.interactions, 0);
+  EXPECT_GT(report->contacts.labels, 0u);
+  EXPECT_GE(report->contacts.Share(), 0.9);  // not yet all (docs/quality.md)
 }
 
 TEST_F(GenerateTest, SameSeedSameBytesWhateverTheThreadCount) {
