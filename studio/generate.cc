@@ -147,16 +147,38 @@ ClipResult MakeClip(const Room& room, uint64_t clip_index, uint64_t seed) {
   }
   r.sequence_id = plan->script.sequence_id;
   r.object_id = plan->object_id;
-  absl::StatusOr<clip::Clip> clip = Locomote(plan->script, plan->style);
-  if (!clip.ok()) {
-    r.status = clip.status();
-    return r;
+  absl::StatusOr<ClipPenetration> penetration;
+  // A seated leg style that moves the feet is tried first; if its shins
+  // then run into the furniture (an armchair's sides, a chair's crossbar),
+  // the character keeps its feet where it stood instead, as a person would.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    absl::StatusOr<clip::Clip> clip = Locomote(plan->script, plan->style);
+    if (!clip.ok()) {
+      r.status = clip.status();
+      return r;
+    }
+    r.clip = *std::move(clip);
+    penetration = MeasurePenetration(r.clip, *room.scene);
+    if (!penetration.ok()) {
+      r.status = penetration.status();
+      return r;
+    }
+    Move* sit = nullptr;
+    for (Move& m : plan->script.moves) {
+      if (m.kind == Move::Kind::kSit && m.sit_style.legs != SitLegs::kTucked) sit = &m;
+    }
+    if (attempt > 0 || sit == nullptr) break;
+    size_t shin_frames = 0;
+    for (int c = 0; c < kBodyCapsuleCount; ++c) {
+      if (BodyCapsules()[c].part == BodyPart::kShin)
+        shin_frames += penetration->frames_per_capsule[c];
+    }
+    if (shin_frames * 50 <= r.clip.frames.size()) break;  // under 2 % of frames
+    sit->sit_style.legs = SitLegs::kTucked;
   }
-  r.clip = *std::move(clip);
   absl::StatusOr<ClipReport> report = CheckClip(r.clip);
-  absl::StatusOr<ClipPenetration> penetration = MeasurePenetration(r.clip, *room.scene);
-  if (!report.ok() || !penetration.ok()) {
-    r.status = report.ok() ? penetration.status() : report.status();
+  if (!report.ok()) {
+    r.status = report.status();
     return r;
   }
   r.report = *report;

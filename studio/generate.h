@@ -83,6 +83,10 @@ struct GenerateReport {
   double seconds = 0.0;
 };
 
+// Generation re-synthesises a clip whose seated leg style (forward, wide,
+// crossed) runs the shins into the furniture, on 2 % of its frames or more,
+// with the feet kept where they stood (kTucked).
+//
 // The script of clip `clip_index` in `room`: from a free point, either an
 // interaction (walk along a navmesh path to one of the room's goals, sit or
 // lie in a random style for 2-8 s, get up and walk or run to another free
