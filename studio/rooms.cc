@@ -125,25 +125,12 @@ Footprint ApproachZone(const Vec2& stand_point, const Vec2& facing, float half) 
   return f;
 }
 
-scene::TriangleMesh MakeBox(const Vec3& min, const Vec3& max) {
-  scene::TriangleMesh box;
-  box.vertices.reserve(8);
-  // Vertex i has bit 0 for x, bit 1 for y, bit 2 for z at the max side.
-  for (int i = 0; i < 8; ++i) {
-    box.vertices.emplace_back((i & 1) ? max.x() : min.x(), (i & 2) ? max.y() : min.y(),
-                              (i & 4) ? max.z() : min.z());
-  }
-  box.triangles = {{0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}, {0, 1, 5}, {0, 5, 4},
-                   {2, 6, 7}, {2, 7, 3}, {0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}};
-  return box;
-}
-
 scene::ObjectInput Generated(std::string id, ObjectCategory category, const Vec3& min,
                              const Vec3& max) {
   scene::ObjectInput input;
   input.id = std::move(id);
   input.category = category;
-  input.local_mesh = MakeBox(min, max);
+  input.local_mesh = scene::BoxMesh(min, max);
   return input;
 }
 

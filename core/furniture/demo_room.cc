@@ -14,31 +14,13 @@ using geometry::Vec2;
 using geometry::Vec3;
 using scene::ObjectCategory;
 
-// A closed box [min, max], faces counter-clockwise seen from outside.
-scene::TriangleMesh MakeBox(const Vec3& min, const Vec3& max) {
-  scene::TriangleMesh box;
-  box.vertices.reserve(8);
-  // Vertex i has bit 0 for x, bit 1 for y, bit 2 for z at the max side.
-  for (int i = 0; i < 8; ++i) {
-    box.vertices.emplace_back((i & 1) ? max.x() : min.x(), (i & 2) ? max.y() : min.y(),
-                              (i & 4) ? max.z() : min.z());
-  }
-  box.triangles = {{0, 4, 6}, {0, 6, 2},   // -x
-                   {1, 3, 7}, {1, 7, 5},   // +x
-                   {0, 1, 5}, {0, 5, 4},   // -y
-                   {2, 6, 7}, {2, 7, 3},   // +y
-                   {0, 2, 3}, {0, 3, 1},   // -z
-                   {4, 5, 7}, {4, 7, 6}};  // +z
-  return box;
-}
-
 // A wall piece: a box of `size` standing on the floor, centred at `centre`.
 PlacedObject MakeWall(std::string id, const Vec3& size, const Vec2& centre) {
   PlacedObject wall;
   wall.id = std::move(id);
   wall.category = ObjectCategory::kWall;
-  wall.local_mesh =
-      MakeBox(Vec3(-size.x() / 2, 0, -size.z() / 2), Vec3(size.x() / 2, size.y(), size.z() / 2));
+  wall.local_mesh = scene::BoxMesh(Vec3(-size.x() / 2, 0, -size.z() / 2),
+                                   Vec3(size.x() / 2, size.y(), size.z() / 2));
   wall.pose = geometry::YawTranslation(0, Vec3(centre.x(), 0, centre.y()));
   return wall;
 }
@@ -129,8 +111,8 @@ absl::StatusOr<std::vector<PlacedObject>> BuildDemoRoom(const Catalog& catalog) 
   PlacedObject floor;
   floor.id = "floor";
   floor.category = ObjectCategory::kFloor;
-  floor.local_mesh = MakeBox(Vec3(-kHalfWidth - kT, -kDemoFloorThickness, -kHalfDepth - kT),
-                             Vec3(kHalfWidth + kT, 0, kHalfDepth + kT));
+  floor.local_mesh = scene::BoxMesh(Vec3(-kHalfWidth - kT, -kDemoFloorThickness, -kHalfDepth - kT),
+                                    Vec3(kHalfWidth + kT, 0, kHalfDepth + kT));
   room.AddGenerated(std::move(floor));
   // North and south walls span the corners; west and east fit between them.
   const Vec3 long_wall(kDemoRoomWidth + 2 * kT, kDemoWallHeight, kT);

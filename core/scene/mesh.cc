@@ -53,4 +53,20 @@ TriangleMesh Transformed(const TriangleMesh& mesh, const Eigen::Affine3f& transf
   return out;
 }
 
+TriangleMesh BoxMesh(const Vec3& min, const Vec3& max) {
+  TriangleMesh box;
+  box.vertices.reserve(8);
+  for (int i = 0; i < 8; ++i) {
+    box.vertices.emplace_back((i & 1) ? max.x() : min.x(), (i & 2) ? max.y() : min.y(),
+                              (i & 4) ? max.z() : min.z());
+  }
+  box.triangles = {{0, 4, 6}, {0, 6, 2},   // -x
+                   {1, 3, 7}, {1, 7, 5},   // +x
+                   {0, 1, 5}, {0, 5, 4},   // -y
+                   {2, 6, 7}, {2, 7, 3},   // +y
+                   {0, 2, 3}, {0, 3, 1},   // -z
+                   {4, 5, 7}, {4, 7, 6}};  // +z
+  return box;
+}
+
 }  // namespace samp::scene

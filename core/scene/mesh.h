@@ -36,6 +36,12 @@ absl::Status ValidateMesh(const TriangleMesh& mesh);
 // that faces keep pointing outward.
 TriangleMesh Transformed(const TriangleMesh& mesh, const Eigen::Affine3f& transform);
 
+// The closed axis-aligned box [min, max]: 8 shared corners (corner i takes x
+// from bit 0, y from bit 1, z from bit 2 at the max side) and 12 triangles,
+// counter-clockwise seen from outside, two per face in the order -x, +x,
+// -y, +y, -z, +z.
+TriangleMesh BoxMesh(const Vec3& min, const Vec3& max);
+
 }  // namespace samp::scene
 
 #endif  // SAMP_CORE_SCENE_MESH_H_

@@ -26,27 +26,16 @@ using ::testing::HasSubstr;
 
 constexpr float kPi = 3.14159265358979f;
 
-scene::TriangleMesh Box(const Vec3& min, const Vec3& max) {
-  scene::TriangleMesh box;
-  for (int i = 0; i < 8; ++i) {
-    box.vertices.emplace_back((i & 1) ? max.x() : min.x(), (i & 2) ? max.y() : min.y(),
-                              (i & 4) ? max.z() : min.z());
-  }
-  box.triangles = {{0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}, {0, 1, 5}, {0, 5, 4},
-                   {2, 6, 7}, {2, 7, 3}, {0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}};
-  return box;
-}
-
 // A floor and one solid box.
 std::unique_ptr<const scene::Scene> SceneWithBox(const Vec3& min, const Vec3& max,
                                                  ObjectCategory category) {
   std::vector<scene::ObjectInput> inputs(2);
   inputs[0].id = "floor";
   inputs[0].category = ObjectCategory::kFloor;
-  inputs[0].local_mesh = Box(Vec3(-3, -0.1f, -3), Vec3(3, 0, 3));
+  inputs[0].local_mesh = scene::BoxMesh(Vec3(-3, -0.1f, -3), Vec3(3, 0, 3));
   inputs[1].id = "box";
   inputs[1].category = category;
-  inputs[1].local_mesh = Box(min, max);
+  inputs[1].local_mesh = scene::BoxMesh(min, max);
   absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
       scene::Scene::Build(std::move(inputs), scene::SceneBuildOptions{});
   EXPECT_TRUE(scene.ok()) << scene.status();

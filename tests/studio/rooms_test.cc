@@ -32,17 +32,6 @@ using geometry::Vec3;
 using scene::ObjectCategory;
 using ::testing::HasSubstr;
 
-scene::TriangleMesh Box(const Vec3& min, const Vec3& max) {
-  scene::TriangleMesh box;
-  for (int i = 0; i < 8; ++i) {
-    box.vertices.emplace_back((i & 1) ? max.x() : min.x(), (i & 2) ? max.y() : min.y(),
-                              (i & 4) ? max.z() : min.z());
-  }
-  box.triangles = {{0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}, {0, 1, 5}, {0, 5, 4},
-                   {2, 6, 7}, {2, 7, 3}, {0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}};
-  return box;
-}
-
 FurnitureItem Item(std::string id, ObjectCategory category, std::vector<scene::TriangleMesh> parts,
                    std::vector<InteractionGoal> goals, bool held_out) {
   FurnitureItem item;
@@ -69,8 +58,8 @@ InteractionGoal Sit(const Vec3& position, float surface, bool any_direction = fa
 // A chair of seat height `seat`: a solid seat block, the back at -Z.
 FurnitureItem Chair(std::string id, float half_width, float seat, bool held_out) {
   return Item(std::move(id), ObjectCategory::kChair,
-              {Box(Vec3(-half_width, 0, -0.22f), Vec3(half_width, seat, 0.22f)),
-               Box(Vec3(-half_width, 0, -0.22f), Vec3(half_width, 0.9f, -0.16f))},
+              {scene::BoxMesh(Vec3(-half_width, 0, -0.22f), Vec3(half_width, seat, 0.22f)),
+               scene::BoxMesh(Vec3(-half_width, 0, -0.22f), Vec3(half_width, 0.9f, -0.16f))},
               {Sit(Vec3(0, seat + 0.1f, 0.0f), seat)}, held_out);
 }
 
@@ -84,8 +73,8 @@ FurnitureItem Sofa() {
   lie.head_room = 0.9f;
   lie.foot_room = 0.9f;
   return Item("sofa", ObjectCategory::kSofa,
-              {Box(Vec3(-1.0f, 0, -0.45f), Vec3(1.0f, 0.45f, 0.45f)),
-               Box(Vec3(-1.0f, 0, -0.45f), Vec3(1.0f, 0.85f, -0.25f))},
+              {scene::BoxMesh(Vec3(-1.0f, 0, -0.45f), Vec3(1.0f, 0.45f, 0.45f)),
+               scene::BoxMesh(Vec3(-1.0f, 0, -0.45f), Vec3(1.0f, 0.85f, -0.25f))},
               {Sit(Vec3(-0.6f, 0.55f, 0.05f), 0.45f), Sit(Vec3(0, 0.55f, 0.05f), 0.45f),
                Sit(Vec3(0.6f, 0.55f, 0.05f), 0.45f), lie},
               /*held_out=*/false);
@@ -101,8 +90,8 @@ FurnitureItem Bed() {
   lie.head_room = 1.0f;
   lie.foot_room = 0.9f;
   return Item("bed", ObjectCategory::kBed,
-              {Box(Vec3(-0.7f, 0, -1.0f), Vec3(0.7f, 0.5f, 1.0f)),
-               Box(Vec3(-0.7f, 0, -1.0f), Vec3(0.7f, 1.0f, -0.92f))},
+              {scene::BoxMesh(Vec3(-0.7f, 0, -1.0f), Vec3(0.7f, 0.5f, 1.0f)),
+               scene::BoxMesh(Vec3(-0.7f, 0, -1.0f), Vec3(0.7f, 1.0f, -0.92f))},
               {lie}, /*held_out=*/false);
 }
 
@@ -112,18 +101,20 @@ FurnitureLibrary TestLibrary() {
   library.items.push_back(Chair("chair_b", 0.25f, 0.48f, /*held_out=*/true));
   library.items.push_back(Sofa());
   library.items.push_back(Item("stool", ObjectCategory::kStool,
-                               {Box(Vec3(-0.17f, 0, -0.17f), Vec3(0.17f, 0.65f, 0.17f))},
+                               {scene::BoxMesh(Vec3(-0.17f, 0, -0.17f), Vec3(0.17f, 0.65f, 0.17f))},
                                {Sit(Vec3(0, 0.75f, 0), 0.65f, /*any_direction=*/true)},
                                /*held_out=*/true));
   library.items.push_back(Bed());
   library.items.push_back(Item("table", ObjectCategory::kTable,
-                               {Box(Vec3(-0.6f, 0, -0.4f), Vec3(0.6f, 0.75f, 0.4f))}, {}, false));
+                               {scene::BoxMesh(Vec3(-0.6f, 0, -0.4f), Vec3(0.6f, 0.75f, 0.4f))}, {},
+                               false));
   library.items.push_back(Item("cabinet", ObjectCategory::kObstacle,
-                               {Box(Vec3(-0.4f, 0, -0.2f), Vec3(0.4f, 1.8f, 0.2f))}, {}, false));
+                               {scene::BoxMesh(Vec3(-0.4f, 0, -0.2f), Vec3(0.4f, 1.8f, 0.2f))}, {},
+                               false));
   // Too small to stand on the floor: never clutter.
   library.items.push_back(Item("cup", ObjectCategory::kObstacle,
-                               {Box(Vec3(-0.04f, 0, -0.04f), Vec3(0.04f, 0.1f, 0.04f))}, {},
-                               false));
+                               {scene::BoxMesh(Vec3(-0.04f, 0, -0.04f), Vec3(0.04f, 0.1f, 0.04f))},
+                               {}, false));
   // A chair whose goals were not found: kept as an obstacle.
   FurnitureItem broken = Chair("broken_chair", 0.22f, 0.45f, false);
   broken.goals.clear();

@@ -19,22 +19,8 @@ inline Vec3 FaceNormal(const TriangleMesh& mesh, size_t t) {
 }
 
 // An axis-aligned box with 8 shared corners and 12 triangles, all
-// counter-clockwise seen from outside.
-inline TriangleMesh Box(const Vec3& min, const Vec3& max) {
-  TriangleMesh mesh;
-  for (int c = 0; c < 8; ++c) {
-    mesh.vertices.emplace_back(c & 1 ? max.x() : min.x(), c & 2 ? max.y() : min.y(),
-                               c & 4 ? max.z() : min.z());
-  }
-  // Corner c has x from bit 0, y from bit 1, z from bit 2.
-  const uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
-                                {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  for (const auto& q : quads) {
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return mesh;
-}
+// counter-clockwise seen from outside (scene::BoxMesh).
+inline TriangleMesh Box(const Vec3& min, const Vec3& max) { return BoxMesh(min, max); }
 
 // The 4-byte-aligned little-endian GLB container around `json` and `bin`
 // (`bin` empty: no BIN chunk).
