@@ -38,13 +38,6 @@ uint64_t Mix(uint64_t a, uint64_t b) {
   return random.NextBits();
 }
 
-Move IdleFor(float seconds) {
-  Move m;
-  m.kind = Move::Kind::kIdle;
-  m.duration_s = seconds;
-  return m;
-}
-
 // The navmesh path from `from` to `to` as route points after the start, or
 // nothing when the path is partial (the destination is not reachable).
 std::optional<std::vector<Vec2>> Route(const nav::NavMesh& navmesh, const Vec2& from,
@@ -313,15 +306,13 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
   s.start = pick_free();
   s.start_yaw = random.Uniform(-kPi, kPi);
   s.sequence_id = absl::StrFormat("gen-s%d-r%d-c%d", seed, room.seed, clip_index);
-  s.moves.push_back(IdleFor(random.Uniform(0.5f, 1.5f)));
+  s.moves.push_back(IdleMove(random.Uniform(0.5f, 1.5f)));
   Vec2 here = s.start;
 
   auto walk_to = [&](const Vec2& to, bool may_run) -> bool {
     std::optional<std::vector<Vec2>> route = Route(*room.navmesh, here, to);
     if (!route.has_value()) return false;
-    Move m;
-    m.kind = Move::Kind::kFollow;
-    m.route = *std::move(route);
+    Move m = FollowMove(*std::move(route));
     float length = 0.0f;
     float sharpest = 0.0f;  // the largest turn between legs [rad]
     Vec2 p = here;
@@ -355,7 +346,7 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
         const Vec2 to = pick_free();
         if ((to - here).norm() > 1.0f && walk_to(to, true)) break;
       }
-      if (random.Uniform() < 0.4f) s.moves.push_back(IdleFor(random.Uniform(0.5f, 2.0f)));
+      if (random.Uniform() < 0.4f) s.moves.push_back(IdleMove(random.Uniform(0.5f, 2.0f)));
     }
   } else {
     bool planned = false;
@@ -427,7 +418,7 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
       if ((to - here).norm() > 1.0f && walk_to(to, true)) break;
     }
   }
-  s.moves.push_back(IdleFor(random.Uniform(0.5f, 1.5f)));
+  s.moves.push_back(IdleMove(random.Uniform(0.5f, 1.5f)));
   return out;
 }
 

@@ -114,6 +114,12 @@ struct Move {
   LieSide lie_side = LieSide::kBack;
 };
 
+// Shorthands for the plain moves of a script.
+Move IdleMove(float seconds);
+Move TurnMove(float yaw);
+// `speed` 0: the style's cruising speed for `gait`.
+Move FollowMove(std::vector<Vec2> route, Gait gait = Gait::kWalk, float speed = 0.0f);
+
 inline constexpr size_t kMaxMoves = 256;
 inline constexpr size_t kMaxRoutePoints = 1024;
 inline constexpr float kMaxScriptSeconds = 1200.0f;  // the clip's length limit

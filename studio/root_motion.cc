@@ -487,6 +487,29 @@ std::vector<float> Blur(const std::vector<float>& values, float sigma) {
 
 }  // namespace internal
 
+Move IdleMove(float seconds) {
+  Move m;
+  m.kind = Move::Kind::kIdle;
+  m.duration_s = seconds;
+  return m;
+}
+
+Move TurnMove(float yaw) {
+  Move m;
+  m.kind = Move::Kind::kTurn;
+  m.yaw = yaw;
+  return m;
+}
+
+Move FollowMove(std::vector<Vec2> route, Gait gait, float speed) {
+  Move m;
+  m.kind = Move::Kind::kFollow;
+  m.route = std::move(route);
+  m.gait = gait;
+  m.speed = speed;
+  return m;
+}
+
 absl::Status ValidateScript(const LocomotionScript& script) {
   if (!FiniteWithin(script.start, kMaxCoordinate)) {
     return FieldError("start", absl::StrFormat("must be finite, within %g m", kMaxCoordinate));

@@ -39,29 +39,6 @@ int UniformInt(SeededRandom& rng, int lo, int hi) {  // in [lo, hi]
   return lo + static_cast<int>(rng.NextBits() % static_cast<uint64_t>(hi - lo + 1));
 }
 
-Move Idle(float seconds) {
-  Move move;
-  move.kind = Move::Kind::kIdle;
-  move.duration_s = seconds;
-  return move;
-}
-
-Move TurnTo(float yaw) {
-  Move move;
-  move.kind = Move::Kind::kTurn;
-  move.yaw = yaw;
-  return move;
-}
-
-Move Follow(std::vector<Vec2> route, Gait gait) {
-  Move move;
-  move.kind = Move::Kind::kFollow;
-  move.route = std::move(route);
-  move.gait = gait;
-  move.speed = 0.0f;  // the style's cruising speed: the style seed decides it
-  return move;
-}
-
 // The shape of a random polyline route.
 struct RouteShape {
   int min_legs;
@@ -103,7 +80,7 @@ float FirstLegHeading(SeededRandom& rng, float start_yaw) {
 
 LocomotionScript BuildIdle(SeededRandom& rng) {
   LocomotionScript script = OpenScript(rng);
-  script.moves.push_back(Idle(8.0f));
+  script.moves.push_back(IdleMove(8.0f));
   return script;
 }
 
@@ -111,16 +88,16 @@ LocomotionScript BuildRoute(SeededRandom& rng, Gait gait, const RouteShape& shap
   LocomotionScript script = OpenScript(rng);
   Vec2 position = script.start;
   float heading = FirstLegHeading(rng, script.start_yaw);
-  script.moves.push_back(Idle(1.0f));
-  script.moves.push_back(Follow(DrawRoute(rng, shape, &position, &heading), gait));
-  script.moves.push_back(Idle(1.5f));
+  script.moves.push_back(IdleMove(1.0f));
+  script.moves.push_back(FollowMove(DrawRoute(rng, shape, &position, &heading), gait));
+  script.moves.push_back(IdleMove(1.5f));
   return script;
 }
 
 LocomotionScript BuildTurn(SeededRandom& rng) {
   constexpr int kTurns = 4;
   LocomotionScript script = OpenScript(rng);
-  script.moves.push_back(Idle(1.0f));
+  script.moves.push_back(IdleMove(1.0f));
   Vec2 position = script.start;
   float heading = script.start_yaw;
   // Alternating signs give both directions in every script. Turns stop short
@@ -129,11 +106,11 @@ LocomotionScript BuildTurn(SeededRandom& rng) {
   for (int i = 0; i < kTurns; ++i) {
     heading += sign * rng.Uniform(90.0f, 175.0f) * kDegrees;
     sign = -sign;
-    script.moves.push_back(TurnTo(heading));
+    script.moves.push_back(TurnMove(heading));
     position += rng.Uniform(1.5f, 3.0f) * Heading(heading);
-    script.moves.push_back(Follow({position}, Gait::kWalk));
+    script.moves.push_back(FollowMove({position}, Gait::kWalk));
   }
-  script.moves.push_back(Idle(1.5f));
+  script.moves.push_back(IdleMove(1.5f));
   return script;
 }
 
@@ -145,13 +122,13 @@ LocomotionScript BuildMixed(SeededRandom& rng) {
   LocomotionScript script = OpenScript(rng);
   Vec2 position = script.start;
   float heading = FirstLegHeading(rng, script.start_yaw);
-  script.moves.push_back(Idle(1.0f));
-  script.moves.push_back(Follow(DrawRoute(rng, kWalkIn, &position, &heading), Gait::kWalk));
+  script.moves.push_back(IdleMove(1.0f));
+  script.moves.push_back(FollowMove(DrawRoute(rng, kWalkIn, &position, &heading), Gait::kWalk));
   heading += rng.Uniform(-45.0f, 45.0f) * kDegrees;
-  script.moves.push_back(Follow(DrawRoute(rng, kRun, &position, &heading), Gait::kRun));
+  script.moves.push_back(FollowMove(DrawRoute(rng, kRun, &position, &heading), Gait::kRun));
   heading += rng.Uniform(-45.0f, 45.0f) * kDegrees;
-  script.moves.push_back(Follow(DrawRoute(rng, kWalkOut, &position, &heading), Gait::kWalk));
-  script.moves.push_back(Idle(1.5f));
+  script.moves.push_back(FollowMove(DrawRoute(rng, kWalkOut, &position, &heading), Gait::kWalk));
+  script.moves.push_back(IdleMove(1.5f));
   return script;
 }
 
@@ -236,7 +213,7 @@ absl::StatusOr<LocomotionScript> BuildRoom(SeededRandom& rng, uint64_t route_see
   script.start = *start;
   const int destinations = UniformInt(rng, 2, 3);
   Vec2 from = script.start;
-  script.moves.push_back(Idle(1.0f));
+  script.moves.push_back(IdleMove(1.0f));
   for (int d = 0; d < destinations; ++d) {
     std::vector<Vec2> route;
     for (int draw = 0; draw < kRoomMaxDraws && route.empty(); ++draw) {
@@ -254,9 +231,9 @@ absl::StatusOr<LocomotionScript> BuildRoom(SeededRandom& rng, uint64_t route_see
     }
     if (d == 0) script.start_yaw = YawOf(route.front() - script.start);
     from = route.back();
-    script.moves.push_back(Follow(std::move(route), Gait::kWalk));
+    script.moves.push_back(FollowMove(std::move(route), Gait::kWalk));
     // A pause at each destination, as a person arriving somewhere would.
-    script.moves.push_back(Idle(d + 1 < destinations ? rng.Uniform(0.8f, 1.5f) : 1.5f));
+    script.moves.push_back(IdleMove(d + 1 < destinations ? rng.Uniform(0.8f, 1.5f) : 1.5f));
   }
   return script;
 }

@@ -23,50 +23,31 @@ namespace {
 constexpr float kPi = 3.14159265f;
 using geometry::Vec3;
 
-Move Idle(float seconds) {
-  Move m;
-  m.kind = Move::Kind::kIdle;
-  m.duration_s = seconds;
-  return m;
-}
-Move Turn(float yaw) {
-  Move m;
-  m.kind = Move::Kind::kTurn;
-  m.yaw = yaw;
-  return m;
-}
-Move Follow(std::vector<Vec2> route, Gait gait, float speed = 0.0f) {
-  Move m;
-  m.kind = Move::Kind::kFollow;
-  m.route = std::move(route);
-  m.gait = gait;
-  m.speed = speed;
-  return m;
-}
-
 LocomotionScript WalkScript() {
   LocomotionScript s;
-  s.moves = {Idle(1.0f), Follow({{0, 4}, {3, 7}, {3, 10}, {-1, 11}}, Gait::kWalk), Idle(1.5f)};
+  s.moves = {IdleMove(1.0f), FollowMove({{0, 4}, {3, 7}, {3, 10}, {-1, 11}}, Gait::kWalk),
+             IdleMove(1.5f)};
   s.sequence_id = "test-walk";
   return s;
 }
 LocomotionScript RunScript() {
   LocomotionScript s;
-  s.moves = {Idle(1.0f), Follow({{0, 8}, {5, 14}, {5, 22}}, Gait::kRun), Idle(1.5f)};
+  s.moves = {IdleMove(1.0f), FollowMove({{0, 8}, {5, 14}, {5, 22}}, Gait::kRun), IdleMove(1.5f)};
   s.sequence_id = "test-run";
   return s;
 }
 LocomotionScript TurnScript() {
   LocomotionScript s;
-  s.moves = {Idle(1.0f),     Turn(kPi), Idle(0.5f), Follow({{0, -2}}, Gait::kWalk),
-             Turn(-kPi / 2), Idle(1.0f)};
+  s.moves = {IdleMove(1.0f),     TurnMove(kPi), IdleMove(0.5f), FollowMove({{0, -2}}, Gait::kWalk),
+             TurnMove(-kPi / 2), IdleMove(1.0f)};
   s.sequence_id = "test-turn";
   return s;
 }
 LocomotionScript MixedScript() {
   LocomotionScript s;
-  s.moves = {Idle(1.0f), Follow({{0, 4}}, Gait::kWalk), Follow({{0, 14}, {4, 20}}, Gait::kRun),
-             Follow({{6, 24}}, Gait::kWalk), Idle(1.5f)};
+  s.moves = {IdleMove(1.0f), FollowMove({{0, 4}}, Gait::kWalk),
+             FollowMove({{0, 14}, {4, 20}}, Gait::kRun), FollowMove({{6, 24}}, Gait::kWalk),
+             IdleMove(1.5f)};
   s.sequence_id = "test-mixed";
   return s;
 }
@@ -165,7 +146,7 @@ TEST(LocomotionTest, CruisesAtTheStylesWalkingAndRunningSpeeds) {
 
 TEST(LocomotionTest, TurnsOnTheSpotWithoutTravelling) {
   LocomotionScript script;
-  script.moves = {Idle(0.5f), Turn(kPi * 0.9f), Idle(1.0f)};
+  script.moves = {IdleMove(0.5f), TurnMove(kPi * 0.9f), IdleMove(1.0f)};
   const clip::Clip clip = Record(script, 4);
   const float start = skeleton::RootYaw(clip.frames.front().root);
   const float end = skeleton::RootYaw(clip.frames.back().root);
@@ -185,7 +166,7 @@ TEST(LocomotionTest, TurnsOnTheSpotWithoutTravelling) {
 
 TEST(LocomotionTest, IdleShiftsWeightWithBothFeetPlanted) {
   LocomotionScript script;
-  script.moves = {Idle(8.0f)};
+  script.moves = {IdleMove(8.0f)};
   const clip::Clip clip = Record(script, 5);
   float min_x = 1e9f, max_x = -1e9f;
   for (const clip::Frame& f : clip.frames) {
@@ -257,7 +238,7 @@ TEST(LocomotionTest, RejectsBadScriptsNamingTheField) {
   script.moves.clear();
   EXPECT_THAT(ValidateScript(script).message(), ::testing::HasSubstr("script.moves"));
   script = WalkScript();
-  script.moves = {Idle(590.0f), Idle(590.0f), Idle(590.0f)};
+  script.moves = {IdleMove(590.0f), IdleMove(590.0f), IdleMove(590.0f)};
   EXPECT_THAT(Locomote(script, DrawStyle(1)).status().message(),
               ::testing::HasSubstr("longer than 1200 s"));
 }
@@ -309,7 +290,7 @@ LocomotionScript InteractionScript(const Move& interaction) {
   LocomotionScript s;
   s.start = Vec2(1.0f, 3.0f);
   s.start_yaw = kPi;
-  s.moves = {Idle(1.0f), interaction, Follow({{2.0f, 2.5f}}, Gait::kWalk), Idle(1.0f)};
+  s.moves = {IdleMove(1.0f), interaction, FollowMove({{2.0f, 2.5f}}, Gait::kWalk), IdleMove(1.0f)};
   s.sequence_id = "test-interaction";
   return s;
 }
