@@ -114,6 +114,18 @@ struct Move {
   LieSide lie_side = LieSide::kBack;
 };
 
+// How far in front of the seated pelvis (along the facing) the root stands
+// before sitting down: about a thigh (`thigh`, metres) so the knees fold to
+// about a right angle, further for low seats (the seated shin stays near
+// vertical) and less for high ones (`seat_height` above the floor), and
+// never with the calves inside a deep seat: at least `seat_front` (the
+// target's, 0 = unknown) plus 0.15 m x `body_scale` (height / 1.75).
+// PlanRootMotion's rule; rooms (studio/rooms.h) check their stand points
+// with it before any body or seat geometry is known (seat_front and
+// body_scale 0).
+float StandDistance(float thigh, float seat_height, float seat_front = 0.0f,
+                    float body_scale = 1.0f);
+
 // Shorthands for the plain moves of a script.
 Move IdleMove(float seconds);
 Move TurnMove(float yaw);

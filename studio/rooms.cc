@@ -63,11 +63,6 @@ int UniformInt(SeededRandom& rng, int lo, int hi) {  // in [lo, hi]
 
 Vec2 Xz(const Vec3& p) { return Vec2(p.x(), p.z()); }
 
-// PlanRootMotion's stand point rule (studio/root_motion.cc), for a body of
-// thigh length `thigh` and a seat `seat_height` above the floor.
-float StandDistance(float thigh, float seat_height) {
-  return thigh * std::clamp(0.8f + 1.3f * (0.45f - seat_height), 0.7f, 1.1f);
-}
 Vec3 OnFloor(const Vec2& p) { return Vec3(p.x(), 0.0f, p.y()); }
 
 // A rectangle on the floor: centre, unit axes (u, v) and half extents
@@ -449,8 +444,9 @@ class RoomGenerator {
         for (const InteractionGoal& g : item.goals) {
           if (g.action != GoalAction::kSit || g.any_direction) continue;
           const Vec2 forward = Xz(p.pose.linear() * g.forward).normalized();
-          const Vec2 stand = Xz(p.pose * g.position) +
-                             StandDistance(options_.thigh_length, g.surface_height) * forward;
+          const Vec2 stand =
+              Xz(p.pose * g.position) +
+              StandDistance(options_.thigh_length, g.surface_height, 0.0f, 0.0f) * forward;
           Footprint zone = ApproachZone(stand, forward, options_.approach_half_size);
           fits = fits && zone.InsideBox(width_ / 2, depth_ / 2);
           p.zones.push_back(zone);
@@ -559,9 +555,9 @@ class RoomGenerator {
             const float yaw = yaw0 + 2 * kPi * k / facings;
             out.forward = Vec3(std::sin(yaw), 0.0f, std::cos(yaw));
           }
-          out.stand_point =
-              Xz(out.position) +
-              StandDistance(options_.thigh_length, goal.surface_height) * Xz(out.forward);
+          out.stand_point = Xz(out.position) +
+                            StandDistance(options_.thigh_length, goal.surface_height, 0.0f, 0.0f) *
+                                Xz(out.forward);
           reached = Reachable(room, i, kept, start, out.stand_point, Xz(out.forward),
                               &out.approach_point);
         }
@@ -592,9 +588,9 @@ class RoomGenerator {
                         options_.edge_inset + 0.1f)) {
           continue;
         }
-        edge.stand_point =
-            Xz(edge.position) +
-            StandDistance(options_.thigh_length, goal.surface_height) * Xz(edge.forward);
+        edge.stand_point = Xz(edge.position) +
+                           StandDistance(options_.thigh_length, goal.surface_height, 0.0f, 0.0f) *
+                               Xz(edge.forward);
         if (!Reachable(room, i, kept, start, edge.stand_point, Xz(edge.forward),
                        &edge.approach_point)) {
           continue;

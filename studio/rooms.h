@@ -78,8 +78,8 @@ struct RoomOptions {
   // The walking character the navmesh is built for, and the thigh length
   // of the body whose stand points are checked (a 1.75 m body's). The
   // stand point is where the root stands before sitting: in front of the
-  // seated pelvis by PlanRootMotion's rule, clamp(0.8 + 1.3 (0.45 - seat
-  // height), 0.7, 1.1) thigh lengths (low seats farther, high ones nearer).
+  // seated pelvis by studio::StandDistance (locomotion.h), with no seat
+  // geometry known yet.
   nav::AgentParams agent = {0.25f, 1.8f, 0.2f, 45.0f};
   float thigh_length = 0.40f;  // [Units: m] [Limit: 0.1 .. 1]
   // A goal is reachable when the navmesh path from the start ends within

@@ -294,16 +294,12 @@ class RootBuilder {
         span.sit_style.posture = SitPosture::kUpright;  // no room to lean back
       }
     }
-    // The feet stand about a thigh in front of the seated pelvis, so sitting
-    // down folds the knees to about a right angle; low seats need the feet
-    // further forward (the seated shin stays near vertical), high ones less;
-    // and never with the calves inside a deep seat: beyond its front edge.
+    // Where the feet stand before sitting (see StandDistance).
     const geometry::Vec3& seat = lie ? t.edge_position : t.goal_position;
     const float thigh = 0.40f * scale * p.leg_ratio;
-    const float seat_height = t.surface_height - floor_height_;
-    const float reach = std::clamp(0.8f + 1.3f * (0.45f - seat_height), 0.7f, 1.1f);
-    const float stand = std::max(reach * thigh, t.seat_front + 0.15f * scale);
-    span.stand_point = Vec2(seat.x(), seat.z()) + stand * forward;
+    span.stand_point =
+        Vec2(seat.x(), seat.z()) +
+        StandDistance(thigh, t.surface_height - floor_height_, t.seat_front, scale) * forward;
     span.approach_begin = samples_.size();
     std::vector<RoutePoint> route;
     for (const Vec2& q : m.route) route.push_back(RoutePoint{q, style_.walk_speed, false});
@@ -486,6 +482,11 @@ std::vector<float> Blur(const std::vector<float>& values, float sigma) {
 }
 
 }  // namespace internal
+
+float StandDistance(float thigh, float seat_height, float seat_front, float body_scale) {
+  const float reach = std::clamp(0.8f + 1.3f * (0.45f - seat_height), 0.7f, 1.1f);
+  return std::max(reach * thigh, seat_front + 0.15f * body_scale);
+}
 
 Move IdleMove(float seconds) {
   Move m;
