@@ -2,10 +2,8 @@
 // temporary folder and checks the files it writes against the same
 // recording made in-process, its determinism, --seeds, its usage errors and
 // that `samp-studio check` reads what it wrote.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -20,6 +18,7 @@
 #include "studio/locomotion.h"
 #include "studio/scenarios.h"
 #include "studio/style.h"
+#include "tests/studio/run_studio.h"
 
 namespace samp::studio {
 namespace {
@@ -27,24 +26,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct CommandRun {
-  int exit_status = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandRun RunStudio(const std::string& arguments) {
-  const std::string command = std::string(SAMP_STUDIO_BINARY) + " " + arguments + " 2>&1";
-  CommandRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  if (WIFEXITED(status)) run.exit_status = WEXITSTATUS(status);
-  return run;
-}
+using testing::CommandRun;
+using testing::RunStudio;
 
 std::string ReadBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -1,14 +1,13 @@
 // Runs the samp-studio binary (its path is SAMP_STUDIO_BINARY) on clip files
 // written to a temporary folder and checks its report and exit status.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <string>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/studio/run_studio.h"
 #include "tests/studio/synthetic_clips.h"
 
 namespace samp::studio {
@@ -17,24 +16,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct CommandRun {
-  int exit_status = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandRun RunStudio(const std::string& arguments) {
-  const std::string command = std::string(SAMP_STUDIO_BINARY) + " " + arguments + " 2>&1";
-  CommandRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  if (WIFEXITED(status)) run.exit_status = WEXITSTATUS(status);
-  return run;
-}
+using testing::CommandRun;
+using testing::RunStudio;
 
 class StudioCommandTest : public ::testing::Test {
  protected:
