@@ -78,11 +78,16 @@ void MeasureSeat(const scene::Scene& scene, InteractionTarget* target, bool lie)
   }
 }
 
+// A uniform index in [0, count), count > 0.
+size_t PickIndex(SeededRandom* random, size_t count) {
+  return std::min(count - 1, static_cast<size_t>(random->Uniform() * static_cast<float>(count)));
+}
+
 SitStyle DrawSitStyle(SeededRandom* random, float seat_height) {
   SitStyle style;
-  style.posture = static_cast<SitPosture>(std::min(2, static_cast<int>(random->Uniform() * 3)));
-  style.hands = static_cast<SitHands>(std::min(4, static_cast<int>(random->Uniform() * 5)));
-  int legs = std::min(3, static_cast<int>(random->Uniform() * 4));
+  style.posture = static_cast<SitPosture>(PickIndex(random, 3));
+  style.hands = static_cast<SitHands>(PickIndex(random, 5));
+  int legs = static_cast<int>(PickIndex(random, 4));
   // Crossed legs need a seat of 0.4 m or more (studio/locomotion tests).
   if (legs == static_cast<int>(SitLegs::kCrossed) && seat_height < 0.4f) legs = 0;
   style.legs = static_cast<SitLegs>(legs);
@@ -297,11 +302,7 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
   SeededRandom random(Mix(Mix(seed, room.seed), clip_index));
   PlannedClip out;
   out.style = DrawStyle(random.NextBits());
-  auto pick_free = [&] {
-    return room.free_points[std::min(
-        room.free_points.size() - 1,
-        static_cast<size_t>(random.Uniform() * static_cast<float>(room.free_points.size())))];
-  };
+  auto pick_free = [&] { return room.free_points[PickIndex(&random, room.free_points.size())]; };
   LocomotionScript& s = out.script;
   s.start = pick_free();
   s.start_yaw = random.Uniform(-kPi, kPi);
@@ -340,7 +341,7 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
 
   const bool tour = room.interactables.empty() || clip_index % 3 == 2;
   if (tour) {
-    const int legs = 2 + static_cast<int>(random.Uniform() * 3);
+    const int legs = 2 + static_cast<int>(PickIndex(&random, 3));
     for (int leg = 0; leg < legs; ++leg) {
       for (int attempt = 0; attempt < kMaxPathTries; ++attempt) {
         const Vec2 to = pick_free();
@@ -364,21 +365,13 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
     const bool want_lie = !lie_pieces.empty() && random.Uniform() < 0.4f;
     for (int attempt = 0; attempt < kMaxPathTries && !planned; ++attempt) {
       const RoomPiece& piece =
-          want_lie
-              ? *lie_pieces[std::min(
-                    lie_pieces.size() - 1,
-                    static_cast<size_t>(random.Uniform() * static_cast<float>(lie_pieces.size())))]
-              : room.interactables[std::min(
-                    room.interactables.size() - 1,
-                    static_cast<size_t>(random.Uniform() *
-                                        static_cast<float>(room.interactables.size())))];
+          want_lie ? *lie_pieces[PickIndex(&random, lie_pieces.size())]
+                   : room.interactables[PickIndex(&random, room.interactables.size())];
       std::vector<const RoomGoal*> goals;
       for (const RoomGoal& g : piece.goals) {
         if (!want_lie || g.action == furniture::GoalAction::kLie) goals.push_back(&g);
       }
-      const RoomGoal& goal =
-          *goals[std::min(goals.size() - 1, static_cast<size_t>(random.Uniform() *
-                                                                static_cast<float>(goals.size())))];
+      const RoomGoal& goal = *goals[PickIndex(&random, goals.size())];
       absl::StatusOr<InteractionTarget> target = ToInteractionTarget(piece, goal, here);
       if (!target.ok()) continue;
       // The approach ends where the navmesh path toward the stand point
@@ -401,7 +394,7 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
       m.target = *std::move(target);
       MeasureSeat(*room.scene, &m.target, m.kind == Move::Kind::kLie);
       m.sit_style = DrawSitStyle(&random, m.target.surface_height);
-      m.lie_side = static_cast<LieSide>(std::min(2, static_cast<int>(random.Uniform() * 3)));
+      m.lie_side = static_cast<LieSide>(PickIndex(&random, 3));
       m.duration_s =
           m.kind == Move::Kind::kLie ? random.Uniform(3.0f, 8.0f) : random.Uniform(2.0f, 6.0f);
       s.moves.push_back(std::move(m));
