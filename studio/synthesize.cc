@@ -755,9 +755,8 @@ class Synthesizer {
     // A limit that turned the foot (or the clamped hip) may have brought it
     // into the floor: lift the ankle by the depth and solve once more.
     const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, best);
-    const float ankle_sole = g.positions[skeleton::Index(ankle)].y() - sk_.ankle_height();
-    const float ball_sole = g.positions[skeleton::Index(toes)].y() - sk_.foot_height();
-    const float depth = floor_ - std::min(ankle_sole, ball_sole);
+    const float depth =
+        DepthBelowFloor(g.positions[skeleton::Index(ankle)], g.positions[skeleton::Index(toes)]);
     if (depth > 0.003f) {
       const Vec3 lifted = g.positions[skeleton::Index(ankle)] + Vec3(0.0f, depth, 0.0f);
       skeleton::SolveTwoBoneIk(sk_, limb, lifted, pole, &best);
@@ -856,11 +855,16 @@ class Synthesizer {
           skeleton::ClampToLimits(toes, ankle_world.conjugate() * flat);
       const Vec3 ankle_p = placed.positions[skeleton::Index(ankle)];
       const Vec3 ball_p = ankle_p + ankle_world * sk_.RestOffset(toes);
-      const float depth =
-          floor_ - std::min(ankle_p.y() - sk_.ankle_height(), ball_p.y() - sk_.foot_height());
+      const float depth = DepthBelowFloor(ankle_p, ball_p);
       if (depth <= 0.003f) break;
       target.y() += depth + 0.005f;
     }
+  }
+
+  // How far the lower of a foot's sole points (ankle and ball, each less
+  // its rest height) lies below the floor; negative when above.
+  float DepthBelowFloor(const Vec3& ankle, const Vec3& ball) const {
+    return floor_ - std::min(ankle.y() - sk_.ankle_height(), ball.y() - sk_.foot_height());
   }
 
   static float FootYaw(const FootState& s) {
