@@ -57,10 +57,6 @@ constexpr float kStepSample = 0.05f;          // [Units: m] along the last step
 // facing's reverse.
 constexpr float kMinStepCosine = 0.5f;
 
-int UniformInt(SeededRandom& rng, int lo, int hi) {  // in [lo, hi]
-  return lo + static_cast<int>(rng.NextBits() % static_cast<uint64_t>(hi - lo + 1));
-}
-
 Vec2 Xz(const Vec3& p) { return Vec2(p.x(), p.z()); }
 
 Vec3 OnFloor(const Vec2& p) { return Vec3(p.x(), 0.0f, p.y()); }
@@ -256,13 +252,12 @@ class RoomGenerator {
     placements_.clear();
 
     const int wanted =
-        std::max(UniformInt(rng_, options_.min_interactables, options_.max_interactables),
+        std::max(rng_.UniformInt(options_.min_interactables, options_.max_interactables),
                  static_cast<int>(required.size()));
     for (int k = 0; k < wanted; ++k) {
       const bool is_required = static_cast<size_t>(k) < required.size();
-      const size_t item = is_required
-                              ? required[k]
-                              : seats[UniformInt(rng_, 0, static_cast<int>(seats.size()) - 1)];
+      const size_t item =
+          is_required ? required[k] : seats[rng_.UniformInt(0, static_cast<int>(seats.size()) - 1)];
       std::optional<Placement> p = Place(item, /*interactable=*/true);
       if (p.has_value()) {
         placements_.push_back(std::move(*p));
@@ -272,9 +267,9 @@ class RoomGenerator {
     }
     if (placements_.empty()) return std::optional<Room>();
     if (!clutter.empty()) {
-      const int pieces = UniformInt(rng_, options_.min_clutter, options_.max_clutter);
+      const int pieces = rng_.UniformInt(options_.min_clutter, options_.max_clutter);
       for (int k = 0; k < pieces; ++k) {
-        const size_t item = clutter[UniformInt(rng_, 0, static_cast<int>(clutter.size()) - 1)];
+        const size_t item = clutter[rng_.UniformInt(0, static_cast<int>(clutter.size()) - 1)];
         std::optional<Placement> p = Place(item, /*interactable=*/false);
         if (p.has_value()) placements_.push_back(std::move(*p));
       }
@@ -406,7 +401,7 @@ class RoomGenerator {
       Vec2 centre;
       if (rng_.Uniform() < options_.wall_share) {
         // Back (-Z) to one of the walls, front facing into the room.
-        const int wall = UniformInt(rng_, 0, 3);
+        const int wall = rng_.UniformInt(0, 3);
         constexpr float kWallYaw[] = {0.0f, kPi, kPi / 2, -kPi / 2};  // north, south, west, east
         p.yaw = kWallYaw[wall];
         p.pose = geometry::YawTranslation(p.yaw, Vec3::Zero());

@@ -35,10 +35,6 @@ Vec2 Heading(float yaw) { return Vec2(std::sin(yaw), std::cos(yaw)); }
 
 float YawOf(const Vec2& direction) { return std::atan2(direction.x(), direction.y()); }
 
-int UniformInt(SeededRandom& rng, int lo, int hi) {  // in [lo, hi]
-  return lo + static_cast<int>(rng.NextBits() % static_cast<uint64_t>(hi - lo + 1));
-}
-
 // The shape of a random polyline route.
 struct RouteShape {
   int min_legs;
@@ -54,7 +50,7 @@ struct RouteShape {
 // before.
 std::vector<Vec2> DrawRoute(SeededRandom& rng, const RouteShape& shape, Vec2* position,
                             float* heading) {
-  const int legs = UniformInt(rng, shape.min_legs, shape.max_legs);
+  const int legs = rng.UniformInt(shape.min_legs, shape.max_legs);
   std::vector<Vec2> route;
   for (int leg = 0; leg < legs; ++leg) {
     if (leg > 0) *heading += rng.Uniform(-shape.max_turn_deg, shape.max_turn_deg) * kDegrees;
@@ -211,7 +207,7 @@ absl::StatusOr<LocomotionScript> BuildRoom(SeededRandom& rng, uint64_t route_see
   }
 
   script.start = *start;
-  const int destinations = UniformInt(rng, 2, 3);
+  const int destinations = rng.UniformInt(2, 3);
   Vec2 from = script.start;
   script.moves.push_back(IdleMove(1.0f));
   for (int d = 0; d < destinations; ++d) {

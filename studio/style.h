@@ -24,6 +24,11 @@ class SeededRandom {
   float Uniform();
   // Uniform in [lo, hi).
   float Uniform(float lo, float hi) { return lo + (hi - lo) * Uniform(); }
+  // An integer in [lo, hi], lo <= hi (the modulo's bias, about (hi - lo) / 2^64,
+  // is far below anything the studio could notice).
+  int UniformInt(int lo, int hi) {
+    return lo + static_cast<int>(NextBits() % static_cast<uint64_t>(hi - lo + 1));
+  }
 
  private:
   uint64_t state_;
