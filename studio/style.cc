@@ -2,19 +2,6 @@
 
 namespace samp::studio {
 
-uint64_t SeededRandom::NextBits() {
-  // SplitMix64 (Steele, Lea and Flood, 2014): a Weyl sequence through a
-  // 64-bit finaliser.
-  uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-
-float SeededRandom::Uniform() {
-  return static_cast<float>(NextBits() >> 40) * (1.0f / 16777216.0f);
-}
-
 LocomotionStyle DrawStyle(uint64_t seed) {
   // Mixing the seed first keeps neighbouring seeds (1, 2, 3, ...) unrelated.
   SeededRandom random(seed ^ 0x5a4d505354554449ull);

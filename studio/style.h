@@ -10,29 +10,13 @@
 
 #include <cstdint>
 
+#include "core/base/seeded_random.h"
 #include "core/skeleton/skeleton.h"
 
 namespace samp::studio {
 
-// SplitMix64: a small, fast, well-mixed 64-bit generator whose output is
-// defined by its arithmetic alone, so clips are reproducible everywhere.
-class SeededRandom {
- public:
-  explicit SeededRandom(uint64_t seed) : state_(seed) {}
-  uint64_t NextBits();
-  // Uniform in [0, 1) with 24 random bits (exact in float).
-  float Uniform();
-  // Uniform in [lo, hi).
-  float Uniform(float lo, float hi) { return lo + (hi - lo) * Uniform(); }
-  // An integer in [lo, hi], lo <= hi (the modulo's bias, about (hi - lo) / 2^64,
-  // is far below anything the studio could notice).
-  int UniformInt(int lo, int hi) {
-    return lo + static_cast<int>(NextBits() % static_cast<uint64_t>(hi - lo + 1));
-  }
-
- private:
-  uint64_t state_;
-};
+// The studio draws everything from core/base's SplitMix64 generator.
+using base::SeededRandom;
 
 // Ranges are those DrawStyle draws from; every field may be set by hand
 // within them.

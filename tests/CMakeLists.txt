@@ -10,6 +10,7 @@ function(samp_add_test name)
 endfunction()
 
 if(SAMP_BUILD_TESTS)
+  add_subdirectory(core/base)
   add_subdirectory(core/scene)
   add_subdirectory(core/nav)
   add_subdirectory(core/furniture)
