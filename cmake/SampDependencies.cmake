@@ -7,6 +7,8 @@ find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
+# The safetensors header is JSON (core/nn); nlohmann-json is header-only.
+find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MINIZIP REQUIRED IMPORTED_TARGET minizip)
 
@@ -28,4 +30,19 @@ if(SAMP_BUILD_TESTS)
 endif()
 if(SAMP_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
+endif()
+
+# libtorch (Debian's libtorch-dev, 1.13) is the reference our engine is checked
+# and benchmarked against, and later the trainer. Optional: targets that need
+# it are built only where it is installed (CI installs it). Torch's config
+# adds its own flags and libraries to every target linking torch, so only a
+# few test/bench programs link it.
+option(SAMP_WITH_TORCH "Build the libtorch comparison test and benchmark" ON)
+if(SAMP_WITH_TORCH)
+  find_package(Torch CONFIG QUIET)
+  if(Torch_FOUND)
+    message(STATUS "libtorch found: the torch comparison test and benchmark are built")
+  else()
+    message(STATUS "libtorch not found (apt-get install libtorch-dev): torch comparisons skipped")
+  endif()
 endif()

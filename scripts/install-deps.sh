@@ -13,7 +13,7 @@ build_packages=(
   g++ cmake ninja-build ccache pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libeigen3-dev libcgal-dev libtinygltf-dev librecast-dev
-  libminizip-dev zlib1g-dev libssl-dev
+  libminizip-dev zlib1g-dev libssl-dev nlohmann-json3-dev
 )
 test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
@@ -21,6 +21,7 @@ test_packages=(
   sweethome3d-furniture      # the CC0 furniture of the demo scene
   assimp-testmodels          # CMU BVH clips for the BVH import tests
   procps                     # pkill/pgrep for the end-to-end scripts
+  libtorch-dev libopenblas0-pthread  # the reference engine (tests, benchmarks), with a real BLAS
 )
 
 case "$profile" in
