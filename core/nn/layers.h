@@ -10,7 +10,16 @@
 // shared read-only by every thread. Every function that needs intermediate
 // storage takes caller-owned scratch; an output or scratch matrix that already
 // has the right size is reused, so the steady state (same batch size frame
-// after frame) allocates nothing. Scratch belongs to one thread.
+// after frame) allocates none of our buffers. (Eigen's matrix product itself
+// allocates its packing buffers per product above 128 KB of them; that is
+// one malloc/free pair per product, negligible next to its arithmetic.)
+// Scratch belongs to one thread.
+//
+// Preconditions: the sizes documented on each function must match; a mismatch
+// is a programming error and aborts with a message (checked in every build,
+// because a wrong size would otherwise read out of bounds). Outputs must not
+// alias inputs. Threads: Eigen uses OpenMP only if the final program is
+// compiled with it; this library adds none.
 #ifndef SAMP_CORE_NN_LAYERS_H_
 #define SAMP_CORE_NN_LAYERS_H_
 
@@ -30,11 +39,12 @@ enum class Activation { kLinear, kElu, kRelu };
 std::string_view ActivationName(Activation activation);
 absl::StatusOr<Activation> ParseActivation(std::string_view name);
 
-// In place, element-wise. ELU has alpha = 1: x > 0 ? x : exp(x) - 1.
+// In place, element-wise. ELU has alpha = 1: x > 0 ? x : exp(x) - 1;
+// ReLU: max(x, 0).
 void Activate(Activation activation, Eigen::Ref<Matrix> values);
 
 // Softmax of every column in place (max-subtracted, so large logits do not
-// overflow).
+// overflow). Finite input gives columns of non-negative values summing to 1.
 void SoftmaxColumns(Eigen::Ref<Matrix> logits);
 
 // out = weight * in + bias, for every column of `in`.
@@ -68,15 +78,18 @@ struct MixtureScratch {
 };
 
 // The batched form: all experts for all characters in one matrix product,
-// then each column blended by its own gating weights. `gating` is experts x
-// batch; `out` is resized to outputs x batch.
+// then each column blended by its own gating weights. `in` is inputs x batch,
+// `gating` is experts x batch (the gating weights are used as given: they are
+// not renormalised); `out` is resized to outputs x batch. Uses
+// scratch->expert_outputs.
 void ApplyStacked(const Mixture& layer, const Eigen::Ref<const Matrix>& in,
                   const Eigen::Ref<const Matrix>& gating, MixtureScratch* scratch, Matrix* out);
 
 // The reference form the authors' runtime used: per character, blend the
 // expert weights into one matrix, then one matrix-vector product. Equal to
 // ApplyStacked up to rounding; slow (it reads every expert's weights per
-// character). Kept for tests and benchmarks.
+// character). Kept for tests and benchmarks. Sizes as ApplyStacked; uses
+// scratch->blended_weight and scratch->blended_bias.
 void ApplyBlended(const Mixture& layer, const Eigen::Ref<const Matrix>& in,
                   const Eigen::Ref<const Matrix>& gating, MixtureScratch* scratch, Matrix* out);
 
