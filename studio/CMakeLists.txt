@@ -34,7 +34,7 @@ target_link_libraries(samp-studio
 # --- samp::studio_rooms (owned by the rooms/penetration work) ---
 # samp::studio_rooms: procedurally furnished rooms (furniture library,
 # scene, navmesh) and body-versus-scene penetration of clips.
-add_library(samp_studio_rooms rooms.cc penetration.cc)
+add_library(samp_studio_rooms rooms.cc penetration.cc room_file.cc)
 add_library(samp::studio_rooms ALIAS samp_studio_rooms)
 target_link_libraries(samp_studio_rooms
   PUBLIC samp::studio_locomotion samp::furniture samp::scene samp::nav samp::clip samp::skeleton
@@ -42,7 +42,7 @@ target_link_libraries(samp_studio_rooms
 
 # samp::studio_generate: the MotionNet and GoalNet datasets from clips in
 # generated rooms (`samp-studio generate`).
-add_library(samp_studio_generate generate.cc generate_command.cc)
+add_library(samp_studio_generate generate.cc generate_command.cc report_print.cc)
 add_library(samp::studio_generate ALIAS samp_studio_generate)
 target_link_libraries(samp_studio_generate
   PUBLIC samp::studio_rooms samp::studio_checks samp::studio_locomotion samp::furniture

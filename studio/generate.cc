@@ -12,11 +12,13 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/base/status_macros.h"
 #include "core/model/dataset.h"
 #include "core/model/feature_layout.h"
 #include "core/model/motion_state.h"
 #include "core/scene/interaction_grid.h"
 #include "core/scene/scene.h"
+#include "studio/room_file.h"
 #include "studio/style.h"
 
 namespace samp::studio {
@@ -79,6 +81,12 @@ void MeasureSeat(const scene::Scene& scene, InteractionTarget* target, bool lie)
 }
 
 // A uniform index in [0, count), count > 0.
+// Names a room's files: its clips are "<name>-c<index>", its room file
+// "<name>.room" (what `samp-studio check --room=auto` looks for).
+std::string RoomName(uint64_t seed, uint64_t room_seed) {
+  return absl::StrFormat("gen-s%d-r%d", seed, room_seed);
+}
+
 size_t PickIndex(SeededRandom* random, size_t count) {
   return std::min(count - 1, static_cast<size_t>(random->Uniform() * static_cast<float>(count)));
 }
@@ -306,7 +314,7 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
   LocomotionScript& s = out.script;
   s.start = pick_free();
   s.start_yaw = random.Uniform(-kPi, kPi);
-  s.sequence_id = absl::StrFormat("gen-s%d-r%d-c%d", seed, room.seed, clip_index);
+  s.sequence_id = absl::StrFormat("%s-c%d", RoomName(seed, room.seed), clip_index);
   s.moves.push_back(IdleMove(random.Uniform(0.5f, 1.5f)));
   Vec2 here = s.start;
 
@@ -439,6 +447,7 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
 
   std::vector<ClipReport> reports;
   std::vector<ClipPenetration> penetrations;
+  std::vector<ContactConsistency> contacts;
   // Catalog objects used: short id -> (category, split).
   std::map<std::string, std::pair<scene::ObjectCategory, model::Split>> objects;
   std::vector<std::string> train_items, test_items;
@@ -470,6 +479,11 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
     }
     failed_rooms = 0;
     ++report.rooms;
+    if (options.write_clips) {
+      SAMP_RETURN_IF_ERROR(WriteRoomFile(
+          *room,
+          absl::StrCat(options.out_dir, "/clips/", RoomName(options.seed, room->seed), ".room")));
+    }
     const model::Split split = test ? model::Split::kTest : model::Split::kTrain;
     std::vector<ClipResult> clips =
         MakeClips(*room, 0, options.clips_per_room, options.seed, options.threads);
@@ -498,9 +512,7 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       ++report.clips;
       reports.push_back(c.report);
       penetrations.push_back(c.penetration);
-      report.contacts.labels += c.contacts.labels;
-      report.contacts.consistent += c.contacts.consistent;
-      report.contacts.frames += c.contacts.frames;
+      contacts.push_back(c.contacts);
       if (!c.object_id.empty()) objects[c.object_id] = {c.category, split};
       if (options.write_clips) {
         absl::Status written = clip::WriteClipFile(
@@ -547,6 +559,7 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   for (const auto& [category, count] : categories) report.categories.push_back(count);
   report.quality = CombineReports(reports);
   report.penetration = PoolPenetration(penetrations);
+  report.contacts = PoolContacts(contacts);
   report.seconds = elapsed();
   return report;
 }

@@ -11,6 +11,7 @@
 #include "core/furniture/seats.h"
 #include "core/scene/object_category.h"
 #include "studio/generate.h"
+#include "studio/report_print.h"
 
 namespace samp::studio {
 namespace {
@@ -62,50 +63,10 @@ void PrintReport(const GenerateReport& r) {
                 std::string(scene::CategoryName(c.category)).c_str(), c.train_objects,
                 c.test_objects, static_cast<unsigned long long>(c.goal_samples));
   }
-  const ClipReport& q = r.quality;
   std::printf("quality over all clips:\n");
-  std::printf("  foot skating         %.3f %% of %lld frames   target < %.0f %%   %s\n",
-              100.0 * q.skating.Share(), static_cast<long long>(q.skating.frames_with_velocity),
-              100.0 * kMaxSkatingShare, q.skating.Passes() ? "PASS" : "FAIL");
-  std::printf("  bone length error    %.3f mm max   target < 1 mm   %s\n",
-              1e3 * q.bones.max_error_m, q.bones.Passes() ? "PASS" : "FAIL");
-  std::printf("  feet below floor     %lld frames beyond 1 cm, deepest %.2f cm   %s\n",
-              static_cast<long long>(q.below_floor.frames_beyond_tolerance),
-              100.0 * q.below_floor.deepest_m, q.below_floor.Passes() ? "PASS" : "FAIL");
-  std::printf("  joint limits         %lld frame-joints beyond 0.5 deg (worst %.1f deg, %s)   %s\n",
-              static_cast<long long>(q.limits.violations), q.limits.worst_deg,
-              std::string(skeleton::JointName(q.limits.worst_joint)).c_str(),
-              q.limits.Passes() ? "PASS" : "FAIL");
-  std::printf(
-      "  goal reached         %lld of %lld interactions (worst closest %.1f cm, %.1f deg)   "
-      "%s\n",
-      static_cast<long long>(q.goals.reached), static_cast<long long>(q.goals.interactions),
-      100.0 * q.goals.worst_distance_m, q.goals.worst_angle_deg,
-      q.goals.Passes() ? "PASS" : "FAIL");
-  std::printf("  pelvis jerk          mean %.1f, max %.1f m/s^3\n", q.jerk.mean, q.jerk.max);
-  std::printf(
-      "  contacts on geometry %.3f %% of %llu contact labels (%llu frames off)   target all   %s\n",
-      100.0 * r.contacts.Share(), static_cast<unsigned long long>(r.contacts.labels),
-      static_cast<unsigned long long>(r.contacts.frames), r.contacts.Passes() ? "PASS" : "FAIL");
-  const ClipPenetration& p = r.penetration;
-  std::printf(
-      "  penetration          %.2f %% of %llu frames (worst %.1f cm beyond tolerance, %s)"
-      "   paper: 3.8 %%\n",
-      100.0 * p.PenetratingShare(), static_cast<unsigned long long>(p.frames),
-      100.0 * (p.worst.depth - p.worst.tolerance),
-      p.worst.capsule >= 0 ? CapsuleName(p.worst.capsule).c_str() : "none");
-  // The capsules that penetrate most often, to see where the time goes.
-  std::vector<std::pair<size_t, int>> by_capsule;
-  for (int c = 0; c < kBodyCapsuleCount; ++c) {
-    if (p.frames_per_capsule[c] > 0) by_capsule.emplace_back(p.frames_per_capsule[c], c);
-  }
-  std::sort(by_capsule.rbegin(), by_capsule.rend());
-  if (!by_capsule.empty()) std::printf("    most often:");
-  for (size_t k = 0; k < std::min<size_t>(5, by_capsule.size()); ++k) {
-    std::printf(" %s %.2f %%", CapsuleName(by_capsule[k].second).c_str(),
-                100.0 * static_cast<double>(by_capsule[k].first) / static_cast<double>(p.frames));
-  }
-  if (!by_capsule.empty()) std::printf("\n");
+  std::fflush(stdout);
+  PrintClipReport(stdout, r.quality, CheckOptions());
+  PrintSceneReport(stdout, r.penetration, r.contacts);
 }
 
 }  // namespace

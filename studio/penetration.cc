@@ -313,4 +313,14 @@ ContactConsistency MeasureContactConsistency(const clip::Clip& clip, const scene
   return result;
 }
 
+ContactConsistency PoolContacts(absl::Span<const ContactConsistency> clips) {
+  ContactConsistency pooled;
+  for (const ContactConsistency& c : clips) {
+    pooled.labels += c.labels;
+    pooled.consistent += c.consistent;
+    pooled.frames += c.frames;
+  }
+  return pooled;
+}
+
 }  // namespace samp::studio

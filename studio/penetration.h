@@ -115,6 +115,15 @@ struct WorstPenetration {
   size_t clip = 0;  // pooled results only: index of the clip
 };
 
+// The targets (issue 4). Penetration: the paper's figure for its model with
+// path planning in a cluttered scene (method.md); recorded data is what the
+// model learns from and should be at least that clean.
+inline constexpr double kMaxPenetratingShare = 0.038;
+// Contacts: every label should sit on geometry; the 1 % slack is for hands
+// that rest on a cushion's rounded edge, beyond the surface distance the
+// check allows.
+inline constexpr double kMinContactConsistency = 0.99;
+
 struct ClipPenetration {
   size_t frames = 0;
   size_t penetrating_frames = 0;  // some capsule deeper than its tolerance
@@ -127,6 +136,7 @@ struct ClipPenetration {
   WorstPenetration worst;  // largest depth - tolerance, even if under it
   // penetrating_frames / frames, 0 for an empty clip.
   float PenetratingShare() const;
+  bool Passes() const { return PenetratingShare() < kMaxPenetratingShare; }
 };
 
 // Measures `clip` against `scene` (the room it was recorded in; the clip's
@@ -151,10 +161,12 @@ struct ContactConsistency {
   size_t consistent = 0;  // of them, with their point on geometry
   size_t frames = 0;      // frames with any inconsistent label
   double Share() const { return labels == 0 ? 1.0 : static_cast<double>(consistent) / labels; }
-  bool Passes() const { return consistent == labels; }
+  bool Passes() const { return Share() >= kMinContactConsistency; }
 };
 ContactConsistency MeasureContactConsistency(const clip::Clip& clip, const scene::Scene& scene,
                                              float floor_height = 0.0f);
+// Sums over clips.
+ContactConsistency PoolContacts(absl::Span<const ContactConsistency> clips);
 
 }  // namespace samp::studio
 

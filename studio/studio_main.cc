@@ -13,7 +13,8 @@
 // Exit status: 0 recorded, 2 usage error, 1 a scenario, locomotion or write
 // failure.
 //
-//   samp-studio check [--floor=Y] CLIP... [--group NAME CLIP...]...
+//   samp-studio check [--floor=Y] [--room=FILE|auto] [--library=PATH]
+//                     CLIP... [--group NAME CLIP...]...
 //
 // reads clip files (docs/clip-format.md) and prints, per clip and over all
 // of them, each quality figure of studio/checks.h with its target and PASS or
@@ -21,6 +22,9 @@
 // NAME` up to the next --group, or, with no --group, all clips given (they
 // are taken to be runs of one command with different seeds). A group named
 // after an action (walk, run, sit, lie_down) also prints the paper's figures.
+// With --room, each clip is also measured against the room it was recorded
+// in (studio/room_file.h): body penetration and contacts on geometry
+// (studio/penetration.h), with their targets.
 // Exit status: 0 when every target passes, 3 when one fails, 2 on a usage
 // error, 1 when a file cannot be read.
 //
@@ -60,6 +64,9 @@
 #include "studio/checks.h"
 #include "studio/generate_command.h"
 #include "studio/locomotion.h"
+#include "studio/penetration.h"
+#include "studio/report_print.h"
+#include "studio/room_file.h"
 #include "studio/scenarios.h"
 #include "studio/style.h"
 
@@ -81,10 +88,15 @@ constexpr char kUsage[] =
     "  writes the clip, optionally an SVG picture and a BVH. --seeds=A-B records each\n"
     "  seed from A to B (at most 1000); every path must then contain {seed}.\n"
     "  exit: 0 recorded, 2 usage error, 1 scenario, locomotion or write failure\n"
-    "       samp-studio check [--floor=Y] CLIP... [--group NAME CLIP...]...\n"
+    "       samp-studio check [--floor=Y] [--room=FILE|auto] [--library=PATH]\n"
+    "                         CLIP... [--group NAME CLIP...]...\n"
     "  prints foot skating, bone length error, feet below the floor, joint-limit\n"
-    "  violations and pelvis jerk per clip and overall, and the diversity (APD)\n"
-    "  of each group of clips (all clips when no --group is given).\n"
+    "  violations, goals reached and pelvis jerk per clip and overall, and the\n"
+    "  diversity (APD) of each group of clips (all clips when no --group is given).\n"
+    "  --room: also body penetration and contacts against the room the clips were\n"
+    "  recorded in: a room file (docs/studio.md), or 'auto' for the one generate\n"
+    "  wrote next to each clip (<room>-c<N>.sampclip -> <room>.room); its catalog\n"
+    "  pieces come from --library (default: Debian's CC0 library).\n"
     "  exit: 0 all targets pass, 3 a target fails, 2 usage error, 1 unreadable file\n"
     "       samp-studio furniture [--library=PATH]\n"
     "  lists the furniture library built from PATH (default: Debian's CC0 library):\n"
@@ -106,49 +118,34 @@ struct PaperApd {
 constexpr PaperApd kPaperApd[] = {
     {"walk", 5.95, 5.63}, {"run", 7.74, 5.75}, {"sit", 5.18, 5.05}, {"lie_down", 7.52, 6.69}};
 
-const char* Verdict(bool pass) { return pass ? "PASS" : "FAIL"; }
+using samp::studio::Verdict;
 
-void PrintReport(const ClipReport& r, const samp::studio::CheckOptions& options) {
-  std::printf("  foot skating         %7.3f %% of %lld frames   target < %.0f %%   %s\n",
-              100.0 * r.skating.Share(), static_cast<long long>(r.skating.frames_with_velocity),
-              100.0 * samp::studio::kMaxSkatingShare, Verdict(r.skating.Passes()));
-  std::printf("  bone length error    %7.3f mm max   target < %.0f mm   %s\n",
-              1e3 * r.bones.max_error_m, 1e3 * samp::studio::kMaxBoneLengthError,
-              Verdict(r.bones.Passes()));
-  std::printf(
-      "  feet below floor     %7lld frames beyond %.1f cm, deepest %.2f cm   target none   %s\n",
-      static_cast<long long>(r.below_floor.frames_beyond_tolerance),
-      100.0 * options.below_floor_tolerance, 100.0 * r.below_floor.deepest_m,
-      Verdict(r.below_floor.Passes()));
-  std::printf("  joint limits         %7lld frame-joints beyond %.1f deg, worst %.2f deg",
-              static_cast<long long>(r.limits.violations), options.limit_tolerance_deg,
-              r.limits.worst_deg);
-  if (r.limits.worst_deg > 0.0) {
-    std::printf(" (%s)", std::string(samp::skeleton::JointName(r.limits.worst_joint)).c_str());
-  }
-  std::printf("   target none   %s\n", Verdict(r.limits.Passes()));
-  if (r.goals.interactions > 0) {
-    std::printf(
-        "  goal reached         %lld of %lld interactions (worst closest %.1f cm, %.1f deg)   "
-        "target all within %.0f cm and %.0f deg   %s\n",
-        static_cast<long long>(r.goals.reached), static_cast<long long>(r.goals.interactions),
-        100.0 * r.goals.worst_distance_m, r.goals.worst_angle_deg, 100.0 * options.goal_distance_m,
-        options.goal_angle_deg, Verdict(r.goals.Passes()));
-  }
-  if (r.jerk.samples == 0) {
-    std::printf("  pelvis jerk          n/a (fewer than 4 frames)   no target\n");
-  } else {
-    std::printf("  pelvis jerk          mean %.3f, max %.3f m/s^3   no target\n", r.jerk.mean,
-                r.jerk.max);
-  }
+// --room=auto: the room file generate wrote next to the clip,
+// "<dir>/gen-s<seed>-r<room>-c<clip>.sampclip" -> "<dir>/gen-s<seed>-r<room>.room".
+std::string AutoRoomPath(const std::string& clip_path) {
+  const size_t slash = clip_path.find_last_of('/');
+  const size_t name_start = slash == std::string::npos ? 0 : slash + 1;
+  const size_t clip_mark = clip_path.rfind("-c");
+  if (clip_mark == std::string::npos || clip_mark < name_start) return "";
+  return clip_path.substr(0, clip_mark) + ".room";
 }
 
 int RunCheck(const std::vector<std::string>& args) {
   samp::studio::CheckOptions options;
   std::vector<Group> groups(1);
+  std::string room;  // "", "auto" or a room file
+  std::string library_path(samp::furniture::kDefaultCc0Library);
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
-    if (arg.rfind("--floor=", 0) == 0) {
+    if (arg.rfind("--room=", 0) == 0) {
+      room = arg.substr(7);
+      if (room.empty()) {
+        std::fprintf(stderr, "samp-studio: --room needs a file or 'auto'\n%s", kUsage);
+        return kExitUsage;
+      }
+    } else if (arg.rfind("--library=", 0) == 0) {
+      library_path = arg.substr(10);
+    } else if (arg.rfind("--floor=", 0) == 0) {
       if (!absl::SimpleAtof(arg.substr(8), &options.floor_height)) {
         std::fprintf(stderr, "samp-studio: --floor: not a number: %s\n%s", arg.c_str(), kUsage);
         return kExitUsage;
@@ -190,8 +187,39 @@ int RunCheck(const std::vector<std::string>& args) {
     }
   }
 
+  // Rooms: the catalog is opened once, each room file built once.
+  std::unique_ptr<samp::furniture::Catalog> catalog;
+  std::map<std::string, std::unique_ptr<const samp::scene::Scene>> scenes;
+  if (!room.empty()) {
+    absl::StatusOr<std::unique_ptr<samp::furniture::Catalog>> opened =
+        samp::furniture::Catalog::Open(library_path);
+    if (!opened.ok()) {
+      std::fprintf(stderr, "samp-studio: --library: %s\n",
+                   std::string(opened.status().message()).c_str());
+      return kExitUnreadable;
+    }
+    catalog = *std::move(opened);
+  }
+  auto scene_for = [&](const std::string& clip_path) -> absl::StatusOr<const samp::scene::Scene*> {
+    const std::string path = room == "auto" ? AutoRoomPath(clip_path) : room;
+    if (path.empty()) {
+      return absl::InvalidArgumentError(
+          "--room=auto: the clip's name is not <room>-c<N>.sampclip, as generate writes");
+    }
+    auto found = scenes.find(path);
+    if (found == scenes.end()) {
+      absl::StatusOr<std::unique_ptr<const samp::scene::Scene>> loaded =
+          samp::studio::LoadRoomScene(path, *catalog);
+      if (!loaded.ok()) return loaded.status();
+      found = scenes.emplace(path, *std::move(loaded)).first;
+    }
+    return found->second.get();
+  };
+
   std::vector<std::vector<samp::clip::Clip>> clips(groups.size());
   std::vector<ClipReport> reports;
+  std::vector<samp::studio::ClipPenetration> penetrations;
+  std::vector<samp::studio::ContactConsistency> contacts;
   bool all_pass = true;
   for (size_t g = 0; g < groups.size(); ++g) {
     for (const std::string& path : groups[g].paths) {
@@ -209,16 +237,41 @@ int RunCheck(const std::vector<std::string>& args) {
       }
       std::printf("clip %s (%lld frames at %g fps)\n", path.c_str(),
                   static_cast<long long>(report->frames), clip->frame_rate);
-      PrintReport(*report, options);
+      samp::studio::PrintClipReport(stdout, *report, options);
       all_pass = all_pass && report->Passes();
       reports.push_back(*report);
+      if (!room.empty()) {
+        absl::StatusOr<const samp::scene::Scene*> scene = scene_for(path);
+        if (!scene.ok()) {
+          std::fprintf(stderr, "samp-studio: %s: room: %s\n", path.c_str(),
+                       std::string(scene.status().message()).c_str());
+          return kExitUnreadable;
+        }
+        absl::StatusOr<samp::studio::ClipPenetration> penetration =
+            samp::studio::MeasurePenetration(*clip, **scene);
+        if (!penetration.ok()) {
+          std::fprintf(stderr, "samp-studio: %s: %s\n", path.c_str(),
+                       std::string(penetration.status().message()).c_str());
+          return kExitUnreadable;
+        }
+        const samp::studio::ContactConsistency consistency =
+            samp::studio::MeasureContactConsistency(*clip, **scene, options.floor_height);
+        samp::studio::PrintSceneReport(stdout, *penetration, consistency);
+        all_pass = all_pass && penetration->Passes() && consistency.Passes();
+        penetrations.push_back(*penetration);
+        contacts.push_back(consistency);
+      }
       clips[g].push_back(*std::move(clip));
     }
   }
   const ClipReport overall = samp::studio::CombineReports(reports);
   std::printf("overall (%zu clips, %lld frames)\n", reports.size(),
               static_cast<long long>(overall.frames));
-  PrintReport(overall, options);
+  samp::studio::PrintClipReport(stdout, overall, options);
+  if (!room.empty()) {
+    samp::studio::PrintSceneReport(stdout, samp::studio::PoolPenetration(penetrations),
+                                   samp::studio::PoolContacts(contacts));
+  }
 
   for (size_t g = 0; g < groups.size(); ++g) {
     if (clips[g].size() < 2) continue;

@@ -41,3 +41,10 @@ samp_add_test(studio_penetration_test
 samp_add_test(studio_generate_test
   SOURCES generate_test.cc
   LIBS samp::studio_generate samp::model samp::furniture)
+
+samp_add_test(studio_room_file_test
+  SOURCES room_file_test.cc
+  LIBS samp::studio_rooms samp::studio_generate samp::studio_locomotion samp::furniture)
+add_dependencies(studio_room_file_test samp-studio)
+target_compile_definitions(studio_room_file_test
+  PRIVATE SAMP_STUDIO_BINARY="$<TARGET_FILE:samp-studio>")

@@ -1,0 +1,180 @@
+// Room files (studio/room_file.h): a generated room written and read back
+// gives the same scene, and `samp-studio check --room` measures clips
+// against it. Real rooms of Debian's CC0 library.
+#include "studio/room_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/furniture/catalog.h"
+#include "core/furniture/seats.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "studio/generate.h"
+#include "studio/locomotion.h"
+#include "studio/penetration.h"
+#include "tests/studio/run_studio.h"
+
+namespace samp::studio {
+namespace {
+
+using ::testing::HasSubstr;
+
+class RoomFileTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!std::filesystem::exists(std::string(furniture::kDefaultCc0Library))) return;
+    absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
+        furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
+    ASSERT_TRUE(catalog.ok()) << catalog.status();
+    absl::StatusOr<furniture::FurnitureLibrary> library =
+        furniture::BuildFurnitureLibrary(**catalog);
+    ASSERT_TRUE(library.ok()) << library.status();
+    catalog_ = catalog->release();
+    library_ = new furniture::FurnitureLibrary(*std::move(library));
+  }
+  static void TearDownTestSuite() {
+    delete library_;
+    delete catalog_;
+  }
+  void SetUp() override {
+    if (library_ == nullptr) GTEST_SKIP() << "sweethome3d-furniture is not installed";
+  }
+  static Room MakeRoom(uint64_t seed) {
+    absl::StatusOr<Room> room = GenerateRoom(*library_, seed);
+    EXPECT_TRUE(room.ok()) << room.status();
+    return *std::move(room);
+  }
+  static std::string Parse(const std::string& text) {
+    return std::string(ParseRoomFile(text, *catalog_).status().message());
+  }
+
+  static furniture::Catalog* catalog_;
+  static furniture::FurnitureLibrary* library_;
+};
+furniture::Catalog* RoomFileTest::catalog_ = nullptr;
+furniture::FurnitureLibrary* RoomFileTest::library_ = nullptr;
+
+TEST_F(RoomFileTest, RoundTripGivesTheSameObjectsInWorldSpace) {
+  const Room room = MakeRoom(3);
+  absl::StatusOr<std::string> text = FormatRoomFile(room);
+  ASSERT_TRUE(text.ok()) << text.status();
+  absl::StatusOr<std::vector<scene::ObjectInput>> inputs = ParseRoomFile(*text, *catalog_);
+  ASSERT_TRUE(inputs.ok()) << inputs.status();
+  ASSERT_EQ(inputs->size(), room.inputs.size());
+  for (size_t i = 0; i < inputs->size(); ++i) {
+    const scene::ObjectInput& a = room.inputs[i];
+    const scene::ObjectInput& b = (*inputs)[i];
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.category, b.category) << a.id;
+    // Shell boxes may list their corners in another order; compare bounds
+    // and, for catalog pieces, every vertex.
+    geometry::Aabb box_a, box_b;
+    for (const geometry::Vec3& v : a.local_mesh.vertices) box_a.Extend(a.pose * v);
+    for (const geometry::Vec3& v : b.local_mesh.vertices) box_b.Extend(b.pose * v);
+    EXPECT_LT((box_a.min - box_b.min).norm(), 1e-5f) << a.id;
+    EXPECT_LT((box_a.max - box_b.max).norm(), 1e-5f) << a.id;
+    if (a.local_mesh.vertices.size() != 8) {
+      ASSERT_EQ(a.local_mesh.vertices.size(), b.local_mesh.vertices.size()) << a.id;
+      for (size_t v = 0; v < a.local_mesh.vertices.size(); ++v) {
+        ASSERT_LT((a.pose * a.local_mesh.vertices[v] - b.pose * b.local_mesh.vertices[v]).norm(),
+                  1e-5f)
+            << a.id << " vertex " << v;
+      }
+    }
+  }
+}
+
+TEST_F(RoomFileTest, ClipPenetratesTheRebuiltSceneExactlyAsTheOriginal) {
+  const Room room = MakeRoom(4);
+  absl::StatusOr<PlannedClip> plan = PlanClip(room, 0, 9);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  absl::StatusOr<clip::Clip> clip = Locomote(plan->script, plan->style);
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  const std::string path = ::testing::TempDir() + "/room_file_test.room";
+  ASSERT_TRUE(WriteRoomFile(room, path).ok());
+  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene = LoadRoomScene(path, *catalog_);
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  PenetrationOptions strict;  // contacts get no allowance: every touch counts
+  strict.allow_contacts = false;
+  absl::StatusOr<ClipPenetration> original = MeasurePenetration(*clip, *room.scene, strict);
+  absl::StatusOr<ClipPenetration> rebuilt = MeasurePenetration(*clip, **scene, strict);
+  ASSERT_TRUE(original.ok() && rebuilt.ok());
+  EXPECT_GT(original->penetrating_frames, 0u) << "the clip should touch something";
+  EXPECT_EQ(original->penetrating_frames, rebuilt->penetrating_frames);
+  EXPECT_EQ(original->frames_per_capsule, rebuilt->frames_per_capsule);
+  const ContactConsistency a = MeasureContactConsistency(*clip, *room.scene);
+  const ContactConsistency b = MeasureContactConsistency(*clip, **scene);
+  EXPECT_EQ(a.labels, b.labels);
+  EXPECT_EQ(a.consistent, b.consistent);
+}
+
+TEST_F(RoomFileTest, BadFilesAreErrorsNamingLineAndField) {
+  EXPECT_THAT(Parse("not a room\n"), HasSubstr("line 1: header"));
+  EXPECT_THAT(Parse(""), HasSubstr("header"));
+  EXPECT_THAT(Parse("samp-room 1\nbox floor floor 0 0 0 1 1 1\n"), HasSubstr("no size record"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\nbox floor flor 0 0 0 1 1 1\n"),
+              HasSubstr("line 3: category: unknown 'flor'"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\nbox floor floor 0 0 0 1 x 1\n"),
+              HasSubstr("line 3: box: not a finite number: 'x'"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\nbox floor floor 0 0 0 1 nan 1\n"),
+              HasSubstr("not a finite number"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\nbox floor floor 0 0 0 1 0 1\n"),
+              HasSubstr("min must be below max"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\nbox floor floor 0 0 0\n"), HasSubstr("box: needs"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\npiece p0 chair noSuchChair 0 0 0 0\n"),
+              HasSubstr("short_id: 'noSuchChair' is not in the catalog"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\ntable t chair\n"),
+              HasSubstr("line 3: record: unknown 'table'"));
+  std::string many = "samp-room 1\nsize 4 4\n";
+  for (int i = 0; i < 5; ++i) many += "box b wall 0 0 0 1 1 1\n";
+  RoomFileLimits limits;
+  limits.max_objects = 4;
+  EXPECT_THAT(std::string(ParseRoomFile(many, *catalog_, limits).status().message()),
+              HasSubstr("more than 4 objects"));
+  limits.max_bytes = 10;
+  EXPECT_TRUE(absl::IsResourceExhausted(ParseRoomFile(many, *catalog_, limits).status()));
+  EXPECT_TRUE(absl::IsNotFound(LoadRoomScene("/nonexistent/x.room", *catalog_).status()));
+}
+
+TEST_F(RoomFileTest, FormatRefusesAnObjectThatIsNeitherPieceNorBox) {
+  Room room = MakeRoom(3);
+  room.inputs.back().id = "stray";  // a catalog mesh the room does not list
+  EXPECT_THAT(std::string(FormatRoomFile(room).status().message()),
+              HasSubstr("'stray': neither a catalog piece of the room nor a box"));
+}
+
+// The command: generate writes rooms next to clips; check --room=auto finds
+// them and prints the scene figures; a missing room is an error naming it.
+TEST_F(RoomFileTest, CheckMeasuresGeneratedClipsAgainstTheirRooms) {
+  const std::string dir = ::testing::TempDir() + "/room_file_check";
+  std::filesystem::remove_all(dir);
+  testing::CommandRun generated =
+      testing::RunStudio("generate --mini --quiet --write_clips --out=" + dir);
+  ASSERT_TRUE(generated.exit_status == 0 || generated.exit_status == 3) << generated.output;
+  std::string clip;
+  int rooms = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/clips")) {
+    if (entry.path().extension() == ".room") ++rooms;
+    if (entry.path().extension() == ".sampclip" && clip.empty()) clip = entry.path().string();
+  }
+  ASSERT_GT(rooms, 0);
+  ASSERT_FALSE(clip.empty());
+  testing::CommandRun checked = testing::RunStudio("check --room=auto " + clip);
+  EXPECT_TRUE(checked.exit_status == 0 || checked.exit_status == 3) << checked.output;
+  EXPECT_THAT(checked.output, HasSubstr("penetration"));
+  EXPECT_THAT(checked.output, HasSubstr("contacts on geometry"));
+  EXPECT_THAT(checked.output, HasSubstr("goal reached"));
+
+  const std::string orphan = dir + "/gen-s1-r5-c0.sampclip";
+  std::filesystem::copy_file(clip, orphan);
+  checked = testing::RunStudio("check --room=auto " + orphan);
+  EXPECT_EQ(checked.exit_status, 1) << checked.output;
+  EXPECT_THAT(checked.output, HasSubstr("gen-s1-r5.room"));
+  checked = testing::RunStudio("check --room= " + clip);
+  EXPECT_EQ(checked.exit_status, 2) << checked.output;
+}
+
+}  // namespace
+}  // namespace samp::studio
