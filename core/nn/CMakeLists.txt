@@ -3,6 +3,7 @@
 # single-threaded here unless the final program enables OpenMP.
 add_library(samp_nn
   layers.cc
+  safetensors.cc
 )
 add_library(samp::nn ALIAS samp_nn)
 target_link_libraries(samp_nn
@@ -10,5 +11,6 @@ target_link_libraries(samp_nn
   PUBLIC samp::base
   PUBLIC absl::status
   PUBLIC absl::statusor
+  PRIVATE nlohmann_json::nlohmann_json
   PRIVATE absl::strings
   PRIVATE absl::str_format)

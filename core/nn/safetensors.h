@@ -13,7 +13,14 @@
 // limits, valid JSON, known dtype, offsets inside the file, contiguous and
 // non-overlapping, byte counts equal to the product of the shape, sizes within
 // limits, every value finite. A bad or truncated file is an error naming the
-// problem (and the tensor), never a crash. Thread safety: free functions.
+// problem (and the tensor), never a crash. Stricter than the format requires
+// where that can only catch mistakes: a key repeated within a JSON object, a
+// tensor entry with fields other than dtype/shape/data_offsets, and an empty
+// tensor name are errors. Thread safety: free functions, no shared state.
+//
+// Errors: InvalidArgument for a bad file (or a `file` that cannot be encoded);
+// NotFound when `path` does not exist; Internal for an I/O failure. Read and
+// write errors start with the path.
 #ifndef SAMP_CORE_NN_SAFETENSORS_H_
 #define SAMP_CORE_NN_SAFETENSORS_H_
 
@@ -39,20 +46,25 @@ struct TensorFile {
 };
 
 struct TensorFileLimits {
-  int64_t max_header_bytes = 1 << 20;       // [Units: bytes]
+  int64_t max_header_bytes = 1 << 20;         // [Units: bytes]
   int64_t max_file_bytes = int64_t{1} << 30;  // [Units: bytes] 1 GiB
   int max_tensors = 4096;
   int max_rank = 4;
 };
 
-// Serialises `file` to bytes / writes it to `path` (atomically: a temporary
-// file renamed into place). Errors: a tensor whose values do not match its
-// shape, a non-finite value, an unwritable path.
+// Serialises `file` to bytes / writes it to `path` (atomically: written to
+// `path + ".tmp"`, then renamed into place). Tensors are stored in name order,
+// the header is padded with spaces to a multiple of 8 bytes. Errors: a tensor
+// whose values do not match its shape (or a negative dimension), a non-finite
+// value, a name that is empty, "__metadata__" or not UTF-8, metadata that is
+// not UTF-8, an unwritable path. Limits are not applied when writing.
 absl::StatusOr<std::string> EncodeSafetensors(const TensorFile& file);
 absl::Status WriteSafetensors(const std::string& path, const TensorFile& file);
 
 absl::StatusOr<TensorFile> DecodeSafetensors(std::string_view bytes,
                                              const TensorFileLimits& limits = {});
+// Reads the whole file into memory (after checking its size against
+// limits.max_file_bytes) and decodes it.
 absl::StatusOr<TensorFile> ReadSafetensors(const std::string& path,
                                            const TensorFileLimits& limits = {});
 
