@@ -11,8 +11,10 @@
 // storage takes caller-owned scratch; an output or scratch matrix that already
 // has the right size is reused, so the steady state (same batch size frame
 // after frame) allocates none of our buffers. (Eigen's matrix product itself
-// allocates its packing buffers per product above 128 KB of them; that is
-// one malloc/free pair per product, negligible next to its arithmetic.)
+// heap-allocates its two packing buffers per product once they exceed its
+// 128 KB stack limit: two malloc/free pairs per large product, negligible
+// next to its arithmetic; a batch of 1 takes the matrix-vector path and
+// allocates nothing.)
 // Scratch belongs to one thread.
 //
 // Preconditions: the sizes documented on each function must match; a mismatch
