@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <thread>
 #include <utility>
 
@@ -103,6 +104,27 @@ SitStyle DrawSitStyle(SeededRandom* random, float seat_height) {
   return style;
 }
 
+constexpr int kMaxTakes = 6;
+// A take is clean when fewer of its frames penetrate than this.
+constexpr double kCleanTakeShare = 0.02;
+
+// The interactions of `script` in another style for retake `take` (>= 1):
+// the first retakes draw new styles; the last one takes the style least
+// likely to touch anything (upright, feet where they stood, hands on the
+// lap, lying on the back).
+void RestyleInteractions(int take, SeededRandom* random, LocomotionScript* script) {
+  for (Move& m : script->moves) {
+    if (m.kind != Move::Kind::kSit && m.kind != Move::Kind::kLie) continue;
+    if (take == kMaxTakes - 1) {
+      m.sit_style = SitStyle();
+      m.lie_side = LieSide::kBack;
+      continue;
+    }
+    m.sit_style = DrawSitStyle(random, m.target.surface_height);
+    m.lie_side = static_cast<LieSide>(PickIndex(random, 3));
+  }
+}
+
 // One clip's results, computed on a worker and written in clip order.
 struct ClipResult {
   absl::Status status;
@@ -113,6 +135,7 @@ struct ClipResult {
   ClipReport report;
   ClipPenetration penetration;
   ContactConsistency contacts;
+  int takes = 1;                         // performances until this one was kept
   std::vector<float> x, y, interaction;  // frames x 647, 647, 2048
   std::array<uint64_t, clip::kActionCount> actions = {};
 };
@@ -153,34 +176,32 @@ ClipResult MakeClip(const Room& room, uint64_t clip_index, uint64_t seed) {
   }
   r.sequence_id = plan->script.sequence_id;
   r.object_id = plan->object_id;
-  absl::StatusOr<ClipPenetration> penetration;
-  // A seated leg style that moves the feet is tried first; if its shins
-  // then run into the furniture (an armchair's sides, a chair's crossbar),
-  // the character keeps its feet where it stood instead, as a person would.
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  // Takes, as in a capture session: a take whose body runs into the
+  // furniture (an arm through a sofa's back, shins into a stool's frame,
+  // a shoulder into a mattress) is performed again in another style, up
+  // to kMaxTakes times; the first clean take is kept, else the cleanest.
+  SeededRandom retakes(Mix(Mix(seed, room.seed), clip_index) ^ 0x7265746b);
+  std::optional<double> best_share;
+  for (int take = 0; take < kMaxTakes; ++take) {
+    if (take > 0) RestyleInteractions(take, &retakes, &plan->script);
     absl::StatusOr<clip::Clip> clip = Locomote(plan->script, plan->style);
     if (!clip.ok()) {
       r.status = clip.status();
       return r;
     }
-    r.clip = *std::move(clip);
-    penetration = MeasurePenetration(r.clip, *room.scene);
+    absl::StatusOr<ClipPenetration> penetration = MeasurePenetration(*clip, *room.scene);
     if (!penetration.ok()) {
       r.status = penetration.status();
       return r;
     }
-    Move* sit = nullptr;
-    for (Move& m : plan->script.moves) {
-      if (m.kind == Move::Kind::kSit && m.sit_style.legs != SitLegs::kTucked) sit = &m;
+    const double share = penetration->PenetratingShare();
+    if (!best_share.has_value() || share < *best_share) {
+      best_share = share;
+      r.clip = *std::move(clip);
+      r.penetration = *penetration;
+      r.takes = take + 1;
     }
-    if (attempt > 0 || sit == nullptr) break;
-    size_t shin_frames = 0;
-    for (int c = 0; c < kBodyCapsuleCount; ++c) {
-      if (BodyCapsules()[c].part == BodyPart::kShin)
-        shin_frames += penetration->frames_per_capsule[c];
-    }
-    if (shin_frames * 50 <= r.clip.frames.size()) break;  // under 2 % of frames
-    sit->sit_style.legs = SitLegs::kTucked;
+    if (share < kCleanTakeShare) break;
   }
   absl::StatusOr<ClipReport> report = CheckClip(r.clip);
   if (!report.ok()) {
@@ -188,7 +209,6 @@ ClipResult MakeClip(const Room& room, uint64_t clip_index, uint64_t seed) {
     return r;
   }
   r.report = *report;
-  r.penetration = *penetration;
   r.contacts = MeasureContactConsistency(r.clip, *room.scene);
   for (const RoomPiece& piece : room.interactables) {
     if (piece.short_id == r.object_id) r.category = piece.category;
@@ -510,6 +530,8 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       (test ? report.test_frames : report.train_frames) += frames;
       for (int a = 0; a < clip::kActionCount; ++a) report.frames_per_action[a] += c.actions[a];
       ++report.clips;
+      report.takes += static_cast<uint64_t>(c.takes);
+      if (c.takes > 1) ++report.retaken_clips;
       reports.push_back(c.report);
       penetrations.push_back(c.penetration);
       contacts.push_back(c.contacts);

@@ -64,6 +64,8 @@ struct GenerateReport {
   std::string goal_path;    // "goalnet.sampds"
   uint64_t rooms = 0;
   uint64_t clips = 0;
+  uint64_t retaken_clips = 0;  // clips performed more than once
+  uint64_t takes = 0;          // performances over all clips
   uint64_t frames = 0, train_frames = 0, test_frames = 0;
   // Frames by their strongest action (idle, walk, run, sit, lie_down).
   std::array<uint64_t, clip::kActionCount> frames_per_action = {};
@@ -83,9 +85,11 @@ struct GenerateReport {
   double seconds = 0.0;
 };
 
-// Generation re-synthesises a clip whose seated leg style (forward, wide,
-// crossed) runs the shins into the furniture, on 2 % of its frames or more,
-// with the feet kept where they stood (kTucked).
+// Takes: generation performs a clip again in other interaction styles
+// (sit posture, hands, legs; lying side) while 2 % of its frames or more
+// penetrate the furniture, up to 6 takes, the last in the safest style
+// (upright, feet where they stood, hands on the lap, on the back); it keeps
+// the first clean take, else the least penetrating one.
 //
 // The script of clip `clip_index` in `room`: from a free point, either an
 // interaction (walk along a navmesh path to one of the room's goals, sit or

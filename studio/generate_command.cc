@@ -63,6 +63,9 @@ void PrintReport(const GenerateReport& r) {
                 std::string(scene::CategoryName(c.category)).c_str(), c.train_objects,
                 c.test_objects, static_cast<unsigned long long>(c.goal_samples));
   }
+  std::printf("takes: %llu clips performed again (%llu performances for %llu clips)\n",
+              static_cast<unsigned long long>(r.retaken_clips),
+              static_cast<unsigned long long>(r.takes), static_cast<unsigned long long>(r.clips));
   std::printf("quality over all clips:\n");
   std::fflush(stdout);
   PrintClipReport(stdout, r.quality, CheckOptions());
