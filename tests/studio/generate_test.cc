@@ -13,28 +13,17 @@
 #include "core/model/dataset.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/studio/cc0_library.h"
 
 namespace samp::studio {
 namespace {
 
 class GenerateTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    if (!std::filesystem::exists(std::string(furniture::kDefaultCc0Library))) return;
-    absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
-        furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
-    ASSERT_TRUE(catalog.ok()) << catalog.status();
-    absl::StatusOr<furniture::FurnitureLibrary> library =
-        furniture::BuildFurnitureLibrary(**catalog);
-    ASSERT_TRUE(library.ok()) << library.status();
-    library_ = new furniture::FurnitureLibrary(*std::move(library));
-  }
-  static void TearDownTestSuite() {
-    delete library_;
-    library_ = nullptr;
-  }
   void SetUp() override {
-    if (library_ == nullptr) GTEST_SKIP() << "sweethome3d-furniture is not installed";
+    const testing::Cc0Library* cc0 = testing::LoadCc0Library();
+    if (cc0 == nullptr) GTEST_SKIP() << "sweethome3d-furniture is not installed";
+    library_ = &cc0->library;
   }
 
   static GenerateOptions Mini(const std::string& dir, int threads) {
@@ -56,9 +45,8 @@ class GenerateTest : public ::testing::Test {
     return s.str();
   }
 
-  static furniture::FurnitureLibrary* library_;
+  const furniture::FurnitureLibrary* library_ = nullptr;
 };
-furniture::FurnitureLibrary* GenerateTest::library_ = nullptr;
 
 TEST_F(GenerateTest, WritesReadableDatasetsSplitByObject) {
   const std::string dir = ::testing::TempDir() + "/generate_mini";

@@ -14,6 +14,7 @@
 #include "studio/generate.h"
 #include "studio/locomotion.h"
 #include "studio/penetration.h"
+#include "tests/studio/cc0_library.h"
 #include "tests/studio/run_studio.h"
 
 namespace samp::studio {
@@ -23,38 +24,24 @@ using ::testing::HasSubstr;
 
 class RoomFileTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    if (!std::filesystem::exists(std::string(furniture::kDefaultCc0Library))) return;
-    absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
-        furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
-    ASSERT_TRUE(catalog.ok()) << catalog.status();
-    absl::StatusOr<furniture::FurnitureLibrary> library =
-        furniture::BuildFurnitureLibrary(**catalog);
-    ASSERT_TRUE(library.ok()) << library.status();
-    catalog_ = catalog->release();
-    library_ = new furniture::FurnitureLibrary(*std::move(library));
-  }
-  static void TearDownTestSuite() {
-    delete library_;
-    delete catalog_;
-  }
   void SetUp() override {
-    if (library_ == nullptr) GTEST_SKIP() << "sweethome3d-furniture is not installed";
+    const testing::Cc0Library* cc0 = testing::LoadCc0Library();
+    if (cc0 == nullptr) GTEST_SKIP() << "sweethome3d-furniture is not installed";
+    catalog_ = cc0->catalog.get();
+    library_ = &cc0->library;
   }
-  static Room MakeRoom(uint64_t seed) {
+  Room MakeRoom(uint64_t seed) const {
     absl::StatusOr<Room> room = GenerateRoom(*library_, seed);
     EXPECT_TRUE(room.ok()) << room.status();
     return *std::move(room);
   }
-  static std::string Parse(const std::string& text) {
+  std::string Parse(const std::string& text) const {
     return std::string(ParseRoomFile(text, *catalog_).status().message());
   }
 
-  static furniture::Catalog* catalog_;
-  static furniture::FurnitureLibrary* library_;
+  const furniture::Catalog* catalog_ = nullptr;
+  const furniture::FurnitureLibrary* library_ = nullptr;
 };
-furniture::Catalog* RoomFileTest::catalog_ = nullptr;
-furniture::FurnitureLibrary* RoomFileTest::library_ = nullptr;
 
 TEST_F(RoomFileTest, RoundTripGivesTheSameObjectsInWorldSpace) {
   const Room room = MakeRoom(3);

@@ -19,6 +19,7 @@
 #include "core/scene/scene.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/studio/cc0_library.h"
 
 namespace samp::studio {
 namespace {
@@ -501,21 +502,13 @@ TEST(ToInteractionTargetTest, SitCopiesTheGoalAndLieTakesTheNearestEdge) {
 // seats and beds, at catalog size, with their detected goals.
 class CatalogRoomsTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    if (!std::ifstream(std::string(furniture::kDefaultCc0Library)).good()) return;
-    absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
-        furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
-    ASSERT_TRUE(catalog.ok()) << catalog.status();
-    absl::StatusOr<FurnitureLibrary> library = furniture::BuildFurnitureLibrary(**catalog);
-    ASSERT_TRUE(library.ok()) << library.status();
-    library_ = new FurnitureLibrary(std::move(*library));
-  }
   void SetUp() override {
-    if (library_ == nullptr) GTEST_SKIP() << furniture::kDefaultCc0Library << " is not installed";
+    const testing::Cc0Library* cc0 = testing::LoadCc0Library();
+    if (cc0 == nullptr) GTEST_SKIP() << furniture::kDefaultCc0Library << " is not installed";
+    library_ = &cc0->library;
   }
-  static FurnitureLibrary* library_;
+  const FurnitureLibrary* library_ = nullptr;
 };
-FurnitureLibrary* CatalogRoomsTest::library_ = nullptr;
 
 TEST_F(CatalogRoomsTest, TrainingAndTestRoomsUseTheirSplitWithReachableGoals) {
   for (ItemSplit split : {ItemSplit::kTraining, ItemSplit::kHeldOut}) {
