@@ -201,6 +201,38 @@ constexpr float kMinFootRoom = 0.70f;
 constexpr float kLaneWidth = 0.60f;       // a bed this wide per person: double beds have two lanes
 constexpr float kHeadboardProbe = 0.30f;  // past a lane's end, looking for its wall
 constexpr int kMaxGoalsPerRow = 8;
+// Armrests, in the goal's frame (forward, left) from the pelvis.
+constexpr float kArmMinOffset = 0.20f;      // an armrest's middle is this far to the side
+constexpr float kArmMaxOffset = 0.45f;      // at least and at most
+constexpr float kArmInnerProbe = 0.12f;     // a wide armrest's width is measured from here
+constexpr float kArmOuterProbe = 0.65f;     // out to here
+constexpr float kArmMinRise = 0.12f;        // armrest top above the seat (cushion seams are less)
+constexpr float kArmMaxRise = 0.35f;        // (a backrest's top is more)
+constexpr float kArmClearance = 0.15f;      // free above an armrest: room for the forearm
+constexpr float kArmReach = 0.20f;          // the forearm lies this far ahead of the pelvis
+constexpr float kArmCoverage = 0.6f;        // of the forearm's length over the armrest
+constexpr float kFeatureTolerance = 0.02f;  // armrest and rung tops are this even
+constexpr float kArmSideMismatch = 0.04f;   // the two armrests' heights differ at most this
+constexpr int kArmCheckPoints = 5;          // CheckGoal's probes along each armrest
+constexpr int kArmCheckSupport = 3;         // of which must meet its top
+// Foot rungs, in the goal's frame.
+constexpr float kMinRungSeat = 0.55f;        // lower seats: the feet reach the floor
+constexpr float kMinRungHeight = 0.15f;      // lower bars are a base, not a footrest
+constexpr float kRungBelowSeat = 0.30f;      // a rung at least this far below the seat
+constexpr float kRungHang = 0.45f;           // hanging feet are this far below the seat
+constexpr float kRungBehindFront = 0.25f;    // the rung lies this far behind the seat's front
+constexpr float kRungPastFront = 0.05f;      // or this far ahead of it
+constexpr float kRungNear = -0.15f;          // CheckGoal looks for it between these, ahead
+constexpr float kRungFar = 0.60f;            // of the pelvis
+constexpr float kRungHalfWidth = 0.20f;      // the feet's region to each side of the midline
+constexpr float kFootSpread = 0.10f;         // a foot is this far to the side of the midline
+constexpr float kFootClearance = 0.08f;      // free above a rung (and ahead of it): the foot
+constexpr float kRungStep = 0.015f;          // height step between cells of one bar
+constexpr float kMinRungSpan = 0.10f;        // a rung spans this across the feet
+constexpr float kRungProbeStep = 0.01f;      // CheckGoal's rays: a 1 cm bar is never missed
+constexpr float kRungCheckSpan = 0.06f;      // CheckGoal's span (a thin bar's rays are sparser)
+constexpr float kRungDistanceSlack = 0.03f;  // CheckGoal: rung_distance this close
+constexpr int kHeadings = 8;                 // of an any-direction goal
 
 // Body volumes of CheckGoal, in the goal frame (forward, up, left), metres
 // from the pelvis; each already leaves a small tolerance to the surface and
@@ -284,6 +316,42 @@ class ColumnMap {
       if (iv.lo <= limit) top = std::max(top, std::min(iv.hi, limit));
     }
     return top;
+  }
+
+  // The tops of the geometry over the cell in [min_h, max_h] with nothing
+  // from `tolerance` up to `clearance` above them (an armrest, a rung),
+  // highest first; a top within `tolerance` under a kept one is its own
+  // underside and left out.
+  std::vector<float> FreeTops(int index, float min_h, float max_h, float tolerance,
+                              float clearance) const {
+    std::vector<float> tops;
+    const std::vector<Interval>& column = columns_[index];
+    for (const Interval& candidate : column) {
+      const float y = candidate.hi;
+      if (y < min_h || y > max_h) continue;
+      bool blocked = false;
+      for (const Interval& other : column) {
+        if (other.hi > y + tolerance && other.lo < y + clearance) {
+          blocked = true;
+          break;
+        }
+      }
+      if (!blocked) tops.push_back(y);
+    }
+    std::sort(tops.begin(), tops.end(), std::greater<float>());
+    std::vector<float> kept;
+    for (float y : tops) {
+      if (kept.empty() || kept.back() - y > tolerance) kept.push_back(y);
+    }
+    return kept;
+  }
+
+  // Whether nothing of the mesh is over the cell in (lo, hi).
+  bool Free(int index, float lo, float hi) const {
+    for (const Interval& iv : columns_[index]) {
+      if (iv.hi > lo && iv.lo < hi) return false;
+    }
+    return true;
   }
 
   // The highest near-horizontal surface in [min_h, max_h] over the cell
@@ -1115,25 +1183,362 @@ bool MeshEntersBox(const scene::TriangleMesh& mesh, const Vec3& pelvis, const Ve
   return false;
 }
 
+// Where the vertical line through (x, z) meets the triangle abc: false if
+// it misses it (or the triangle is vertical).
+bool VerticalHit(const Vec3& a, const Vec3& b, const Vec3& c, float x, float z, float* y) {
+  if (std::max({a.x(), b.x(), c.x()}) < x || std::min({a.x(), b.x(), c.x()}) > x) return false;
+  if (std::max({a.z(), b.z(), c.z()}) < z || std::min({a.z(), b.z(), c.z()}) > z) return false;
+  const float det = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
+  if (std::abs(det) < 1e-12f) return false;
+  const float u = ((x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (z - a.z())) / det;
+  const float v = ((b.x() - a.x()) * (z - a.z()) - (x - a.x()) * (b.z() - a.z())) / det;
+  if (u < 0 || v < 0 || u + v > 1) return false;
+  *y = a.y() + u * (b.y() - a.y()) + v * (c.y() - a.y());
+  return true;
+}
+
 // The highest point of the mesh straight below (x, y0, z) at or under y0;
 // -infinity if none.
 float SurfaceBelow(const scene::TriangleMesh& mesh, float x, float z, float y0) {
   float best = -std::numeric_limits<float>::infinity();
   for (const auto& t : mesh.triangles) {
+    float y;
+    if (VerticalHit(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], x, z, &y) &&
+        y <= y0 && y > best) {
+      best = y;
+    }
+  }
+  return best;
+}
+
+// The armrests beside a sit goal: the mesh's top, looking down from
+// kArmClearance above armrest_height, meets it on both sides.
+absl::Status CheckArmrests(const scene::TriangleMesh& mesh, const InteractionGoal& goal,
+                           std::string_view described) {
+  const Vec3 left = Vec3::UnitY().cross(goal.forward);
+  for (const float side : {1.0f, -1.0f}) {
+    int met = 0;
+    for (int p = 0; p < kArmCheckPoints; ++p) {
+      const Vec3 q = goal.position + goal.forward * (kArmReach * (p + 0.5f) / kArmCheckPoints) +
+                     left * (side * goal.armrest_half_width);
+      const float top = SurfaceBelow(mesh, q.x(), q.z(), goal.armrest_height + kArmClearance);
+      if (std::abs(top - goal.armrest_height) <= kFeatureTolerance) ++met;
+    }
+    if (met < kArmCheckSupport) {
+      return absl::FailedPreconditionError(absl::StrFormat(
+          "%s: no armrest top at %.2f m with %.2f m free above, %.2f m to its %s (%d of %d "
+          "probes)",
+          Absl(described), goal.armrest_height, kArmClearance, goal.armrest_half_width,
+          side > 0 ? "left" : "right", met, kArmCheckPoints));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// A rung under the feet of a person at the goal facing `heading`: on a
+// kRungProbeStep grid over the feet's region (kRungNear..kRungFar ahead of the
+// pelvis, kRungHalfWidth to each side), the points where the mesh's top,
+// looking down from kFootClearance above rung_height, is within
+// kFeatureTolerance of it; some 8-connected set of them must span
+// kRungCheckSpan across the feet (a leg crossing that height does not) and,
+// with `distance_too`, reach rung_distance within kRungDistanceSlack near
+// the midline.
+absl::Status CheckRung(const scene::TriangleMesh& mesh, const InteractionGoal& goal,
+                       const Vec3& heading, bool distance_too, std::string_view described) {
+  const float height = goal.rung_height;
+  const Vec3 left = Vec3::UnitY().cross(heading);
+  const int nf = static_cast<int>(std::round((kRungFar - kRungNear) / kRungProbeStep)) + 1;
+  const int nl = static_cast<int>(std::round(2 * kRungHalfWidth / kRungProbeStep)) + 1;
+  auto point = [&](int i, int j) {
+    return goal.position + heading * (kRungNear + i * kRungProbeStep) +
+           left * (-kRungHalfWidth + j * kRungProbeStep);
+  };
+  // Each triangle near the rung's height is tested against the rays under
+  // its own footprint only.
+  const float y0 = height + kFootClearance;
+  std::vector<float> top(static_cast<size_t>(nf) * nl, -std::numeric_limits<float>::infinity());
+  for (const auto& t : mesh.triangles) {
     const Vec3& a = mesh.vertices[t[0]];
     const Vec3& b = mesh.vertices[t[1]];
     const Vec3& c = mesh.vertices[t[2]];
-    if (std::max({a.x(), b.x(), c.x()}) < x || std::min({a.x(), b.x(), c.x()}) > x) continue;
-    if (std::max({a.z(), b.z(), c.z()}) < z || std::min({a.z(), b.z(), c.z()}) > z) continue;
-    const float det = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
-    if (std::abs(det) < 1e-12f) continue;
-    const float u = ((x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (z - a.z())) / det;
-    const float v = ((b.x() - a.x()) * (z - a.z()) - (x - a.x()) * (b.z() - a.z())) / det;
-    if (u < 0 || v < 0 || u + v > 1) continue;
-    const float y = a.y() + u * (b.y() - a.y()) + v * (c.y() - a.y());
-    if (y <= y0 && y > best) best = y;
+    if (std::max({a.y(), b.y(), c.y()}) < height - kFeatureTolerance ||
+        std::min({a.y(), b.y(), c.y()}) > y0) {
+      continue;
+    }
+    float f_lo = std::numeric_limits<float>::infinity(), f_hi = -f_lo, l_lo = f_lo, l_hi = -f_lo;
+    for (const Vec3* v : {&a, &b, &c}) {
+      const Vec3 d = *v - goal.position;
+      const float f = d.dot(heading), l = d.dot(left);
+      f_lo = std::min(f_lo, f);
+      f_hi = std::max(f_hi, f);
+      l_lo = std::min(l_lo, l);
+      l_hi = std::max(l_hi, l);
+    }
+    const int i0 = std::max(0, static_cast<int>(std::ceil((f_lo - kRungNear) / kRungProbeStep)));
+    const int i1 =
+        std::min(nf - 1, static_cast<int>(std::floor((f_hi - kRungNear) / kRungProbeStep)));
+    const int j0 =
+        std::max(0, static_cast<int>(std::ceil((l_lo + kRungHalfWidth) / kRungProbeStep)));
+    const int j1 =
+        std::min(nl - 1, static_cast<int>(std::floor((l_hi + kRungHalfWidth) / kRungProbeStep)));
+    for (int i = i0; i <= i1; ++i) {
+      for (int j = j0; j <= j1; ++j) {
+        const Vec3 p = point(i, j);
+        float y;
+        if (VerticalHit(a, b, c, p.x(), p.z(), &y) && y <= y0) {
+          top[i * nl + j] = std::max(top[i * nl + j], y);
+        }
+      }
+    }
   }
-  return best;
+  std::vector<char> on(top.size(), 0);
+  for (size_t n = 0; n < top.size(); ++n) on[n] = std::abs(top[n] - height) <= kFeatureTolerance;
+  std::vector<char> seen(on.size(), 0);
+  float widest = 0;
+  for (size_t start = 0; start < on.size(); ++start) {
+    if (!on[start] || seen[start]) continue;
+    int min_j = nl, max_j = -1;
+    bool reaches = false;
+    std::vector<int> stack = {static_cast<int>(start)};
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const int n = stack.back();
+      stack.pop_back();
+      const int i = n / nl, j = n % nl;
+      min_j = std::min(min_j, j);
+      max_j = std::max(max_j, j);
+      const float f = kRungNear + i * kRungProbeStep, l = -kRungHalfWidth + j * kRungProbeStep;
+      if (std::abs(l) <= kFootSpread + 1e-4f &&
+          std::abs(f - goal.rung_distance) <= kRungDistanceSlack + 1e-4f) {
+        reaches = true;
+      }
+      for (int di = -1; di <= 1; ++di) {
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int ni = i + di, nj = j + dj;
+          if (ni < 0 || nj < 0 || ni >= nf || nj >= nl) continue;
+          const int m = ni * nl + nj;
+          if (!on[m] || seen[m]) continue;
+          seen[m] = 1;
+          stack.push_back(m);
+        }
+      }
+    }
+    const float span = (max_j - min_j) * kRungProbeStep;
+    if (span >= kRungCheckSpan - 1e-4f && (reaches || !distance_too)) return absl::OkStatus();
+    widest = std::max(widest, span);
+  }
+  return absl::FailedPreconditionError(absl::StrFormat(
+      "%s: no rung top at %.2f m%s under the feet facing (%.2f, %.2f) (the widest spans %.2f "
+      "m of %.2f)",
+      Absl(described), height,
+      distance_too ? absl::StrFormat(" reaching %.2f m ahead", goal.rung_distance) : "",
+      heading.x(), heading.z(), widest, kRungCheckSpan));
+}
+
+// ---------------------------------------------------------------------------
+// Armrests and rungs beside and under a sit goal, found on the column map
+// in the goal's frame and confirmed by CheckArmrests and CheckRung.
+
+struct ArmrestSide {
+  bool found = false;
+  float height = 0;  // its top
+  float middle = 0;  // lateral distance from the pelvis
+};
+
+// The armrest on the side `side` (+1: left) of a pelvis: along the first
+// kArmReach ahead of it, the top of geometry kArmMinRise..kArmMaxRise above
+// the seat with kArmClearance free above, its crest kArmMinOffset to
+// kArmMaxOffset to the side; its middle is that of the run of cells at
+// the crest's height (measured from kArmInnerProbe to kArmOuterProbe, so a
+// wide sofa arm's middle lies past its inner edge).
+ArmrestSide FindArmrest(const ColumnMap& map, const Vec2& pelvis, const Vec2& forward,
+                        float surface, float side) {
+  const Vec2 out = LeftOf(forward) * side;
+  const int rows = static_cast<int>(std::round(kArmReach / kCell)) + 1;
+  const int columns = static_cast<int>(std::round((kArmOuterProbe - kArmInnerProbe) / kCell)) + 1;
+  const float none = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> top(static_cast<size_t>(rows) * columns, none);
+  std::vector<int> crest(rows, -1);  // per row, the highest column in the window
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < columns; ++c) {
+      const float l = kArmInnerProbe + c * kCell;
+      const int cell = map.CellOf(pelvis + forward * (r * kCell) + out * l);
+      if (cell < 0) continue;
+      const std::vector<float> tops = map.FreeTops(
+          cell, surface + kArmMinRise, surface + kArmMaxRise, kFeatureTolerance, kArmClearance);
+      if (tops.empty()) continue;
+      top[r * columns + c] = tops.front();
+      if (l < kArmMinOffset - 1e-4f || l > kArmMaxOffset + 1e-4f) continue;
+      if (crest[r] < 0 || tops.front() > top[r * columns + crest[r]]) crest[r] = c;
+    }
+  }
+  std::vector<float> crests;
+  for (int r = 0; r < rows; ++r) {
+    if (crest[r] >= 0) crests.push_back(top[r * columns + crest[r]]);
+  }
+  ArmrestSide result;
+  if (crests.size() < kArmCoverage * rows) return result;
+  std::nth_element(crests.begin(), crests.begin() + crests.size() / 2, crests.end());
+  result.height = crests[crests.size() / 2];
+  std::vector<float> middles;
+  auto at_crest = [&](int r, int c) {
+    const float t = top[r * columns + c];
+    return !std::isnan(t) && std::abs(t - result.height) <= kFeatureTolerance;
+  };
+  for (int r = 0; r < rows; ++r) {
+    if (crest[r] < 0 || !at_crest(r, crest[r])) continue;
+    int first = crest[r], last = crest[r];
+    while (first > 0 && at_crest(r, first - 1)) --first;
+    while (last + 1 < columns && at_crest(r, last + 1)) ++last;
+    middles.push_back(kArmInnerProbe + 0.5f * (first + last) * kCell);
+  }
+  if (middles.size() < kArmCoverage * rows) return result;
+  std::nth_element(middles.begin(), middles.begin() + middles.size() / 2, middles.end());
+  result.middle = middles[middles.size() / 2];
+  result.found = result.middle >= kArmMinOffset - 1e-4f && result.middle <= kArmMaxOffset + 1e-4f;
+  return result;
+}
+
+struct Rung {
+  float height = 0;
+  float distance = 0;  // along forward to its front near the midline
+};
+
+// The rung under the feet of a person seated at `pelvis` facing `forward`
+// on a seat at `surface`: on the cells from kRungBehindFront behind the
+// seat's front edge to kRungPastFront past it (within CheckRung's region),
+// kRungHalfWidth to each side, the free tops kMinRungHeight..surface -
+// kRungBelowSeat with the foot's room above and ahead; 8-connected cells
+// whose tops step by at most kRungStep are one bar, which must span
+// kMinRungSpan across the feet and lie under them. Of several bars, the
+// one nearest kRungHang under the seat. False if none.
+bool FindRung(const LevelMap& levels, const Vec2& pelvis, const Vec2& forward, float surface,
+              Rung* rung) {
+  const ColumnMap& map = levels.map();
+  const Probe front = Walk(levels, pelvis, forward, kMaxForwardReach, kMinOpenRun);
+  if (front.stop != Probe::kEdge) return false;
+  const float f0 = std::max(front.distance - kRungBehindFront, kRungNear);
+  const float f1 = std::min(front.distance + kRungPastFront, kRungFar);
+  if (f1 <= f0) return false;
+  const Vec2 left = LeftOf(forward);
+  struct Node {
+    int cell;
+    float top, f, l;
+  };
+  std::vector<Node> nodes;
+  std::map<int, std::vector<int>> nodes_of;
+  Vec2 lo(std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity());
+  Vec2 hi = -lo;
+  for (const float f : {f0, f1}) {
+    for (const float l : {-kRungHalfWidth, kRungHalfWidth}) {
+      const Vec2 corner = pelvis + forward * f + left * l;
+      lo = lo.cwiseMin(corner);
+      hi = hi.cwiseMax(corner);
+    }
+  }
+  for (float z = lo.y(); z <= hi.y() + kCell; z += kCell) {
+    for (float x = lo.x(); x <= hi.x() + kCell; x += kCell) {
+      const int cell = map.CellOf(Vec2(x, z));
+      if (cell < 0 || nodes_of.count(cell) > 0) continue;
+      const Vec2 d = map.Centre(cell) - pelvis;
+      const float f = d.dot(forward), l = d.dot(left);
+      if (f < f0 || f > f1 || std::abs(l) > kRungHalfWidth) continue;
+      std::vector<int>& here = nodes_of[cell];
+      const int ahead = map.CellOf(map.Centre(cell) + forward * kCell);
+      for (float t : map.FreeTops(cell, kMinRungHeight, surface - kRungBelowSeat, kFeatureTolerance,
+                                  kFootClearance)) {
+        if (ahead >= 0 && !map.Free(ahead, t + kFeatureTolerance, t + kFootClearance)) continue;
+        here.push_back(static_cast<int>(nodes.size()));
+        nodes.push_back({cell, t, f, l});
+      }
+    }
+  }
+  std::vector<int> component(nodes.size(), -1);
+  bool found = false;
+  float best_miss = std::numeric_limits<float>::infinity();
+  for (size_t start = 0; start < nodes.size(); ++start) {
+    if (component[start] >= 0) continue;
+    component[start] = static_cast<int>(start);
+    std::vector<int> stack = {static_cast<int>(start)}, members;
+    while (!stack.empty()) {
+      const int n = stack.back();
+      stack.pop_back();
+      members.push_back(n);
+      const int i = nodes[n].cell % map.nx(), k = nodes[n].cell / map.nx();
+      for (int dk = -1; dk <= 1; ++dk) {
+        for (int di = -1; di <= 1; ++di) {
+          const int ni = i + di, nk = k + dk;
+          if (ni < 0 || nk < 0 || ni >= map.nx() || nk >= map.nz()) continue;
+          const auto it = nodes_of.find(map.Index(ni, nk));
+          if (it == nodes_of.end()) continue;
+          for (int m : it->second) {
+            if (component[m] >= 0 || std::abs(nodes[m].top - nodes[n].top) > kRungStep) continue;
+            component[m] = static_cast<int>(start);
+            stack.push_back(m);
+          }
+        }
+      }
+    }
+    float min_l = std::numeric_limits<float>::infinity(), max_l = -min_l, front_f = -min_l;
+    std::vector<float> tops;
+    for (int n : members) {
+      min_l = std::min(min_l, nodes[n].l);
+      max_l = std::max(max_l, nodes[n].l);
+      if (std::abs(nodes[n].l) <= kFootSpread) front_f = std::max(front_f, nodes[n].f);
+      tops.push_back(nodes[n].top);
+    }
+    if (max_l - min_l + kCell < kMinRungSpan - 1e-4f || !std::isfinite(front_f)) continue;
+    std::nth_element(tops.begin(), tops.begin() + tops.size() / 2, tops.end());
+    const float height = tops[tops.size() / 2];
+    const float miss = std::abs(height - (surface - kRungHang));
+    if (miss < best_miss) {
+      best_miss = miss;
+      *rung = {height, front_f};
+      found = true;
+    }
+  }
+  return found;
+}
+
+// Sets a sit goal's armrests and rung where the geometry has them and the
+// checks on the mesh agree; leaves them 0 otherwise.
+void FindSeatFeatures(const scene::TriangleMesh& mesh, const LevelMap& levels,
+                      InteractionGoal* goal) {
+  if (goal->action != GoalAction::kSit) return;
+  const Vec2 pelvis(goal->position.x(), goal->position.z());
+  const Vec2 forward = Vec2(goal->forward.x(), goal->forward.z()).normalized();
+  if (!goal->any_direction) {
+    const ArmrestSide left = FindArmrest(levels.map(), pelvis, forward, goal->surface_height, 1);
+    const ArmrestSide right = FindArmrest(levels.map(), pelvis, forward, goal->surface_height, -1);
+    if (left.found && right.found && std::abs(left.height - right.height) <= kArmSideMismatch) {
+      goal->armrest_height = 0.5f * (left.height + right.height);
+      goal->armrest_half_width = 0.5f * (left.middle + right.middle);
+      if (!CheckArmrests(mesh, *goal, "").ok()) {
+        goal->armrest_height = 0;
+        goal->armrest_half_width = 0;
+      }
+    }
+  }
+  if (goal->surface_height < kMinRungSeat) return;
+  Rung rung;
+  if (!FindRung(levels, pelvis, forward, goal->surface_height, &rung)) return;
+  goal->rung_height = rung.height;
+  goal->rung_distance = rung.distance;
+  const int headings = goal->any_direction ? kHeadings : 1;
+  for (int h = 0; h < headings; ++h) {
+    const Vec3 heading =
+        Eigen::AngleAxisf(static_cast<float>(2 * M_PI * h / kHeadings), Vec3::UnitY()) *
+        goal->forward;
+    Rung turned;
+    const bool same = h == 0 || (FindRung(levels, pelvis, Vec2(heading.x(), heading.z()),
+                                          goal->surface_height, &turned) &&
+                                 std::abs(turned.height - rung.height) <= kFeatureTolerance);
+    if (!same || !CheckRung(mesh, *goal, heading, h == 0, "").ok()) {
+      goal->rung_height = 0;
+      goal->rung_distance = 0;
+      return;
+    }
+  }
 }
 
 std::string Describe(const InteractionGoal& goal) {
@@ -1172,6 +1577,7 @@ absl::StatusOr<std::vector<InteractionGoal>> GoalsOn(const scene::TriangleMesh& 
     }
     if (!sit.ok()) return sit.status();
     goals = *std::move(sit);
+    for (InteractionGoal& goal : goals) FindSeatFeatures(mesh, levels, &goal);
     if (category == ObjectCategory::kSofa || category == ObjectCategory::kLShapedSofa) {
       const LevelMap lie_levels(map, surface.height, kLayerTop, kSofaBumps);
       std::vector<InteractionGoal> along_x = LieGoalsAlong(lie_levels, 0, false);
@@ -1291,6 +1697,31 @@ absl::Status CheckGoal(const scene::TriangleMesh& mesh, ObjectCategory category,
   if (std::abs(goal.forward.y()) > 1e-3f || std::abs(goal.forward.norm() - 1) > 1e-3f) {
     return absl::InvalidArgumentError("goal.forward: must be horizontal and of unit length");
   }
+  if (!std::isfinite(goal.armrest_height) || !std::isfinite(goal.armrest_half_width) ||
+      !std::isfinite(goal.rung_height) || !std::isfinite(goal.rung_distance)) {
+    return absl::InvalidArgumentError(
+        "goal: armrest_height, armrest_half_width, rung_height and rung_distance must be finite");
+  }
+  const bool armrests = goal.armrest_height != 0 || goal.armrest_half_width != 0;
+  if (armrests && (goal.armrest_height <= 0 || goal.armrest_half_width <= 0)) {
+    return absl::InvalidArgumentError(
+        "goal.armrest_height, goal.armrest_half_width: both positive (armrests) or both 0");
+  }
+  if (goal.rung_height < 0) {
+    return absl::InvalidArgumentError("goal.rung_height: negative (0 is no rung)");
+  }
+  const bool rung = goal.rung_height > 0;
+  if (!rung && goal.rung_distance != 0) {
+    return absl::InvalidArgumentError("goal.rung_distance: set without a rung_height");
+  }
+  if (goal.action == GoalAction::kLie && (armrests || rung)) {
+    return absl::InvalidArgumentError(
+        "goal: armrests and rungs belong to sit goals, this is a lie goal");
+  }
+  if (goal.any_direction && armrests) {
+    return absl::InvalidArgumentError(
+        "goal.armrest_height: an any-direction goal has no sides for armrests");
+  }
   const Vec3& pelvis = goal.position;
   // A surface under the pelvis: most of a small disc of vertical probes.
   constexpr int kProbes = 7;
@@ -1313,9 +1744,10 @@ absl::Status CheckGoal(const scene::TriangleMesh& mesh, ObjectCategory category,
   if (goal.action == GoalAction::kSit) {
     std::vector<Vec3> headings = {goal.forward};
     if (goal.any_direction) {
-      for (int h = 1; h < 8; ++h) {
-        headings.push_back(Eigen::AngleAxisf(static_cast<float>(h * M_PI / 4), Vec3::UnitY()) *
-                           goal.forward);
+      for (int h = 1; h < kHeadings; ++h) {
+        headings.push_back(
+            Eigen::AngleAxisf(static_cast<float>(2 * M_PI * h / kHeadings), Vec3::UnitY()) *
+            goal.forward);
       }
     }
     for (const Vec3& heading : headings) {
@@ -1331,6 +1763,19 @@ absl::Status CheckGoal(const scene::TriangleMesh& mesh, ObjectCategory category,
         !MeshEntersBox(mesh, pelvis, goal.forward, kSitBack)) {
       return absl::FailedPreconditionError(absl::StrFormat(
           "%s: no back within %.2f m behind the torso", Describe(goal), -kSitBack.f0));
+    }
+    if (armrests) {
+      if (absl::Status status = CheckArmrests(mesh, goal, Describe(goal)); !status.ok()) {
+        return status;
+      }
+    }
+    if (rung) {
+      for (size_t h = 0; h < headings.size(); ++h) {
+        if (absl::Status status = CheckRung(mesh, goal, headings[h], h == 0, Describe(goal));
+            !status.ok()) {
+          return status;
+        }
+      }
     }
     return absl::OkStatus();
   }

@@ -58,6 +58,34 @@ struct InteractionGoal {
   // headboard / armrest and to the foot end. [Units: m]
   float head_room = 0.0f;
   float foot_room = 0.0f;
+  // Sit goals (not any_direction): the armrests beside the seat, where the
+  // hands can rest. Found only when there is one on each side of the goal
+  // (an armchair; never a sofa's middle seat, nor an end seat with one arm):
+  // geometry whose top lies 0.12-0.35 m above surface_height with 0.15 m
+  // free above it, its middle 0.20-0.45 m to the left and right of the
+  // pelvis, along the first 0.2 m in front of it. CheckGoal then requires
+  // the mesh's top within 2 cm of armrest_height at +-armrest_half_width
+  // along left (up x forward). Both 0 when none. [Units: m; height
+  // object-local like position, half width horizontal from the pelvis to
+  // each armrest's middle]
+  float armrest_height = 0.0f;
+  float armrest_half_width = 0.0f;
+  // Sit goals on a high seat (surface_height >= 0.55 m): the top of a foot
+  // rung or footrest bar the feet can rest on: near-horizontal geometry
+  // 0.15 m .. surface_height - 0.30 m above the floor, at least 0.10 m
+  // wide across the feet, from 0.25 m behind the seat's front edge to
+  // 0.05 m past it, with 8 cm free above and in front of it. Of several,
+  // the one nearest 0.45 m below the seat (where hanging feet are).
+  // rung_distance: along `forward` from the pelvis to the rung's front
+  // within 0.1 m to each side of the body's midline (may be negative: a
+  // small ring under the pelvis). Any-direction goals: a rung at this
+  // height must be found facing each of the eight headings CheckGoal
+  // tries, and rung_distance is for `forward` (other headings differ by
+  // the rung's shape: a square stool's corners are farther). Both 0 when
+  // none. [Units: m; height object-local above the floor, distance
+  // horizontal from the pelvis]
+  float rung_height = 0.0f;
+  float rung_distance = 0.0f;
 };
 
 // The pelvis joint's height above the surface it rests on. [Units: m]
@@ -111,7 +139,9 @@ std::string_view ExclusionReason(const CatalogEntry& entry);
 // space above, the back is the geometry rising behind them, sofas and
 // benches get one goal per ~0.55 m of seat width along their length,
 // L-shaped sofas goals along both arms, backless stools one any-direction
-// goal, beds and long sofas lie goals. Every goal returned passes CheckGoal.
+// goal, beds and long sofas lie goals; sit goals get their armrests and
+// foot rung when the geometry has them. Every goal returned passes
+// CheckGoal.
 // Deterministic; about 1-60 ms per catalog model. Errors: NotFound with the
 // reason when no goal fits the geometry; InvalidArgument for a category
 // that has no goals, an invalid mesh, or one wider than 10 m.
@@ -123,10 +153,19 @@ absl::StatusOr<std::vector<InteractionGoal>> FindGoals(const scene::TriangleMesh
 // the body's volume (sitting: hips and torso, thighs; lying: legs to
 // shoulders; boxes in docs/furniture.md, every heading for any_direction);
 // sit goals with a back (chairs, armchairs, sofas, or has_back) have
-// geometry behind the torso (-forward) within 0.6 m; lie goals have the
-// surface along head_room and foot_room. Errors: FailedPrecondition naming
-// what is wrong; InvalidArgument for a non-finite goal, a forward that is
-// not horizontal, or a category without goals.
+// geometry behind the torso (-forward) within 0.6 m; armrests, when set,
+// have the mesh's top within 2 cm of armrest_height at +-armrest_half_width
+// beside the goal (3 of 5 points along the first 0.2 m ahead, each side);
+// a rung, when set, has geometry whose top is within 2 cm of rung_height
+// (with 8 cm free above) across 6 cm or more of the feet's region, for
+// every heading of an any-direction goal, reaching rung_distance +-3 cm
+// along forward; lie goals have the surface along head_room and
+// foot_room. Errors: FailedPrecondition naming what is wrong;
+// InvalidArgument for a non-finite goal, a forward that is not horizontal,
+// armrest_height and armrest_half_width not both positive or both 0,
+// armrests on an any-direction goal, a negative rung_height, a
+// rung_distance without a rung, armrests or a rung on a lie goal, or a
+// category without goals.
 absl::Status CheckGoal(const scene::TriangleMesh& mesh, scene::ObjectCategory category,
                        const InteractionGoal& goal);
 

@@ -93,6 +93,31 @@ scene::TriangleMesh BoxStool() {
   return mesh;
 }
 
+// BoxChair with an armrest on each side: boxes x = +-(0.22..0.28), from
+// the back to z = 0.20, tops at 0.65 m (0.20 m above the seat).
+scene::TriangleMesh BoxArmchair() {
+  scene::TriangleMesh mesh = BoxChair();
+  AddBox(&mesh, Vec3(-0.28f, 0.40f, -0.25f), Vec3(-0.22f, 0.65f, 0.20f));
+  AddBox(&mesh, Vec3(0.22f, 0.40f, -0.25f), Vec3(0.28f, 0.65f, 0.20f));
+  return mesh;
+}
+
+// A backless bar stool 0.40 x 0.40 m, top at 0.75 m, on four legs, with a
+// 3 cm rung between the legs on each side, tops at 0.25 m (`all_sides`) or
+// only one in front (+z).
+scene::TriangleMesh BoxBarStool(bool all_sides) {
+  scene::TriangleMesh mesh;
+  AddLegs(&mesh, -0.2f, 0.2f, -0.2f, 0.2f, 0.72f);
+  AddBox(&mesh, Vec3(-0.2f, 0.72f, -0.2f), Vec3(0.2f, 0.75f, 0.2f));
+  AddBox(&mesh, Vec3(-0.17f, 0.22f, 0.17f), Vec3(0.17f, 0.25f, 0.20f));
+  if (all_sides) {
+    AddBox(&mesh, Vec3(-0.17f, 0.22f, -0.20f), Vec3(0.17f, 0.25f, -0.17f));
+    AddBox(&mesh, Vec3(-0.20f, 0.22f, -0.17f), Vec3(-0.17f, 0.25f, 0.17f));
+    AddBox(&mesh, Vec3(0.17f, 0.22f, -0.17f), Vec3(0.20f, 0.25f, 0.17f));
+  }
+  return mesh;
+}
+
 // A single bed: a 0.9 x 2.0 m mattress, top at 0.50 m, headboard at -z to
 // 1.0 m.
 scene::TriangleMesh BoxBed() {
@@ -218,6 +243,59 @@ TEST(FindGoalsTest, BoxBedHasALieGoalWithTheHeadToTheHeadboard) {
   EXPECT_GE(g.foot_room, 0.7f);
 }
 
+TEST(FindGoalsTest, BoxArmchairHasArmrestsAndThePlainChairNone) {
+  absl::StatusOr<std::vector<InteractionGoal>> goals =
+      FindGoals(BoxArmchair(), ObjectCategory::kArmchair);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  ASSERT_EQ(goals->size(), 1u);
+  const InteractionGoal& g = (*goals)[0];
+  EXPECT_NEAR(g.position.x(), 0.0f, 0.02f);
+  EXPECT_NEAR(g.armrest_height, 0.65f, 0.01f);
+  // The armrests' middles are at x = +-0.25.
+  EXPECT_NEAR(g.armrest_half_width, 0.25f, 0.015f);
+  EXPECT_EQ(g.rung_height, 0.0f);  // a 0.45 m seat: the feet are on the floor
+
+  goals = FindGoals(BoxChair(), ObjectCategory::kChair);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  EXPECT_EQ((*goals)[0].armrest_height, 0.0f);
+  EXPECT_EQ((*goals)[0].armrest_half_width, 0.0f);
+}
+
+TEST(FindGoalsTest, BoxSofaSeatsHaveAtMostOneArmrestSoNone) {
+  // The end seats have an arm on one side only, the middle ones none.
+  absl::StatusOr<std::vector<InteractionGoal>> goals = FindGoals(BoxSofa(), ObjectCategory::kSofa);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  for (const InteractionGoal& g : *goals) {
+    EXPECT_EQ(g.armrest_height, 0.0f) << g.position.x();
+    EXPECT_EQ(g.rung_height, 0.0f) << g.position.x();
+  }
+}
+
+TEST(FindGoalsTest, BoxBarStoolWithRungsAllRoundHasAnAnyDirectionRung) {
+  absl::StatusOr<std::vector<InteractionGoal>> goals =
+      FindGoals(BoxBarStool(true), ObjectCategory::kStool);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  ASSERT_EQ(goals->size(), 1u);
+  const InteractionGoal& g = (*goals)[0];
+  EXPECT_TRUE(g.any_direction);
+  EXPECT_NEAR(g.surface_height, 0.75f, 0.01f);
+  EXPECT_NEAR(g.rung_height, 0.25f, 0.01f);
+  // The front rung spans z = 0.17..0.20 ahead of the pelvis at z = 0.
+  EXPECT_NEAR(g.rung_distance, 0.19f, 0.02f);
+  EXPECT_EQ(g.armrest_height, 0.0f);
+}
+
+TEST(FindGoalsTest, AnyDirectionStoolWithOneRungHasNone) {
+  // Turned a quarter, the person would have no rung under the feet.
+  absl::StatusOr<std::vector<InteractionGoal>> goals =
+      FindGoals(BoxBarStool(false), ObjectCategory::kStool);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  ASSERT_EQ(goals->size(), 1u);
+  EXPECT_TRUE((*goals)[0].any_direction);
+  EXPECT_EQ((*goals)[0].rung_height, 0.0f);
+  EXPECT_EQ((*goals)[0].rung_distance, 0.0f);
+}
+
 TEST(FindGoalsTest, IsDeterministic) {
   const scene::TriangleMesh sofa = BoxSofa();
   absl::StatusOr<std::vector<InteractionGoal>> a = FindGoals(sofa, ObjectCategory::kSofa);
@@ -311,6 +389,86 @@ TEST(CheckGoalTest, RejectsMalformedGoals) {
             absl::StatusCode::kInvalidArgument);
   goal.forward = Vec3::UnitZ();
   EXPECT_EQ(CheckGoal(BoxChair(), ObjectCategory::kObstacle, goal).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(CheckGoalTest, ChecksArmrestsWhereTheGoalClaimsThem) {
+  const scene::TriangleMesh armchair = BoxArmchair();
+  absl::StatusOr<std::vector<InteractionGoal>> goals =
+      FindGoals(armchair, ObjectCategory::kArmchair);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  const InteractionGoal found = (*goals)[0];
+  ASSERT_GT(found.armrest_height, 0.0f);
+  EXPECT_TRUE(CheckGoal(armchair, ObjectCategory::kArmchair, found).ok());
+
+  InteractionGoal higher = found;
+  higher.armrest_height += 0.05f;
+  absl::Status status = CheckGoal(armchair, ObjectCategory::kArmchair, higher);
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(status.message(), HasSubstr("no armrest top"));
+  InteractionGoal wider = found;
+  wider.armrest_half_width = 0.40f;  // past the arms, over the floor
+  EXPECT_EQ(CheckGoal(armchair, ObjectCategory::kArmchair, wider).code(),
+            absl::StatusCode::kFailedPrecondition);
+
+  // The plain chair's goal with made-up armrests.
+  const scene::TriangleMesh chair = BoxChair();
+  goals = FindGoals(chair, ObjectCategory::kChair);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  InteractionGoal made_up = (*goals)[0];
+  made_up.armrest_height = 0.65f;
+  made_up.armrest_half_width = 0.25f;
+  status = CheckGoal(chair, ObjectCategory::kChair, made_up);
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(status.message(), HasSubstr("no armrest top"));
+
+  InteractionGoal half_set = found;
+  half_set.armrest_half_width = 0;
+  EXPECT_EQ(CheckGoal(armchair, ObjectCategory::kArmchair, half_set).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(CheckGoalTest, ChecksTheRungWhereTheGoalClaimsOne) {
+  const scene::TriangleMesh stool = BoxBarStool(true);
+  absl::StatusOr<std::vector<InteractionGoal>> goals = FindGoals(stool, ObjectCategory::kStool);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  const InteractionGoal found = (*goals)[0];
+  ASSERT_GT(found.rung_height, 0.0f);
+  EXPECT_TRUE(CheckGoal(stool, ObjectCategory::kStool, found).ok());
+
+  InteractionGoal higher = found;
+  higher.rung_height = 0.35f;
+  absl::Status status = CheckGoal(stool, ObjectCategory::kStool, higher);
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(status.message(), HasSubstr("no rung top"));
+  InteractionGoal farther = found;
+  farther.rung_distance = 0.35f;  // the rung is at 0.17..0.20
+  EXPECT_EQ(CheckGoal(stool, ObjectCategory::kStool, farther).code(),
+            absl::StatusCode::kFailedPrecondition);
+
+  // The front-only stool has no rung behind or beside a person turned away.
+  const scene::TriangleMesh front_only = BoxBarStool(false);
+  EXPECT_EQ(CheckGoal(front_only, ObjectCategory::kStool, found).code(),
+            absl::StatusCode::kFailedPrecondition);
+  InteractionGoal facing_front = found;
+  facing_front.any_direction = false;
+  EXPECT_TRUE(CheckGoal(front_only, ObjectCategory::kStool, facing_front).ok());
+  // Legs alone are no rung.
+  const scene::TriangleMesh legs_only = BoxStool();
+  goals = FindGoals(legs_only, ObjectCategory::kStool);
+  ASSERT_TRUE(goals.ok()) << goals.status();
+  InteractionGoal on_legs = (*goals)[0];
+  on_legs.rung_height = 0.25f;
+  EXPECT_EQ(CheckGoal(legs_only, ObjectCategory::kStool, on_legs).code(),
+            absl::StatusCode::kFailedPrecondition);
+
+  InteractionGoal negative = found;
+  negative.rung_height = -0.2f;
+  EXPECT_EQ(CheckGoal(stool, ObjectCategory::kStool, negative).code(),
+            absl::StatusCode::kInvalidArgument);
+  InteractionGoal distance_only = found;
+  distance_only.rung_height = 0;
+  EXPECT_EQ(CheckGoal(stool, ObjectCategory::kStool, distance_only).code(),
             absl::StatusCode::kInvalidArgument);
 }
 
@@ -553,6 +711,99 @@ TEST_F(Cc0LibraryTest, Bed3IsScaledByTheVerticesItsTrianglesUse) {
   }
 }
 
+// Armrests and rungs measured with the same scratch program: the highest
+// hit of vertical rays every 1 cm across the armrests (at z = 0, 0.1 and
+// the end of the forearm, 0.2 m ahead of the pelvis) and along them, and
+// across and along each rung.
+
+TEST_F(Cc0LibraryTest, ArmchairsHaveTheMeasuredArmrests) {
+  struct Measured {
+    std::string_view id;
+    float height, half_width;
+  };
+  const Measured measured[] = {
+      // The office chair's pads (x = +-0.22..0.29) rise toward the front:
+      // 0.603 m at the pelvis (z = -0.08), 0.632 at z = 0, 0.657 at 0.1,
+      // 0.659 at 0.12 (the forearm's end): 0.64 over the forearm.
+      {"armchair", 0.64f, 0.255f},
+      // A tub chair: the shell's rim, 0.569-0.572 m at x = +-0.435 (the
+      // pelvis at x = -0.007), sloping down inside toward the seat.
+      {"armchair2", 0.570f, 0.435f},
+      // Arms x = +-0.305..0.385, tops 0.585 (z = 0) to 0.597 (z = 0.19).
+      {"modernArmchair", 0.592f, 0.345f},
+  };
+  for (const Measured& m : measured) {
+    const std::vector<InteractionGoal> goals = Goals(m.id);
+    ASSERT_EQ(goals.size(), 1u) << m.id;
+    EXPECT_NEAR(goals[0].armrest_height, m.height, 0.02f) << m.id;
+    EXPECT_NEAR(goals[0].armrest_half_width, m.half_width, 0.025f) << m.id;
+    EXPECT_EQ(goals[0].rung_height, 0.0f) << m.id;
+  }
+}
+
+TEST_F(Cc0LibraryTest, ChairsAndSofaSeatsWithoutTwoArmrestsHaveNone) {
+  const std::vector<InteractionGoal> chair = Goals("chair2");
+  ASSERT_EQ(chair.size(), 1u);
+  EXPECT_EQ(chair[0].armrest_height, 0.0f);
+  EXPECT_EQ(chair[0].armrest_half_width, 0.0f);
+  // sofa2's two seats each have one arm; L_shaped_sofa's middle seat
+  // (x = 0.08, between seats at -0.54 and 0.68) none.
+  for (std::string_view id : {"sofa2", "L_shaped_sofa"}) {
+    const std::vector<InteractionGoal> sit = Only(Goals(id), GoalAction::kSit);
+    ASSERT_FALSE(sit.empty()) << id;
+    for (const InteractionGoal& g : sit) {
+      EXPECT_EQ(g.armrest_height, 0.0f) << id << " at x = " << g.position.x();
+    }
+  }
+}
+
+TEST_F(Cc0LibraryTest, BarStoolsHaveTheMeasuredRungs) {
+  struct Measured {
+    std::string_view id;
+    float height, distance;
+  };
+  const Measured measured[] = {
+      // A curved front bar 0.173-0.201 m (z = 0.235..0.255 at x = 0), the
+      // pelvis at z = -0.096.
+      {"stool", 0.200f, 0.35f},
+      // Rungs on all four sides, tops 0.250 m, the front one z =
+      // 0.125..0.145; a second set at 0.470 m is 0.31 m under the seat,
+      // farther from where feet hang.
+      {"stool2", 0.250f, 0.145f},
+      // A small ring, top 0.247-0.254 m, its front bar at z = 0.08 just
+      // ahead of the pelvis (z = 0.051).
+      {"silla2", 0.253f, 0.03f},
+  };
+  for (const Measured& m : measured) {
+    const std::vector<InteractionGoal> goals = Goals(m.id);
+    ASSERT_EQ(goals.size(), 1u) << m.id;
+    EXPECT_NEAR(goals[0].rung_height, m.height, 0.02f) << m.id;
+    EXPECT_NEAR(goals[0].rung_distance, m.distance, 0.03f) << m.id;
+    EXPECT_EQ(goals[0].armrest_height, 0.0f) << m.id;
+  }
+}
+
+TEST_F(Cc0LibraryTest, CheckGoalRejectsMadeUpArmrestsAndRungs) {
+  const scene::TriangleMesh chair = Model("chair2");
+  const std::vector<InteractionGoal> goals = Goals("chair2");
+  ASSERT_EQ(goals.size(), 1u);
+  InteractionGoal armrests = goals[0];
+  armrests.armrest_height = goals[0].surface_height + 0.2f;
+  armrests.armrest_half_width = 0.25f;
+  absl::Status status = CheckGoal(chair, ObjectCategory::kChair, armrests);
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(status.message(), HasSubstr("no armrest top"));
+
+  const scene::TriangleMesh stool = Model("stool");
+  const std::vector<InteractionGoal> stool_goals = Goals("stool");
+  ASSERT_EQ(stool_goals.size(), 1u);
+  InteractionGoal rung = stool_goals[0];
+  rung.rung_height = 0.35f;
+  status = CheckGoal(stool, ObjectCategory::kStool, rung);
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(status.message(), HasSubstr("no rung top"));
+}
+
 TEST_F(Cc0LibraryTest, CheckGoalRejectsTheChair2GoalMovedOrTurned) {
   const scene::TriangleMesh chair = Model("chair2");
   const std::vector<InteractionGoal> goals = Goals("chair2");
@@ -634,6 +885,17 @@ TEST_F(Cc0LibraryTest, BuildsTheWholeLibraryAndListsWhatHasNoGoals) {
     }
   }
   EXPECT_EQ(seats, 30);
+  // docs/furniture.md lists them with their heights.
+  std::set<std::string> with_armrests, with_rungs;
+  for (const FurnitureItem& item : library->items) {
+    for (const InteractionGoal& goal : item.goals) {
+      if (goal.armrest_height > 0) with_armrests.insert(item.short_id);
+      if (goal.rung_height > 0) with_rungs.insert(item.short_id);
+    }
+  }
+  EXPECT_THAT(with_armrests,
+              UnorderedElementsAre("armchair", "armchair2", "modernArmchair", "designChair"));
+  EXPECT_THAT(with_rungs, UnorderedElementsAre("stool", "stool2", "silla2"));
   // docs/furniture.md explains both: reclined, sloping seats.
   EXPECT_THAT(failed, UnorderedElementsAre("deckChair", "relaxChair"));
   for (std::string_view id : HeldOutIds()) {
