@@ -49,6 +49,7 @@ absl::StatusOr<InteractionTarget> ScaleTarget(const InteractionTarget& target, c
   out.edge_position.y() = out.surface_height + edge_gap;
   out.armrest_height = scale_height(target.armrest_height);
   out.rung_height = scale_height(target.rung_height);
+  out.head_rest_height = scale_height(target.head_rest_height);
   out.armrest_half_width = target.armrest_half_width * scale.x();
   return out;
 }

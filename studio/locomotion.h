@@ -39,6 +39,9 @@ using geometry::Vec2;  // (x, z) on the floor
 
 enum class Gait { kWalk, kRun };
 
+// How far above the mattress a lying body's head rest may rise. [Units: m]
+inline constexpr float kMaxHeadRestRise = 0.3f;
+
 // The object a kSit / kLie move uses, in world coordinates.
 struct InteractionTarget {
   std::string object_id;  // [Limit: 1 .. 256 bytes] copied into the clip's target
@@ -65,6 +68,11 @@ struct InteractionTarget {
   // backrest behind it (the back rests against it; sitting only).
   float seat_front = 0.0f;     // [Units: m]
   float back_distance = 0.0f;  // [Units: m]
+  // Lying only (0 = the mattress, surface_height): world y of the highest
+  // top under the shoulders and head, such as pillows. The lying trunk is
+  // propped up onto it. [Units: m] [Limit: 0, or surface_height ..
+  // surface_height + kMaxHeadRestRise]
+  float head_rest_height = 0.0f;
 };
 
 // How a character sits: posture, then where the hands rest, then the legs.

@@ -521,6 +521,31 @@ class RoomGenerator {
     return false;
   }
 
+  // The top of whatever lies under a lying body's shoulders and head
+  // (pillows), above `surface_height`: probes on three lines along the body
+  // from 0.25 m past the pelvis toward the head, each scanned down from
+  // kMaxHeadRestRise. 0 when nothing rises 1 cm above the mattress.
+  static float HeadRestHeight(const scene::Scene& scene, const Vec3& pelvis,
+                              const Vec3& toward_head, float surface_height, float head_room) {
+    const Vec3 along = Vec3(toward_head.x(), 0.0f, toward_head.z()).normalized();
+    const Vec3 lateral = Vec3::UnitY().cross(along);
+    const float reach = std::min(0.7f, head_room - 0.05f);
+    float top = surface_height;
+    for (float d = 0.25f; d <= reach + 1e-4f; d += 0.05f) {
+      for (float side : {-0.15f, 0.0f, 0.15f}) {
+        const Vec3 xz = pelvis + d * along + side * lateral;
+        for (float y = surface_height + kMaxHeadRestRise; y > top; y -= 0.01f) {
+          const Vec3 q(xz.x(), y, xz.z());
+          if (scene.PenetrationDepth(q) > 0.0f || scene.SurfaceDistance(q) < 0.01f) {
+            top = y;
+            break;
+          }
+        }
+      }
+    }
+    return top > surface_height + 0.01f ? top : 0.0f;
+  }
+
   // The piece with its reachable goals, or nullopt if it has none.
   std::optional<RoomPiece> CheckGoals(size_t i, const std::vector<bool>& kept, const Vec2& start,
                                       const Room& room) {
@@ -593,6 +618,8 @@ class RoomGenerator {
         out.edges.push_back(edge);
       }
       if (!out.edges.empty()) {
+        out.head_rest_height = HeadRestHeight(*room.scene, out.position, out.forward,
+                                              out.surface_height, goal.head_room);
         out.stand_point = out.edges.front().stand_point;
         out.approach_point = out.edges.front().approach_point;
         piece.goals.push_back(std::move(out));
@@ -708,6 +735,7 @@ absl::StatusOr<InteractionTarget> ToInteractionTarget(const RoomPiece& piece, co
   }
   target.edge_position = nearest->position;
   target.edge_forward = nearest->forward;
+  target.head_rest_height = goal.head_rest_height;
   return target;
 }
 

@@ -126,6 +126,10 @@ struct RoomGoal {
   // room drew (one whose stand point is reachable). Lie: toward the head.
   geometry::Vec3 forward = geometry::Vec3::UnitZ();
   float surface_height = 0.0f;  // world y of the seat or mattress top
+  // Lie: world y of the highest top under the shoulders and head (pillows,
+  // a sofa's armrest cushion), measured in the room; 0 when nothing there
+  // rises above the mattress.
+  float head_rest_height = 0.0f;
   // Sit: where the root stands before sitting (in front of `position`
   // along `forward`, see RoomOptions::thigh_length) and where the navmesh
   // path toward it ends. Lie: those of the first edge seat.

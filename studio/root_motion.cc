@@ -610,6 +610,13 @@ absl::Status ValidateScript(const LocomotionScript& script) {
         if (!FiniteWithin(t.surface_height, kMaxCoordinate)) {
           return FieldError(name + ".target.surface_height", "must be finite");
         }
+        if (t.head_rest_height != 0.0f &&
+            !(t.head_rest_height >= t.surface_height &&
+              t.head_rest_height <= t.surface_height + kMaxHeadRestRise)) {
+          return FieldError(name + ".target.head_rest_height",
+                            absl::StrFormat("must be 0 or within %g m above surface_height, got %g",
+                                            kMaxHeadRestRise, t.head_rest_height));
+        }
         break;
       }
       default:

@@ -620,6 +620,29 @@ class Synthesizer {
       q[skeleton::Index(ankle)] = Pitch(20.0f * kDeg);  // relaxed feet point away
     }
     q[skeleton::Index(Joint::kNeck)] = Pitch(12.0f * kDeg);  // on a pillow
+    // Propped on pillows: the trunk bends up at spine1 so the shoulders,
+    // about 0.3 m up the spine, rise onto the head rest (toward the body's
+    // front lying on the back, sideways lying on a side), and the neck
+    // gives back part of it so the face does not point at the knees.
+    const float rise =
+        span.target.head_rest_height > 0.0f
+            ? std::clamp(span.target.head_rest_height - span.target.surface_height, 0.0f, 0.3f)
+            : 0.0f;
+    if (rise > 0.0f) {
+      const float shoulder_run = sk_.RestOffset(Joint::kSpine2).norm() +
+                                 sk_.RestOffset(Joint::kSpine3).norm() +
+                                 sk_.RestOffset(Joint::kLeftCollar).norm();
+      const float prop = std::asin(std::min(0.8f, rise / shoulder_run));
+      Quat& spine = q[skeleton::Index(Joint::kSpine1)];
+      if (span.lie_side == LieSide::kBack) {
+        spine = Pitch(prop);
+        q[skeleton::Index(Joint::kNeck)] = Pitch(std::max(0.0f, 12.0f * kDeg - 0.5f * prop));
+      } else {
+        // Lying on the left side, up is the body's right (-X): Roll(+) bends
+        // the spine toward it.
+        spine = Roll(span.lie_side == LieSide::kLeft ? prop : -prop);
+      }
+    }
     for (int side = 0; side < 2; ++side) {
       const float sign = side == 0 ? 1.0f : -1.0f;
       const bool curled = span.lie_side != LieSide::kBack;
