@@ -14,3 +14,36 @@ samp_add_test(model_motion_state_test
 samp_add_test(model_dataset_test
   SOURCES dataset_test.cc
   LIBS samp::model samp_model_test_clips)
+
+# The neural engine (issue 5).
+samp_add_test(model_task_runner_test
+  SOURCES task_runner_test.cc
+  LIBS samp::model)
+
+samp_add_test(model_packed_layer_test
+  SOURCES packed_layer_test.cc
+  LIBS samp::model)
+
+samp_add_test(model_motion_net_test
+  SOURCES motion_net_test.cc
+  LIBS samp::model)
+
+samp_add_test(model_goal_net_test
+  SOURCES goal_net_test.cc
+  LIBS samp::model)
+
+# libtorch evaluating the same weights: the reference of the comparison test
+# here and the competitor in bench/motion_net_bench.cc (which reuses this
+# library). Torch's headers stay in torch_reference.cc.
+if(Torch_FOUND)
+  add_library(samp_model_torch_reference STATIC torch_reference.cc)
+  target_link_libraries(samp_model_torch_reference
+    PUBLIC samp::model
+    PRIVATE ${TORCH_LIBRARIES}
+    PRIVATE ${CMAKE_DL_LIBS}
+    PRIVATE absl::str_format)
+
+  samp_add_test(model_motion_net_torch_test
+    SOURCES motion_net_torch_test.cc
+    LIBS samp::model samp_model_torch_reference)
+endif()
