@@ -51,6 +51,9 @@ absl::StatusOr<InteractionTarget> ScaleTarget(const InteractionTarget& target, c
   out.rung_height = scale_height(target.rung_height);
   out.head_rest_height = scale_height(target.head_rest_height);
   out.armrest_half_width = target.armrest_half_width * scale.x();
+  // A length along the facing: stretched as the facing's own axis is.
+  const Vec3 facing_local = object.linear().transpose() * target.goal_forward;
+  out.rung_distance = target.rung_distance * facing_local.cwiseProduct(scale).norm();
   return out;
 }
 

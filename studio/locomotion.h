@@ -62,6 +62,9 @@ struct InteractionTarget {
   float armrest_height = 0.0f;
   float armrest_half_width = 0.0f;
   float rung_height = 0.0f;
+  // With a rung: how far ahead of the goal, along goal_forward, the rung's
+  // front is (the ball of the foot rests behind it). [Units: m]
+  float rung_distance = 0.0f;
   // Optional seat geometry (0 = unknown), horizontal distances from the
   // seated pelvis (for kLie, the edge seat's): to the seat's front edge
   // along the facing direction (the feet stand beyond it) and to the

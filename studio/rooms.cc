@@ -561,6 +561,11 @@ class RoomGenerator {
       out.action = goal.action;
       out.position = p.pose * goal.position;
       out.surface_height = goal.surface_height + floor_y;
+      // 0 means none: only a feature that is there moves with the floor.
+      out.armrest_height = goal.armrest_height > 0.0f ? goal.armrest_height + floor_y : 0.0f;
+      out.armrest_half_width = goal.armrest_half_width;
+      out.rung_height = goal.rung_height > 0.0f ? goal.rung_height + floor_y : 0.0f;
+      out.rung_distance = goal.rung_distance;
       Vec3 local_forward = Vec3(goal.forward.x(), 0.0f, goal.forward.z());
       if (local_forward.norm() < 1e-6f) local_forward = Vec3::UnitZ();
       local_forward.normalize();
@@ -722,7 +727,13 @@ absl::StatusOr<InteractionTarget> ToInteractionTarget(const RoomPiece& piece, co
   target.goal_position = goal.position;
   target.goal_forward = goal.forward;
   target.surface_height = goal.surface_height;
-  if (goal.action == GoalAction::kSit) return target;
+  if (goal.action == GoalAction::kSit) {
+    target.armrest_height = goal.armrest_height;
+    target.armrest_half_width = goal.armrest_half_width;
+    target.rung_height = goal.rung_height;
+    target.rung_distance = goal.rung_distance;
+    return target;
+  }
   if (goal.edges.empty()) {
     return absl::FailedPreconditionError(absl::StrCat(
         "room piece '", piece.id, "' goal ", goal.goal_index, ": a lie goal without an edge seat"));

@@ -130,6 +130,12 @@ struct RoomGoal {
   // a sofa's armrest cushion), measured in the room; 0 when nothing there
   // rises above the mattress.
   float head_rest_height = 0.0f;
+  // Sit: the seat's armrests and foot rung (furniture::InteractionGoal),
+  // heights in world y, 0 = none.
+  float armrest_height = 0.0f;
+  float armrest_half_width = 0.0f;  // [Units: m] from the goal to each armrest's middle
+  float rung_height = 0.0f;
+  float rung_distance = 0.0f;  // [Units: m] from the goal, ahead, to the rung's front
   // Sit: where the root stands before sitting (in front of `position`
   // along `forward`, see RoomOptions::thigh_length) and where the navmesh
   // path toward it ends. Lie: those of the first edge seat.

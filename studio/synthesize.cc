@@ -848,6 +848,18 @@ class Synthesizer {
                              ? span.target.rung_height + sk_.ankle_height()
                              : knee_p.y() - 0.95f * sk_.BoneLength(Joint::kLeftAnkle);
       styled = Vec3(knee_p.x(), std::max(hang, ground), knee_p.z()) - 0.05f * forward;
+      if (span.target.rung_height > 0.0f && span.target.rung_distance > 0.0f) {
+        // The ball of the foot on the bar, the ankle a foot's length behind
+        // it, but no further back than the shin reaches from the knee.
+        const float shin = sk_.BoneLength(Joint::kLeftAnkle);
+        const float drop = knee_p.y() - styled.y();
+        const float reach_back = std::sqrt(std::max(0.0f, shin * shin - drop * drop));
+        const float knee_along = (knee_p - seated.position).dot(forward);
+        const float ankle_along =
+            std::max(span.target.rung_distance - 0.03f - 0.9f * sk_.BoneLength(Joint::kLeftFoot),
+                     knee_along - 0.95f * reach_back);
+        styled += (ankle_along - (styled - seated.position).dot(forward)) * forward;
+      }
     }
     // Standing up and sitting down the feet are on their planted spots;
     // on a high seat they leave them as the pelvis settles.
