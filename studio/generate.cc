@@ -19,6 +19,7 @@
 #include "core/model/motion_state.h"
 #include "core/scene/interaction_grid.h"
 #include "core/scene/scene.h"
+#include "studio/augment.h"
 #include "studio/room_file.h"
 #include "studio/style.h"
 
@@ -31,6 +32,16 @@ using model::FeatureLayout;
 constexpr float kPi = 3.14159265358979f;
 constexpr int kMaxPathTries = 8;  // goals or destinations tried per clip
 constexpr int kMaxFailedRooms = 20;
+// Augmented twins: the range of scales drawn per axis, and the floor an
+// enlarged piece keeps from its neighbours and the walls. [Units: m]
+constexpr float kMinAugmentScale = 0.85f, kMaxAugmentWidth = 1.05f, kMaxAugmentHeight = 1.15f;
+constexpr float kAugmentClearance = 0.01f;
+constexpr float kMinPieceScale = 0.5f, kMaxPieceScale = 2.0f;  // ScaleTarget's
+// Salts of the per-clip generators, so that the draws of retakes and of
+// augmentation never shift the plan's.
+constexpr uint64_t kRetakeSalt = 0x7265746b;      // "retk"
+constexpr uint64_t kAugmentSalt = 0x6175676d;     // "augm"
+constexpr uint64_t kTwinRetakeSalt = 0x74776e72;  // "twnr"
 
 absl::Status FieldError(const std::string& field, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat("generate_options.", field, ": ", what));
@@ -138,6 +149,8 @@ struct ClipResult {
   int takes = 1;                         // performances until this one was kept
   std::vector<float> x, y, interaction;  // frames x 647, 647, 2048
   std::array<uint64_t, clip::kActionCount> actions = {};
+  // An augmented twin's variant room, where it was measured and encoded.
+  std::optional<Room> variant;
 };
 
 // X, Y and I of every frame but the last (Y needs the next frame). I is the
@@ -167,69 +180,157 @@ absl::Status EncodeClipFrames(const clip::Clip& clip, const Room& room, ClipResu
   return absl::OkStatus();
 }
 
-ClipResult MakeClip(const Room& room, uint64_t clip_index, uint64_t seed) {
-  ClipResult r;
-  absl::StatusOr<PlannedClip> plan = PlanClip(room, clip_index, seed);
-  if (!plan.ok()) {
-    r.status = plan.status();
-    return r;
-  }
-  r.sequence_id = plan->script.sequence_id;
-  r.object_id = plan->object_id;
-  // Takes, as in a capture session: a take whose body runs into the
-  // furniture (an arm through a sofa's back, shins into a stool's frame,
-  // a shoulder into a mattress) is performed again in another style, up
-  // to kMaxTakes times; the first clean take is kept, else the cleanest.
-  SeededRandom retakes(Mix(Mix(seed, room.seed), clip_index) ^ 0x7265746b);
-  std::optional<double> best_share;
+// The take kept of a clip, and the script that performed it.
+struct KeptTake {
+  clip::Clip clip;
+  ClipPenetration penetration;
+  LocomotionScript script;
+  int takes = 1;
+};
+
+// Takes, as in a capture session: a take whose body runs into the furniture
+// of `scene` (an arm through a sofa's back, shins into a stool's frame, a
+// shoulder into a mattress) is performed again in another style, up to
+// kMaxTakes times; the first clean take is kept, else the cleanest.
+absl::StatusOr<KeptTake> PerformTakes(LocomotionScript script, const LocomotionStyle& style,
+                                      const scene::Scene& scene, SeededRandom* retakes) {
+  std::optional<KeptTake> best;
   for (int take = 0; take < kMaxTakes; ++take) {
-    if (take > 0) RestyleInteractions(take, &retakes, &plan->script);
-    absl::StatusOr<clip::Clip> clip = Locomote(plan->script, plan->style);
-    if (!clip.ok()) {
-      r.status = clip.status();
-      return r;
-    }
-    absl::StatusOr<ClipPenetration> penetration = MeasurePenetration(*clip, *room.scene);
-    if (!penetration.ok()) {
-      r.status = penetration.status();
-      return r;
-    }
-    const double share = penetration->PenetratingShare();
-    if (!best_share.has_value() || share < *best_share) {
-      best_share = share;
-      r.clip = *std::move(clip);
-      r.penetration = *penetration;
-      r.takes = take + 1;
+    if (take > 0) RestyleInteractions(take, retakes, &script);
+    SAMP_ASSIGN_OR_RETURN(clip::Clip clip, Locomote(script, style));
+    SAMP_ASSIGN_OR_RETURN(ClipPenetration penetration, MeasurePenetration(clip, scene));
+    const double share = penetration.PenetratingShare();
+    if (!best.has_value() || share < best->penetration.PenetratingShare()) {
+      best = KeptTake{std::move(clip), penetration, script, take + 1};
     }
     if (share < kCleanTakeShare) break;
   }
-  absl::StatusOr<ClipReport> report = CheckClip(r.clip);
-  if (!report.ok()) {
-    r.status = report.status();
-    return r;
+  return *std::move(best);
+}
+
+// The kept take's quality figures and frames, measured in `room`.
+absl::Status FinishClip(const Room& room, KeptTake take, ClipResult* r) {
+  r->clip = std::move(take.clip);
+  r->penetration = take.penetration;
+  r->takes = take.takes;
+  SAMP_ASSIGN_OR_RETURN(r->report, CheckClip(r->clip));
+  r->contacts = MeasureContactConsistency(r->clip, *room.scene);
+  return EncodeClipFrames(r->clip, room, r);
+}
+
+// The index of the script's sit or lie move, if it has one.
+std::optional<size_t> InteractionMove(const LocomotionScript& script) {
+  for (size_t i = 0; i < script.moves.size(); ++i) {
+    const Move::Kind kind = script.moves[i].kind;
+    if (kind == Move::Kind::kSit || kind == Move::Kind::kLie) return i;
   }
-  r.report = *report;
-  r.contacts = MeasureContactConsistency(r.clip, *room.scene);
+  return std::nullopt;
+}
+
+geometry::Aabb PieceBounds(const furniture::FurnitureLibrary& library, const RoomPiece& piece) {
+  const furniture::FurnitureItem& item = library.items[piece.item_index];
+  return item.bounds.Empty() ? item.mesh.Bounds() : item.bounds;
+}
+
+// The augmented twin of `original` (performed by script `kept`, whose sit
+// or lie move is `move`): the same script and style aimed at the object
+// scaled by a drawn factor, performed with the same retakes in the room
+// where that piece is scaled alike.
+ClipResult MakeTwin(const furniture::FurnitureLibrary& library, const Room& room,
+                    const ClipResult& original, const LocomotionScript& kept, size_t move,
+                    const LocomotionStyle& style, const RoomOptions& room_options,
+                    uint64_t clip_seed, SeededRandom* augment) {
+  ClipResult twin;
+  twin.object_id = original.object_id;
+  twin.category = original.category;
+  const Move& m = kept.moves[move];
+  const RoomPiece* piece = nullptr;
+  for (const RoomPiece& p : room.interactables) {
+    if (p.id == m.target.object_id) piece = &p;
+  }
+  if (piece == nullptr) {
+    twin.status = absl::InternalError(
+        absl::StrCat(original.sequence_id, ": target '", m.target.object_id, "' is not a piece"));
+    return twin;
+  }
+  const Vec3 scale = DrawAugmentScale(PieceBounds(library, *piece), room_options, augment);
+  absl::StatusOr<Room> variant = ScaledRoom(room, piece->id, scale, room_options.scene_options);
+  absl::StatusOr<InteractionTarget> target = ScaleTarget(m.target, scale);
+  if (!variant.ok() || !target.ok()) {
+    twin.status = variant.ok() ? target.status() : variant.status();
+    return twin;
+  }
+  // The seat's front edge and backrest move with the scaled geometry.
+  target->seat_front = 0.0f;
+  target->back_distance = 0.0f;
+  MeasureSeat(*variant->scene, &*target, m.kind == Move::Kind::kLie);
+  absl::StatusOr<LocomotionScript> script = Retarget(kept, move, *target, "-scaled");
+  if (!script.ok()) {
+    twin.status = script.status();
+    return twin;
+  }
+  twin.sequence_id = script->sequence_id;
+  SeededRandom retakes(clip_seed ^ kTwinRetakeSalt);
+  absl::StatusOr<KeptTake> take =
+      PerformTakes(*std::move(script), style, *variant->scene, &retakes);
+  if (!take.ok()) {
+    twin.status = take.status();
+    return twin;
+  }
+  twin.status = FinishClip(*variant, *std::move(take), &twin);
+  twin.variant = *std::move(variant);
+  return twin;
+}
+
+// Clip `clip_index` of `room`, then its augmented twin when it interacts
+// and the draw asks for one (options.augment_share).
+std::vector<ClipResult> MakeClip(const furniture::FurnitureLibrary& library, const Room& room,
+                                 uint64_t clip_index, const GenerateOptions& options) {
+  std::vector<ClipResult> out(1);
+  ClipResult& r = out.front();
+  absl::StatusOr<PlannedClip> plan = PlanClip(room, clip_index, options.seed);
+  if (!plan.ok()) {
+    r.status = plan.status();
+    return out;
+  }
+  r.sequence_id = plan->script.sequence_id;
+  r.object_id = plan->object_id;
   for (const RoomPiece& piece : room.interactables) {
     if (piece.short_id == r.object_id) r.category = piece.category;
   }
-  r.status = EncodeClipFrames(r.clip, room, &r);
-  return r;
+  const uint64_t clip_seed = Mix(Mix(options.seed, room.seed), clip_index);
+  SeededRandom retakes(clip_seed ^ kRetakeSalt);
+  absl::StatusOr<KeptTake> take = PerformTakes(plan->script, plan->style, *room.scene, &retakes);
+  if (!take.ok()) {
+    r.status = take.status();
+    return out;
+  }
+  const LocomotionScript kept_script = take->script;
+  r.status = FinishClip(room, *std::move(take), &r);
+  const std::optional<size_t> move = InteractionMove(kept_script);
+  if (!r.status.ok() || !move.has_value()) return out;
+  SeededRandom augment(clip_seed ^ kAugmentSalt);
+  if (!(augment.Uniform() < options.augment_share)) return out;
+  ClipResult twin = MakeTwin(library, room, out.front(), kept_script, *move, plan->style,
+                             options.room, clip_seed, &augment);
+  out.push_back(std::move(twin));
+  return out;
 }
 
 // Runs `count` clips of `room` on `threads` workers; results by index.
-std::vector<ClipResult> MakeClips(const Room& room, uint64_t first_index, int count, uint64_t seed,
-                                  int threads) {
-  std::vector<ClipResult> results(static_cast<size_t>(count));
+// Each clip comes with its twin, if it has one.
+std::vector<std::vector<ClipResult>> MakeClips(const furniture::FurnitureLibrary& library,
+                                               const Room& room, int count,
+                                               const GenerateOptions& options) {
+  std::vector<std::vector<ClipResult>> results(static_cast<size_t>(count));
   std::atomic<int> next{0};
   auto work = [&] {
     for (int k = next++; k < count; k = next++) {
-      results[static_cast<size_t>(k)] =
-          MakeClip(room, first_index + static_cast<uint64_t>(k), seed);
+      results[static_cast<size_t>(k)] = MakeClip(library, room, static_cast<uint64_t>(k), options);
     }
   };
   std::vector<std::thread> workers;
-  for (int t = 1; t < std::min(threads, count); ++t) workers.emplace_back(work);
+  for (int t = 1; t < std::min(options.threads, count); ++t) workers.emplace_back(work);
   work();
   for (std::thread& w : workers) w.join();
   return results;
@@ -299,6 +400,61 @@ absl::Status AddGoalSamples(const furniture::FurnitureItem& item, uint32_t objec
 
 }  // namespace
 
+Vec3 DrawAugmentScale(const geometry::Aabb& local_bounds, const RoomOptions& room,
+                      SeededRandom* random) {
+  // Per side, an axis may grow by `growth`: the footprint then grows by at
+  // most sqrt(2) x growth along any direction, leaving kAugmentClearance of
+  // the smaller of the gaps rooms keep (GenerateRoom).
+  const float growth =
+      std::max(0.0f, std::min(room.piece_gap, room.wall_gap) - kAugmentClearance) / std::sqrt(2.0f);
+  auto top = [&](int axis) {
+    const float extent =
+        std::max(std::fabs(local_bounds.min[axis]), std::fabs(local_bounds.max[axis]));
+    return extent > 0.0f ? std::min(kMaxAugmentWidth, 1.0f + growth / extent) : kMaxAugmentWidth;
+  };
+  const float x = random->Uniform(kMinAugmentScale, top(0));
+  const float y = random->Uniform(kMinAugmentScale, kMaxAugmentHeight);
+  const float z = random->Uniform(kMinAugmentScale, top(2));
+  return Vec3(x, y, z);
+}
+
+absl::StatusOr<Room> ScaledRoom(const Room& room, const std::string& piece_id, const Vec3& scale,
+                                const scene::SceneBuildOptions& options) {
+  if (!scale.allFinite() || scale.minCoeff() < kMinPieceScale ||
+      scale.maxCoeff() > kMaxPieceScale) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "scale: must be in [0.5, 2] per axis, got (%g, %g, %g)", scale.x(), scale.y(), scale.z()));
+  }
+  Room out;
+  out.seed = room.seed;
+  out.width = room.width;
+  out.depth = room.depth;
+  out.inputs = room.inputs;
+  out.interactables = room.interactables;
+  out.clutter = room.clutter;
+  out.start = room.start;
+  out.free_points = room.free_points;
+  out.layout_tries = room.layout_tries;
+  bool found = false;
+  for (std::vector<RoomPiece>* pieces : {&out.interactables, &out.clutter}) {
+    for (RoomPiece& piece : *pieces) {
+      if (piece.id != piece_id) continue;
+      piece.scale = piece.scale.cwiseProduct(scale);
+      found = true;
+    }
+  }
+  for (scene::ObjectInput& input : out.inputs) {
+    if (input.id != piece_id || !found) continue;
+    for (Vec3& v : input.local_mesh.vertices) v = v.cwiseProduct(scale);
+  }
+  if (!found) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("piece_id: '", piece_id, "' is not a piece of room ", room.seed));
+  }
+  SAMP_ASSIGN_OR_RETURN(out.scene, scene::Scene::Build(out.inputs, options));
+  return out;
+}
+
 absl::Status ValidateGenerateOptions(const GenerateOptions& o) {
   if (o.out_dir.empty()) return FieldError("out_dir", "must not be empty");
   if (o.target_frames < 100 || o.target_frames > 2'000'000) {
@@ -319,6 +475,10 @@ absl::Status ValidateGenerateOptions(const GenerateOptions& o) {
   }
   if (o.threads < 1 || o.threads > 64) {
     return FieldError("threads", absl::StrFormat("must be in [1, 64], got %d", o.threads));
+  }
+  if (!(o.augment_share >= 0.0f && o.augment_share <= 1.0f)) {
+    return FieldError("augment_share",
+                      absl::StrFormat("must be in [0, 1], got %g", o.augment_share));
   }
   return ValidateRoomOptions(o.room);
 }
@@ -505,8 +665,13 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
           absl::StrCat(options.out_dir, "/clips/", RoomName(options.seed, room->seed), ".room")));
     }
     const model::Split split = test ? model::Split::kTest : model::Split::kTrain;
-    std::vector<ClipResult> clips =
-        MakeClips(*room, 0, options.clips_per_room, options.seed, options.threads);
+    std::vector<std::vector<ClipResult>> made =
+        MakeClips(library, *room, options.clips_per_room, options);
+    std::vector<ClipResult> clips;
+    for (std::vector<ClipResult>& results : made) {
+      for (ClipResult& c : results) clips.push_back(std::move(c));
+    }
+    made.clear();
     for (ClipResult& c : clips) {
       if (!c.status.ok()) {
         if (absl::IsNotFound(c.status)) continue;  // a clip with no reachable goal: skip it
@@ -528,6 +693,10 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       }
       report.frames += frames;
       (test ? report.test_frames : report.train_frames) += frames;
+      if (c.variant.has_value()) {
+        ++report.augmented_clips;
+        report.augmented_frames += frames;
+      }
       for (int a = 0; a < clip::kActionCount; ++a) report.frames_per_action[a] += c.actions[a];
       ++report.clips;
       report.takes += static_cast<uint64_t>(c.takes);
@@ -537,10 +706,13 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       contacts.push_back(c.contacts);
       if (!c.object_id.empty()) objects[c.object_id] = {c.category, split};
       if (options.write_clips) {
-        absl::Status written = clip::WriteClipFile(
-            c.clip, absl::StrCat(options.out_dir, "/clips/", c.sequence_id, ".sampclip"));
-        if (!written.ok()) return written;
+        const std::string stem = absl::StrCat(options.out_dir, "/clips/", c.sequence_id);
+        SAMP_RETURN_IF_ERROR(clip::WriteClipFile(c.clip, stem + ".sampclip"));
+        // A twin's own room: `check --room=auto` looks for "<clip>.room"
+        // before the room of the clip's name.
+        if (c.variant.has_value()) SAMP_RETURN_IF_ERROR(WriteRoomFile(*c.variant, stem + ".room"));
       }
+      c = ClipResult();  // frees the clip, its frames and a twin's room
     }
     PrintProgress(progress, report.frames, options.target_frames, report.rooms, elapsed());
   }

@@ -14,6 +14,13 @@
 // training sequence (the writer enforces it too). Clips without an object
 // take their room's split.
 //
+// Augmentation (the paper's scaled objects, issue 4): an interaction clip
+// may get a twin, the same script and style re-fitted (studio/augment.h) to
+// its object scaled along the object's own axes, performed, measured and
+// encoded in a variant of the room whose piece is scaled alike
+// (ScaledRoom). The twin is its own sequence, "<sequence id>-scaled", with
+// the original's object id and split.
+//
 // Determinism: everything is a function of the options' seed; clips are
 // computed on `threads` workers but written in clip order, so the files are
 // the same bytes for any thread count.
@@ -48,7 +55,11 @@ struct GenerateOptions {
   int test_room_every = 5;
   int goal_samples_per_object = 400;  // GoalNet [Limit: 1 .. 100,000]
   int threads = 2;                    // [Limit: 1 .. 64]
-  // Also write every clip (docs/clip-format.md) under out_dir/clips/.
+  // Share of interaction clips (those that sit or lie) that also get an
+  // augmented twin. [Limit: 0 .. 1]
+  float augment_share = 0.5f;
+  // Also write every clip (docs/clip-format.md) under out_dir/clips/, with
+  // each room's file and each twin's variant room file (docs/studio.md).
   bool write_clips = false;
   RoomOptions room;
 };
@@ -63,7 +74,9 @@ struct GenerateReport {
   std::string motion_path;  // "motionnet.sampds"
   std::string goal_path;    // "goalnet.sampds"
   uint64_t rooms = 0;
-  uint64_t clips = 0;
+  uint64_t clips = 0;  // sequences written, augmented twins included
+  // Of `clips` and `frames`: the augmented twins and their frames.
+  uint64_t augmented_clips = 0, augmented_frames = 0;
   uint64_t retaken_clips = 0;  // clips performed more than once
   uint64_t takes = 0;          // performances over all clips
   uint64_t frames = 0, train_frames = 0, test_frames = 0;
@@ -104,6 +117,29 @@ struct PlannedClip {
   std::string object_id;
 };
 absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint64_t seed);
+
+// The scale of an augmented twin's object, drawn per axis of the object's
+// frame: y in [0.85, 1.15]; x and z in [0.85, 1.05], the top lowered for a
+// large piece so that it cannot grow into a neighbour or a wall: rooms keep
+// min(piece_gap, wall_gap) between footprints (5 cm at the walls by
+// default), and a footprint turned by any yaw grows by at most the norm of
+// its per-axis growth, so each axis grows by at most
+// (min(piece_gap, wall_gap) - 1 cm) / sqrt(2) per side (2.8 cm by
+// default: x <= 1.023 for a 2.5 m sofa). `local_bounds` are the piece's
+// catalog bounds in its own frame (scaling is about the local origin).
+geometry::Vec3 DrawAugmentScale(const geometry::Aabb& local_bounds, const RoomOptions& room,
+                                SeededRandom* random);
+
+// `room` with piece `piece_id` (an interactable or clutter piece) scaled by
+// `scale` along its local axes: its RoomPiece::scale set, its scene input's
+// vertices scaled component-wise in the local frame (same pose), the scene
+// rebuilt with `options`. Goals, free points and the start are copied
+// unchanged and `navmesh` is null: a twin keeps the original's route.
+// Errors: InvalidArgument for an unknown piece or a scale outside [0.5, 2]
+// per axis (naming "scale"); errors of Scene::Build.
+absl::StatusOr<Room> ScaledRoom(const Room& room, const std::string& piece_id,
+                                const geometry::Vec3& scale,
+                                const scene::SceneBuildOptions& options = {});
 
 // Runs the whole generation, printing a progress bar to `progress` (may be
 // null). Errors: those of the options, the library (no training or no

@@ -20,6 +20,8 @@ namespace {
 using geometry::Vec3;
 
 constexpr char kMagic[] = "samp-room 1";
+// A piece's scale per axis (ScaleTarget's range, studio/augment.h).
+constexpr float kMinPieceScale = 0.5f, kMaxPieceScale = 2.0f;
 
 // Enough digits that every float reads back as itself.
 std::string Num(float value) { return absl::StrFormat("%.9g", value); }
@@ -70,8 +72,12 @@ absl::StatusOr<std::string> FormatRoomFile(const Room& room) {
     if (piece != pieces.end()) {
       const Vec3 t = piece->second->pose.translation();
       absl::StrAppend(&text, "piece ", input.id, " ", category, " ", piece->second->short_id, " ",
-                      Num(t.x()), " ", Num(t.y()), " ", Num(t.z()), " ", Num(piece->second->yaw),
-                      "\n");
+                      Num(t.x()), " ", Num(t.y()), " ", Num(t.z()), " ", Num(piece->second->yaw));
+      const Vec3& scale = piece->second->scale;
+      if (scale != Vec3::Ones()) {
+        absl::StrAppend(&text, " ", Num(scale.x()), " ", Num(scale.y()), " ", Num(scale.z()));
+      }
+      absl::StrAppend(&text, "\n");
       continue;
     }
     SAMP_ASSIGN_OR_RETURN(const geometry::Aabb box, ShellBox(input));
@@ -153,11 +159,22 @@ absl::StatusOr<std::vector<scene::ObjectInput>> ParseRoomFile(std::string_view t
       }
       input.local_mesh = scene::BoxMesh(min, max);
     } else {
-      if (fields.size() != 8) {
-        return LineError(line_number, "piece", "needs ID CATEGORY SHORT_ID X Y Z YAW");
+      if (fields.size() != 8 && fields.size() != 11) {
+        return LineError(line_number, "piece", "needs ID CATEGORY SHORT_ID X Y Z YAW [SX SY SZ]");
       }
       float v[4];
       SAMP_RETURN_IF_ERROR(ParseFloats(fields, 4, 4, line_number, "piece", v));
+      float scale[3] = {1.0f, 1.0f, 1.0f};
+      if (fields.size() == 11) {
+        SAMP_RETURN_IF_ERROR(ParseFloats(fields, 8, 3, line_number, "scale", scale));
+        for (float s : scale) {
+          if (!(s >= kMinPieceScale && s <= kMaxPieceScale)) {
+            return LineError(
+                line_number, "scale",
+                absl::StrCat("must be in [", kMinPieceScale, ", ", kMaxPieceScale, "], got ", s));
+          }
+        }
+      }
       const furniture::CatalogEntry* entry =
           catalog.Find(std::string_view(fields[3].data(), fields[3].size()));
       if (entry == nullptr) {
@@ -165,6 +182,8 @@ absl::StatusOr<std::vector<scene::ObjectInput>> ParseRoomFile(std::string_view t
                                                 fields[3], "' is not in the catalog"));
       }
       SAMP_ASSIGN_OR_RETURN(input.local_mesh, catalog.LoadModel(*entry));
+      const Vec3 factors(scale[0], scale[1], scale[2]);
+      for (Vec3& vertex : input.local_mesh.vertices) vertex = vertex.cwiseProduct(factors);
       input.pose = geometry::YawTranslation(v[3], Vec3(v[0], v[1], v[2]));
     }
     inputs.push_back(std::move(input));

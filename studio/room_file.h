@@ -9,10 +9,13 @@
 //   samp-room 1
 //   size WIDTH DEPTH
 //   box ID CATEGORY MINX MINY MINZ MAXX MAXY MAXZ
-//   piece ID CATEGORY SHORT_ID X Y Z YAW
+//   piece ID CATEGORY SHORT_ID X Y Z YAW [SX SY SZ]
 // `box`: generated geometry (floor, walls), an axis-aligned box in world
-// coordinates. `piece`: a catalog model at catalog size (Catalog::LoadModel)
-// turned by YAW radians about +Y and placed at (X, Y, Z). CATEGORY is
+// coordinates. `piece`: a catalog model at catalog size (Catalog::LoadModel),
+// scaled by SX SY SZ along its own axes about its origin (optional, default
+// 1 1 1, each finite and in [0.5, 2]; RoomPiece::scale, written only when
+// not 1 1 1: the variant rooms of augmented clips), turned by YAW radians
+// about +Y and placed at (X, Y, Z). CATEGORY is
 // scene::CategoryName's ("chair", "floor", ...). Lines starting with '#' are
 // comments. Order is the scene's object order.
 //
@@ -44,7 +47,8 @@ struct RoomFileLimits {
 
 // The scene inputs the text describes, catalog pieces loaded from `catalog`.
 // Errors: InvalidArgument naming the line and field ("room file line 4:
-// category: unknown 'chiar'"); NotFound for a short id the catalog lacks;
+// category: unknown 'chiar'", "room file line 7: scale: must be in [0.5, 2],
+// got 3"); NotFound for a short id the catalog lacks;
 // ResourceExhausted over `limits`; errors of Catalog::LoadModel.
 absl::StatusOr<std::vector<scene::ObjectInput>> ParseRoomFile(std::string_view text,
                                                               const furniture::Catalog& catalog,

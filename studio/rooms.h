@@ -154,6 +154,10 @@ struct RoomPiece {
   bool held_out = false;
   geometry::Rigid pose = geometry::Rigid::Identity();  // local -> world (a yaw and a floor point)
   float yaw = 0.0f;                                    // [Units: rad] of `pose`
+  // The catalog mesh's scale along its local x, y, z (about the local
+  // origin, before `pose`): 1 1 1 in generated rooms; other values in the
+  // variants of augmented clips (studio/generate.h). [Limit: 0.5 .. 2]
+  geometry::Vec3 scale = geometry::Vec3::Ones();
   std::vector<RoomGoal> goals;  // interactable pieces: every goal reachable, never empty
 };
 

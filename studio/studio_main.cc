@@ -38,6 +38,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -95,7 +96,8 @@ constexpr char kUsage[] =
     "  diversity (APD) of each group of clips (all clips when no --group is given).\n"
     "  --room: also body penetration and contacts against the room the clips were\n"
     "  recorded in: a room file (docs/studio.md), or 'auto' for the one generate\n"
-    "  wrote next to each clip (<room>-c<N>.sampclip -> <room>.room); its catalog\n"
+    "  wrote next to each clip (<name>.room beside <name>.sampclip if there is one,\n"
+    "  as for augmented twins, else <room>-c<N>.sampclip -> <room>.room); its catalog\n"
     "  pieces come from --library (default: Debian's CC0 library).\n"
     "  exit: 0 all targets pass, 3 a target fails, 2 usage error, 1 unreadable file\n"
     "       samp-studio furniture [--library=PATH]\n"
@@ -120,11 +122,19 @@ constexpr PaperApd kPaperApd[] = {
 
 using samp::studio::Verdict;
 
-// --room=auto: the room file generate wrote next to the clip,
-// "<dir>/gen-s<seed>-r<room>-c<clip>.sampclip" -> "<dir>/gen-s<seed>-r<room>.room".
+// --room=auto: the room file generate wrote next to the clip: the clip's
+// own, "<dir>/<name>.room" beside "<dir>/<name>.sampclip", when there is one
+// (an augmented twin's variant room, "gen-s<seed>-r<room>-c<clip>-scaled"),
+// else its room's, "<dir>/gen-s<seed>-r<room>-c<clip>.sampclip" ->
+// "<dir>/gen-s<seed>-r<room>.room".
 std::string AutoRoomPath(const std::string& clip_path) {
   const size_t slash = clip_path.find_last_of('/');
   const size_t name_start = slash == std::string::npos ? 0 : slash + 1;
+  const size_t dot = clip_path.rfind('.');
+  if (dot != std::string::npos && dot > name_start) {
+    const std::string own = clip_path.substr(0, dot) + ".room";
+    if (std::filesystem::exists(own)) return own;
+  }
   const size_t clip_mark = clip_path.rfind("-c");
   if (clip_mark == std::string::npos || clip_mark < name_start) return "";
   return clip_path.substr(0, clip_mark) + ".room";

@@ -2,17 +2,24 @@
 // rooms from the CC0 library, real clips, real files read back.
 #include "studio/generate.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
 
+#include "absl/strings/match.h"
+#include "core/clip/clip.h"
 #include "core/furniture/catalog.h"
 #include "core/model/dataset.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "studio/checks.h"
+#include "studio/room_file.h"
 #include "tests/studio/cc0_library.h"
 
 namespace samp::studio {
@@ -24,6 +31,7 @@ class GenerateTest : public ::testing::Test {
     const testing::Cc0Library* cc0 = testing::LoadCc0Library();
     if (cc0 == nullptr) GTEST_SKIP() << "sweethome3d-furniture is not installed";
     library_ = &cc0->library;
+    catalog_ = cc0->catalog.get();
   }
 
   static GenerateOptions Mini(const std::string& dir, int threads) {
@@ -45,13 +53,40 @@ class GenerateTest : public ::testing::Test {
     return s.str();
   }
 
+  // The pelvis goal of the clip's interaction at rest (the middle frame
+  // with the pelvis in contact), and how far above the surface below it
+  // (scanned down in `scene`) it lies.
+  static void GoalAtRest(const clip::Clip& clip, const scene::Scene& scene, geometry::Vec3* goal,
+                         float* gap) {
+    std::vector<size_t> resting;
+    for (size_t t = 0; t < clip.frames.size(); ++t) {
+      if (clip.frames[t].contacts[0] > 0.5f) resting.push_back(t);
+    }
+    ASSERT_FALSE(resting.empty()) << clip.sequence_id;
+    *goal = clip.frames[resting[resting.size() / 2]].goal.position;
+    *gap = -1.0f;
+    for (float d = 0.0f; d < 1.0f; d += 0.002f) {
+      const geometry::Vec3 q = *goal - geometry::Vec3(0.0f, d, 0.0f);
+      if (scene.PenetrationDepth(q) > 0.0f || scene.SurfaceDistance(q) < 0.002f) {
+        *gap = d;
+        break;
+      }
+    }
+    ASSERT_GE(*gap, 0.0f) << clip.sequence_id << ": no surface under the goal";
+  }
+
   const furniture::FurnitureLibrary* library_ = nullptr;
+  const furniture::Catalog* catalog_ = nullptr;
 };
 
 TEST_F(GenerateTest, WritesReadableDatasetsSplitByObject) {
   const std::string dir = ::testing::TempDir() + "/generate_mini";
   std::filesystem::remove_all(dir);
-  absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, Mini(dir, 2), nullptr);
+  GenerateOptions o = Mini(dir, 2);
+  // Without twins, which would fill the first (training) room's share of
+  // the frames alone; AugmentedTwinsSitOnTheScaledObject covers them.
+  o.augment_share = 0.0f;
+  absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, o, nullptr);
   ASSERT_TRUE(report.ok()) << report.status();
   EXPECT_GE(report->frames, 1500u);
   EXPECT_GT(report->train_frames, 0u);
@@ -104,7 +139,10 @@ TEST_F(GenerateTest, SameSeedSameBytesWhateverTheThreadCount) {
   GenerateOptions two = Mini(b, 2);
   one.target_frames = two.target_frames = 400;
   one.clips_per_room = two.clips_per_room = 3;
-  ASSERT_TRUE(GenerateDatasets(*library_, one, nullptr).ok());
+  one.augment_share = two.augment_share = 1.0f;  // twins made on the workers too
+  absl::StatusOr<GenerateReport> first = GenerateDatasets(*library_, one, nullptr);
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_GT(first->augmented_clips, 0u);
   ASSERT_TRUE(GenerateDatasets(*library_, two, nullptr).ok());
   EXPECT_EQ(Bytes(a + "/motionnet.sampds"), Bytes(b + "/motionnet.sampds"));
   EXPECT_EQ(Bytes(a + "/goalnet.sampds"), Bytes(b + "/goalnet.sampds"));
@@ -120,6 +158,145 @@ TEST_F(GenerateTest, RejectsBadOptionsNamingTheField) {
   o = Mini(::testing::TempDir() + "/generate_bad", 2);
   o.target_frames = 5;
   EXPECT_THAT(ValidateGenerateOptions(o).message(), ::testing::HasSubstr("target_frames"));
+  o = Mini(::testing::TempDir() + "/generate_bad", 2);
+  o.augment_share = 1.5f;
+  EXPECT_THAT(ValidateGenerateOptions(o).message(),
+              ::testing::HasSubstr("generate_options.augment_share: must be in [0, 1], got 1.5"));
+  o.augment_share = std::nanf("");
+  EXPECT_THAT(ValidateGenerateOptions(o).message(), ::testing::HasSubstr("augment_share"));
+}
+
+// Every interaction clip gets a twin at share 1: its own sequence with the
+// original's object and split, other frames, and its goal on the scaled
+// seat, reached, and as high above it as the original's above the seat.
+TEST_F(GenerateTest, AugmentedTwinsSitOnTheScaledObject) {
+  const std::string dir = ::testing::TempDir() + "/generate_twins";
+  std::filesystem::remove_all(dir);
+  GenerateOptions o = Mini(dir, 2);
+  o.augment_share = 1.0f;
+  o.clips_per_room = 1;  // an interaction and its twin per room, in both splits
+  o.write_clips = true;
+  absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, o, nullptr);
+  ASSERT_TRUE(report.ok()) << report.status();
+  absl::StatusOr<std::unique_ptr<const model::MotionDatasetReader>> motion =
+      model::MotionDatasetReader::Open(report->motion_path);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  std::set<std::string> held_out;
+  for (const furniture::FurnitureItem& item : library_->items) {
+    if (item.held_out) held_out.insert(item.short_id);
+  }
+  std::set<model::Split> twin_splits;
+  std::map<std::string, const model::MotionSequence*> by_id;
+  for (const model::MotionSequence& s : (*motion)->sequences()) by_id[s.id] = &s;
+  uint64_t interactions = 0, twins = 0, twin_frames = 0;
+  for (const auto& [id, s] : by_id) {
+    if (absl::EndsWith(id, "-scaled")) {
+      ++twins;
+      twin_frames += s->frame_count;
+      continue;
+    }
+    if (s->object_id.empty()) continue;
+    ++interactions;
+    const auto found = by_id.find(id + "-scaled");
+    ASSERT_NE(found, by_id.end()) << id << " has no twin";
+    const model::MotionSequence& twin = *found->second;
+    EXPECT_EQ(twin.object_id, s->object_id) << id;
+    EXPECT_EQ(twin.split, s->split) << id;
+    EXPECT_EQ(held_out.count(twin.object_id) > 0, twin.split == model::Split::kTest) << twin.id;
+    twin_splits.insert(twin.split);
+    // Same start, other frames: the approach ends elsewhere and the grid
+    // is the scaled object's.
+    model::MotionFrame a, b;
+    size_t differing = 0;
+    for (uint64_t t = 0; t < std::min(twin.frame_count, s->frame_count); ++t) {
+      ASSERT_TRUE((*motion)->ReadFrame(s->first_frame + t, &a).ok());
+      ASSERT_TRUE((*motion)->ReadFrame(twin.first_frame + t, &b).ok());
+      differing += a.x != b.x || a.interaction != b.interaction;
+    }
+    EXPECT_GT(differing, 0u) << id;
+
+    const std::string clips = dir + "/clips/";
+    absl::StatusOr<clip::Clip> original = clip::ReadClipFile(clips + id + ".sampclip");
+    absl::StatusOr<clip::Clip> scaled = clip::ReadClipFile(clips + twin.id + ".sampclip");
+    ASSERT_TRUE(original.ok() && scaled.ok()) << id;
+    absl::StatusOr<ClipReport> checked = CheckClip(*scaled);
+    ASSERT_TRUE(checked.ok()) << checked.status();
+    EXPECT_EQ(checked->goals.interactions, 1) << twin.id;
+    EXPECT_TRUE(checked->goals.Passes()) << twin.id;
+    const std::string room = clips + id.substr(0, id.rfind("-c")) + ".room";
+    absl::StatusOr<std::unique_ptr<const scene::Scene>> room_scene = LoadRoomScene(room, *catalog_);
+    absl::StatusOr<std::unique_ptr<const scene::Scene>> variant_scene =
+        LoadRoomScene(clips + twin.id + ".room", *catalog_);
+    ASSERT_TRUE(room_scene.ok()) << room_scene.status();
+    ASSERT_TRUE(variant_scene.ok()) << variant_scene.status();
+    geometry::Vec3 goal, twin_goal;
+    float gap = 0.0f, twin_gap = 0.0f;
+    GoalAtRest(*original, **room_scene, &goal, &gap);
+    GoalAtRest(*scaled, **variant_scene, &twin_goal, &twin_gap);
+    EXPECT_GT((goal - twin_goal).norm(), 1e-3f) << id << ": the goal did not move";
+    EXPECT_NEAR(twin_gap, gap, 0.02f) << twin.id;
+  }
+  EXPECT_EQ(twin_splits.size(), 2u) << "twins in the training and the test split";
+  EXPECT_GT(interactions, 0u);
+  EXPECT_EQ(twins, interactions);
+  EXPECT_EQ(report->augmented_clips, twins);
+  EXPECT_EQ(report->augmented_frames, twin_frames);
+  EXPECT_EQ(report->clips, by_id.size());
+}
+
+TEST_F(GenerateTest, NoTwinsAtShareZero) {
+  const std::string dir = ::testing::TempDir() + "/generate_no_twins";
+  std::filesystem::remove_all(dir);
+  GenerateOptions o = Mini(dir, 2);
+  o.target_frames = 400;
+  o.augment_share = 0.0f;
+  o.write_clips = true;
+  absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, o, nullptr);
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_EQ(report->augmented_clips, 0u);
+  EXPECT_EQ(report->augmented_frames, 0u);
+  absl::StatusOr<std::unique_ptr<const model::MotionDatasetReader>> motion =
+      model::MotionDatasetReader::Open(report->motion_path);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  bool interaction = false;
+  for (const model::MotionSequence& s : (*motion)->sequences()) {
+    EXPECT_FALSE(absl::EndsWith(s.id, "-scaled")) << s.id;
+    interaction = interaction || !s.object_id.empty();
+  }
+  EXPECT_TRUE(interaction);
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/clips")) {
+    EXPECT_FALSE(absl::EndsWith(entry.path().string(), "-scaled.room")) << entry.path();
+  }
+}
+
+// A large piece may not grow into a neighbour or a wall (5 cm by default):
+// per side at most (5 - 1) cm / sqrt(2); a small one grows up to 5 %.
+TEST_F(GenerateTest, AugmentScalesKeepTheRoomsGaps) {
+  const RoomOptions room;
+  const float allowed = (std::min(room.piece_gap, room.wall_gap) - 0.01f) / std::sqrt(2.0f);
+  geometry::Aabb sofa, stool;
+  sofa.Extend(geometry::Vec3(-1.245f, 0.0f, -0.95f));
+  sofa.Extend(geometry::Vec3(1.245f, 0.8f, 0.95f));
+  stool.Extend(geometry::Vec3(-0.2f, 0.0f, -0.2f));
+  stool.Extend(geometry::Vec3(0.2f, 0.7f, 0.2f));
+  SeededRandom random(3);
+  float sofa_top = 0.0f, stool_top = 0.0f;
+  for (int i = 0; i < 2000; ++i) {
+    const geometry::Vec3 s = DrawAugmentScale(sofa, room, &random);
+    EXPECT_GE(s.minCoeff(), 0.85f);
+    EXPECT_LT(s.y(), 1.15f);
+    EXPECT_LE((s.x() - 1.0f) * 1.245f, allowed + 1e-6f);
+    EXPECT_LE((s.z() - 1.0f) * 0.95f, allowed + 1e-6f);
+    sofa_top = std::max(sofa_top, s.x());
+    const geometry::Vec3 t = DrawAugmentScale(stool, room, &random);
+    EXPECT_LT(std::max(t.x(), t.z()), 1.05f);
+    stool_top = std::max({stool_top, t.x(), t.z()});
+  }
+  EXPECT_GT(sofa_top, 1.02f);  // the range is used, not collapsed
+  EXPECT_GT(stool_top, 1.045f);
+  RoomOptions tight;
+  tight.wall_gap = 0.01f;  // no floor to spare: pieces only shrink
+  for (int i = 0; i < 100; ++i) EXPECT_LE(DrawAugmentScale(stool, tight, &random).x(), 1.0f);
 }
 
 }  // namespace

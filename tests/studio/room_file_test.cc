@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
 #include "core/furniture/catalog.h"
 #include "core/furniture/seats.h"
 #include "gmock/gmock.h"
@@ -73,6 +75,61 @@ TEST_F(RoomFileTest, RoundTripGivesTheSameObjectsInWorldSpace) {
   }
 }
 
+// A variant room with a scaled piece (an augmented twin's) writes the
+// scale on that piece's record only, and reads back the scaled mesh.
+TEST_F(RoomFileTest, RoundTripKeepsAPiecesScale) {
+  const Room room = MakeRoom(3);
+  ASSERT_FALSE(room.interactables.empty());
+  const std::string id = room.interactables.front().id;
+  const geometry::Vec3 scale(1.04f, 0.9f, 0.875f);
+  absl::StatusOr<Room> variant = ScaledRoom(room, id, scale);
+  ASSERT_TRUE(variant.ok()) << variant.status();
+  EXPECT_EQ(variant->interactables.front().scale, scale);
+  absl::StatusOr<std::string> text = FormatRoomFile(*variant);
+  ASSERT_TRUE(text.ok()) << text.status();
+  int scaled_records = 0;
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
+    if (!absl::StartsWith(line, "piece ")) continue;
+    const std::vector<absl::string_view> fields = absl::StrSplit(line, ' ');
+    const bool is_scaled = fields[1] == id;
+    EXPECT_EQ(fields.size(), is_scaled ? 11u : 8u) << line;
+    scaled_records += is_scaled;
+  }
+  EXPECT_EQ(scaled_records, 1);
+  absl::StatusOr<std::vector<scene::ObjectInput>> inputs = ParseRoomFile(*text, *catalog_);
+  ASSERT_TRUE(inputs.ok()) << inputs.status();
+  ASSERT_EQ(inputs->size(), variant->inputs.size());
+  bool compared = false;
+  for (size_t i = 0; i < inputs->size(); ++i) {
+    const scene::ObjectInput& a = variant->inputs[i];
+    const scene::ObjectInput& b = (*inputs)[i];
+    if (a.id != id) continue;
+    compared = true;
+    const scene::ObjectInput& unscaled = room.inputs[i];
+    ASSERT_EQ(a.local_mesh.vertices.size(), b.local_mesh.vertices.size());
+    for (size_t v = 0; v < a.local_mesh.vertices.size(); ++v) {
+      ASSERT_LT((a.pose * a.local_mesh.vertices[v] - b.pose * b.local_mesh.vertices[v]).norm(),
+                1e-5f);
+      ASSERT_LT(
+          (a.local_mesh.vertices[v] - unscaled.local_mesh.vertices[v].cwiseProduct(scale)).norm(),
+          1e-6f);
+    }
+  }
+  EXPECT_TRUE(compared);
+  // The variant's scene holds the scaled piece, its grid included.
+  const scene::SceneObject* object = variant->scene->FindObject(id);
+  const scene::SceneObject* before = room.scene->FindObject(id);
+  ASSERT_TRUE(object != nullptr && before != nullptr);
+  ASSERT_TRUE(object->grid.has_value() && before->grid.has_value());
+  EXPECT_FALSE(object->grid->half_extents().isApprox(before->grid->half_extents(), 1e-3f));
+  EXPECT_EQ(variant->navmesh, nullptr);
+
+  EXPECT_THAT(std::string(ScaledRoom(room, "no_such_piece", scale).status().message()),
+              HasSubstr("piece_id: 'no_such_piece'"));
+  EXPECT_THAT(std::string(ScaledRoom(room, id, geometry::Vec3(1, 3, 1)).status().message()),
+              HasSubstr("scale: must be in [0.5, 2]"));
+}
+
 TEST_F(RoomFileTest, ClipPenetratesTheRebuiltSceneExactlyAsTheOriginal) {
   const Room room = MakeRoom(4);
   absl::StatusOr<PlannedClip> plan = PlanClip(room, 0, 9);
@@ -114,6 +171,18 @@ TEST_F(RoomFileTest, BadFilesAreErrorsNamingLineAndField) {
               HasSubstr("short_id: 'noSuchChair' is not in the catalog"));
   EXPECT_THAT(Parse("samp-room 1\nsize 4 4\ntable t chair\n"),
               HasSubstr("line 3: record: unknown 'table'"));
+  // The optional scale of a piece: three finite factors in [0.5, 2].
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\npiece p0 chair chair 0 0 0 0 1 1 3\n"),
+              HasSubstr("line 3: scale: must be in [0.5, 2], got 3"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\npiece p0 chair chair 0 0 0 0 0.4 1 1\n"),
+              HasSubstr("line 3: scale: must be in [0.5, 2], got 0.4"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\n# a comment\npiece p0 chair chair 0 0 0 0 1 inf 1\n"),
+              HasSubstr("line 4: scale: not a finite number: 'inf'"));
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\npiece p0 chair chair 0 0 0 0 1 1\n"),
+              HasSubstr("line 3: piece: needs ID CATEGORY SHORT_ID X Y Z YAW [SX SY SZ]"));
+  EXPECT_TRUE(
+      ParseRoomFile("samp-room 1\nsize 4 4\npiece p0 chair chair 0 0 0 0 0.5 2 1\n", *catalog_)
+          .ok());
   std::string many = "samp-room 1\nsize 4 4\n";
   for (int i = 0; i < 5; ++i) many += "box b wall 0 0 0 1 1 1\n";
   RoomFileLimits limits;
@@ -138,7 +207,7 @@ TEST_F(RoomFileTest, CheckMeasuresGeneratedClipsAgainstTheirRooms) {
   const std::string dir = ::testing::TempDir() + "/room_file_check";
   std::filesystem::remove_all(dir);
   testing::CommandRun generated =
-      testing::RunStudio("generate --mini --quiet --write_clips --out=" + dir);
+      testing::RunStudio("generate --mini --quiet --write_clips --augment_share=1 --out=" + dir);
   ASSERT_TRUE(generated.exit_status == 0 || generated.exit_status == 3) << generated.output;
   std::string clip;
   int rooms = 0;
@@ -153,6 +222,20 @@ TEST_F(RoomFileTest, CheckMeasuresGeneratedClipsAgainstTheirRooms) {
   EXPECT_THAT(checked.output, HasSubstr("penetration"));
   EXPECT_THAT(checked.output, HasSubstr("contacts on geometry"));
   EXPECT_THAT(checked.output, HasSubstr("goal reached"));
+
+  // An augmented twin is measured in its own variant room, not its room's.
+  std::string twin;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/clips")) {
+    if (absl::EndsWith(entry.path().string(), "-scaled.sampclip")) twin = entry.path().string();
+  }
+  ASSERT_FALSE(twin.empty()) << "the mini set has no augmented twin";
+  const std::string variant =
+      twin.substr(0, twin.size() - std::string(".sampclip").size()) + ".room";
+  ASSERT_TRUE(std::filesystem::exists(variant)) << variant;
+  const testing::CommandRun automatic = testing::RunStudio("check --room=auto " + twin);
+  const testing::CommandRun named = testing::RunStudio("check --room=" + variant + " " + twin);
+  EXPECT_TRUE(automatic.exit_status == 0 || automatic.exit_status == 3) << automatic.output;
+  EXPECT_EQ(automatic.output, named.output);
 
   const std::string orphan = dir + "/gen-s1-r5-c0.sampclip";
   std::filesystem::copy_file(clip, orphan);
