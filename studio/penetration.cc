@@ -272,45 +272,71 @@ ClipPenetration PoolPenetration(absl::Span<const ClipPenetration> clips) {
   return pooled;
 }
 
+namespace {
+
+// Whether contact label `point` of `f` has its body point on geometry
+// (the rule of MeasureContactConsistency).
+bool ContactSupported(const scene::Scene& scene, const clip::Frame& f, clip::ContactPoint point,
+                      float scale, float floor_height) {
+  const auto& p = f.joints.positions;
+  switch (point) {
+    case clip::ContactPoint::kPelvis:
+      return scene.SurfaceDistance(p[skeleton::Index(Joint::kPelvis)]) <= 0.25f * scale;
+    case clip::ContactPoint::kLeftWrist:
+    case clip::ContactPoint::kRightWrist:
+      return scene.SurfaceDistance(p[skeleton::Index(clip::JointOf(point))]) <= 0.1f;
+    case clip::ContactPoint::kLeftAnkle:
+    case clip::ContactPoint::kRightAnkle: {
+      // A foot touches where its ankle or its ball does (the heel lifts).
+      const bool left = point == clip::ContactPoint::kLeftAnkle;
+      const Vec3& a = p[skeleton::Index(left ? Joint::kLeftAnkle : Joint::kRightAnkle)];
+      const Vec3& b = p[skeleton::Index(left ? Joint::kLeftFoot : Joint::kRightFoot)];
+      return std::min(a.y(), b.y()) - floor_height <= 0.05f + 0.1f * scale ||
+             std::min(scene.SurfaceDistance(a), scene.SurfaceDistance(b)) <= 0.1f;
+    }
+  }
+  return false;
+}
+
+constexpr clip::ContactPoint kContactPoints[] = {
+    clip::ContactPoint::kPelvis, clip::ContactPoint::kRightWrist, clip::ContactPoint::kLeftWrist,
+    clip::ContactPoint::kRightAnkle, clip::ContactPoint::kLeftAnkle};
+
+}  // namespace
+
 ContactConsistency MeasureContactConsistency(const clip::Clip& clip, const scene::Scene& scene,
                                              float floor_height) {
   ContactConsistency result;
   const float scale = clip.proportions.height / kReferenceHeight;
   for (const clip::Frame& f : clip.frames) {
     bool frame_ok = true;
-    auto judge = [&](bool ok) {
+    for (clip::ContactPoint point : kContactPoints) {
+      if (f.contacts[static_cast<int>(point)] != 1.0f) continue;
       ++result.labels;
-      if (ok) {
+      if (ContactSupported(scene, f, point, scale, floor_height)) {
         ++result.consistent;
       } else {
         frame_ok = false;
-      }
-    };
-    const auto& p = f.joints.positions;
-    if (f.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] == 1.0f) {
-      judge(scene.SurfaceDistance(p[skeleton::Index(Joint::kPelvis)]) <= 0.25f * scale);
-    }
-    for (const auto& [point, joint] :
-         {std::pair{clip::ContactPoint::kLeftWrist, Joint::kLeftWrist},
-          std::pair{clip::ContactPoint::kRightWrist, Joint::kRightWrist}}) {
-      if (f.contacts[static_cast<int>(point)] == 1.0f) {
-        judge(scene.SurfaceDistance(p[skeleton::Index(joint)]) <= 0.1f);
-      }
-    }
-    // A foot touches where its ankle or its ball does (the heel lifts).
-    for (const auto& [point, ankle, ball] :
-         {std::tuple{clip::ContactPoint::kLeftAnkle, Joint::kLeftAnkle, Joint::kLeftFoot},
-          std::tuple{clip::ContactPoint::kRightAnkle, Joint::kRightAnkle, Joint::kRightFoot}}) {
-      if (f.contacts[static_cast<int>(point)] == 1.0f) {
-        const Vec3& a = p[skeleton::Index(ankle)];
-        const Vec3& b = p[skeleton::Index(ball)];
-        judge(std::min(a.y(), b.y()) - floor_height <= 0.05f + 0.1f * scale ||
-              std::min(scene.SurfaceDistance(a), scene.SurfaceDistance(b)) <= 0.1f);
       }
     }
     if (!frame_ok) ++result.frames;
   }
   return result;
+}
+
+size_t ConfirmContacts(const scene::Scene& scene, clip::Clip* clip, float floor_height) {
+  size_t dropped = 0;
+  const float scale = clip->proportions.height / kReferenceHeight;
+  for (clip::Frame& f : clip->frames) {
+    for (clip::ContactPoint point : kContactPoints) {
+      float& label = f.contacts[static_cast<int>(point)];
+      if (label == 1.0f && !ContactSupported(scene, f, point, scale, floor_height)) {
+        label = 0.0f;
+        ++dropped;
+      }
+    }
+  }
+  return dropped;
 }
 
 ContactConsistency PoolContacts(absl::Span<const ContactConsistency> clips) {

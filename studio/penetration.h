@@ -168,6 +168,13 @@ ContactConsistency MeasureContactConsistency(const clip::Clip& clip, const scene
 // Sums over clips.
 ContactConsistency PoolContacts(absl::Span<const ContactConsistency> clips);
 
+// Confirms the contact labels against the scene, by the rule above: every
+// label of 1 whose body point is on nothing becomes 0 (the synthesis places
+// hands and feet by intent, without seeing the geometry; a hand meant for
+// a seat that ends beside a narrow one touches nothing). Returns how many
+// labels it dropped; afterwards MeasureContactConsistency passes fully.
+size_t ConfirmContacts(const scene::Scene& scene, clip::Clip* clip, float floor_height = 0.0f);
+
 }  // namespace samp::studio
 
 #endif  // SAMP_STUDIO_PENETRATION_H_

@@ -521,6 +521,25 @@ class RoomGenerator {
     return false;
   }
 
+  // How far from `from` along the horizontal unit `direction` the surface
+  // at `surface_height` goes on (at most `limit`): probes walk out until no
+  // geometry lies within 12 cm under the surface height there (a mattress
+  // top dips and bulges by several centimetres).
+  static float SurfaceExit(const scene::Scene& scene, const Vec3& from, const Vec3& direction,
+                           float surface_height, float limit) {
+    constexpr float kStep = 0.02f;
+    for (float d = 0.0f; d < limit; d += kStep) {
+      bool under = false;
+      for (float depth : {0.02f, 0.07f, 0.12f}) {
+        Vec3 q = from + d * direction;
+        q.y() = surface_height - depth;
+        under = under || scene.PenetrationDepth(q) > 0.0f || scene.SurfaceDistance(q) <= 0.03f;
+      }
+      if (!under) return d;
+    }
+    return limit;
+  }
+
   // The top of whatever lies under a lying body's shoulders and head
   // (pillows), above `surface_height`: probes on three lines along the body
   // from 0.25 m past the pelvis toward the head, each scanned down from
@@ -604,6 +623,13 @@ class RoomGenerator {
           exit = std::min(exit, (bound - goal.position[axis]) / d);
         }
         if (!std::isfinite(exit) || exit <= options_.edge_inset) continue;
+        // The bounds are the edge only where the surface reaches them: an
+        // L-shaped sofa's box spans its empty corner, and an edge there
+        // would seat the character on air. Such a side has no edge seat.
+        if (SurfaceExit(*room.scene, out.position, p.pose.linear() * out_dir, out.surface_height,
+                        exit) < exit - options_.edge_inset) {
+          continue;
+        }
         Vec3 edge_local = goal.position + (exit - options_.edge_inset) * out_dir;
         edge_local.y() = goal.surface_height + options_.edge_height;
         EdgeSeat edge;

@@ -154,10 +154,19 @@ class Synthesizer {
     const bool lie = span.kind == Move::Kind::kLie;
     const float surface = span.target.surface_height;
     h.pelvis_contact = sit.down >= 0.97f;
+    // A hand rests where PlaceHands put it on a surface: the seat (as the
+    // style or as support once the pelvis is over the seat), an armrest, or
+    // the mattress lying; and its wrist is at that surface's height.
+    const bool on_armrests =
+        span.sit_style.hands == SitHands::kArmrests && span.target.armrest_height > 0.0f;
+    const float rest_height = on_armrests && sit.settle > 0.95f && sit.support <= 0.8f
+                                  ? span.target.armrest_height
+                                  : surface;
     auto on_surface = [&](Joint wrist) {
-      return std::fabs(joints.positions[skeleton::Index(wrist)].y() - surface) < 0.09f &&
-             (sit.support > 0.8f ||
-              (sit.settle > 0.95f && span.sit_style.hands == SitHands::kSeat) || sit.lie > 0.95f);
+      return std::fabs(joints.positions[skeleton::Index(wrist)].y() - rest_height) < 0.09f &&
+             ((sit.support > 0.8f && sit.back > 0.9f) ||
+              (sit.settle > 0.95f && (span.sit_style.hands == SitHands::kSeat || on_armrests)) ||
+              sit.lie > 0.95f);
     };
     h.left_wrist_contact = on_surface(Joint::kLeftWrist);
     h.right_wrist_contact = on_surface(Joint::kRightWrist);

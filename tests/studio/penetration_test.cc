@@ -269,5 +269,44 @@ TEST(MeasurePenetrationTest, RejectsBadOptions) {
               HasSubstr("sample_spacing"));
 }
 
+// Contacts: a seated pelvis on a seat block and its wrists resting on the
+// block are on geometry; the same labels standing clear of everything are
+// not, and ConfirmContacts drops exactly those, after which every label
+// passes. Feet on the floor are always supported.
+TEST(ContactConsistencyTest, JudgesLabelsByGeometryAndConfirmDropsTheUnsupported) {
+  const std::unique_ptr<const scene::Scene> scene =
+      SceneWithBox(Vec3(-0.3f, 0.0f, -0.3f), Vec3(0.3f, 0.45f, 0.3f), ObjectCategory::kChair);
+  ASSERT_NE(scene, nullptr);
+  clip::Frame seated = FrameOf(Seated(Vec3(0.0f, 0.55f, 0.0f)));
+  clip::Frame standing = FrameOf(Standing(2.0f, 2.0f));
+  for (clip::Frame* f : {&seated, &standing}) {
+    f->contacts = {1, 1, 1, 1, 1};
+  }
+  // The seated wrists are held forward at shoulder height: not on the seat.
+  // Put the left one on the block's top to have one supported wrist.
+  clip::Clip clip = ClipOf({seated, standing});
+  clip.frames[0].joints.positions[skeleton::Index(Joint::kLeftWrist)] = Vec3(0.2f, 0.47f, 0.1f);
+
+  const ContactConsistency before = MeasureContactConsistency(clip, *scene);
+  EXPECT_EQ(before.labels, 10u);
+  // Supported: seated pelvis, left wrist on the block, both feet twice.
+  EXPECT_EQ(before.consistent, 6u);
+  EXPECT_EQ(before.frames, 2u);
+  EXPECT_FALSE(before.Passes());
+
+  EXPECT_EQ(ConfirmContacts(*scene, &clip), 4u);
+  const auto& c0 = clip.frames[0].contacts;
+  const auto& c1 = clip.frames[1].contacts;
+  EXPECT_EQ(c0[static_cast<int>(clip::ContactPoint::kPelvis)], 1.0f);
+  EXPECT_EQ(c0[static_cast<int>(clip::ContactPoint::kLeftWrist)], 1.0f);
+  EXPECT_EQ(c0[static_cast<int>(clip::ContactPoint::kRightWrist)], 0.0f);
+  EXPECT_EQ(c1[static_cast<int>(clip::ContactPoint::kPelvis)], 0.0f);
+  EXPECT_EQ(c1[static_cast<int>(clip::ContactPoint::kLeftAnkle)], 1.0f);
+  const ContactConsistency after = MeasureContactConsistency(clip, *scene);
+  EXPECT_EQ(after.labels, 6u);
+  EXPECT_TRUE(after.Passes());
+  EXPECT_EQ(ConfirmContacts(*scene, &clip), 0u);
+}
+
 }  // namespace
 }  // namespace samp::studio
