@@ -53,7 +53,8 @@ absl::StatusOr<InteractionTarget> ScaleTarget(const InteractionTarget& target, c
   out.armrest_half_width = target.armrest_half_width * scale.x();
   // A length along the facing: stretched as the facing's own axis is.
   const Vec3 facing_local = object.linear().transpose() * target.goal_forward;
-  out.rung_distance = target.rung_distance * facing_local.cwiseProduct(scale).norm();
+  const float along = facing_local.cwiseProduct(scale).norm();
+  out.rung_distance = target.rung_distance * along;
   return out;
 }
 

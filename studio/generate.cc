@@ -67,9 +67,10 @@ std::optional<std::vector<Vec2>> Route(const nav::NavMesh& navmesh, const Vec2& 
   return route;
 }
 
-// The seat's front edge and backrest around a seated pelvis, measured in
-// the room: points just under the seat surface walk forward until they
-// leave the geometry; points at chest height walk back until they meet it.
+// The seat's front edge, base and backrest around a seated pelvis,
+// measured in the room: points just under the seat surface walk forward
+// until they leave the geometry; points at shin height find the farthest
+// geometry ahead; points at chest height walk back until they meet it.
 void MeasureSeat(const scene::Scene& scene, InteractionTarget* target, bool lie) {
   const Vec3& pelvis = lie ? target->edge_position : target->goal_position;
   const Vec3& facing = lie ? target->edge_forward : target->goal_forward;
@@ -80,6 +81,32 @@ void MeasureSeat(const scene::Scene& scene, InteractionTarget* target, bool lie)
     if (scene.PenetrationDepth(p) == 0.0f && scene.SurfaceDistance(p) > 0.03f) {
       target->seat_front = d;
       break;
+    }
+  }
+  // The base: the farthest geometry ahead at shin height, where the
+  // shins of a person standing to sit would be (a chair's front legs, a
+  // stool's rung, an armchair's sloped front).
+  const Vec3 lateral = Vec3::UnitY().cross(forward);
+  const float floor = target->object_transform.translation().y();
+  // Only the target's own geometry: a neighbour ahead is the navmesh's
+  // business, not the seat's base.
+  const scene::SceneObject* object = scene.FindObject(target->object_id);
+  auto own = [&](const Vec3& p) {
+    if (object == nullptr) return false;
+    const geometry::Aabb& b = object->world_bounds;
+    return (p.array() >= b.min.array() - 0.03f).all() && (p.array() <= b.max.array() + 0.03f).all();
+  };
+  for (float d = 0.0f; d <= 0.8f; d += kStep) {
+    // Up to the seat's own front lip: a rounded or overhanging cushion
+    // reaches further forward below the seat surface than at it.
+    for (int k = 1; floor + 0.05f * k < target->surface_height; ++k) {
+      const float h = floor + 0.05f * k;
+      for (float side : {-0.12f, 0.12f}) {
+        const Vec3 p = Vec3(pelvis.x(), h, pelvis.z()) + d * forward + side * lateral;
+        if (own(p) && (scene.PenetrationDepth(p) > 0.0f || scene.SurfaceDistance(p) < 0.03f)) {
+          target->base_front = d;
+        }
+      }
     }
   }
   if (lie) return;
@@ -145,7 +172,8 @@ struct ClipResult {
   clip::Clip clip;
   ClipReport report;
   ClipPenetration penetration;
-  ContactConsistency contacts;
+  ContactConsistency claimed_contacts;   // as synthesised, before ConfirmContacts
+  ContactConsistency contacts;           // as written
   int takes = 1;                         // performances until this one was kept
   std::vector<float> x, y, interaction;  // frames x 647, 647, 2048
   std::array<uint64_t, clip::kActionCount> actions = {};
@@ -214,6 +242,9 @@ absl::Status FinishClip(const Room& room, KeptTake take, ClipResult* r) {
   r->penetration = take.penetration;
   r->takes = take.takes;
   SAMP_ASSIGN_OR_RETURN(r->report, CheckClip(r->clip));
+  // The synthesis labels contacts by intent; the room confirms them.
+  r->claimed_contacts = MeasureContactConsistency(r->clip, *room.scene);
+  ConfirmContacts(*room.scene, &r->clip);
   r->contacts = MeasureContactConsistency(r->clip, *room.scene);
   return EncodeClipFrames(r->clip, room, r);
 }
@@ -627,7 +658,7 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
 
   std::vector<ClipReport> reports;
   std::vector<ClipPenetration> penetrations;
-  std::vector<ContactConsistency> contacts;
+  std::vector<ContactConsistency> contacts, claimed_contacts;
   // Catalog objects used: short id -> (category, split).
   std::map<std::string, std::pair<scene::ObjectCategory, model::Split>> objects;
   std::vector<std::string> train_items, test_items;
@@ -638,7 +669,9 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   uint64_t train_rooms = 0, test_rooms = 0;
   uint64_t room_index = 0;
   int failed_rooms = 0;
-  while (report.frames < options.target_frames) {
+  // Twins come on top: the rooms, and so the objects used, are those of the
+  // originals alone, whatever the augment share.
+  while (report.frames - report.augmented_frames < options.target_frames) {
     RoomOptions room_options = options.room;
     const bool test = room_index % static_cast<uint64_t>(options.test_room_every) ==
                       static_cast<uint64_t>(options.test_room_every - 1);
@@ -704,6 +737,7 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       reports.push_back(c.report);
       penetrations.push_back(c.penetration);
       contacts.push_back(c.contacts);
+      claimed_contacts.push_back(c.claimed_contacts);
       if (!c.object_id.empty()) objects[c.object_id] = {c.category, split};
       if (options.write_clips) {
         const std::string stem = absl::StrCat(options.out_dir, "/clips/", c.sequence_id);
@@ -714,7 +748,8 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       }
       c = ClipResult();  // frees the clip, its frames and a twin's room
     }
-    PrintProgress(progress, report.frames, options.target_frames, report.rooms, elapsed());
+    PrintProgress(progress, report.frames - report.augmented_frames, options.target_frames,
+                  report.rooms, elapsed());
   }
   absl::StatusOr<model::MotionDatasetSummary> motion_summary = (*motion)->Finish();
   if (!motion_summary.ok()) return motion_summary.status();
@@ -754,6 +789,7 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   report.quality = CombineReports(reports);
   report.penetration = PoolPenetration(penetrations);
   report.contacts = PoolContacts(contacts);
+  report.claimed_contacts = PoolContacts(claimed_contacts);
   report.seconds = elapsed();
   return report;
 }

@@ -47,7 +47,9 @@ namespace samp::studio {
 struct GenerateOptions {
   std::string out_dir;  // created if missing; the files are listed below
   uint64_t seed = 1;
-  // MotionNet frames to generate (rooms are added until reached).
+  // MotionNet frames to generate before augmentation (rooms are added until
+  // the originals reach it; their twins come on top, about a third more at
+  // the default share).
   uint64_t target_frames = 150'000;  // [Limit: 100 .. 2,000,000]
   int clips_per_room = 6;            // [Limit: 1 .. 100]
   // Every n-th room is drawn from held-out objects: its clips are the test
@@ -94,7 +96,12 @@ struct GenerateReport {
   int goal_objects = 0;
   ClipReport quality;           // pooled over all clips
   ClipPenetration penetration;  // pooled over all clips
-  ContactConsistency contacts;  // pooled over all clips
+  // Pooled over all clips: the contact labels as the synthesis placed
+  // them, and as written after ConfirmContacts dropped those whose point
+  // is on nothing (so `contacts` passes by construction; claimed_contacts
+  // is the synthesis' own figure).
+  ContactConsistency claimed_contacts;
+  ContactConsistency contacts;
   double seconds = 0.0;
 };
 

@@ -76,6 +76,11 @@ void PrintReport(const GenerateReport& r) {
   std::fflush(stdout);
   PrintClipReport(stdout, r.quality, CheckOptions());
   PrintSceneReport(stdout, r.penetration, r.contacts);
+  std::printf(
+      "  contacts as synthesised %.3f %% on geometry; %zu of %zu labels dropped by "
+      "ConfirmContacts\n",
+      100.0 * r.claimed_contacts.Share(), r.claimed_contacts.labels - r.contacts.labels,
+      r.claimed_contacts.labels);
 }
 
 }  // namespace
@@ -171,7 +176,9 @@ int RunGenerate(const std::vector<std::string>& args) {
     return kExitFailure;
   }
   PrintReport(*report);
-  return report->quality.Passes() && report->contacts.Passes() ? kExitDone : kExitTargetMissed;
+  return report->quality.Passes() && report->contacts.Passes() && report->penetration.Passes()
+             ? kExitDone
+             : kExitTargetMissed;
 }
 
 }  // namespace samp::studio

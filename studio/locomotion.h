@@ -71,6 +71,10 @@ struct InteractionTarget {
   // backrest behind it (the back rests against it; sitting only).
   float seat_front = 0.0f;     // [Units: m]
   float back_distance = 0.0f;  // [Units: m]
+  // Optional (0 = unknown): how far ahead of the seated pelvis, along the
+  // facing, the furniture reaches at shin height (front legs, a rung, a
+  // sloped or footed front); the feet stand beyond it. [Units: m]
+  float base_front = 0.0f;
   // Lying only (0 = the mattress, surface_height): world y of the highest
   // top under the shoulders and head, such as pillows. The lying trunk is
   // propped up onto it. [Units: m] [Limit: 0, or surface_height ..
@@ -130,12 +134,14 @@ struct Move {
 // about a right angle, further for low seats (the seated shin stays near
 // vertical) and less for high ones (`seat_height` above the floor), and
 // never with the calves inside a deep seat: at least `seat_front` (the
-// target's, 0 = unknown) plus 0.15 m x `body_scale` (height / 1.75).
+// target's, 0 = unknown) plus 0.15 m x `body_scale` (height / 1.75), and
+// with the shins clear of the furniture's base: at least `base_front` (the
+// target's, 0 = unknown) plus 0.1 m x `body_scale`.
 // PlanRootMotion's rule; rooms (studio/rooms.h) check their stand points
-// with it before any body or seat geometry is known (seat_front and
-// body_scale 0).
+// with it before any body or seat geometry is known (seat_front, base_front
+// and body_scale 0).
 float StandDistance(float thigh, float seat_height, float seat_front = 0.0f,
-                    float body_scale = 1.0f);
+                    float body_scale = 1.0f, float base_front = 0.0f);
 
 // Shorthands for the plain moves of a script.
 Move IdleMove(float seconds);

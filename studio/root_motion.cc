@@ -299,7 +299,8 @@ class RootBuilder {
     const float thigh = 0.40f * scale * p.leg_ratio;
     span.stand_point =
         Vec2(seat.x(), seat.z()) +
-        StandDistance(thigh, t.surface_height - floor_height_, t.seat_front, scale) * forward;
+        StandDistance(thigh, t.surface_height - floor_height_, t.seat_front, scale, t.base_front) *
+            forward;
     span.approach_begin = samples_.size();
     std::vector<RoutePoint> route;
     for (const Vec2& q : m.route) route.push_back(RoutePoint{q, style_.walk_speed, false});
@@ -483,9 +484,11 @@ std::vector<float> Blur(const std::vector<float>& values, float sigma) {
 
 }  // namespace internal
 
-float StandDistance(float thigh, float seat_height, float seat_front, float body_scale) {
+float StandDistance(float thigh, float seat_height, float seat_front, float body_scale,
+                    float base_front) {
   const float reach = std::clamp(0.8f + 1.3f * (0.45f - seat_height), 0.7f, 1.1f);
-  return std::max(reach * thigh, seat_front + 0.15f * body_scale);
+  return std::max({reach * thigh, seat_front + 0.15f * body_scale,
+                   base_front > 0.0f ? base_front + 0.1f * body_scale : 0.0f});
 }
 
 Move IdleMove(float seconds) {

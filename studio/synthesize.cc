@@ -867,7 +867,14 @@ class Synthesizer {
         const float ankle_along =
             std::max(span.target.rung_distance - 0.03f - 0.9f * sk_.BoneLength(Joint::kLeftFoot),
                      knee_along - 0.95f * reach_back);
-        styled += (ankle_along - (styled - seated.position).dot(forward)) * forward;
+        Vec3 on_rung = styled + (ankle_along - (styled - seated.position).dot(forward)) * forward;
+        // A rung the shin cannot reach with the thigh level on the seat
+        // would pull the thigh down through the seat's edge: the feet
+        // hang instead.
+        if ((on_rung - knee_p).norm() <= 0.97f * shin)
+          styled = on_rung;
+        else
+          styled = Vec3(knee_p.x(), knee_p.y() - 0.95f * shin, knee_p.z()) - 0.05f * forward;
       }
     }
     // Standing up and sitting down the feet are on their planted spots;
