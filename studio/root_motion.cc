@@ -288,6 +288,26 @@ class RootBuilder {
         t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
         t.seat_front = knee_room;
         if (t.back_distance > 0.0f) t.back_distance += push;
+        t.base_front = std::max(0.0f, t.base_front - push);
+      }
+      // A seat above this body's knees (feet on the floor): the thighs
+      // slope down from the hips and would cut through the seat's front
+      // edge, so the body perches near it, where the thigh leaves the seat
+      // before it has dropped by more than the cushion gives.
+      const float thigh_length = 0.40f * scale * p.leg_ratio;
+      const float knee_top = floor_height_ + (0.07f + 0.43f * p.leg_ratio) * scale;
+      const float hip_y = t.goal_position.y() - 0.05f * scale;
+      const float slope = (hip_y - knee_top) / thigh_length;
+      if (slope > 0.05f && t.seat_front > 0.0f) {
+        const float give = std::max(0.0f, hip_y - t.surface_height - 0.07f * scale + 0.03f);
+        const float perch = std::clamp(give / slope, 0.05f * scale, knee_room);
+        if (t.seat_front > perch) {
+          const float push = t.seat_front - perch;
+          t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
+          t.seat_front = perch;
+          if (t.back_distance > 0.0f) t.back_distance += push;
+          t.base_front = std::max(0.0f, t.base_front - push);
+        }
       }
       if (t.back_distance > 0.0f && t.back_distance < 0.25f * scale &&
           span.sit_style.posture == SitPosture::kLeanBack) {
