@@ -3,3 +3,15 @@
 add_executable(scene_bench scene_bench.cc)
 target_link_libraries(scene_bench PRIVATE
   samp::scene samp::nav samp::furniture samp::server samp::cli_scene benchmark::benchmark)
+
+# The neural engine (docs/performance.md, "Neural engine"): our MotionNet
+# engine, per-character blending and libtorch (where installed) on the same
+# weights, and GoalNet. SAMP_ARCH is printed with the results.
+add_executable(motion_net_bench motion_net_bench.cc)
+target_link_libraries(motion_net_bench PRIVATE samp::model benchmark::benchmark)
+target_compile_definitions(motion_net_bench PRIVATE SAMP_ARCH_NAME="${SAMP_ARCH}")
+include("${PROJECT_SOURCE_DIR}/tests/core/model/torch_reference.cmake")
+if(Torch_FOUND)
+  target_link_libraries(motion_net_bench PRIVATE samp_model_torch_reference)
+  target_compile_definitions(motion_net_bench PRIVATE SAMP_WITH_TORCH=1)
+endif()

@@ -417,14 +417,19 @@ absl::Status MotionNet::Evaluate(const Eigen::Ref<const Matrix>& x_raw,
   if (batch == 0) return absl::OkStatus();
   Normalize(x_raw, i_raw, z, scratch);
 
-  const int tasks = runner == nullptr ? 1 : std::max(1, runner->parallelism());
+  // More tasks than threads: the runner hands tasks out as threads come
+  // free, so a thread that loses its core for a while (a machine shared with
+  // other work) holds a layer up by a small task, not by half the layer.
+  constexpr int kTasksPerThread = 4;
+  const int threads = runner == nullptr ? 1 : std::max(1, runner->parallelism());
+  const int tasks = threads == 1 ? 1 : threads * kTasksPerThread;
   if (static_cast<int>(scratch->tasks.size()) < tasks) scratch->tasks.resize(tasks);
   const size_t task_floats = static_cast<size_t>(PackedLayer::ScratchFloats(batch));
   for (int t = 0; t < tasks; ++t) {
     if (scratch->tasks[t].size() < task_floats) scratch->tasks[t].resize(task_floats);
   }
-  // One parallel region per layer: its row blocks split evenly over the
-  // tasks (the next layer needs all of this one's rows).
+  // One parallel region per layer (the next layer needs all of this one's
+  // rows), its row blocks split evenly over the tasks.
   const auto apply = [&](const PackedLayer& layer, const Matrix& in, const float* gating,
                          nn::Activation activation, float* out, int64_t ld_out) {
     const int blocks = layer.row_blocks();

@@ -24,9 +24,9 @@
 // evaluated alone and inside a batch of 200 gives the same frames.
 //
 // Ownership and threads: a MotionNet is immutable after Create/Load and
-// shared by every thread (Evaluate is const). Each thread passes its own
-// MotionNetScratch; after the first call at a given batch size, Evaluate
-// allocates nothing. Memory: the weights twice, as core/nn layers (for the
+// shared by every thread (Evaluate is const). Each concurrent Evaluate call
+// passes its own MotionNetScratch; after the first call at a given batch
+// size, Evaluate allocates nothing. Memory: the weights twice, as core/nn layers (for the
 // reference paths and Save) and packed for the kernel; 116 MB at full size.
 //
 // Errors: InvalidArgument naming the field, tensor or metadata key;
@@ -109,8 +109,9 @@ struct MotionNetNormalization {
   nn::Vector i_mean, i_std;  // interaction_size each
 };
 
-// Caller-owned working memory for Evaluate. One per thread; reuse it across
-// frames. Its contents between calls mean nothing.
+// Caller-owned working memory for Evaluate: one per concurrent Evaluate call
+// (the runner's threads share it inside a call, each task using its own
+// part). Reuse it across frames; its contents between calls mean nothing.
 class MotionNetScratch {
  private:
   friend class MotionNet;

@@ -1,5 +1,13 @@
 #include "core/model/packed_layer.h"
 
+// GCC 12 reports the "undefined" source registers inside its own AVX-512
+// min/max intrinsics (which Eigen's packet functions use) as maybe
+// uninitialised; they are not, and the warning is noise in -march=x86-64-v4
+// builds.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cstring>

@@ -32,17 +32,9 @@ samp_add_test(model_goal_net_test
   SOURCES goal_net_test.cc
   LIBS samp::model)
 
-# libtorch evaluating the same weights: the reference of the comparison test
-# here and the competitor in bench/motion_net_bench.cc (which reuses this
-# library). Torch's headers stay in torch_reference.cc.
+# Our decoders against libtorch on the same weights (where it is installed).
+include("${PROJECT_SOURCE_DIR}/tests/core/model/torch_reference.cmake")
 if(Torch_FOUND)
-  add_library(samp_model_torch_reference STATIC torch_reference.cc)
-  target_link_libraries(samp_model_torch_reference
-    PUBLIC samp::model
-    PRIVATE ${TORCH_LIBRARIES}
-    PRIVATE ${CMAKE_DL_LIBS}
-    PRIVATE absl::str_format)
-
   samp_add_test(model_motion_net_torch_test
     SOURCES motion_net_torch_test.cc
     LIBS samp::model samp_model_torch_reference)
