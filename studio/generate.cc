@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <string_view>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -39,9 +41,16 @@ constexpr float kAugmentClearance = 0.01f;
 constexpr float kMinPieceScale = 0.5f, kMaxPieceScale = 2.0f;  // ScaleTarget's
 // Salts of the per-clip generators, so that the draws of retakes and of
 // augmentation never shift the plan's.
-constexpr uint64_t kRetakeSalt = 0x7265746b;      // "retk"
-constexpr uint64_t kAugmentSalt = 0x6175676d;     // "augm"
-constexpr uint64_t kTwinRetakeSalt = 0x74776e72;  // "twnr"
+constexpr uint64_t kRetakeSalt = 0x7265746b;        // "retk"
+constexpr uint64_t kAugmentSalt = 0x6175676d;       // "augm"
+constexpr uint64_t kTwinRetakeSalt = 0x74776e72;    // "twnr"
+constexpr uint64_t kSwitchSalt = 0x73776963;        // "swic"
+constexpr uint64_t kSwitchRetakeSalt = 0x73777274;  // "swrt"
+// Switched twins: candidate items tried per twin (each try builds a
+// variant scene), and the least cosine between the original goal's facing
+// and the new one's (60 degrees): the route ends in front of the original.
+constexpr int kMaxSwitchTries = 3;
+constexpr float kMinSwitchFacingCosine = 0.5f;
 
 absl::Status FieldError(const std::string& field, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat("generate_options.", field, ": ", what));
@@ -177,8 +186,13 @@ struct ClipResult {
   int takes = 1;                         // performances until this one was kept
   std::vector<float> x, y, interaction;  // frames x 647, 647, 2048
   std::array<uint64_t, clip::kActionCount> actions = {};
+  // Which clip this is: an original or one of its twins.
+  enum class Kind { kOriginal, kScaled, kSwitched };
+  Kind kind = Kind::kOriginal;
   // An augmented twin's variant room, where it was measured and encoded.
   std::optional<Room> variant;
+  // An original drawn for a switched twin that got none.
+  bool switch_skipped = false;
 };
 
 // X, Y and I of every frame but the last (Y needs the next frame). I is the
@@ -258,34 +272,66 @@ std::optional<size_t> InteractionMove(const LocomotionScript& script) {
   return std::nullopt;
 }
 
-geometry::Aabb PieceBounds(const furniture::FurnitureLibrary& library, const RoomPiece& piece) {
-  const furniture::FurnitureItem& item = library.items[piece.item_index];
+geometry::Aabb ItemBounds(const furniture::FurnitureItem& item) {
   return item.bounds.Empty() ? item.mesh.Bounds() : item.bounds;
+}
+
+// The interactable piece of `room` that move `m` targets, or null.
+const RoomPiece* TargetPiece(const Room& room, const Move& m) {
+  for (const RoomPiece& p : room.interactables) {
+    if (p.id == m.target.object_id) return &p;
+  }
+  return nullptr;
+}
+
+// Twin `twin` (its kind, object id and category set) performed: `kept`
+// with move `move` aimed at `target`, whose seat is measured in `variant`,
+// with the same retakes as any clip (drawn from `retake_seed`), then
+// measured and encoded in `variant`.
+void PerformTwin(Room variant, InteractionTarget target, const LocomotionScript& kept, size_t move,
+                 const LocomotionStyle& style, std::string_view suffix, uint64_t retake_seed,
+                 ClipResult* twin) {
+  MeasureSeat(*variant.scene, &target, kept.moves[move].kind == Move::Kind::kLie);
+  absl::StatusOr<LocomotionScript> script = Retarget(kept, move, target, suffix);
+  if (!script.ok()) {
+    twin->status = script.status();
+    return;
+  }
+  twin->sequence_id = script->sequence_id;
+  SeededRandom retakes(retake_seed);
+  absl::StatusOr<KeptTake> take = PerformTakes(*std::move(script), style, *variant.scene, &retakes);
+  if (!take.ok()) {
+    twin->status = take.status();
+    return;
+  }
+  twin->status = FinishClip(variant, *std::move(take), twin);
+  twin->variant = std::move(variant);
 }
 
 // The augmented twin of `original` (performed by script `kept`, whose sit
 // or lie move is `move`): the same script and style aimed at the object
-// scaled by a drawn factor, performed with the same retakes in the room
-// where that piece is scaled alike.
-ClipResult MakeTwin(const furniture::FurnitureLibrary& library, const Room& room,
-                    const ClipResult& original, const LocomotionScript& kept, size_t move,
-                    const LocomotionStyle& style, const RoomOptions& room_options,
-                    uint64_t clip_seed, SeededRandom* augment) {
+// scaled by a drawn factor, performed in the room where that piece is
+// scaled alike.
+ClipResult MakeScaledTwin(const furniture::FurnitureLibrary& library, const Room& room,
+                          const ClipResult& original, const LocomotionScript& kept, size_t move,
+                          const LocomotionStyle& style, const RoomOptions& room_options,
+                          uint64_t clip_seed, SeededRandom* augment) {
   ClipResult twin;
+  twin.kind = ClipResult::Kind::kScaled;
   twin.object_id = original.object_id;
   twin.category = original.category;
   const Move& m = kept.moves[move];
-  const RoomPiece* piece = nullptr;
-  for (const RoomPiece& p : room.interactables) {
-    if (p.id == m.target.object_id) piece = &p;
-  }
+  const RoomPiece* piece = TargetPiece(room, m);
   if (piece == nullptr) {
     twin.status = absl::InternalError(
         absl::StrCat(original.sequence_id, ": target '", m.target.object_id, "' is not a piece"));
     return twin;
   }
-  const Vec3 scale = DrawAugmentScale(PieceBounds(library, *piece), room_options, augment);
-  absl::StatusOr<Room> variant = ScaledRoom(room, piece->id, scale, room_options.scene_options);
+  const Vec3 scale =
+      DrawAugmentScale(ItemBounds(library.items[piece->item_index]), room_options, augment);
+  PieceChange change;
+  change.scale = scale;
+  absl::StatusOr<Room> variant = VariantRoom(library, room, piece->id, change, room_options);
   absl::StatusOr<InteractionTarget> target = ScaleTarget(m.target, scale);
   if (!variant.ok() || !target.ok()) {
     twin.status = variant.ok() ? target.status() : variant.status();
@@ -294,27 +340,100 @@ ClipResult MakeTwin(const furniture::FurnitureLibrary& library, const Room& room
   // The seat's front edge and backrest move with the scaled geometry.
   target->seat_front = 0.0f;
   target->back_distance = 0.0f;
-  MeasureSeat(*variant->scene, &*target, m.kind == Move::Kind::kLie);
-  absl::StatusOr<LocomotionScript> script = Retarget(kept, move, *target, "-scaled");
-  if (!script.ok()) {
-    twin.status = script.status();
-    return twin;
-  }
-  twin.sequence_id = script->sequence_id;
-  SeededRandom retakes(clip_seed ^ kTwinRetakeSalt);
-  absl::StatusOr<KeptTake> take =
-      PerformTakes(*std::move(script), style, *variant->scene, &retakes);
-  if (!take.ok()) {
-    twin.status = take.status();
-    return twin;
-  }
-  twin.status = FinishClip(*variant, *std::move(take), &twin);
-  twin.variant = *std::move(variant);
+  PerformTwin(*std::move(variant), *std::move(target), kept, move, style, "-scaled",
+              clip_seed ^ kTwinRetakeSalt, &twin);
   return twin;
 }
 
-// Clip `clip_index` of `room`, then its augmented twin when it interacts
-// and the draw asks for one (options.augment_share).
+// The switched twin of `original` (performed by `kept`, whose sit or lie
+// move is `move`): the same script and style aimed at the matching goal
+// (SwitchGoal) of another library item put in the original's place
+// (SwitchCandidates), drawn from `draws`, performed in the room holding
+// it. nullopt when no candidate tried has its goal there.
+std::optional<ClipResult> MakeSwitchedTwin(const furniture::FurnitureLibrary& library,
+                                           const Room& room, const ClipResult& original,
+                                           const LocomotionScript& kept, size_t move,
+                                           const LocomotionStyle& style,
+                                           const RoomOptions& room_options, uint64_t clip_seed,
+                                           SeededRandom* draws) {
+  ClipResult twin;
+  twin.kind = ClipResult::Kind::kSwitched;
+  const Move& m = kept.moves[move];
+  const bool lie = m.kind == Move::Kind::kLie;
+  const RoomPiece* piece = TargetPiece(room, m);
+  const RoomGoal* goal = nullptr;
+  if (piece != nullptr) {
+    for (const RoomGoal& g : piece->goals) {
+      if (g.position.isApprox(m.target.goal_position, 1e-4f)) goal = &g;
+    }
+  }
+  if (goal == nullptr) {
+    twin.status = absl::InternalError(absl::StrCat(original.sequence_id, ": target '",
+                                                   m.target.object_id, "' is not a piece's goal"));
+    return twin;
+  }
+  // Where the original stood before sitting: the new edge seat is taken on
+  // the same side of a bed.
+  Vec2 stand = goal->stand_point;
+  for (const EdgeSeat& edge : goal->edges) {
+    if (lie && edge.position.isApprox(m.target.edge_position, 1e-4f)) stand = edge.stand_point;
+  }
+  std::vector<size_t> candidates = SwitchCandidates(library, *piece, *goal, room_options);
+  for (int attempt = 0; attempt < kMaxSwitchTries && !candidates.empty(); ++attempt) {
+    const size_t pick = PickIndex(draws, candidates.size());
+    const size_t item_index = candidates[pick];
+    candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(pick));
+    const furniture::FurnitureItem& item = library.items[item_index];
+    const std::optional<size_t> goal_index = SwitchGoal(item, *piece, *goal, room_options);
+    if (!goal_index.has_value()) continue;  // SwitchCandidates keeps only items with one
+    PieceChange change;
+    change.item_index = item_index;
+    absl::StatusOr<Room> variant = VariantRoom(library, room, piece->id, change, room_options);
+    if (!variant.ok()) {
+      twin.status = variant.status();
+      return twin;
+    }
+    RoomPiece* switched = nullptr;
+    for (RoomPiece& p : variant->interactables) {
+      if (p.id == piece->id) switched = &p;
+    }
+    absl::StatusOr<RoomGoal> placed =
+        PieceGoal(library, *switched, *goal_index, *variant->scene, room_options, goal->forward);
+    if (!placed.ok()) {
+      twin.status = placed.status();
+      return twin;
+    }
+    if (lie) {
+      // The edge seat on the original's side, as near its stand point as
+      // a path's end may be to a stand point in rooms.
+      float nearest = geometry::kInfinity;
+      for (const EdgeSeat& edge : placed->edges) {
+        nearest = std::min(nearest, (edge.stand_point - stand).norm());
+      }
+      if (nearest > room_options.max_approach_gap) continue;
+    }
+    absl::StatusOr<InteractionTarget> target = ToInteractionTarget(*switched, *placed, stand);
+    if (!target.ok()) {
+      twin.status = target.status();
+      return twin;
+    }
+    // The variant's piece lists the goal as the twin used it (an
+    // any-direction seat faces the original's way).
+    for (RoomGoal& g : switched->goals) {
+      if (g.goal_index == placed->goal_index) g = *placed;
+    }
+    twin.object_id = item.short_id;
+    twin.category = item.category;
+    PerformTwin(*std::move(variant), *std::move(target), kept, move, style, "-switched",
+                clip_seed ^ kSwitchRetakeSalt, &twin);
+    return twin;
+  }
+  return std::nullopt;
+}
+
+// Clip `clip_index` of `room`, then its twins when it interacts and the
+// draws ask for them (options.augment_share, options.switch_share): the
+// scaled one first, then the switched one.
 std::vector<ClipResult> MakeClip(const furniture::FurnitureLibrary& library, const Room& room,
                                  uint64_t clip_index, const GenerateOptions& options) {
   std::vector<ClipResult> out(1);
@@ -341,10 +460,22 @@ std::vector<ClipResult> MakeClip(const furniture::FurnitureLibrary& library, con
   const std::optional<size_t> move = InteractionMove(kept_script);
   if (!r.status.ok() || !move.has_value()) return out;
   SeededRandom augment(clip_seed ^ kAugmentSalt);
-  if (!(augment.Uniform() < options.augment_share)) return out;
-  ClipResult twin = MakeTwin(library, room, out.front(), kept_script, *move, plan->style,
-                             options.room, clip_seed, &augment);
-  out.push_back(std::move(twin));
+  if (augment.Uniform() < options.augment_share) {
+    ClipResult twin = MakeScaledTwin(library, room, out.front(), kept_script, *move, plan->style,
+                                     options.room, clip_seed, &augment);
+    out.push_back(std::move(twin));
+  }
+  SeededRandom switching(clip_seed ^ kSwitchSalt);
+  if (switching.Uniform() < options.switch_share) {
+    std::optional<ClipResult> twin =
+        MakeSwitchedTwin(library, room, out.front(), kept_script, *move, plan->style, options.room,
+                         clip_seed, &switching);
+    if (twin.has_value()) {
+      out.push_back(*std::move(twin));
+    } else {
+      out.front().switch_skipped = true;
+    }
+  }
   return out;
 }
 
@@ -431,13 +562,14 @@ absl::Status AddGoalSamples(const furniture::FurnitureItem& item, uint32_t objec
 
 }  // namespace
 
+float MaxTwinGrowth(const RoomOptions& room) {
+  return std::max(0.0f, std::min(room.piece_gap, room.wall_gap) - kAugmentClearance) /
+         std::sqrt(2.0f);
+}
+
 Vec3 DrawAugmentScale(const geometry::Aabb& local_bounds, const RoomOptions& room,
                       SeededRandom* random) {
-  // Per side, an axis may grow by `growth`: the footprint then grows by at
-  // most sqrt(2) x growth along any direction, leaving kAugmentClearance of
-  // the smaller of the gaps rooms keep (GenerateRoom).
-  const float growth =
-      std::max(0.0f, std::min(room.piece_gap, room.wall_gap) - kAugmentClearance) / std::sqrt(2.0f);
+  const float growth = MaxTwinGrowth(room);
   auto top = [&](int axis) {
     const float extent =
         std::max(std::fabs(local_bounds.min[axis]), std::fabs(local_bounds.max[axis]));
@@ -449,12 +581,89 @@ Vec3 DrawAugmentScale(const geometry::Aabb& local_bounds, const RoomOptions& roo
   return Vec3(x, y, z);
 }
 
-absl::StatusOr<Room> ScaledRoom(const Room& room, const std::string& piece_id, const Vec3& scale,
-                                const scene::SceneBuildOptions& options) {
+std::optional<size_t> SwitchGoal(const furniture::FurnitureItem& item, const RoomPiece& piece,
+                                 const RoomGoal& goal, const RoomOptions& room) {
+  const geometry::Rigid& pose = piece.pose;
+  const Vec3 local_goal = pose.inverse() * goal.position;
+  const Vec2 facing = Vec2(goal.forward.x(), goal.forward.z()).normalized();
+  std::optional<size_t> best;
+  float best_distance = geometry::kInfinity;
+  for (size_t g = 0; g < item.goals.size(); ++g) {
+    const furniture::InteractionGoal& candidate = item.goals[g];
+    if (candidate.action != goal.action) continue;
+    Vec3 forward = pose.linear() * Vec3(candidate.forward.x(), 0.0f, candidate.forward.z());
+    if (candidate.action == furniture::GoalAction::kSit && candidate.any_direction) {
+      forward = goal.forward;
+    }
+    const Vec2 heading = Vec2(forward.x(), forward.z());
+    if (heading.norm() < 1e-6f || heading.normalized().dot(facing) < kMinSwitchFacingCosine) {
+      continue;
+    }
+    if (candidate.action == furniture::GoalAction::kSit) {
+      const Vec3 position = pose * candidate.position;
+      const Vec2 stand = Vec2(position.x(), position.z()) +
+                         StandDistance(room.thigh_length, candidate.surface_height, 0.0f, 0.0f) *
+                             heading.normalized();
+      if ((stand - goal.stand_point).norm() > room.approach_half_size) continue;
+    }
+    const float distance = (candidate.position - local_goal).norm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = g;
+    }
+  }
+  return best;
+}
+
+std::vector<size_t> SwitchCandidates(const furniture::FurnitureLibrary& library,
+                                     const RoomPiece& piece, const RoomGoal& goal,
+                                     const RoomOptions& room) {
+  std::vector<size_t> out;
+  if (piece.item_index >= library.items.size()) return out;
+  const geometry::Aabb own = ItemBounds(library.items[piece.item_index]);
+  const float growth = MaxTwinGrowth(room);
+  for (size_t i = 0; i < library.items.size(); ++i) {
+    const furniture::FurnitureItem& item = library.items[i];
+    if (i == piece.item_index || item.category != piece.category ||
+        item.held_out != piece.held_out || item.goals.empty() || item.mesh.triangles.empty()) {
+      continue;
+    }
+    const geometry::Aabb bounds = ItemBounds(item);
+    bool fits = true;
+    for (int axis : {0, 2}) {
+      fits = fits && bounds.min[axis] >= own.min[axis] - growth &&
+             bounds.max[axis] <= own.max[axis] + growth;
+    }
+    if (fits && SwitchGoal(item, piece, goal, room).has_value()) out.push_back(i);
+  }
+  return out;
+}
+
+absl::StatusOr<Room> VariantRoom(const furniture::FurnitureLibrary& library, const Room& room,
+                                 const std::string& piece_id, const PieceChange& change,
+                                 const RoomOptions& options) {
+  const Vec3& scale = change.scale;
   if (!scale.allFinite() || scale.minCoeff() < kMinPieceScale ||
       scale.maxCoeff() > kMaxPieceScale) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "scale: must be in [0.5, 2] per axis, got (%g, %g, %g)", scale.x(), scale.y(), scale.z()));
+  }
+  const furniture::FurnitureItem* item = nullptr;
+  if (change.item_index.has_value()) {
+    if (*change.item_index >= library.items.size()) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("change.item_index: %d is not in the library (%d items)",
+                          *change.item_index, library.items.size()));
+    }
+    item = &library.items[*change.item_index];
+    if (item->mesh.triangles.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("change.item_index: '", item->short_id, "' has no mesh"));
+    }
+    if (scale != Vec3::Ones()) {
+      return absl::InvalidArgumentError(
+          "change: a switched piece is used at catalog size, not scaled as well");
+    }
   }
   Room out;
   out.seed = room.seed;
@@ -466,23 +675,52 @@ absl::StatusOr<Room> ScaledRoom(const Room& room, const std::string& piece_id, c
   out.start = room.start;
   out.free_points = room.free_points;
   out.layout_tries = room.layout_tries;
-  bool found = false;
+  RoomPiece* changed = nullptr;
+  bool interactable = false;
   for (std::vector<RoomPiece>* pieces : {&out.interactables, &out.clutter}) {
     for (RoomPiece& piece : *pieces) {
       if (piece.id != piece_id) continue;
-      piece.scale = piece.scale.cwiseProduct(scale);
-      found = true;
+      changed = &piece;
+      interactable = pieces == &out.interactables;
     }
   }
-  for (scene::ObjectInput& input : out.inputs) {
-    if (input.id != piece_id || !found) continue;
-    for (Vec3& v : input.local_mesh.vertices) v = v.cwiseProduct(scale);
-  }
-  if (!found) {
+  if (changed == nullptr) {
     return absl::InvalidArgumentError(
         absl::StrCat("piece_id: '", piece_id, "' is not a piece of room ", room.seed));
   }
-  SAMP_ASSIGN_OR_RETURN(out.scene, scene::Scene::Build(out.inputs, options));
+  changed->scale = changed->scale.cwiseProduct(scale);
+  if (item != nullptr) {
+    changed->item_index = *change.item_index;
+    changed->short_id = item->short_id;
+    // As GenerateRoom builds it: an interactable category on a piece that
+    // is not interactable would get a grid nothing uses.
+    changed->category = interactable || !scene::IsInteractable(item->category)
+                            ? item->category
+                            : scene::ObjectCategory::kObstacle;
+    changed->held_out = item->held_out;
+  }
+  for (scene::ObjectInput& input : out.inputs) {
+    if (input.id != piece_id) continue;
+    if (item != nullptr) {
+      input.local_mesh = item->mesh;
+      input.category = changed->category;
+    }
+    for (Vec3& v : input.local_mesh.vertices) v = v.cwiseProduct(scale);
+  }
+  SAMP_ASSIGN_OR_RETURN(out.scene, scene::Scene::Build(out.inputs, options.scene_options));
+  if (item != nullptr && interactable) {
+    changed->goals.clear();
+    for (size_t g = 0; g < item->goals.size(); ++g) {
+      const furniture::InteractionGoal& goal = item->goals[g];
+      Vec3 facing = Vec3(goal.forward.x(), 0.0f, goal.forward.z());
+      facing = changed->pose.linear() *
+               (facing.norm() > 1e-6f ? Vec3(facing.normalized()) : Vec3(Vec3::UnitZ()));
+      SAMP_ASSIGN_OR_RETURN(RoomGoal placed,
+                            PieceGoal(library, *changed, g, *out.scene, options, facing));
+      if (placed.action == furniture::GoalAction::kLie && placed.edges.empty()) continue;
+      changed->goals.push_back(std::move(placed));
+    }
+  }
   return out;
 }
 
@@ -510,6 +748,9 @@ absl::Status ValidateGenerateOptions(const GenerateOptions& o) {
   if (!(o.augment_share >= 0.0f && o.augment_share <= 1.0f)) {
     return FieldError("augment_share",
                       absl::StrFormat("must be in [0, 1], got %g", o.augment_share));
+  }
+  if (!(o.switch_share >= 0.0f && o.switch_share <= 1.0f)) {
+    return FieldError("switch_share", absl::StrFormat("must be in [0, 1], got %g", o.switch_share));
   }
   return ValidateRoomOptions(o.room);
 }
@@ -669,9 +910,12 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   uint64_t train_rooms = 0, test_rooms = 0;
   uint64_t room_index = 0;
   int failed_rooms = 0;
-  // Twins come on top: the rooms, and so the objects used, are those of the
-  // originals alone, whatever the augment share.
-  while (report.frames - report.augmented_frames < options.target_frames) {
+  // Twins come on top: the rooms, and so every object the originals cycle
+  // through, are the same whatever the augment and switch shares.
+  auto original_frames = [&] {
+    return report.frames - report.augmented_frames - report.switched_frames;
+  };
+  while (original_frames() < options.target_frames) {
     RoomOptions room_options = options.room;
     const bool test = room_index % static_cast<uint64_t>(options.test_room_every) ==
                       static_cast<uint64_t>(options.test_room_every - 1);
@@ -726,10 +970,14 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       }
       report.frames += frames;
       (test ? report.test_frames : report.train_frames) += frames;
-      if (c.variant.has_value()) {
+      if (c.kind == ClipResult::Kind::kScaled) {
         ++report.augmented_clips;
         report.augmented_frames += frames;
+      } else if (c.kind == ClipResult::Kind::kSwitched) {
+        ++report.switched_clips;
+        report.switched_frames += frames;
       }
+      if (c.switch_skipped) ++report.switch_skipped;
       for (int a = 0; a < clip::kActionCount; ++a) report.frames_per_action[a] += c.actions[a];
       ++report.clips;
       report.takes += static_cast<uint64_t>(c.takes);
@@ -748,8 +996,7 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       }
       c = ClipResult();  // frees the clip, its frames and a twin's room
     }
-    PrintProgress(progress, report.frames - report.augmented_frames, options.target_frames,
-                  report.rooms, elapsed());
+    PrintProgress(progress, original_frames(), options.target_frames, report.rooms, elapsed());
   }
   absl::StatusOr<model::MotionDatasetSummary> motion_summary = (*motion)->Finish();
   if (!motion_summary.ok()) return motion_summary.status();

@@ -14,12 +14,18 @@
 // training sequence (the writer enforces it too). Clips without an object
 // take their room's split.
 //
-// Augmentation (the paper's scaled objects, issue 4): an interaction clip
-// may get a twin, the same script and style re-fitted (studio/augment.h) to
-// its object scaled along the object's own axes, performed, measured and
-// encoded in a variant of the room whose piece is scaled alike
-// (ScaledRoom). The twin is its own sequence, "<sequence id>-scaled", with
-// the original's object id and split.
+// Augmentation (the paper's scaled and switched objects, issue 4): an
+// interaction clip may get twins, the same script and style re-fitted
+// (studio/augment.h) to another object in the original's place, performed,
+// measured and encoded in a variant of the room holding that object
+// (VariantRoom):
+// - a scaled twin, "<sequence id>-scaled": its object scaled along the
+//   object's own axes; the original's object id and split;
+// - a switched twin, "<sequence id>-switched": another library item of the
+//   same category and split that fits the original's footprint
+//   (SwitchCandidates), at the same pose; that item's object id, the same
+//   split.
+// The two are drawn independently; twins come right after their original.
 //
 // Determinism: everything is a function of the options' seed; clips are
 // computed on `threads` workers but written in clip order, so the files are
@@ -30,6 +36,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,8 +65,13 @@ struct GenerateOptions {
   int goal_samples_per_object = 400;  // GoalNet [Limit: 1 .. 100,000]
   int threads = 2;                    // [Limit: 1 .. 64]
   // Share of interaction clips (those that sit or lie) that also get an
-  // augmented twin. [Limit: 0 .. 1]
+  // augmented twin on their object scaled. [Limit: 0 .. 1]
   float augment_share = 0.5f;
+  // Share of interaction clips that also get a switched twin, on another
+  // object of the same category and split; drawn apart from the scaled
+  // twin's. A clip for which no library item qualifies gets none
+  // (GenerateReport::switch_skipped). [Limit: 0 .. 1]
+  float switch_share = 0.25f;
   // Also write every clip (docs/clip-format.md) under out_dir/clips/, with
   // each room's file and each twin's variant room file (docs/studio.md).
   bool write_clips = false;
@@ -76,9 +88,15 @@ struct GenerateReport {
   std::string motion_path;  // "motionnet.sampds"
   std::string goal_path;    // "goalnet.sampds"
   uint64_t rooms = 0;
-  uint64_t clips = 0;  // sequences written, augmented twins included
-  // Of `clips` and `frames`: the augmented twins and their frames.
+  uint64_t clips = 0;  // sequences written, twins of both kinds included
+  // Of `clips` and `frames`: the scaled twins and their frames, and the
+  // switched twins and theirs (the originals are the rest).
   uint64_t augmented_clips = 0, augmented_frames = 0;
+  uint64_t switched_clips = 0, switched_frames = 0;
+  // Interaction clips drawn for a switched twin that got none: no library
+  // item qualified (SwitchCandidates), or none of those tried had its goal
+  // there (a lie goal without an edge seat, a stand point moved too far).
+  uint64_t switch_skipped = 0;
   uint64_t retaken_clips = 0;  // clips performed more than once
   uint64_t takes = 0;          // performances over all clips
   uint64_t frames = 0, train_frames = 0, test_frames = 0;
@@ -125,28 +143,78 @@ struct PlannedClip {
 };
 absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint64_t seed);
 
+// How a twin's variant room changes one piece: scaled, or another item
+// in its place (not both: a switched item is used at catalog size).
+struct PieceChange {
+  // Scale along the piece's local axes, about its local origin.
+  // [Limit: 0.5 .. 2 per axis]
+  geometry::Vec3 scale = geometry::Vec3::Ones();
+  // The library item put in the piece's place (an index into
+  // FurnitureLibrary::items), or none to keep the piece's own.
+  std::optional<size_t> item_index;
+};
+
+// How far each footprint axis of a piece may grow per side in a twin's
+// variant room: rooms keep min(piece_gap, wall_gap) between footprints, and
+// a footprint turned by any yaw grows along any direction by at most the
+// norm of its per-axis growth, so (min(piece_gap, wall_gap) - 1 cm) /
+// sqrt(2), 0 at least (2.8 cm by default). [Units: m]
+float MaxTwinGrowth(const RoomOptions& room);
+
 // The scale of an augmented twin's object, drawn per axis of the object's
 // frame: y in [0.85, 1.15]; x and z in [0.85, 1.05], the top lowered for a
-// large piece so that it cannot grow into a neighbour or a wall: rooms keep
-// min(piece_gap, wall_gap) between footprints (5 cm at the walls by
-// default), and a footprint turned by any yaw grows by at most the norm of
-// its per-axis growth, so each axis grows by at most
-// (min(piece_gap, wall_gap) - 1 cm) / sqrt(2) per side (2.8 cm by
-// default: x <= 1.023 for a 2.5 m sofa). `local_bounds` are the piece's
-// catalog bounds in its own frame (scaling is about the local origin).
+// large piece so that no side grows by more than MaxTwinGrowth (x <= 1.023
+// for a 2.5 m sofa by default). `local_bounds` are the piece's catalog
+// bounds in its own frame (scaling is about the local origin).
 geometry::Vec3 DrawAugmentScale(const geometry::Aabb& local_bounds, const RoomOptions& room,
                                 SeededRandom* random);
 
-// `room` with piece `piece_id` (an interactable or clutter piece) scaled by
-// `scale` along its local axes: its RoomPiece::scale set, its scene input's
-// vertices scaled component-wise in the local frame (same pose), the scene
-// rebuilt with `options`. Goals, free points and the start are copied
-// unchanged and `navmesh` is null: a twin keeps the original's route.
-// Errors: InvalidArgument for an unknown piece or a scale outside [0.5, 2]
-// per axis (naming "scale"); errors of Scene::Build.
-absl::StatusOr<Room> ScaledRoom(const Room& room, const std::string& piece_id,
-                                const geometry::Vec3& scale,
-                                const scene::SceneBuildOptions& options = {});
+// The library items that may replace interactable piece `piece` of a room
+// in a switched twin whose original performed `goal` (one of the piece's
+// RoomGoals), in library order: items other than the piece's own, of the
+// piece's category as built and its split (held_out), with a mesh, whose
+// catalog bounds lie within the piece's grown by MaxTwinGrowth per side
+// along the local x and z (so, at the piece's pose, they meet no neighbour
+// and no wall), and that have a goal of the same action matching it
+// (SwitchGoal).
+std::vector<size_t> SwitchCandidates(const furniture::FurnitureLibrary& library,
+                                     const RoomPiece& piece, const RoomGoal& goal,
+                                     const RoomOptions& room);
+
+// The goal of library item `item`, put at the pose of `piece`, that a
+// switched twin of a clip aimed at `goal` (a RoomGoal of `piece`) takes:
+// of the item's goals of the same action that face within 60 degrees of
+// `goal`'s facing (an any-direction seat takes `goal`'s) and, sitting,
+// whose stand point (StandDistance with room.thigh_length) lies within
+// room.approach_half_size of `goal`'s (in the square rooms keep free
+// there), the nearest to `goal` in the object frame. A lie goal's edge
+// seats need the variant room's scene and are the caller's to check.
+// nullopt when none matches.
+std::optional<size_t> SwitchGoal(const furniture::FurnitureItem& item, const RoomPiece& piece,
+                                 const RoomGoal& goal, const RoomOptions& room);
+
+// `room` with piece `piece_id` (an interactable or clutter piece) changed:
+// - scaled: its RoomPiece::scale multiplied by change.scale and its scene
+//   input's vertices scaled component-wise in the local frame (same pose);
+//   its goals are copied unchanged (a twin's target comes from
+//   ScaleTarget);
+// - switched: its scene input's mesh and category and the piece's item,
+//   short id, category and split become those of the library item (same
+//   pose, same scene id; the category as GenerateRoom builds it); an
+//   interactable piece's goals are the item's, placed by PieceGoal in the
+//   new scene (any-direction seats facing the item's default forward; lie
+//   goals without an edge seat left out, so there may be none; no
+//   reachability test: there is no navmesh).
+// The scene is rebuilt with options.scene_options; goals are placed with
+// `options` (the room's own, for its thigh length and edge seats). Free points and the start are
+// copied unchanged and `navmesh` is null: a twin keeps the original's
+// route. Errors: InvalidArgument for an unknown piece, a scale outside
+// [0.5, 2] per axis (naming "scale"), an item index out of range, an item
+// without a mesh or a switched piece that is also scaled (naming
+// "change"); errors of Scene::Build and PieceGoal.
+absl::StatusOr<Room> VariantRoom(const furniture::FurnitureLibrary& library, const Room& room,
+                                 const std::string& piece_id, const PieceChange& change,
+                                 const RoomOptions& options = {});
 
 // Runs the whole generation, printing a progress bar to `progress` (may be
 // null). Errors: those of the options, the library (no training or no

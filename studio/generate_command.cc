@@ -37,19 +37,25 @@ bool Flag(const std::string& arg, const char* name, std::string* value) {
 }
 
 void PrintReport(const GenerateReport& r) {
-  std::printf("generated %llu rooms, %llu clips (augmented twins included) in %.1f s\n",
+  std::printf("generated %llu rooms, %llu clips (twins of both kinds included) in %.1f s\n",
               static_cast<unsigned long long>(r.rooms), static_cast<unsigned long long>(r.clips),
               r.seconds);
   std::printf("MotionNet dataset %s: %llu frames (train %llu, test %llu)\n", r.motion_path.c_str(),
               static_cast<unsigned long long>(r.frames),
               static_cast<unsigned long long>(r.train_frames),
               static_cast<unsigned long long>(r.test_frames));
+  auto share = [&](uint64_t frames) {
+    return r.frames > 0 ? 100.0 * static_cast<double>(frames) / static_cast<double>(r.frames) : 0.0;
+  };
   std::printf("  augmented twins (scaled objects): %llu clips, %llu frames (%.1f %%)\n",
               static_cast<unsigned long long>(r.augmented_clips),
-              static_cast<unsigned long long>(r.augmented_frames),
-              r.frames > 0
-                  ? 100.0 * static_cast<double>(r.augmented_frames) / static_cast<double>(r.frames)
-                  : 0.0);
+              static_cast<unsigned long long>(r.augmented_frames), share(r.augmented_frames));
+  std::printf(
+      "  switched twins (other objects): %llu clips, %llu frames (%.1f %%); %llu drawn had no "
+      "object that fits\n",
+      static_cast<unsigned long long>(r.switched_clips),
+      static_cast<unsigned long long>(r.switched_frames), share(r.switched_frames),
+      static_cast<unsigned long long>(r.switch_skipped));
   std::printf("  frames by strongest action:");
   for (int a = 0; a < clip::kActionCount; ++a) {
     std::printf(" %s %llu (%.1f %%)", kActionNames[a],
@@ -89,12 +95,15 @@ const char kGenerateUsage[] =
     "       samp-studio generate --out=DIR [--mini] [--seed=N] [--frames=N]\n"
     "                            [--clips_per_room=N] [--test_room_every=N]\n"
     "                            [--goal_samples=N] [--threads=N] [--library=PATH]\n"
-    "                            [--augment_share=F] [--write_clips] [--quiet]\n"
+    "                            [--augment_share=F] [--switch_share=F]\n"
+    "                            [--write_clips] [--quiet]\n"
     "  generates the MotionNet and GoalNet datasets (docs/datasets.md) in DIR from\n"
     "  clips in procedurally furnished rooms (default 150000 frames, 400 GoalNet\n"
     "  samples per object, 2 threads; --mini: 2500 frames, 10 samples per object,\n"
     "  for CI), then prints their composition and quality. A share F (default 0.5)\n"
-    "  of the clips that sit or lie also get an augmented twin on the object scaled.\n"
+    "  of the clips that sit or lie also get an augmented twin on the object scaled,\n"
+    "  and a share (default 0.25) a switched twin on another object of the same\n"
+    "  category and split put in its place.\n"
     "  exit: 0 done and all targets met, 3 a target missed, 2 usage error, 1 failure\n";
 
 int RunGenerate(const std::vector<std::string>& args) {
@@ -142,6 +151,10 @@ int RunGenerate(const std::vector<std::string>& args) {
     } else if (Flag(arg, "augment_share", &v)) {
       if (!absl::SimpleAtof(v, &options.augment_share)) {
         return Usage("--augment_share: not a number: " + v);
+      }
+    } else if (Flag(arg, "switch_share", &v)) {
+      if (!absl::SimpleAtof(v, &options.switch_share)) {
+        return Usage("--switch_share: not a number: " + v);
       }
     } else if (Flag(arg, "threads", &v)) {
       if (!absl::SimpleAtoi(v, &options.threads)) return Usage("--threads: not a number: " + v);

@@ -185,6 +185,141 @@ bool IsClutter(const FurnitureItem& item) {
          size.y() >= kMinClutterHeight && size.y() <= kMaxClutterHeight;
 }
 
+// Geometry just above the mattress beside a bed's edge (a backrest, an
+// armrest, a wall or a neighbour) leaves no room to sit there.
+bool EdgeBlocked(const scene::Scene& scene, const Vec3& edge, const Vec3& outward,
+                 float surface_height, float reach) {
+  for (float h : kEdgeProbeHeights) {
+    for (float t = 0.0f; t <= reach + 1e-4f; t += kEdgeProbeStep) {
+      Vec3 q = edge + t * outward;
+      q.y() = surface_height + h;
+      if (scene.SurfaceDistance(q) < kEdgeProbeClearance || scene.PenetrationDepth(q) > 0.0f) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// How far from `from` along the horizontal unit `direction` the surface
+// at `surface_height` goes on (at most `limit`): probes walk out until no
+// geometry lies within 12 cm under the surface height there (a mattress
+// top dips and bulges by several centimetres).
+float SurfaceExit(const scene::Scene& scene, const Vec3& from, const Vec3& direction,
+                  float surface_height, float limit) {
+  constexpr float kStep = 0.02f;
+  for (float d = 0.0f; d < limit; d += kStep) {
+    bool under = false;
+    for (float depth : {0.02f, 0.07f, 0.12f}) {
+      Vec3 q = from + d * direction;
+      q.y() = surface_height - depth;
+      under = under || scene.PenetrationDepth(q) > 0.0f || scene.SurfaceDistance(q) <= 0.03f;
+    }
+    if (!under) return d;
+  }
+  return limit;
+}
+
+// The top of whatever lies under a lying body's shoulders and head
+// (pillows), above `surface_height`: probes on three lines along the body
+// from 0.25 m past the pelvis toward the head, each scanned down from
+// kMaxHeadRestRise. 0 when nothing rises 1 cm above the mattress.
+float HeadRestHeight(const scene::Scene& scene, const Vec3& pelvis, const Vec3& toward_head,
+                     float surface_height, float head_room) {
+  const Vec3 along = Vec3(toward_head.x(), 0.0f, toward_head.z()).normalized();
+  const Vec3 lateral = Vec3::UnitY().cross(along);
+  const float reach = std::min(0.7f, head_room - 0.05f);
+  float top = surface_height;
+  for (float d = 0.25f; d <= reach + 1e-4f; d += 0.05f) {
+    for (float side : {-0.15f, 0.0f, 0.15f}) {
+      const Vec3 xz = pelvis + d * along + side * lateral;
+      for (float y = surface_height + kMaxHeadRestRise; y > top; y -= 0.01f) {
+        const Vec3 q(xz.x(), y, xz.z());
+        if (scene.PenetrationDepth(q) > 0.0f || scene.SurfaceDistance(q) < 0.01f) {
+          top = y;
+          break;
+        }
+      }
+    }
+  }
+  return top > surface_height + 0.01f ? top : 0.0f;
+}
+
+// The world form of goal `g` of `item` placed by `pose` in `scene` (see
+// PieceGoal, which checks the arguments this takes on trust).
+RoomGoal PlaceGoal(const FurnitureItem& item, size_t g, const Rigid& pose,
+                   const scene::Scene& scene, const RoomOptions& options, const Vec3& facing) {
+  const InteractionGoal& goal = item.goals[g];
+  const float floor_y = pose.translation().y();
+  RoomGoal out;
+  out.goal_index = g;
+  out.action = goal.action;
+  out.position = pose * goal.position;
+  out.surface_height = goal.surface_height + floor_y;
+  // 0 means none: only a feature that is there moves with the floor.
+  out.armrest_height = goal.armrest_height > 0.0f ? goal.armrest_height + floor_y : 0.0f;
+  out.armrest_half_width = goal.armrest_half_width;
+  out.rung_height = goal.rung_height > 0.0f ? goal.rung_height + floor_y : 0.0f;
+  out.rung_distance = goal.rung_distance;
+  Vec3 local_forward = Vec3(goal.forward.x(), 0.0f, goal.forward.z());
+  if (local_forward.norm() < 1e-6f) local_forward = Vec3::UnitZ();
+  local_forward.normalize();
+  out.forward = pose.linear() * local_forward;
+  if (goal.action == GoalAction::kSit) {
+    if (goal.any_direction) out.forward = facing;
+    out.stand_point =
+        Xz(out.position) +
+        StandDistance(options.thigh_length, goal.surface_height, 0.0f, 0.0f) * Xz(out.forward);
+    out.approach_point = out.stand_point;
+    return out;
+  }
+  // Lying: an edge seat on each side of the bed across `forward`, at the
+  // mattress edge (from the item's bounds) less the inset.
+  const Aabb local = BoundsOf(item);
+  const Vec3 lateral = Vec3::UnitY().cross(local_forward).normalized();
+  for (float sign : {1.0f, -1.0f}) {
+    const Vec3 out_dir = sign * lateral;
+    // Distance from the goal to the bounds along out_dir (a unit
+    // horizontal vector), by slab.
+    float exit = geometry::kInfinity;
+    for (int axis : {0, 2}) {
+      const float d = out_dir[axis];
+      if (std::fabs(d) < 1e-6f) continue;
+      const float bound = d > 0 ? local.max[axis] : local.min[axis];
+      exit = std::min(exit, (bound - goal.position[axis]) / d);
+    }
+    if (!std::isfinite(exit) || exit <= options.edge_inset) continue;
+    // The bounds are the edge only where the surface reaches them: an
+    // L-shaped sofa's box spans its empty corner, and an edge there would
+    // seat the character on air. Such a side has no edge seat.
+    if (SurfaceExit(scene, out.position, pose.linear() * out_dir, out.surface_height, exit) <
+        exit - options.edge_inset) {
+      continue;
+    }
+    Vec3 edge_local = goal.position + (exit - options.edge_inset) * out_dir;
+    edge_local.y() = goal.surface_height + options.edge_height;
+    EdgeSeat edge;
+    edge.position = pose * edge_local;
+    edge.forward = pose.linear() * out_dir;
+    if (EdgeBlocked(scene, edge.position, edge.forward, out.surface_height,
+                    options.edge_inset + 0.1f)) {
+      continue;
+    }
+    edge.stand_point =
+        Xz(edge.position) +
+        StandDistance(options.thigh_length, goal.surface_height, 0.0f, 0.0f) * Xz(edge.forward);
+    edge.approach_point = edge.stand_point;
+    out.edges.push_back(edge);
+  }
+  if (!out.edges.empty()) {
+    out.head_rest_height =
+        HeadRestHeight(scene, out.position, out.forward, out.surface_height, goal.head_room);
+    out.stand_point = out.edges.front().stand_point;
+    out.approach_point = out.edges.front().approach_point;
+  }
+  return out;
+}
+
 // A piece during layout.
 struct Placement {
   size_t item_index = 0;
@@ -505,156 +640,43 @@ class RoomGenerator {
     return true;
   }
 
-  // Geometry just above the mattress beside a bed's edge (a backrest, an
-  // armrest, a wall or a neighbour) leaves no room to sit there.
-  static bool EdgeBlocked(const scene::Scene& scene, const Vec3& edge, const Vec3& outward,
-                          float surface_height, float reach) {
-    for (float h : kEdgeProbeHeights) {
-      for (float t = 0.0f; t <= reach + 1e-4f; t += kEdgeProbeStep) {
-        Vec3 q = edge + t * outward;
-        q.y() = surface_height + h;
-        if (scene.SurfaceDistance(q) < kEdgeProbeClearance || scene.PenetrationDepth(q) > 0.0f) {
-          return true;
-        }
-      }
-    }
-    return false;
-  }
-
-  // How far from `from` along the horizontal unit `direction` the surface
-  // at `surface_height` goes on (at most `limit`): probes walk out until no
-  // geometry lies within 12 cm under the surface height there (a mattress
-  // top dips and bulges by several centimetres).
-  static float SurfaceExit(const scene::Scene& scene, const Vec3& from, const Vec3& direction,
-                           float surface_height, float limit) {
-    constexpr float kStep = 0.02f;
-    for (float d = 0.0f; d < limit; d += kStep) {
-      bool under = false;
-      for (float depth : {0.02f, 0.07f, 0.12f}) {
-        Vec3 q = from + d * direction;
-        q.y() = surface_height - depth;
-        under = under || scene.PenetrationDepth(q) > 0.0f || scene.SurfaceDistance(q) <= 0.03f;
-      }
-      if (!under) return d;
-    }
-    return limit;
-  }
-
-  // The top of whatever lies under a lying body's shoulders and head
-  // (pillows), above `surface_height`: probes on three lines along the body
-  // from 0.25 m past the pelvis toward the head, each scanned down from
-  // kMaxHeadRestRise. 0 when nothing rises 1 cm above the mattress.
-  static float HeadRestHeight(const scene::Scene& scene, const Vec3& pelvis,
-                              const Vec3& toward_head, float surface_height, float head_room) {
-    const Vec3 along = Vec3(toward_head.x(), 0.0f, toward_head.z()).normalized();
-    const Vec3 lateral = Vec3::UnitY().cross(along);
-    const float reach = std::min(0.7f, head_room - 0.05f);
-    float top = surface_height;
-    for (float d = 0.25f; d <= reach + 1e-4f; d += 0.05f) {
-      for (float side : {-0.15f, 0.0f, 0.15f}) {
-        const Vec3 xz = pelvis + d * along + side * lateral;
-        for (float y = surface_height + kMaxHeadRestRise; y > top; y -= 0.01f) {
-          const Vec3 q(xz.x(), y, xz.z());
-          if (scene.PenetrationDepth(q) > 0.0f || scene.SurfaceDistance(q) < 0.01f) {
-            top = y;
-            break;
-          }
-        }
-      }
-    }
-    return top > surface_height + 0.01f ? top : 0.0f;
-  }
-
   // The piece with its reachable goals, or nullopt if it has none.
   std::optional<RoomPiece> CheckGoals(size_t i, const std::vector<bool>& kept, const Vec2& start,
                                       const Room& room) {
     const Placement& p = placements_[i];
     const FurnitureItem& item = library_.items[p.item_index];
     RoomPiece piece = PieceOf(i, room.inputs);
-    const Aabb local = BoundsOf(item);
-    const float floor_y = p.pose.translation().y();
     for (size_t g = 0; g < item.goals.size(); ++g) {
       const InteractionGoal& goal = item.goals[g];
-      RoomGoal out;
-      out.goal_index = g;
-      out.action = goal.action;
-      out.position = p.pose * goal.position;
-      out.surface_height = goal.surface_height + floor_y;
-      // 0 means none: only a feature that is there moves with the floor.
-      out.armrest_height = goal.armrest_height > 0.0f ? goal.armrest_height + floor_y : 0.0f;
-      out.armrest_half_width = goal.armrest_half_width;
-      out.rung_height = goal.rung_height > 0.0f ? goal.rung_height + floor_y : 0.0f;
-      out.rung_distance = goal.rung_distance;
-      Vec3 local_forward = Vec3(goal.forward.x(), 0.0f, goal.forward.z());
-      if (local_forward.norm() < 1e-6f) local_forward = Vec3::UnitZ();
-      local_forward.normalize();
-      out.forward = p.pose.linear() * local_forward;
       if (goal.action == GoalAction::kSit) {
         // Any-direction seats: try facings from a drawn one round the circle.
         const int facings = goal.any_direction ? kAnyDirectionFacings : 1;
         const float yaw0 = goal.any_direction ? rng_.Uniform(-kPi, kPi) : 0.0f;
-        bool reached = false;
-        for (int k = 0; k < facings && !reached; ++k) {
-          if (goal.any_direction) {
-            const float yaw = yaw0 + 2 * kPi * k / facings;
-            out.forward = Vec3(std::sin(yaw), 0.0f, std::cos(yaw));
+        for (int k = 0; k < facings; ++k) {
+          const float yaw = yaw0 + 2 * kPi * k / facings;
+          RoomGoal out = PlaceGoal(item, g, p.pose, *room.scene, options_,
+                                   Vec3(std::sin(yaw), 0.0f, std::cos(yaw)));
+          if (Reachable(room, i, kept, start, out.stand_point, Xz(out.forward),
+                        &out.approach_point)) {
+            piece.goals.push_back(std::move(out));
+            break;
           }
-          out.stand_point = Xz(out.position) +
-                            StandDistance(options_.thigh_length, goal.surface_height, 0.0f, 0.0f) *
-                                Xz(out.forward);
-          reached = Reachable(room, i, kept, start, out.stand_point, Xz(out.forward),
-                              &out.approach_point);
         }
-        if (reached) piece.goals.push_back(std::move(out));
         continue;
       }
-      // Lying: an edge seat on each side of the bed across `forward`, at
-      // the mattress edge (from the item's bounds) less the inset.
-      const Vec3 lateral = Vec3::UnitY().cross(local_forward).normalized();
-      for (float sign : {1.0f, -1.0f}) {
-        const Vec3 out_dir = sign * lateral;
-        // Distance from the goal to the bounds along out_dir (a unit
-        // horizontal vector), by slab.
-        float exit = geometry::kInfinity;
-        for (int axis : {0, 2}) {
-          const float d = out_dir[axis];
-          if (std::fabs(d) < 1e-6f) continue;
-          const float bound = d > 0 ? local.max[axis] : local.min[axis];
-          exit = std::min(exit, (bound - goal.position[axis]) / d);
+      RoomGoal out = PlaceGoal(item, g, p.pose, *room.scene, options_, Vec3::UnitZ());
+      std::vector<EdgeSeat> reachable;
+      for (EdgeSeat& edge : out.edges) {
+        if (Reachable(room, i, kept, start, edge.stand_point, Xz(edge.forward),
+                      &edge.approach_point)) {
+          reachable.push_back(edge);
         }
-        if (!std::isfinite(exit) || exit <= options_.edge_inset) continue;
-        // The bounds are the edge only where the surface reaches them: an
-        // L-shaped sofa's box spans its empty corner, and an edge there
-        // would seat the character on air. Such a side has no edge seat.
-        if (SurfaceExit(*room.scene, out.position, p.pose.linear() * out_dir, out.surface_height,
-                        exit) < exit - options_.edge_inset) {
-          continue;
-        }
-        Vec3 edge_local = goal.position + (exit - options_.edge_inset) * out_dir;
-        edge_local.y() = goal.surface_height + options_.edge_height;
-        EdgeSeat edge;
-        edge.position = p.pose * edge_local;
-        edge.forward = p.pose.linear() * out_dir;
-        if (EdgeBlocked(*room.scene, edge.position, edge.forward, out.surface_height,
-                        options_.edge_inset + 0.1f)) {
-          continue;
-        }
-        edge.stand_point = Xz(edge.position) +
-                           StandDistance(options_.thigh_length, goal.surface_height, 0.0f, 0.0f) *
-                               Xz(edge.forward);
-        if (!Reachable(room, i, kept, start, edge.stand_point, Xz(edge.forward),
-                       &edge.approach_point)) {
-          continue;
-        }
-        out.edges.push_back(edge);
       }
-      if (!out.edges.empty()) {
-        out.head_rest_height = HeadRestHeight(*room.scene, out.position, out.forward,
-                                              out.surface_height, goal.head_room);
-        out.stand_point = out.edges.front().stand_point;
-        out.approach_point = out.edges.front().approach_point;
-        piece.goals.push_back(std::move(out));
-      }
+      if (reachable.empty()) continue;
+      out.edges = std::move(reachable);
+      out.stand_point = out.edges.front().stand_point;
+      out.approach_point = out.edges.front().approach_point;
+      piece.goals.push_back(std::move(out));
     }
     if (piece.goals.empty()) return std::nullopt;
     return piece;
@@ -743,6 +765,36 @@ absl::StatusOr<Room> GenerateRoom(const FurnitureLibrary& library, uint64_t seed
   SAMP_RETURN_IF_ERROR(ValidateRoomOptions(options));
   RoomGenerator generator(library, seed, options);
   return generator.Generate();
+}
+
+absl::StatusOr<RoomGoal> PieceGoal(const FurnitureLibrary& library, const RoomPiece& piece,
+                                   size_t goal_index, const scene::Scene& scene,
+                                   const RoomOptions& options, const Vec3& facing) {
+  if (piece.item_index >= library.items.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("piece.item_index: ", piece.item_index,
+                                                   " is not in the library (", library.items.size(),
+                                                   " items)"));
+  }
+  const FurnitureItem& item = library.items[piece.item_index];
+  if (goal_index >= item.goals.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("goal_index: ", goal_index,
+                                                   " is out of range ('", item.short_id, "' has ",
+                                                   item.goals.size(), " goals)"));
+  }
+  if (piece.scale != Vec3::Ones()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("piece.scale: '", piece.id,
+                     "' is scaled; goals are placed at catalog size (ScaleTarget "
+                     "scales a target)"));
+  }
+  const InteractionGoal& goal = item.goals[goal_index];
+  if (goal.action == GoalAction::kSit && goal.any_direction &&
+      !(std::fabs(facing.y()) < 1e-4f && std::fabs(facing.norm() - 1.0f) < 1e-4f)) {
+    return absl::InvalidArgumentError(absl::StrCat("facing: must be horizontal and unit, got (",
+                                                   facing.x(), ", ", facing.y(), ", ", facing.z(),
+                                                   ")"));
+  }
+  return PlaceGoal(item, goal_index, piece.pose, scene, options, facing);
 }
 
 absl::StatusOr<InteractionTarget> ToInteractionTarget(const RoomPiece& piece, const RoomGoal& goal,

@@ -194,6 +194,28 @@ struct Room {
 absl::StatusOr<Room> GenerateRoom(const furniture::FurnitureLibrary& library, uint64_t seed,
                                   const RoomOptions& options = {});
 
+// Goal `goal_index` of the piece's library item (at catalog size, placed
+// by piece.pose) as a RoomGoal in world coordinates, measured in `scene`
+// (a scene holding the piece): position, facing, surface, armrest and rung
+// heights as the item's goal gives them, raised by the floor point. A sit
+// goal gets its stand point (StandDistance with options.thigh_length); an
+// any-direction sit goal faces `facing` (world, horizontal and unit; other
+// goals ignore it). A lie goal gets the edge seats on each side that the
+// surface reaches and nothing blocks from above (a backrest, an armrest, a
+// wall or a neighbour, probed in `scene`), with their stand points, and
+// the head rest measured in `scene`; it may have no edge seat. There is no
+// reachability test: approach points are the stand points, and where a
+// navmesh path ends is the caller's to find (GenerateRoom keeps a goal only
+// when its stand point or an edge's is reachable, and sets the approach
+// points then). Deterministic (no draws). Errors: InvalidArgument for an
+// item or goal index out of range, a scaled piece (RoomPiece::scale other
+// than 1 1 1: ScaleTarget scales a target) or a facing that is not
+// horizontal and unit where it is used.
+absl::StatusOr<RoomGoal> PieceGoal(const furniture::FurnitureLibrary& library,
+                                   const RoomPiece& piece, size_t goal_index,
+                                   const scene::Scene& scene, const RoomOptions& options,
+                                   const geometry::Vec3& facing = geometry::Vec3::UnitZ());
+
 // The studio's target for `goal` of `piece` (kSit or kLie move): the goal
 // pose and, lying, the edge seat whose stand point is nearest to
 // `approach_from` (x, z). Errors: FailedPrecondition for a lie goal with

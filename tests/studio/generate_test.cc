@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "core/clip/clip.h"
@@ -84,8 +86,10 @@ TEST_F(GenerateTest, WritesReadableDatasetsSplitByObject) {
   std::filesystem::remove_all(dir);
   GenerateOptions o = Mini(dir, 2);
   // Without twins, which would fill the first (training) room's share of
-  // the frames alone; AugmentedTwinsSitOnTheScaledObject covers them.
+  // the frames alone; AugmentedTwinsSitOnTheScaledObject and
+  // SwitchedTwinsSitOnAnotherObjectOfTheirCategoryAndSplit cover them.
   o.augment_share = 0.0f;
+  o.switch_share = 0.0f;
   absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, o, nullptr);
   ASSERT_TRUE(report.ok()) << report.status();
   EXPECT_GE(report->frames, 1500u);
@@ -139,10 +143,15 @@ TEST_F(GenerateTest, SameSeedSameBytesWhateverTheThreadCount) {
   GenerateOptions two = Mini(b, 2);
   one.target_frames = two.target_frames = 400;
   one.clips_per_room = two.clips_per_room = 3;
-  one.augment_share = two.augment_share = 1.0f;  // twins made on the workers too
+  // Twins of both kinds made on the workers too (seed 2's first room has
+  // pieces that another item of the library may replace; seed 7's not).
+  one.seed = two.seed = 2;
+  one.augment_share = two.augment_share = 1.0f;
+  one.switch_share = two.switch_share = 1.0f;
   absl::StatusOr<GenerateReport> first = GenerateDatasets(*library_, one, nullptr);
   ASSERT_TRUE(first.ok()) << first.status();
   EXPECT_GT(first->augmented_clips, 0u);
+  EXPECT_GT(first->switched_clips, 0u);
   ASSERT_TRUE(GenerateDatasets(*library_, two, nullptr).ok());
   EXPECT_EQ(Bytes(a + "/motionnet.sampds"), Bytes(b + "/motionnet.sampds"));
   EXPECT_EQ(Bytes(a + "/goalnet.sampds"), Bytes(b + "/goalnet.sampds"));
@@ -164,6 +173,14 @@ TEST_F(GenerateTest, RejectsBadOptionsNamingTheField) {
               ::testing::HasSubstr("generate_options.augment_share: must be in [0, 1], got 1.5"));
   o.augment_share = std::nanf("");
   EXPECT_THAT(ValidateGenerateOptions(o).message(), ::testing::HasSubstr("augment_share"));
+  o = Mini(::testing::TempDir() + "/generate_bad", 2);
+  o.switch_share = -0.1f;
+  EXPECT_THAT(ValidateGenerateOptions(o).message(),
+              ::testing::HasSubstr("generate_options.switch_share: must be in [0, 1], got -0.1"));
+  o.switch_share = std::nanf("");
+  EXPECT_THAT(ValidateGenerateOptions(o).message(), ::testing::HasSubstr("switch_share"));
+  o.switch_share = 1.0f;
+  EXPECT_TRUE(ValidateGenerateOptions(o).ok());
 }
 
 // Every interaction clip gets a twin at share 1: its own sequence with the
@@ -174,7 +191,8 @@ TEST_F(GenerateTest, AugmentedTwinsSitOnTheScaledObject) {
   std::filesystem::remove_all(dir);
   GenerateOptions o = Mini(dir, 2);
   o.augment_share = 1.0f;
-  o.clips_per_room = 1;  // an interaction and its twin per room, in both splits
+  o.switch_share = 0.0f;  // SwitchedTwinsSitOnAnotherObjectOfTheirCategoryAndSplit
+  o.clips_per_room = 1;   // an interaction and its twin per room, in both splits
   o.write_clips = true;
   absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, o, nullptr);
   ASSERT_TRUE(report.ok()) << report.status();
@@ -250,23 +268,162 @@ TEST_F(GenerateTest, NoTwinsAtShareZero) {
   GenerateOptions o = Mini(dir, 2);
   o.target_frames = 400;
   o.augment_share = 0.0f;
+  o.switch_share = 0.0f;
   o.write_clips = true;
   absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, o, nullptr);
   ASSERT_TRUE(report.ok()) << report.status();
   EXPECT_EQ(report->augmented_clips, 0u);
   EXPECT_EQ(report->augmented_frames, 0u);
+  EXPECT_EQ(report->switched_clips, 0u);
+  EXPECT_EQ(report->switched_frames, 0u);
+  EXPECT_EQ(report->switch_skipped, 0u);
   absl::StatusOr<std::unique_ptr<const model::MotionDatasetReader>> motion =
       model::MotionDatasetReader::Open(report->motion_path);
   ASSERT_TRUE(motion.ok()) << motion.status();
   bool interaction = false;
   for (const model::MotionSequence& s : (*motion)->sequences()) {
     EXPECT_FALSE(absl::EndsWith(s.id, "-scaled")) << s.id;
+    EXPECT_FALSE(absl::EndsWith(s.id, "-switched")) << s.id;
     interaction = interaction || !s.object_id.empty();
   }
   EXPECT_TRUE(interaction);
   for (const auto& entry : std::filesystem::directory_iterator(dir + "/clips")) {
     EXPECT_FALSE(absl::EndsWith(entry.path().string(), "-scaled.room")) << entry.path();
+    EXPECT_FALSE(absl::EndsWith(entry.path().string(), "-switched.room")) << entry.path();
   }
+}
+
+// The short id of the catalog piece with scene id `id` in a room file's
+// text ("" when there is none).
+std::string PieceShortId(const std::string& room_text, const std::string& id) {
+  std::istringstream lines(room_text);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream fields(line);
+    std::string kind, piece, category, short_id;
+    fields >> kind >> piece >> category >> short_id;
+    if (kind == "piece" && piece == id) return short_id;
+  }
+  return "";
+}
+
+// Every interaction clip is drawn for a switched twin at share 1: it gets
+// one on another object of its category and split put in its place, or is
+// counted as skipped. The twin reaches its goal on the new object, and its
+// variant room file names the new object where the original's stood.
+TEST_F(GenerateTest, SwitchedTwinsSitOnAnotherObjectOfTheirCategoryAndSplit) {
+  const std::string dir = ::testing::TempDir() + "/generate_switched";
+  std::filesystem::remove_all(dir);
+  GenerateOptions o = Mini(dir, 2);
+  o.seed = 2;  // rooms with pieces that another item may replace
+  o.augment_share = 0.0f;
+  o.switch_share = 1.0f;
+  o.clips_per_room = 4;
+  o.target_frames = 4000;
+  o.write_clips = true;
+  absl::StatusOr<GenerateReport> report = GenerateDatasets(*library_, o, nullptr);
+  ASSERT_TRUE(report.ok()) << report.status();
+  absl::StatusOr<std::unique_ptr<const model::MotionDatasetReader>> motion =
+      model::MotionDatasetReader::Open(report->motion_path);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  std::map<std::string, const model::MotionSequence*> by_id;
+  for (const model::MotionSequence& s : (*motion)->sequences()) by_id[s.id] = &s;
+  uint64_t interactions = 0, twins = 0, twin_frames = 0;
+  const std::string clips = dir + "/clips/";
+  for (const auto& [id, s] : by_id) {
+    if (!absl::EndsWith(id, "-switched")) {
+      interactions += !s->object_id.empty();
+      continue;
+    }
+    ++twins;
+    twin_frames += s->frame_count;
+    const std::string original_id = id.substr(0, id.size() - std::string("-switched").size());
+    const auto found = by_id.find(original_id);
+    ASSERT_NE(found, by_id.end()) << id << " has no original";
+    const model::MotionSequence& original = *found->second;
+    const furniture::FurnitureItem* before = library_->Find(original.object_id);
+    const furniture::FurnitureItem* after = library_->Find(s->object_id);
+    ASSERT_TRUE(before != nullptr && after != nullptr) << id;
+    EXPECT_NE(s->object_id, original.object_id) << id;
+    EXPECT_EQ(after->category, before->category) << id;
+    EXPECT_EQ(after->held_out, before->held_out) << id;
+    EXPECT_EQ(s->split, original.split) << id;
+    EXPECT_EQ(after->held_out, s->split == model::Split::kTest) << id;
+
+    absl::StatusOr<clip::Clip> twin = clip::ReadClipFile(clips + id + ".sampclip");
+    ASSERT_TRUE(twin.ok()) << twin.status();
+    absl::StatusOr<ClipReport> checked = CheckClip(*twin);
+    ASSERT_TRUE(checked.ok()) << checked.status();
+    EXPECT_EQ(checked->goals.interactions, 1) << id;
+    EXPECT_TRUE(checked->goals.Passes()) << id;
+    // The pelvis rests on the new object's surface, in the variant room:
+    // no higher above it than a tall body lying on its side (shoulder
+    // clearance 0.2 m x height / 1.75 m).
+    absl::StatusOr<std::unique_ptr<const scene::Scene>> variant_scene =
+        LoadRoomScene(clips + id + ".room", *catalog_);
+    ASSERT_TRUE(variant_scene.ok()) << variant_scene.status();
+    geometry::Vec3 goal;
+    float gap = 0.0f;
+    GoalAtRest(*twin, **variant_scene, &goal, &gap);
+    EXPECT_LT(gap, 0.25f) << id;
+    // The variant room describes the new object in the original's place.
+    std::string target;
+    for (const clip::Frame& f : twin->frames) {
+      if (f.target.has_value()) target = f.target->id;
+    }
+    ASSERT_FALSE(target.empty()) << id;
+    const std::string room = clips + original_id.substr(0, original_id.rfind("-c")) + ".room";
+    EXPECT_EQ(PieceShortId(Bytes(clips + id + ".room"), target), s->object_id) << id;
+    EXPECT_EQ(PieceShortId(Bytes(room), target), original.object_id) << id;
+  }
+  EXPECT_GT(twins, 0u);
+  EXPECT_EQ(report->switched_clips, twins);
+  EXPECT_EQ(report->switched_frames, twin_frames);
+  EXPECT_EQ(report->switched_clips + report->switch_skipped, interactions);
+  EXPECT_EQ(report->augmented_clips, 0u);
+  EXPECT_EQ(report->clips, by_id.size());
+  EXPECT_GE(report->frames - report->switched_frames, o.target_frames);
+  EXPECT_TRUE(report->quality.goals.Passes());
+}
+
+// The candidates of a switched twin keep the piece's category and split,
+// fit its footprint grown by no more than a scaled twin may grow, and have
+// a matching goal; in rooms of both splits.
+TEST_F(GenerateTest, SwitchCandidatesKeepCategorySplitAndFootprint) {
+  const RoomOptions defaults;
+  const float growth = MaxTwinGrowth(defaults);
+  EXPECT_NEAR(growth, 0.04f / std::sqrt(2.0f), 1e-6f);
+  size_t pieces = 0, with_candidates = 0;
+  for (ItemSplit split : {ItemSplit::kTraining, ItemSplit::kHeldOut}) {
+    for (uint64_t seed = 1; seed <= 6; ++seed) {
+      RoomOptions options;
+      options.split = split;
+      absl::StatusOr<Room> room = GenerateRoom(*library_, seed, options);
+      ASSERT_TRUE(room.ok()) << room.status();
+      for (const RoomPiece& piece : room->interactables) {
+        const furniture::FurnitureItem& own = library_->items[piece.item_index];
+        for (const RoomGoal& goal : piece.goals) {
+          ++pieces;
+          const std::vector<size_t> candidates = SwitchCandidates(*library_, piece, goal, options);
+          with_candidates += !candidates.empty();
+          for (size_t c : candidates) {
+            const furniture::FurnitureItem& item = library_->items[c];
+            EXPECT_NE(c, piece.item_index);
+            EXPECT_EQ(item.category, piece.category) << item.short_id;
+            EXPECT_EQ(item.held_out, piece.held_out) << item.short_id;
+            for (int axis : {0, 2}) {
+              EXPECT_GE(item.bounds.min[axis], own.bounds.min[axis] - growth) << item.short_id;
+              EXPECT_LE(item.bounds.max[axis], own.bounds.max[axis] + growth) << item.short_id;
+            }
+            const std::optional<size_t> g = SwitchGoal(item, piece, goal, options);
+            ASSERT_TRUE(g.has_value()) << item.short_id;
+            EXPECT_EQ(item.goals[*g].action, goal.action) << item.short_id;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(with_candidates, 0u);
+  EXPECT_LT(with_candidates, pieces) << "some pieces have nothing that fits";
 }
 
 // A large piece may not grow into a neighbour or a wall (5 cm by default):

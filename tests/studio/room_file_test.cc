@@ -82,7 +82,9 @@ TEST_F(RoomFileTest, RoundTripKeepsAPiecesScale) {
   ASSERT_FALSE(room.interactables.empty());
   const std::string id = room.interactables.front().id;
   const geometry::Vec3 scale(1.04f, 0.9f, 0.875f);
-  absl::StatusOr<Room> variant = ScaledRoom(room, id, scale);
+  PieceChange change;
+  change.scale = scale;
+  absl::StatusOr<Room> variant = VariantRoom(*library_, room, id, change);
   ASSERT_TRUE(variant.ok()) << variant.status();
   EXPECT_EQ(variant->interactables.front().scale, scale);
   absl::StatusOr<std::string> text = FormatRoomFile(*variant);
@@ -124,10 +126,82 @@ TEST_F(RoomFileTest, RoundTripKeepsAPiecesScale) {
   EXPECT_FALSE(object->grid->half_extents().isApprox(before->grid->half_extents(), 1e-3f));
   EXPECT_EQ(variant->navmesh, nullptr);
 
-  EXPECT_THAT(std::string(ScaledRoom(room, "no_such_piece", scale).status().message()),
+  EXPECT_THAT(std::string(VariantRoom(*library_, room, "no_such_piece", change).status().message()),
               HasSubstr("piece_id: 'no_such_piece'"));
-  EXPECT_THAT(std::string(ScaledRoom(room, id, geometry::Vec3(1, 3, 1)).status().message()),
+  change.scale = geometry::Vec3(1, 3, 1);
+  EXPECT_THAT(std::string(VariantRoom(*library_, room, id, change).status().message()),
               HasSubstr("scale: must be in [0.5, 2]"));
+}
+
+// A variant room with a switched piece (a switched twin's) writes the new
+// item's short id on that piece's record, at the same pose and without a
+// scale, and reads back the new item's mesh; the piece's goals are the new
+// item's, placed where it stands.
+TEST_F(RoomFileTest, RoundTripKeepsASwitchedPiece) {
+  const Room room = MakeRoom(3);
+  ASSERT_FALSE(room.interactables.empty());
+  const RoomPiece& piece = room.interactables.front();
+  size_t other = library_->items.size();
+  for (size_t i = 0; i < library_->items.size(); ++i) {
+    const furniture::FurnitureItem& item = library_->items[i];
+    if (i != piece.item_index && item.category == piece.category && !item.goals.empty()) other = i;
+  }
+  ASSERT_LT(other, library_->items.size()) << "no other item of the category";
+  const furniture::FurnitureItem& item = library_->items[other];
+  PieceChange change;
+  change.item_index = other;
+  absl::StatusOr<Room> variant = VariantRoom(*library_, room, piece.id, change);
+  ASSERT_TRUE(variant.ok()) << variant.status();
+  const RoomPiece& switched = variant->interactables.front();
+  EXPECT_EQ(switched.id, piece.id);
+  EXPECT_EQ(switched.short_id, item.short_id);
+  EXPECT_EQ(switched.item_index, other);
+  EXPECT_EQ(switched.held_out, item.held_out);
+  EXPECT_TRUE(switched.pose.isApprox(piece.pose));
+  EXPECT_EQ(switched.scale, geometry::Vec3::Ones());
+  EXPECT_FALSE(switched.goals.empty());
+  for (const RoomGoal& g : switched.goals) {
+    ASSERT_LT(g.goal_index, item.goals.size());
+    EXPECT_LT((g.position - piece.pose * item.goals[g.goal_index].position).norm(), 1e-5f);
+  }
+
+  absl::StatusOr<std::string> text = FormatRoomFile(*variant);
+  ASSERT_TRUE(text.ok()) << text.status();
+  bool listed = false;
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
+    const std::vector<absl::string_view> fields = absl::StrSplit(line, ' ');
+    if (fields.size() < 4 || fields[0] != "piece" || fields[1] != piece.id) continue;
+    listed = true;
+    EXPECT_EQ(fields[3], item.short_id) << line;
+    EXPECT_EQ(fields.size(), 8u) << line;  // no scale
+  }
+  EXPECT_TRUE(listed);
+  absl::StatusOr<std::vector<scene::ObjectInput>> inputs = ParseRoomFile(*text, *catalog_);
+  ASSERT_TRUE(inputs.ok()) << inputs.status();
+  ASSERT_EQ(inputs->size(), variant->inputs.size());
+  for (size_t i = 0; i < inputs->size(); ++i) {
+    const scene::ObjectInput& a = variant->inputs[i];
+    const scene::ObjectInput& b = (*inputs)[i];
+    if (a.id != piece.id) continue;
+    EXPECT_EQ(a.category, b.category);
+    ASSERT_EQ(a.local_mesh.vertices.size(), item.mesh.vertices.size());
+    ASSERT_EQ(b.local_mesh.vertices.size(), item.mesh.vertices.size());
+    for (size_t v = 0; v < a.local_mesh.vertices.size(); ++v) {
+      ASSERT_LT((a.pose * a.local_mesh.vertices[v] - b.pose * b.local_mesh.vertices[v]).norm(),
+                1e-5f);
+    }
+  }
+  const scene::SceneObject* object = variant->scene->FindObject(piece.id);
+  ASSERT_TRUE(object != nullptr && object->grid.has_value());
+  EXPECT_EQ(variant->navmesh, nullptr);
+
+  change.scale = geometry::Vec3(1.0f, 1.1f, 1.0f);
+  EXPECT_THAT(std::string(VariantRoom(*library_, room, piece.id, change).status().message()),
+              HasSubstr("change: a switched piece"));
+  change.scale = geometry::Vec3::Ones();
+  change.item_index = library_->items.size();
+  EXPECT_THAT(std::string(VariantRoom(*library_, room, piece.id, change).status().message()),
+              HasSubstr("change.item_index"));
 }
 
 TEST_F(RoomFileTest, ClipPenetratesTheRebuiltSceneExactlyAsTheOriginal) {
@@ -206,8 +280,10 @@ TEST_F(RoomFileTest, FormatRefusesAnObjectThatIsNeitherPieceNorBox) {
 TEST_F(RoomFileTest, CheckMeasuresGeneratedClipsAgainstTheirRooms) {
   const std::string dir = ::testing::TempDir() + "/room_file_check";
   std::filesystem::remove_all(dir);
-  testing::CommandRun generated =
-      testing::RunStudio("generate --mini --quiet --write_clips --augment_share=1 --out=" + dir);
+  testing::CommandRun generated = testing::RunStudio(
+      "generate --mini --quiet --write_clips --augment_share=1 "
+      "--switch_share=1 --out=" +
+      dir);
   ASSERT_TRUE(generated.exit_status == 0 || generated.exit_status == 3) << generated.output;
   std::string clip;
   int rooms = 0;
@@ -236,6 +312,27 @@ TEST_F(RoomFileTest, CheckMeasuresGeneratedClipsAgainstTheirRooms) {
   const testing::CommandRun named = testing::RunStudio("check --room=" + variant + " " + twin);
   EXPECT_TRUE(automatic.exit_status == 0 || automatic.exit_status == 3) << automatic.output;
   EXPECT_EQ(automatic.output, named.output);
+
+  // So is a switched twin, in the room holding the new object.
+  std::string switched;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/clips")) {
+    if (absl::EndsWith(entry.path().string(), "-switched.sampclip")) {
+      switched = entry.path().string();
+    }
+  }
+  ASSERT_FALSE(switched.empty()) << "the mini set has no switched twin";
+  const std::string switched_room =
+      switched.substr(0, switched.size() - std::string(".sampclip").size()) + ".room";
+  ASSERT_TRUE(std::filesystem::exists(switched_room)) << switched_room;
+  const testing::CommandRun switched_auto = testing::RunStudio("check --room=auto " + switched);
+  const testing::CommandRun switched_named =
+      testing::RunStudio("check --room=" + switched_room + " " + switched);
+  EXPECT_TRUE(switched_auto.exit_status == 0 || switched_auto.exit_status == 3)
+      << switched_auto.output;
+  EXPECT_THAT(switched_auto.output, HasSubstr("penetration"));
+  EXPECT_THAT(switched_auto.output, HasSubstr("contacts on geometry"));
+  EXPECT_THAT(switched_auto.output, HasSubstr("goal reached"));
+  EXPECT_EQ(switched_auto.output, switched_named.output);
 
   const std::string orphan = dir + "/gen-s1-r5-c0.sampclip";
   std::filesystem::copy_file(clip, orphan);
