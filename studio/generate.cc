@@ -337,9 +337,10 @@ ClipResult MakeScaledTwin(const furniture::FurnitureLibrary& library, const Room
     twin.status = variant.ok() ? target.status() : variant.status();
     return twin;
   }
-  // The seat's front edge and backrest move with the scaled geometry.
+  // The seat's front edge, base and backrest move with the scaled geometry.
   target->seat_front = 0.0f;
   target->back_distance = 0.0f;
+  target->base_front = 0.0f;
   PerformTwin(*std::move(variant), *std::move(target), kept, move, style, "-scaled",
               clip_seed ^ kTwinRetakeSalt, &twin);
   return twin;
