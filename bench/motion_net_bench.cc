@@ -100,6 +100,26 @@ samp::model::ThreadTeam& Team() {
 
 std::string Simd() { return Eigen::SimdInstructionSetsInUse(); }
 
+// What the compiler was allowed to use (Eigen's string above does not name
+// AVX2 or FMA in an x86-64-v3 build).
+std::string CompilerIsa() {
+  std::string isa;
+#if defined(__AVX512F__)
+  isa += "avx512f ";
+#endif
+#if defined(__AVX2__)
+  isa += "avx2 ";
+#endif
+#if defined(__FMA__)
+  isa += "fma ";
+#endif
+#if defined(__SSE4_2__)
+  isa += "sse4.2 ";
+#endif
+  isa += "sse2";
+  return isa;
+}
+
 void SetCounters(benchmark::State& state, int batch, int threads, const std::string& engine) {
   const double frames = static_cast<double>(state.iterations()) * batch;
   const double flops = frames * static_cast<double>(Net().architecture().FlopsPerFrame());
@@ -236,6 +256,7 @@ BENCHMARK(BM_GoalNet_SampleGoals100)->UseRealTime()->Unit(benchmark::kMicrosecon
 int main(int argc, char** argv) {
   benchmark::AddCustomContext("samp_arch", SAMP_ARCH_NAME);
   benchmark::AddCustomContext("simd", Simd());
+  benchmark::AddCustomContext("compiler_isa", CompilerIsa());
   benchmark::AddCustomContext("threads", std::to_string(Threads()));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
