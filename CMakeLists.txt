@@ -21,6 +21,11 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 add_compile_options(-Wall -Wextra -march=${SAMP_ARCH})
+if(SAMP_ARCH STREQUAL "x86-64-v4")
+  # g++ 12 warns about Eigen's own AVX-512 code (maybe-uninitialized lanes
+  # that are never read); the warning is noise there and hides real ones.
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(SAMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
