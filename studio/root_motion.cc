@@ -273,23 +273,22 @@ class RootBuilder {
       t.edge_position.y() = std::max(t.edge_position.y(), t.surface_height + sit_clearance);
     } else {
       t.goal_position.y() = std::max(t.goal_position.y(), t.surface_height + sit_clearance);
+      // Moves the seated pelvis `push` metres forward on the seat: the seat's
+      // front and base come nearer, the backrest recedes.
+      auto slide_forward = [&](float push) {
+        t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
+        t.seat_front = std::max(0.0f, t.seat_front - push);
+        t.base_front = std::max(0.0f, t.base_front - push);
+        if (t.back_distance > 0.0f) t.back_distance += push;
+      };
       const float back_clearance = 0.13f * scale;
       if (t.back_distance > 0.0f && t.back_distance < back_clearance) {
-        const float push = back_clearance - t.back_distance;
-        t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
-        t.back_distance = back_clearance;
-        t.seat_front = std::max(0.0f, t.seat_front - push);
+        slide_forward(back_clearance - t.back_distance);
       }
       // On a deep seat the knees must clear the front edge, or the shins
       // would pass through the seat: sit nearer the front.
       const float knee_room = 0.7f * 0.40f * scale * p.leg_ratio;
-      if (t.seat_front > knee_room) {
-        const float push = t.seat_front - knee_room;
-        t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
-        t.seat_front = knee_room;
-        if (t.back_distance > 0.0f) t.back_distance += push;
-        t.base_front = std::max(0.0f, t.base_front - push);
-      }
+      if (t.seat_front > knee_room) slide_forward(t.seat_front - knee_room);
       // A seat above this body's knees (feet on the floor): the thighs
       // slope down from the hips and would cut through the seat's front
       // edge, so the body perches near it, where the thigh leaves the seat
@@ -301,13 +300,7 @@ class RootBuilder {
       if (slope > 0.05f && t.seat_front > 0.0f) {
         const float give = std::max(0.0f, hip_y - t.surface_height - 0.07f * scale + 0.03f);
         const float perch = std::clamp(give / slope, 0.05f * scale, knee_room);
-        if (t.seat_front > perch) {
-          const float push = t.seat_front - perch;
-          t.goal_position += push * geometry::Vec3(forward.x(), 0.0f, forward.y());
-          t.seat_front = perch;
-          if (t.back_distance > 0.0f) t.back_distance += push;
-          t.base_front = std::max(0.0f, t.base_front - push);
-        }
+        if (t.seat_front > perch) slide_forward(t.seat_front - perch);
       }
       if (t.back_distance > 0.0f && t.back_distance < 0.25f * scale &&
           span.sit_style.posture == SitPosture::kLeanBack) {
