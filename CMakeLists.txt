@@ -40,6 +40,10 @@ add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(tools)
+# The trainers need libtorch (optional, cmake/SampDependencies.cmake).
+if(Torch_FOUND)
+  add_subdirectory(training)
+endif()
 
 if(SAMP_BUILD_TESTS OR SAMP_BUILD_FUZZERS)
   enable_testing()

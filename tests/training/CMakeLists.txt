@@ -1,0 +1,8 @@
+# Tests for training/ (added only where libtorch is installed): the GoalNet
+# trainer and the samp-train command.
+samp_add_test(training_goal_trainer_test
+  SOURCES goal_trainer_test.cc
+  LIBS samp::training samp::model)
+add_dependencies(training_goal_trainer_test samp-train)
+target_compile_definitions(training_goal_trainer_test
+  PRIVATE SAMP_TRAIN_BINARY="$<TARGET_FILE:samp-train>")

@@ -1,0 +1,300 @@
+#include "training/goal_trainer.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/base/seeded_random.h"
+#include "core/model/dataset.h"
+#include "core/model/feature_layout.h"
+#include "core/model/goal_net.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace samp::training {
+namespace {
+
+using model::FeatureLayout;
+using ::testing::HasSubstr;
+
+std::string TempPath(const std::string& name) {
+  // Per process: ctest runs each test case in its own process, maybe in parallel.
+  const std::string dir =
+      ::testing::TempDir() + "/samp_goal_trainer_test_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  return dir + "/" + name;
+}
+
+// A learnable GoalNet dataset: each object is a box whose lower part (up to
+// its seat height) is occupied; its goal sits on the seat, slightly in
+// front of the centre, facing a per-object direction near +Z. Samples
+// rescale the object along x, y, z as the studio's augmentation does.
+std::string WriteDataset(const std::string& name, int train_objects, int test_objects,
+                         int samples_per_object) {
+  const std::string path = TempPath(name);
+  auto writer = model::GoalDatasetWriter::Create(path);
+  EXPECT_TRUE(writer.ok()) << writer.status();
+  base::SeededRandom random(42);
+  for (int o = 0; o < train_objects + test_objects; ++o) {
+    const model::Split split = o < train_objects ? model::Split::kTrain : model::Split::kTest;
+    auto object = (*writer)->AddObject("object" + std::to_string(o), split);
+    EXPECT_TRUE(object.ok()) << object.status();
+    const float hx = random.Uniform(0.25f, 0.6f), hy = random.Uniform(0.3f, 0.5f),
+                hz = random.Uniform(0.25f, 0.6f);
+    const float seat = random.Uniform(-0.3f, 0.3f) * hy;
+    const float yaw = random.Uniform(-0.5f, 0.5f);
+    for (int k = 0; k < samples_per_object; ++k) {
+      const geometry::Vec3 scale(random.Uniform(0.8f, 1.2f), random.Uniform(0.8f, 1.2f),
+                                 random.Uniform(0.8f, 1.2f));
+      std::vector<float> grid(FeatureLayout::kInteractionSize);
+      for (int i = 0; i < 8; ++i) {
+        for (int j = 0; j < 8; ++j) {
+          for (int c = 0; c < 8; ++c) {
+            const int at = 4 * ((i * 8 + j) * 8 + c);
+            const float y = ((j + 0.5f) / 4 - 1) * hy;
+            grid[at] = ((i + 0.5f) / 4 - 1) * hx * scale.x();
+            grid[at + 1] = y * scale.y();
+            grid[at + 2] = ((c + 0.5f) / 4 - 1) * hz * scale.z();
+            grid[at + 3] = y <= seat ? 1.0f : 0.0f;
+          }
+        }
+      }
+      const std::vector<float> goal = {0.0f,
+                                       seat * static_cast<float>(scale.y()),
+                                       0.3f * hz * static_cast<float>(scale.z()),
+                                       std::sin(yaw),
+                                       0.0f,
+                                       std::cos(yaw)};
+      EXPECT_TRUE((*writer)->AddSample(*object, scale, grid, goal).ok());
+    }
+  }
+  auto summary = (*writer)->Finish();
+  EXPECT_TRUE(summary.ok()) << summary.status();
+  return path;
+}
+
+std::unique_ptr<const model::GoalDatasetReader> OpenSmall() {
+  static const std::string path = WriteDataset("small.sampds", 4, 2, 24);
+  auto reader = model::GoalDatasetReader::Open(path);
+  EXPECT_TRUE(reader.ok()) << reader.status();
+  return std::move(*reader);
+}
+
+GoalTrainerConfig SmallConfig(int epochs) {
+  GoalTrainerConfig config;
+  config.epochs = epochs;
+  config.batch_size = 16;
+  return config;
+}
+
+TEST(GoalTrainerConfigTest, DefaultsAreTheMethods) {
+  const GoalTrainerConfig config;
+  EXPECT_TRUE(config.Validate().ok());
+  EXPECT_EQ(config.architecture.condition_encoder, (std::vector<int>{512, 512, 64}));
+  EXPECT_EQ(config.encoder_hidden, (std::vector<int>{32, 16, 8}));
+  EXPECT_EQ(config.architecture.latent_size, 3);
+  EXPECT_EQ(config.epochs, 100);
+  EXPECT_EQ(config.batch_size, 32);
+  EXPECT_DOUBLE_EQ(config.learning_rate, 1e-3);
+  EXPECT_DOUBLE_EQ(config.kl_weight, 0.1);
+}
+
+TEST(GoalTrainerConfigTest, ErrorsNameTheField) {
+  struct Case {
+    void (*edit)(GoalTrainerConfig*);
+    const char* field;
+  };
+  const Case cases[] = {
+      {[](GoalTrainerConfig* c) { c->epochs = 0; }, "GoalTrainerConfig.epochs"},
+      {[](GoalTrainerConfig* c) { c->batch_size = 0; }, "GoalTrainerConfig.batch_size"},
+      {[](GoalTrainerConfig* c) { c->learning_rate = 0; }, "GoalTrainerConfig.learning_rate"},
+      {[](GoalTrainerConfig* c) { c->learning_rate = std::nan(""); },
+       "GoalTrainerConfig.learning_rate"},
+      {[](GoalTrainerConfig* c) { c->kl_weight = -1; }, "GoalTrainerConfig.kl_weight"},
+      {[](GoalTrainerConfig* c) { c->progress_every = 0; }, "GoalTrainerConfig.progress_every"},
+      {[](GoalTrainerConfig* c) {
+         c->encoder_hidden = {32, 0};
+       },
+       "GoalTrainerConfig.encoder_hidden[1]"},
+      {[](GoalTrainerConfig* c) { c->architecture.latent_size = 0; },
+       "GoalTrainerConfig.architecture"},
+      {[](GoalTrainerConfig* c) { c->architecture.goal_size = 5; },
+       "GoalTrainerConfig.architecture.goal_size"},
+      {[](GoalTrainerConfig* c) { c->architecture.interaction_size = 16; },
+       "GoalTrainerConfig.architecture.interaction_size"},
+  };
+  for (const Case& c : cases) {
+    GoalTrainerConfig config;
+    c.edit(&config);
+    const absl::Status status = config.Validate();
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << c.field;
+    EXPECT_THAT(std::string(status.message()), HasSubstr(c.field));
+  }
+}
+
+TEST(GoalTrainerTest, TrainingLowersTheLosses) {
+  auto dataset = OpenSmall();
+  auto trainer = GoalTrainer::Create(SmallConfig(12), *dataset);
+  ASSERT_TRUE(trainer.ok()) << trainer.status();
+  const double test_before = (*trainer)->TestRecon();
+  for (int e = 0; e < 12; ++e) ASSERT_TRUE((*trainer)->TrainEpoch(nullptr).ok());
+  const std::vector<GoalEpochLosses>& h = (*trainer)->history();
+  ASSERT_EQ(h.size(), 12u);
+  EXPECT_LT(h.back().train_recon, 0.5 * h.front().train_recon);
+  EXPECT_LT(h.back().test_recon, test_before);
+  EXPECT_EQ(h.back().epoch, 12);
+  EXPECT_EQ((*trainer)->TrainEpoch(nullptr).status().code(), absl::StatusCode::kFailedPrecondition);
+}
+
+TEST(GoalTrainerTest, NeedsTrainingSamples) {
+  const std::string path = WriteDataset("test_only.sampds", 0, 1, 4);
+  auto reader = model::GoalDatasetReader::Open(path);
+  ASSERT_TRUE(reader.ok()) << reader.status();
+  EXPECT_EQ(GoalTrainer::Create(SmallConfig(1), **reader).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+}
+
+// The exported file, loaded by the engine, decodes what libtorch decodes.
+TEST(GoalTrainerTest, ExportedModelMatchesTorchDecoder) {
+  auto dataset = OpenSmall();
+  auto trainer = GoalTrainer::Create(SmallConfig(2), *dataset);
+  ASSERT_TRUE(trainer.ok()) << trainer.status();
+  for (int e = 0; e < 2; ++e) ASSERT_TRUE((*trainer)->TrainEpoch(nullptr).ok());
+  auto exported = (*trainer)->Export();
+  ASSERT_TRUE(exported.ok()) << exported.status();
+  const std::string path = TempPath("parity.safetensors");
+  ASSERT_TRUE((*exported)->Save(path).ok());
+  auto net = model::GoalNet::Load(path);
+  ASSERT_TRUE(net.ok()) << net.status();
+
+  model::GoalSample sample;
+  base::SeededRandom random(7);
+  model::GoalNetScratch scratch;
+  for (uint64_t index : {uint64_t{0}, dataset->sample_count() - 1}) {
+    ASSERT_TRUE(dataset->ReadSample(index, &sample).ok());
+    const nn::Vector grid = Eigen::Map<const nn::Vector>(sample.grid.data(), sample.grid.size());
+    nn::Matrix z(3, 16);
+    for (Eigen::Index i = 0; i < z.size(); ++i) z.data()[i] = 2 * random.Normal();
+    nn::Matrix engine;
+    ASSERT_TRUE((*net)->Decode(grid, z, &scratch, &engine).ok());
+    auto torch_goals = (*trainer)->TorchDecode(grid, z);
+    ASSERT_TRUE(torch_goals.ok()) << torch_goals.status();
+    ASSERT_EQ(engine.rows(), 6);
+    ASSERT_EQ(engine.cols(), 16);
+    const float scale = torch_goals->cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 0.0f);
+    EXPECT_LE((engine - *torch_goals).cwiseAbs().maxCoeff(), 1e-4f * scale) << "engine\n"
+                                                                            << engine << "\ntorch\n"
+                                                                            << *torch_goals;
+  }
+}
+
+TEST(GoalTrainerTest, ResumeReproducesTheUninterruptedRun) {
+  auto dataset = OpenSmall();
+  auto straight = GoalTrainer::Create(SmallConfig(4), *dataset);
+  ASSERT_TRUE(straight.ok()) << straight.status();
+  for (int e = 0; e < 4; ++e) ASSERT_TRUE((*straight)->TrainEpoch(nullptr).ok());
+
+  const std::string checkpoint = TempPath("resume.pt");
+  {
+    auto first = GoalTrainer::Create(SmallConfig(4), *dataset);
+    ASSERT_TRUE(first.ok()) << first.status();
+    for (int e = 0; e < 2; ++e) ASSERT_TRUE((*first)->TrainEpoch(nullptr).ok());
+    ASSERT_TRUE((*first)->SaveCheckpoint(checkpoint).ok());
+  }
+  auto resumed = GoalTrainer::Create(SmallConfig(4), *dataset);
+  ASSERT_TRUE(resumed.ok()) << resumed.status();
+  ASSERT_TRUE((*resumed)->LoadCheckpoint(checkpoint).ok());
+  EXPECT_EQ((*resumed)->epochs_done(), 2);
+  for (int e = 0; e < 2; ++e) ASSERT_TRUE((*resumed)->TrainEpoch(nullptr).ok());
+
+  EXPECT_EQ((*resumed)->Parameters(), (*straight)->Parameters());
+  ASSERT_EQ((*resumed)->history().size(), 4u);
+  for (int e = 0; e < 4; ++e) {
+    EXPECT_EQ((*resumed)->history()[e].train_recon, (*straight)->history()[e].train_recon);
+    EXPECT_EQ((*resumed)->history()[e].test_recon, (*straight)->history()[e].test_recon);
+  }
+  // A fresh trainer with another seed starts elsewhere.
+  GoalTrainerConfig other = SmallConfig(4);
+  other.seed = 2;
+  auto different = GoalTrainer::Create(other, *dataset);
+  ASSERT_TRUE(different.ok());
+  EXPECT_NE((*different)->Parameters(), (*straight)->Parameters());
+  // ... and refuses this checkpoint.
+  const absl::Status refused = (*different)->LoadCheckpoint(checkpoint);
+  EXPECT_EQ(refused.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(refused.message()), HasSubstr("another config"));
+  EXPECT_EQ((*different)->LoadCheckpoint(TempPath("missing.pt")).code(),
+            absl::StatusCode::kNotFound);
+}
+
+struct CommandRun {
+  int exit_status = -1;
+  std::string output;
+};
+
+CommandRun RunTrain(const std::string& arguments) {
+  const std::string command = std::string(SAMP_TRAIN_BINARY) + " " + arguments + " 2>&1";
+  CommandRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    run.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  if (WIFEXITED(status)) run.exit_status = WEXITSTATUS(status);
+  return run;
+}
+
+int CountLines(const std::string& path) {
+  std::ifstream in(path);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  return lines;
+}
+
+TEST(TrainCommandTest, UsageErrorsExitTwo) {
+  EXPECT_EQ(RunTrain("").exit_status, 2);
+  EXPECT_EQ(RunTrain("motionnet").exit_status, 2);
+  EXPECT_EQ(RunTrain("goalnet --out=/tmp/x").exit_status, 2);
+  const CommandRun bad = RunTrain("goalnet --data=a --out=b --epochs=0");
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_THAT(bad.output, HasSubstr("GoalTrainerConfig.epochs"));
+  EXPECT_EQ(RunTrain("goalnet --data=a --out=b --seed=x").exit_status, 2);
+  EXPECT_EQ(RunTrain("--help").exit_status, 0);
+}
+
+TEST(TrainCommandTest, TrainsResumesAndExports) {
+  static const std::string data = WriteDataset("command.sampds", 3, 1, 12);
+  const std::string out = TempPath("command_out");
+  std::filesystem::remove_all(out);
+  EXPECT_EQ(RunTrain("goalnet --data=" + TempPath("nothing.sampds") + " --out=" + out).exit_status,
+            1);
+  const CommandRun run = RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=2");
+  ASSERT_EQ(run.exit_status, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("goalnet epoch 2/2"));
+  EXPECT_EQ(CountLines(out + "/losses.csv"), 3);
+  EXPECT_TRUE(model::GoalNet::Load(out + "/goalnet.safetensors").ok());
+
+  const CommandRun resumed =
+      RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=3 --resume");
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.output;
+  EXPECT_THAT(resumed.output, HasSubstr("resumed"));
+  EXPECT_THAT(resumed.output, HasSubstr("goalnet epoch 3/3"));
+  EXPECT_EQ(CountLines(out + "/losses.csv"), 4);
+  // Another seed does not match the checkpoint.
+  EXPECT_EQ(RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=4 --resume --seed=9")
+                .exit_status,
+            1);
+}
+
+}  // namespace
+}  // namespace samp::training

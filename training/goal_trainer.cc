@@ -1,0 +1,522 @@
+#include "training/goal_trainer.h"
+
+#include <dlfcn.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "core/base/seeded_random.h"
+#include "core/base/status_macros.h"
+#include "core/model/feature_layout.h"
+
+namespace samp::training {
+namespace {
+
+using model::GoalNetArchitecture;
+
+absl::Status CheckSizes(const std::vector<int>& sizes, const std::string& field) {
+  if (sizes.size() > 16) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s: at most 16 layers, got %d", field, sizes.size()));
+  }
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    if (sizes[i] < 1 || sizes[i] > 16384) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s[%d]: must be in [1, 16384], got %d", field, i, sizes[i]));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// What must agree between a checkpoint and the trainer resuming it (the
+// epoch count may grow, the progress cadence is cosmetic).
+std::string ConfigKey(const GoalTrainerConfig& c) {
+  const GoalNetArchitecture& a = c.architecture;
+  return absl::StrFormat(
+      "interaction=%d condition_encoder=%s latent=%d decoder_hidden=%s goal=%d activation=%s "
+      "encoder_hidden=%s batch=%d lr=%.17g kl=%.17g seed=%d",
+      a.interaction_size, absl::StrJoin(a.condition_encoder, ","), a.latent_size,
+      absl::StrJoin(a.decoder_hidden, ","), a.goal_size, nn::ActivationName(a.activation),
+      absl::StrJoin(c.encoder_hidden, ","), c.batch_size, c.learning_rate, c.kl_weight, c.seed);
+}
+
+// Independent, well-mixed seeds per epoch, so that epoch e's shuffle and
+// noise do not depend on how many draws earlier epochs made.
+uint64_t EpochSeed(uint64_t seed, int epoch) {
+  base::SeededRandom mix(seed ^ (0xd1b54a32d192ed03ull * static_cast<uint64_t>(epoch + 1)));
+  return mix.NextBits();
+}
+
+void UseOneThread() {
+  torch::set_num_threads(1);
+  // OpenBLAS is loaded by libtorch, not linked by us: look its control up.
+  using SetThreads = void (*)(int);
+  auto set_threads = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set_threads != nullptr) set_threads(1);
+}
+
+torch::Tensor Activated(nn::Activation activation, const torch::Tensor& x) {
+  switch (activation) {
+    case nn::Activation::kLinear:
+      return x;
+    case nn::Activation::kElu:
+      return torch::elu(x);
+    case nn::Activation::kRelu:
+      return torch::relu(x);
+  }
+  return x;
+}
+
+using Linears = std::vector<std::shared_ptr<torch::nn::LinearImpl>>;
+
+// The parameter names are the weight file's tensor names
+// ("condition_encoder.0.weight", "decoder.3.bias", ...).
+struct CvaeImpl : torch::nn::Module {
+  explicit CvaeImpl(const GoalTrainerConfig& config) : activation(config.architecture.activation) {
+    const GoalNetArchitecture& a = config.architecture;
+    const int cond = a.condition_encoder.back();
+    auto list = [this](const char* name, int inputs, const std::vector<int>& sizes,
+                       Linears* linears) {
+      torch::nn::ModuleList modules = register_module(name, torch::nn::ModuleList());
+      for (int size : sizes) {
+        modules->push_back(torch::nn::Linear(inputs, size));
+        linears->push_back(modules->ptr<torch::nn::LinearImpl>(modules->size() - 1));
+        inputs = size;
+      }
+      return inputs;
+    };
+    list("condition_encoder", a.interaction_size, a.condition_encoder, &condition_encoder);
+    const int encoded = list("encoder", a.goal_size + cond, config.encoder_hidden, &encoder);
+    mu = register_module("encoder_mu", torch::nn::Linear(encoded, a.latent_size));
+    logvar = register_module("encoder_logvar", torch::nn::Linear(encoded, a.latent_size));
+    std::vector<int> decoder_sizes = a.decoder_hidden;
+    decoder_sizes.push_back(a.goal_size);
+    list("decoder", a.DecoderInputs(), decoder_sizes, &decoder);
+  }
+
+  // Activation after every layer but the last.
+  torch::Tensor Run(const Linears& layers, torch::Tensor x) const {
+    for (size_t l = 0; l < layers.size(); ++l) {
+      x = layers[l]->forward(x);
+      if (l + 1 < layers.size()) x = Activated(activation, x);
+    }
+    return x;
+  }
+  torch::Tensor Condition(const torch::Tensor& grid_n) const {
+    return Run(condition_encoder, grid_n);
+  }
+  std::pair<torch::Tensor, torch::Tensor> Posterior(const torch::Tensor& goal_n,
+                                                    const torch::Tensor& cond) const {
+    torch::Tensor h = torch::cat({goal_n, cond}, 1);
+    for (const auto& layer : encoder) h = Activated(activation, layer->forward(h));
+    return {mu->forward(h), logvar->forward(h)};
+  }
+  torch::Tensor Decode(const torch::Tensor& z, const torch::Tensor& cond) const {
+    return Run(decoder, torch::cat({z, cond}, 1));
+  }
+
+  nn::Activation activation;
+  Linears condition_encoder, encoder, decoder;
+  std::shared_ptr<torch::nn::LinearImpl> mu, logvar;
+};
+TORCH_MODULE(Cvae);
+
+torch::Tensor ToTensor(const std::vector<float>& values) {
+  return torch::tensor(torch::ArrayRef<float>(values.data(), values.size()));
+}
+
+nn::Vector ToVector(const std::vector<float>& values) {
+  return Eigen::Map<const nn::Vector>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+// Normalised rows of one split.
+struct Split {
+  torch::Tensor grid;  // [n, interaction]
+  torch::Tensor goal;  // [n, goal]
+  int64_t size() const { return grid.size(0); }
+};
+
+absl::StatusOr<Split> LoadSplit(const model::GoalDatasetReader& dataset, model::Split split,
+                                const torch::Tensor& i_mean, const torch::Tensor& i_std,
+                                const torch::Tensor& goal_mean, const torch::Tensor& goal_std) {
+  SAMP_ASSIGN_OR_RETURN(model::GoalDatasetReader::Arrays arrays, dataset.Load(split));
+  const int64_t n = static_cast<int64_t>(arrays.samples);
+  const int64_t interaction = i_mean.size(0), goal = goal_mean.size(0);
+  Split out;
+  out.grid = (torch::from_blob(arrays.grid.data(), {n, interaction}) - i_mean) / i_std;
+  out.goal = (torch::from_blob(arrays.goal.data(), {n, goal}) - goal_mean) / goal_std;
+  return out;
+}
+
+std::string TorchMessage(const std::exception& e) {
+  // c10::Error's what() carries a C++ backtrace; its first line is the reason.
+  std::string message = e.what();
+  const size_t newline = message.find('\n');
+  return newline == std::string::npos ? message : message.substr(0, newline);
+}
+
+}  // namespace
+
+absl::Status GoalTrainerConfig::Validate() const {
+  {
+    const absl::Status status = architecture.Validate();
+    if (!status.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("GoalTrainerConfig.architecture: ", status.message()));
+    }
+  }
+  if (architecture.interaction_size != model::FeatureLayout::kInteractionSize) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "GoalTrainerConfig.architecture.interaction_size: must be the layout's %d, got %d",
+        model::FeatureLayout::kInteractionSize, architecture.interaction_size));
+  }
+  if (architecture.goal_size != model::FeatureLayout::kGoalNetGoalSize) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("GoalTrainerConfig.architecture.goal_size: must be the layout's %d, got %d",
+                        model::FeatureLayout::kGoalNetGoalSize, architecture.goal_size));
+  }
+  SAMP_RETURN_IF_ERROR(CheckSizes(encoder_hidden, "GoalTrainerConfig.encoder_hidden"));
+  if (epochs < 1 || epochs > 100000) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("GoalTrainerConfig.epochs: must be in [1, 100000], got %d", epochs));
+  }
+  if (batch_size < 1 || batch_size > 65536) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("GoalTrainerConfig.batch_size: must be in [1, 65536], got %d", batch_size));
+  }
+  if (!(learning_rate > 0 && learning_rate <= 1)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "GoalTrainerConfig.learning_rate: must be in (0, 1], got %g", learning_rate));
+  }
+  if (!(kl_weight >= 0 && kl_weight <= 1000)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("GoalTrainerConfig.kl_weight: must be in [0, 1000], got %g", kl_weight));
+  }
+  if (progress_every < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("GoalTrainerConfig.progress_every: must be >= 1, got %d", progress_every));
+  }
+  return absl::OkStatus();
+}
+
+struct GoalTrainer::State {
+  explicit State(const GoalTrainerConfig& c) : config(c) {
+    torch::manual_seed(c.seed);
+    module = Cvae(c);
+    optimizer = std::make_unique<torch::optim::Adam>(module->parameters(),
+                                                     torch::optim::AdamOptions(c.learning_rate));
+  }
+  GoalTrainerConfig config;
+  Cvae module{nullptr};
+  std::unique_ptr<torch::optim::Adam> optimizer;
+  model::GoalNetNormalization normalization;
+  torch::Tensor i_mean, i_std, goal_mean, goal_std;
+  Split train, test;
+  int epochs_done = 0;
+  std::vector<GoalEpochLosses> history;
+};
+
+GoalTrainer::GoalTrainer(std::unique_ptr<State> state) : state_(std::move(state)) {}
+GoalTrainer::~GoalTrainer() = default;
+
+absl::StatusOr<std::unique_ptr<GoalTrainer>> GoalTrainer::Create(
+    const GoalTrainerConfig& config, const model::GoalDatasetReader& dataset) {
+  SAMP_RETURN_IF_ERROR(config.Validate());
+  if (dataset.SampleCount(model::Split::kTrain) == 0) {
+    return absl::FailedPreconditionError("GoalNet dataset: no training samples");
+  }
+  UseOneThread();
+  auto state = std::make_unique<State>(config);
+  // The statistics the dataset stores are the engine's normalisation:
+  // training split only, tiny deviations already replaced by 1.
+  const model::GoalStats& stats = dataset.stats();
+  state->normalization.i_mean = ToVector(stats.grid.mean);
+  state->normalization.i_std = ToVector(stats.grid.stddev);
+  state->normalization.goal_mean = ToVector(stats.goal.mean);
+  state->normalization.goal_std = ToVector(stats.goal.stddev);
+  state->i_mean = ToTensor(stats.grid.mean);
+  state->i_std = ToTensor(stats.grid.stddev);
+  state->goal_mean = ToTensor(stats.goal.mean);
+  state->goal_std = ToTensor(stats.goal.stddev);
+  SAMP_ASSIGN_OR_RETURN(state->train, LoadSplit(dataset, model::Split::kTrain, state->i_mean,
+                                                state->i_std, state->goal_mean, state->goal_std));
+  SAMP_ASSIGN_OR_RETURN(state->test, LoadSplit(dataset, model::Split::kTest, state->i_mean,
+                                               state->i_std, state->goal_mean, state->goal_std));
+  return std::unique_ptr<GoalTrainer>(new GoalTrainer(std::move(state)));
+}
+
+const GoalTrainerConfig& GoalTrainer::config() const { return state_->config; }
+int GoalTrainer::epochs_done() const { return state_->epochs_done; }
+const std::vector<GoalEpochLosses>& GoalTrainer::history() const { return state_->history; }
+
+absl::StatusOr<GoalEpochLosses> GoalTrainer::TrainEpoch(std::ostream* progress) {
+  State& s = *state_;
+  if (s.epochs_done >= s.config.epochs) {
+    return absl::FailedPreconditionError(
+        absl::StrFormat("GoalTrainer: all %d epochs are done", s.config.epochs));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const int epoch = s.epochs_done + 1;
+  const uint64_t seed = EpochSeed(s.config.seed, epoch);
+  torch::manual_seed(seed);
+  base::SeededRandom random(seed);
+  const int64_t n = s.train.size();
+  std::vector<int64_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  for (int64_t i = n - 1; i > 0; --i) {
+    std::swap(order[i], order[random.UniformInt(0, static_cast<int>(i))]);
+  }
+  const torch::Tensor permutation = torch::tensor(order, torch::kInt64);
+  const int64_t batch = s.config.batch_size;
+  const int64_t batches = (n + batch - 1) / batch;
+  double recon_sum = 0, kl_sum = 0;
+  int64_t seen = 0;
+  s.module->train();
+  for (int64_t b = 0; b < batches; ++b) {
+    const int64_t first = b * batch, count = std::min(batch, n - first);
+    const torch::Tensor rows = permutation.narrow(0, first, count);
+    const torch::Tensor grid = s.train.grid.index_select(0, rows);
+    const torch::Tensor goal = s.train.goal.index_select(0, rows);
+    const torch::Tensor cond = s.module->Condition(grid);
+    auto [mu, logvar] = s.module->Posterior(goal, cond);
+    const torch::Tensor z = mu + torch::exp(0.5 * logvar) * torch::randn_like(mu);
+    const torch::Tensor decoded = s.module->Decode(z, cond);
+    const torch::Tensor recon = torch::mse_loss(decoded, goal);
+    const torch::Tensor kl = (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp())).mean();
+    const torch::Tensor loss = recon + s.config.kl_weight * kl;
+    s.optimizer->zero_grad();
+    loss.backward();
+    s.optimizer->step();
+    recon_sum += recon.item<double>() * count;
+    kl_sum += kl.item<double>() * count;
+    seen += count;
+    if (progress != nullptr && ((b + 1) % s.config.progress_every == 0 || b + 1 == batches)) {
+      *progress << absl::StrFormat("\rgoalnet epoch %d/%d  batch %d/%d  recon %.5f  kl %.5f", epoch,
+                                   s.config.epochs, b + 1, batches, recon_sum / seen, kl_sum / seen)
+                << std::flush;
+    }
+  }
+  GoalEpochLosses losses;
+  losses.epoch = epoch;
+  losses.train_recon = recon_sum / seen;
+  losses.train_kl = kl_sum / seen;
+  losses.test_recon = TestRecon();
+  losses.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress != nullptr) {
+    *progress << absl::StrFormat("  test %.5f  %.2f s\n", losses.test_recon, losses.seconds)
+              << std::flush;
+  }
+  s.epochs_done = epoch;
+  s.history.push_back(losses);
+  return losses;
+}
+
+double GoalTrainer::TestRecon() {
+  State& s = *state_;
+  const int64_t n = s.test.size();
+  if (n == 0) return 0;
+  torch::NoGradGuard no_grad;
+  s.module->eval();
+  double sum = 0;
+  constexpr int64_t kChunk = 1024;
+  for (int64_t first = 0; first < n; first += kChunk) {
+    const int64_t count = std::min(kChunk, n - first);
+    const torch::Tensor grid = s.test.grid.narrow(0, first, count);
+    const torch::Tensor goal = s.test.goal.narrow(0, first, count);
+    const torch::Tensor cond = s.module->Condition(grid);
+    const torch::Tensor mu = s.module->Posterior(goal, cond).first;
+    sum += (s.module->Decode(mu, cond) - goal).pow(2).sum().item<double>();
+  }
+  return sum / static_cast<double>(n * s.test.goal.size(1));
+}
+
+absl::Status GoalTrainer::SaveCheckpoint(const std::string& path) const {
+  const State& s = *state_;
+  const std::string partial = path + ".partial";
+  try {
+    torch::serialize::OutputArchive archive, module, optimizer;
+    s.module->save(module);
+    s.optimizer->save(optimizer);
+    archive.write("module", module);
+    archive.write("optimizer", optimizer);
+    archive.write("epoch", torch::tensor(static_cast<int64_t>(s.epochs_done)));
+    std::vector<double> history;
+    for (const GoalEpochLosses& l : s.history) {
+      history.insert(history.end(), {static_cast<double>(l.epoch), l.train_recon, l.train_kl,
+                                     l.test_recon, l.seconds});
+    }
+    archive.write("history", torch::tensor(history, torch::kFloat64).reshape({-1, 5}));
+    archive.write("config", c10::IValue(ConfigKey(s.config)));
+    archive.save_to(partial);
+  } catch (const std::exception& e) {
+    std::remove(partial.c_str());
+    return absl::InternalError(absl::StrCat("checkpoint ", path, ": ", TorchMessage(e)));
+  }
+  std::error_code error;
+  std::filesystem::rename(partial, path, error);
+  if (error) {
+    return absl::InternalError(absl::StrCat("checkpoint ", path, ": rename: ", error.message()));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status GoalTrainer::LoadCheckpoint(const std::string& path) {
+  State& s = *state_;
+  if (!std::filesystem::exists(path)) {
+    return absl::NotFoundError(absl::StrCat("checkpoint ", path, ": no such file"));
+  }
+  try {
+    torch::serialize::InputArchive archive, module, optimizer;
+    archive.load_from(path);
+    c10::IValue key;
+    archive.read("config", key);
+    if (!key.isString() || key.toStringRef() != ConfigKey(s.config)) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("checkpoint ", path, ": made with another config (",
+                       key.isString() ? key.toStringRef() : std::string("?"), "), this run has (",
+                       ConfigKey(s.config), ")"));
+    }
+    archive.read("module", module);
+    archive.read("optimizer", optimizer);
+    torch::Tensor epoch, history;
+    archive.read("epoch", epoch);
+    archive.read("history", history);
+    s.module->load(module);
+    s.optimizer->load(optimizer);
+    s.epochs_done = static_cast<int>(epoch.item<int64_t>());
+    history = history.contiguous();
+    const double* rows = history.data_ptr<double>();
+    s.history.clear();
+    for (int64_t r = 0; r < history.size(0); ++r) {
+      const double* row = rows + 5 * r;
+      s.history.push_back({static_cast<int>(row[0]), row[1], row[2], row[3], row[4]});
+    }
+    if (s.history.size() != static_cast<size_t>(s.epochs_done)) {
+      return absl::DataLossError(
+          absl::StrFormat("checkpoint %s: %d epochs done but %d history rows", path, s.epochs_done,
+                          s.history.size()));
+    }
+  } catch (const std::exception& e) {
+    return absl::DataLossError(absl::StrCat("checkpoint ", path, ": ", TorchMessage(e)));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<const model::GoalNet>> GoalTrainer::Export() const {
+  const State& s = *state_;
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  auto dense = [](const std::shared_ptr<torch::nn::LinearImpl>& linear) {
+    const torch::Tensor w = linear->weight.detach().contiguous();
+    const torch::Tensor b = linear->bias.detach().contiguous();
+    nn::Dense d;
+    d.weight = Eigen::Map<const RowMajor>(w.data_ptr<float>(), w.size(0), w.size(1));
+    d.bias = Eigen::Map<const nn::Vector>(b.data_ptr<float>(), b.size(0));
+    return d;
+  };
+  model::GoalNetWeights weights;
+  for (const auto& l : s.module->condition_encoder) weights.condition_encoder.push_back(dense(l));
+  for (const auto& l : s.module->decoder) weights.decoder.push_back(dense(l));
+  return model::GoalNet::Create(s.config.architecture, std::move(weights), s.normalization);
+}
+
+absl::StatusOr<nn::Matrix> GoalTrainer::TorchDecode(const nn::Vector& grid,
+                                                    const nn::Matrix& z) const {
+  const State& s = *state_;
+  const GoalNetArchitecture& a = s.config.architecture;
+  if (grid.size() != a.interaction_size) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "TorchDecode: grid has %d values, expected %d", grid.size(), a.interaction_size));
+  }
+  if (z.rows() != a.latent_size) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("TorchDecode: z has %d rows, expected %d", z.rows(), a.latent_size));
+  }
+  torch::NoGradGuard no_grad;
+  const int64_t count = z.cols();
+  const torch::Tensor grid_n =
+      (torch::from_blob(const_cast<float*>(grid.data()), {1, grid.size()}) - s.i_mean) / s.i_std;
+  const torch::Tensor cond = s.module->Condition(grid_n).expand({count, -1});
+  // A column-major latent x count matrix is a row-major count x latent tensor.
+  const torch::Tensor zt = torch::from_blob(const_cast<float*>(z.data()), {count, z.rows()});
+  const torch::Tensor goals = (s.module->Decode(zt, cond) * s.goal_std + s.goal_mean).contiguous();
+  nn::Matrix out(a.goal_size, count);
+  std::copy_n(goals.data_ptr<float>(), out.size(), out.data());
+  return out;
+}
+
+std::vector<float> GoalTrainer::Parameters() const {
+  std::vector<float> values;
+  for (const torch::Tensor& p : state_->module->parameters()) {
+    const torch::Tensor c = p.detach().contiguous();
+    values.insert(values.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  }
+  return values;
+}
+
+namespace {
+
+absl::Status WriteCsv(const std::string& path, const std::vector<GoalEpochLosses>& history) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::trunc);
+    if (!out) return absl::InternalError(absl::StrCat(partial, ": cannot open for writing"));
+    out << "epoch,train_recon,train_kl,test_recon,seconds\n";
+    for (const GoalEpochLosses& l : history) {
+      out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.4f\n", l.epoch, l.train_recon, l.train_kl,
+                             l.test_recon, l.seconds);
+    }
+    if (!out.flush()) return absl::InternalError(absl::StrCat(partial, ": write failed"));
+  }
+  std::error_code error;
+  std::filesystem::rename(partial, path, error);
+  if (error) return absl::InternalError(absl::StrCat(path, ": rename: ", error.message()));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<GoalTrainingResult> TrainGoalNet(const GoalTrainerConfig& config,
+                                                const std::string& dataset_path,
+                                                const std::string& out_dir, bool resume,
+                                                std::ostream* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  SAMP_RETURN_IF_ERROR(config.Validate());
+  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<const model::GoalDatasetReader> dataset,
+                        model::GoalDatasetReader::Open(dataset_path));
+  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<GoalTrainer> trainer,
+                        GoalTrainer::Create(config, *dataset));
+  std::error_code error;
+  std::filesystem::create_directories(out_dir, error);
+  if (error) return absl::InternalError(absl::StrCat(out_dir, ": ", error.message()));
+  const std::string checkpoint = out_dir + "/checkpoint.pt";
+  const std::string csv = out_dir + "/losses.csv";
+  if (resume) {
+    SAMP_RETURN_IF_ERROR(trainer->LoadCheckpoint(checkpoint));
+    if (progress != nullptr) {
+      *progress << absl::StrFormat("goalnet: resumed %s after epoch %d of %d\n", checkpoint,
+                                   trainer->epochs_done(), config.epochs);
+    }
+  }
+  while (trainer->epochs_done() < config.epochs) {
+    SAMP_RETURN_IF_ERROR(trainer->TrainEpoch(progress).status());
+    SAMP_RETURN_IF_ERROR(trainer->SaveCheckpoint(checkpoint));
+    SAMP_RETURN_IF_ERROR(WriteCsv(csv, trainer->history()));
+  }
+  GoalTrainingResult result;
+  result.history = trainer->history();
+  result.weights_path = out_dir + "/goalnet.safetensors";
+  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<const model::GoalNet> net, trainer->Export());
+  SAMP_RETURN_IF_ERROR(net->Save(result.weights_path));
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace samp::training

@@ -1,0 +1,108 @@
+// samp-train: trains the method's networks (docs/training.md).
+//
+//   samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--epochs=N] [--seed=N]
+//                      [--batch_size=N] [--learning_rate=X] [--kl_weight=X] [--resume]
+//
+// Exit status: 0 trained (and exported); 1 the data, a checkpoint or an
+// output file failed (the message names it); 2 bad command line or config.
+#include <cstdint>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/string_view.h"
+#include "training/goal_trainer.h"
+
+namespace {
+
+constexpr int kUsageError = 2;
+constexpr int kRunError = 1;
+
+void PrintUsage(std::ostream& out) {
+  out << "usage: samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--epochs=N]\n"
+         "                  [--seed=N] [--batch_size=N] [--learning_rate=X] [--kl_weight=X]\n"
+         "                  [--resume]\n"
+         "Writes OUT/checkpoint.pt (every epoch), OUT/losses.csv and OUT/goalnet.safetensors.\n"
+         "Exit status: 0 done, 1 data/checkpoint/output error, 2 usage or config error.\n";
+}
+
+int UsageError(const std::string& message) {
+  std::cerr << "samp-train: " << message << "\n";
+  PrintUsage(std::cerr);
+  return kUsageError;
+}
+
+int RunGoalNet(const std::vector<std::string>& args) {
+  samp::training::GoalTrainerConfig config;
+  std::string data, out;
+  bool resume = false;
+  for (const std::string& arg : args) {
+    const size_t eq = arg.find('=');
+    const std::string name = arg.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : arg.substr(eq + 1);
+    const bool has_value = eq != std::string::npos;
+    auto parse_int = [&](int* field) {
+      if (!has_value || !absl::SimpleAtoi(value, field)) return false;
+      return true;
+    };
+    auto parse_double = [&](double* field) {
+      if (!has_value || !absl::SimpleAtod(value, field)) return false;
+      return true;
+    };
+    bool ok = true;
+    if (name == "--data" && has_value) {
+      data = value;
+    } else if (name == "--out" && has_value) {
+      out = value;
+    } else if (name == "--epochs") {
+      ok = parse_int(&config.epochs);
+    } else if (name == "--batch_size") {
+      ok = parse_int(&config.batch_size);
+    } else if (name == "--seed") {
+      ok = has_value && absl::SimpleAtoi(value, &config.seed);
+    } else if (name == "--learning_rate") {
+      ok = parse_double(&config.learning_rate);
+    } else if (name == "--kl_weight") {
+      ok = parse_double(&config.kl_weight);
+    } else if (arg == "--resume") {
+      resume = true;
+    } else {
+      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
+    }
+    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
+  }
+  if (data.empty()) return UsageError("--data=FILE is required");
+  if (out.empty()) return UsageError("--out=DIR is required");
+  if (const absl::Status status = config.Validate(); !status.ok()) {
+    return UsageError(std::string(status.message()));
+  }
+  const absl::StatusOr<samp::training::GoalTrainingResult> result =
+      samp::training::TrainGoalNet(config, data, out, resume, &std::cerr);
+  if (!result.ok()) {
+    std::cerr << "samp-train goalnet: " << result.status() << "\n";
+    return kRunError;
+  }
+  const std::vector<samp::training::GoalEpochLosses>& h = result->history;
+  std::cout << absl::StrFormat(
+      "goalnet: %d epochs, last: train recon %.5f, train kl %.5f, test recon %.5f; "
+      "%.1f s this run; weights %s\n",
+      h.size(), h.back().train_recon, h.back().train_kl, h.back().test_recon, result->seconds,
+      result->weights_path);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return UsageError("missing command");
+  const std::string command = argv[1];
+  if (command == "--help" || command == "help") {
+    PrintUsage(std::cout);
+    return 0;
+  }
+  if (command == "goalnet") return RunGoalNet(std::vector<std::string>(argv + 2, argv + argc));
+  return UsageError(absl::StrFormat("unknown command '%s' (commands: goalnet)", command));
+}
