@@ -75,6 +75,9 @@ torch::Tensor Activated(nn::Activation activation, const torch::Tensor& x) {
   return x;
 }
 
+// GoalEpochLosses' fields as a checkpoint row.
+constexpr int64_t kHistoryColumns = 7;
+
 using Linears = std::vector<std::shared_ptr<torch::nn::LinearImpl>>;
 
 // The parameter names are the weight file's tensor names
@@ -308,10 +311,15 @@ absl::StatusOr<GoalEpochLosses> GoalTrainer::TrainEpoch(std::ostream* progress) 
   losses.epoch = epoch;
   losses.train_recon = recon_sum / seen;
   losses.train_kl = kl_sum / seen;
-  losses.test_recon = TestRecon();
+  const GoalTestErrors test = EvaluateTest();
+  losses.test_recon = test.recon;
+  losses.test_position_m = test.position_m;
+  losses.test_angle_deg = test.angle_deg;
   losses.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress != nullptr) {
-    *progress << absl::StrFormat("  test %.5f  %.2f s\n", losses.test_recon, losses.seconds)
+    *progress << absl::StrFormat("  test %.5f (%.2f cm, %.2f deg)  %.2f s\n", losses.test_recon,
+                                 100 * losses.test_position_m, losses.test_angle_deg,
+                                 losses.seconds)
               << std::flush;
   }
   s.epochs_done = epoch;
@@ -319,23 +327,39 @@ absl::StatusOr<GoalEpochLosses> GoalTrainer::TrainEpoch(std::ostream* progress) 
   return losses;
 }
 
-double GoalTrainer::TestRecon() {
+GoalTestErrors GoalTrainer::EvaluateTest() {
   State& s = *state_;
+  GoalTestErrors errors;
   const int64_t n = s.test.size();
-  if (n == 0) return 0;
+  if (n == 0) return errors;
   torch::NoGradGuard no_grad;
   s.module->eval();
-  double sum = 0;
+  double squares = 0, distances = 0, angles = 0;
   constexpr int64_t kChunk = 1024;
+  constexpr double kDegrees = 57.29577951308232;
   for (int64_t first = 0; first < n; first += kChunk) {
     const int64_t count = std::min(kChunk, n - first);
     const torch::Tensor grid = s.test.grid.narrow(0, first, count);
     const torch::Tensor goal = s.test.goal.narrow(0, first, count);
     const torch::Tensor cond = s.module->Condition(grid);
     const torch::Tensor mu = s.module->Posterior(goal, cond).first;
-    sum += (s.module->Decode(mu, cond) - goal).pow(2).sum().item<double>();
+    const torch::Tensor decoded = s.module->Decode(mu, cond);
+    squares += (decoded - goal).pow(2).sum().item<double>();
+    // kGoalNetGoal: position 3, then forward 3.
+    const torch::Tensor predicted = decoded * s.goal_std + s.goal_mean;
+    const torch::Tensor truth = goal * s.goal_std + s.goal_mean;
+    distances +=
+        (predicted.narrow(1, 0, 3) - truth.narrow(1, 0, 3)).norm(2, 1).sum().item<double>();
+    const torch::Tensor a = torch::nn::functional::normalize(
+        predicted.narrow(1, 3, 3), torch::nn::functional::NormalizeFuncOptions().dim(1));
+    const torch::Tensor b = torch::nn::functional::normalize(
+        truth.narrow(1, 3, 3), torch::nn::functional::NormalizeFuncOptions().dim(1));
+    angles += torch::acos((a * b).sum(1).clamp(-1, 1)).sum().item<double>() * kDegrees;
   }
-  return sum / static_cast<double>(n * s.test.goal.size(1));
+  errors.recon = squares / static_cast<double>(n * s.test.goal.size(1));
+  errors.position_m = distances / static_cast<double>(n);
+  errors.angle_deg = angles / static_cast<double>(n);
+  return errors;
 }
 
 absl::Status GoalTrainer::SaveCheckpoint(const std::string& path) const {
@@ -351,9 +375,10 @@ absl::Status GoalTrainer::SaveCheckpoint(const std::string& path) const {
     std::vector<double> history;
     for (const GoalEpochLosses& l : s.history) {
       history.insert(history.end(), {static_cast<double>(l.epoch), l.train_recon, l.train_kl,
-                                     l.test_recon, l.seconds});
+                                     l.test_recon, l.test_position_m, l.test_angle_deg, l.seconds});
     }
-    archive.write("history", torch::tensor(history, torch::kFloat64).reshape({-1, 5}));
+    archive.write("history",
+                  torch::tensor(history, torch::kFloat64).reshape({-1, kHistoryColumns}));
     archive.write("config", c10::IValue(ConfigKey(s.config)));
     archive.save_to(partial);
   } catch (const std::exception& e) {
@@ -392,12 +417,17 @@ absl::Status GoalTrainer::LoadCheckpoint(const std::string& path) {
     s.module->load(module);
     s.optimizer->load(optimizer);
     s.epochs_done = static_cast<int>(epoch.item<int64_t>());
+    if (history.dim() != 2 || history.size(1) != kHistoryColumns ||
+        history.scalar_type() != torch::kFloat64) {
+      return absl::DataLossError(absl::StrCat("checkpoint ", path, ": bad loss history"));
+    }
     history = history.contiguous();
     const double* rows = history.data_ptr<double>();
     s.history.clear();
     for (int64_t r = 0; r < history.size(0); ++r) {
-      const double* row = rows + 5 * r;
-      s.history.push_back({static_cast<int>(row[0]), row[1], row[2], row[3], row[4]});
+      const double* row = rows + kHistoryColumns * r;
+      s.history.push_back(
+          {static_cast<int>(row[0]), row[1], row[2], row[3], row[4], row[5], row[6]});
     }
     if (s.history.size() != static_cast<size_t>(s.epochs_done)) {
       return absl::DataLossError(
@@ -468,10 +498,11 @@ absl::Status WriteCsv(const std::string& path, const std::vector<GoalEpochLosses
   {
     std::ofstream out(partial, std::ios::trunc);
     if (!out) return absl::InternalError(absl::StrCat(partial, ": cannot open for writing"));
-    out << "epoch,train_recon,train_kl,test_recon,seconds\n";
+    out << "epoch,train_recon,train_kl,test_recon,test_position_cm,test_angle_deg,seconds\n";
     for (const GoalEpochLosses& l : history) {
-      out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.4f\n", l.epoch, l.train_recon, l.train_kl,
-                             l.test_recon, l.seconds);
+      out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.4f,%.4f,%.4f\n", l.epoch, l.train_recon,
+                             l.train_kl, l.test_recon, 100 * l.test_position_m, l.test_angle_deg,
+                             l.seconds);
     }
     if (!out.flush()) return absl::InternalError(absl::StrCat(partial, ": write failed"));
   }

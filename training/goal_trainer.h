@@ -70,7 +70,18 @@ struct GoalEpochLosses {
   double train_recon = 0;  // MSE of the decoded goal, z from the posterior
   double train_kl = 0;     // KL divergence, mean over batch and latent
   double test_recon = 0;   // MSE on the test split, z = mu; 0 without test samples
-  double seconds = 0;      // wall time of the epoch
+  // The same decoded test goals denormalised: mean position error (m) and
+  // mean angle (degrees) between the predicted and true forwards.
+  double test_position_m = 0;
+  double test_angle_deg = 0;
+  double seconds = 0;  // wall time of the epoch
+};
+
+// The test split decoded with z = mu (zeros without test samples).
+struct GoalTestErrors {
+  double recon = 0;  // normalised MSE
+  double position_m = 0;
+  double angle_deg = 0;
 };
 
 class GoalTrainer {
@@ -92,8 +103,8 @@ class GoalTrainer {
   // `progress` (may be null) gets a "\r"-updated line with the running
   // losses and a final newline. FailedPrecondition once config().epochs are done.
   absl::StatusOr<GoalEpochLosses> TrainEpoch(std::ostream* progress);
-  // The test split's reconstruction error as TrainEpoch reports it.
-  double TestRecon();
+  // The test split's errors as TrainEpoch reports them.
+  GoalTestErrors EvaluateTest();
 
   // torch::save of the module, the optimiser, the epoch count, the loss
   // history and the config; written to "<path>.partial", then renamed.
@@ -121,7 +132,8 @@ class GoalTrainer {
 // The command's work (`samp-train goalnet`): trains `config.epochs` epochs
 // on `dataset_path`, writing into `out_dir` (created if missing):
 //   checkpoint.pt        after every epoch
-//   losses.csv           epoch,train_recon,train_kl,test_recon,seconds
+//   losses.csv           epoch,train_recon,train_kl,test_recon,test_position_cm,
+//                        test_angle_deg,seconds
 //   goalnet.safetensors  the engine's weight file, after the last epoch
 // With `resume`, continues from out_dir/checkpoint.pt (NotFound without one).
 struct GoalTrainingResult {

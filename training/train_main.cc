@@ -87,9 +87,11 @@ int RunGoalNet(const std::vector<std::string>& args) {
   }
   const std::vector<samp::training::GoalEpochLosses>& h = result->history;
   std::cout << absl::StrFormat(
-      "goalnet: %d epochs, last: train recon %.5f, train kl %.5f, test recon %.5f; "
+      "goalnet: %d epochs, last: train recon %.5f, train kl %.5f, test recon %.5f "
+      "(%.2f cm, %.2f deg); "
       "%.1f s this run; weights %s\n",
-      h.size(), h.back().train_recon, h.back().train_kl, h.back().test_recon, result->seconds,
+      h.size(), h.back().train_recon, h.back().train_kl, h.back().test_recon,
+      100 * h.back().test_position_m, h.back().test_angle_deg, result->seconds,
       result->weights_path);
   return 0;
 }

@@ -35,21 +35,24 @@ std::string TempPath(const std::string& name) {
 // A learnable GoalNet dataset: each object is a box whose lower part (up to
 // its seat height) is occupied; its goal sits on the seat, slightly in
 // front of the centre, facing a per-object direction near +Z. Samples
-// rescale the object along x, y, z as the studio's augmentation does.
+// rescale the object along x, y, z as the studio's augmentation does. With
+// `test_repeats_train`, test object k is a copy of training object k (its
+// samples included), so that test errors must fall as training ones do.
 std::string WriteDataset(const std::string& name, int train_objects, int test_objects,
-                         int samples_per_object) {
+                         int samples_per_object, bool test_repeats_train = false) {
   const std::string path = TempPath(name);
   auto writer = model::GoalDatasetWriter::Create(path);
   EXPECT_TRUE(writer.ok()) << writer.status();
-  base::SeededRandom random(42);
   for (int o = 0; o < train_objects + test_objects; ++o) {
+    const int source = test_repeats_train && o >= train_objects ? o - train_objects : o;
+    base::SeededRandom random(42 + 1000 * static_cast<uint64_t>(source));
     const model::Split split = o < train_objects ? model::Split::kTrain : model::Split::kTest;
     auto object = (*writer)->AddObject("object" + std::to_string(o), split);
     EXPECT_TRUE(object.ok()) << object.status();
     const float hx = random.Uniform(0.25f, 0.6f), hy = random.Uniform(0.3f, 0.5f),
                 hz = random.Uniform(0.25f, 0.6f);
     const float seat = random.Uniform(-0.3f, 0.3f) * hy;
-    const float yaw = random.Uniform(-0.5f, 0.5f);
+    const float yaw = random.Uniform(-0.5f, 0.5f), pitch = random.Uniform(-0.2f, 0.2f);
     for (int k = 0; k < samples_per_object; ++k) {
       const geometry::Vec3 scale(random.Uniform(0.8f, 1.2f), random.Uniform(0.8f, 1.2f),
                                  random.Uniform(0.8f, 1.2f));
@@ -66,12 +69,13 @@ std::string WriteDataset(const std::string& name, int train_objects, int test_ob
           }
         }
       }
-      const std::vector<float> goal = {0.0f,
+      // Every goal feature varies, so none has its deviation replaced by 1.
+      const std::vector<float> goal = {0.2f * hx * static_cast<float>(scale.x()),
                                        seat * static_cast<float>(scale.y()),
                                        0.3f * hz * static_cast<float>(scale.z()),
-                                       std::sin(yaw),
-                                       0.0f,
-                                       std::cos(yaw)};
+                                       std::sin(yaw) * std::cos(pitch),
+                                       std::sin(pitch),
+                                       std::cos(yaw) * std::cos(pitch)};
       EXPECT_TRUE((*writer)->AddSample(*object, scale, grid, goal).ok());
     }
   }
@@ -140,16 +144,22 @@ TEST(GoalTrainerConfigTest, ErrorsNameTheField) {
 }
 
 TEST(GoalTrainerTest, TrainingLowersTheLosses) {
-  auto dataset = OpenSmall();
-  auto trainer = GoalTrainer::Create(SmallConfig(12), *dataset);
+  const std::string path = WriteDataset("repeat.sampds", 4, 2, 24, /*test_repeats_train=*/true);
+  auto dataset = model::GoalDatasetReader::Open(path);
+  ASSERT_TRUE(dataset.ok()) << dataset.status();
+  auto trainer = GoalTrainer::Create(SmallConfig(20), **dataset);
   ASSERT_TRUE(trainer.ok()) << trainer.status();
-  const double test_before = (*trainer)->TestRecon();
-  for (int e = 0; e < 12; ++e) ASSERT_TRUE((*trainer)->TrainEpoch(nullptr).ok());
+  const GoalTestErrors test_before = (*trainer)->EvaluateTest();
+  for (int e = 0; e < 20; ++e) ASSERT_TRUE((*trainer)->TrainEpoch(nullptr).ok());
   const std::vector<GoalEpochLosses>& h = (*trainer)->history();
-  ASSERT_EQ(h.size(), 12u);
+  ASSERT_EQ(h.size(), 20u);
   EXPECT_LT(h.back().train_recon, 0.5 * h.front().train_recon);
-  EXPECT_LT(h.back().test_recon, test_before);
-  EXPECT_EQ(h.back().epoch, 12);
+  EXPECT_LT(h.back().test_recon, test_before.recon);
+  EXPECT_GT(test_before.position_m, 0);
+  EXPECT_GT(test_before.angle_deg, 0);
+  EXPECT_LT(h.back().test_position_m, test_before.position_m);
+  EXPECT_LT(h.back().test_angle_deg, test_before.angle_deg);
+  EXPECT_EQ(h.back().epoch, 20);
   EXPECT_EQ((*trainer)->TrainEpoch(nullptr).status().code(), absl::StatusCode::kFailedPrecondition);
 }
 
