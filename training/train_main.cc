@@ -2,6 +2,8 @@
 //
 //   samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--epochs=N] [--seed=N]
 //                      [--batch_size=N] [--learning_rate=X] [--kl_weight=X] [--resume]
+//                      [--condition_encoder=N,N,..] [--latent_size=N]
+//                      [--decoder_hidden=N,..] [--encoder_hidden=N,..]
 //
 // Exit status: 0 trained (and exported); 1 the data, a checkpoint or an
 // output file failed (the message names it); 2 bad command line or config.
@@ -13,6 +15,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "training/goal_trainer.h"
 
@@ -24,9 +27,24 @@ constexpr int kRunError = 1;
 void PrintUsage(std::ostream& out) {
   out << "usage: samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--epochs=N]\n"
          "                  [--seed=N] [--batch_size=N] [--learning_rate=X] [--kl_weight=X]\n"
-         "                  [--resume]\n"
+         "                  [--resume] [--condition_encoder=N,N,..] [--latent_size=N]\n"
+         "                  [--decoder_hidden=N,..] [--encoder_hidden=N,..]\n"
+         "Defaults: the authors' sizes (512,512,64 / 3 / 32,16,8 / 32,16,8), 100 epochs,\n"
+         "batch 32, Adam 1e-3, KL weight 0.1, seed 1.\n"
          "Writes OUT/checkpoint.pt (every epoch), OUT/losses.csv and OUT/goalnet.safetensors.\n"
          "Exit status: 0 done, 1 data/checkpoint/output error, 2 usage or config error.\n";
+}
+
+// "512,512,64" -> {512, 512, 64}; an empty value is an empty list.
+bool ParseSizes(const std::string& value, std::vector<int>* sizes) {
+  sizes->clear();
+  if (value.empty()) return true;
+  for (absl::string_view part : absl::StrSplit(value, ',')) {
+    int size = 0;
+    if (!absl::SimpleAtoi(part, &size)) return false;
+    sizes->push_back(size);
+  }
+  return true;
 }
 
 int UsageError(const std::string& message) {
@@ -67,6 +85,14 @@ int RunGoalNet(const std::vector<std::string>& args) {
       ok = parse_double(&config.learning_rate);
     } else if (name == "--kl_weight") {
       ok = parse_double(&config.kl_weight);
+    } else if (name == "--condition_encoder") {
+      ok = has_value && ParseSizes(value, &config.architecture.condition_encoder);
+    } else if (name == "--decoder_hidden") {
+      ok = has_value && ParseSizes(value, &config.architecture.decoder_hidden);
+    } else if (name == "--encoder_hidden") {
+      ok = has_value && ParseSizes(value, &config.encoder_hidden);
+    } else if (name == "--latent_size") {
+      ok = parse_int(&config.architecture.latent_size);
     } else if (arg == "--resume") {
       resume = true;
     } else {

@@ -279,6 +279,10 @@ TEST(TrainCommandTest, UsageErrorsExitTwo) {
   EXPECT_EQ(bad.exit_status, 2);
   EXPECT_THAT(bad.output, HasSubstr("GoalTrainerConfig.epochs"));
   EXPECT_EQ(RunTrain("goalnet --data=a --out=b --seed=x").exit_status, 2);
+  EXPECT_EQ(RunTrain("goalnet --data=a --out=b --decoder_hidden=8,x").exit_status, 2);
+  const CommandRun empty = RunTrain("goalnet --data=a --out=b --condition_encoder=");
+  EXPECT_EQ(empty.exit_status, 2);
+  EXPECT_THAT(empty.output, HasSubstr("GoalTrainerConfig.architecture"));
   EXPECT_EQ(RunTrain("--help").exit_status, 0);
 }
 
@@ -288,14 +292,22 @@ TEST(TrainCommandTest, TrainsResumesAndExports) {
   std::filesystem::remove_all(out);
   EXPECT_EQ(RunTrain("goalnet --data=" + TempPath("nothing.sampds") + " --out=" + out).exit_status,
             1);
-  const CommandRun run = RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=2");
+  // Smaller sizes than the authors' (the shipped default may be smaller).
+  const std::string sizes =
+      " --condition_encoder=64,16 --latent_size=2 --decoder_hidden=8 --encoder_hidden=8";
+  const CommandRun run =
+      RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=2" + sizes);
   ASSERT_EQ(run.exit_status, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("goalnet epoch 2/2"));
   EXPECT_EQ(CountLines(out + "/losses.csv"), 3);
-  EXPECT_TRUE(model::GoalNet::Load(out + "/goalnet.safetensors").ok());
+  auto net = model::GoalNet::Load(out + "/goalnet.safetensors");
+  ASSERT_TRUE(net.ok()) << net.status();
+  EXPECT_EQ((*net)->architecture().condition_encoder, (std::vector<int>{64, 16}));
+  EXPECT_EQ((*net)->architecture().latent_size, 2);
+  EXPECT_EQ((*net)->architecture().decoder_hidden, (std::vector<int>{8}));
 
   const CommandRun resumed =
-      RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=3 --resume");
+      RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=3 --resume" + sizes);
   ASSERT_EQ(resumed.exit_status, 0) << resumed.output;
   EXPECT_THAT(resumed.output, HasSubstr("resumed"));
   EXPECT_THAT(resumed.output, HasSubstr("goalnet epoch 3/3"));
