@@ -2,7 +2,9 @@
 # docs/training.md). Built only where libtorch is installed (the top
 # CMakeLists adds this directory under if(Torch_FOUND)); torch's headers stay
 # in the trainers' .cc files.
-add_library(samp_training STATIC goal_trainer.cc)
+# goal_eval.cc uses only the engine (no torch), so it measures what the
+# service runs.
+add_library(samp_training STATIC goal_trainer.cc goal_eval.cc)
 add_library(samp::training ALIAS samp_training)
 target_link_libraries(samp_training
   PUBLIC samp::model

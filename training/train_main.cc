@@ -4,9 +4,12 @@
 //                      [--batch_size=N] [--learning_rate=X] [--kl_weight=X] [--resume]
 //                      [--condition_encoder=N,N,..] [--latent_size=N]
 //                      [--decoder_hidden=N,..] [--encoder_hidden=N,..]
+//   samp-train evaluate-goalnet --model=FILE.safetensors --data=DIR/goalnet.sampds
+//                      [--samples=N] [--seed=N]
 //
-// Exit status: 0 trained (and exported); 1 the data, a checkpoint or an
-// output file failed (the message names it); 2 bad command line or config.
+// Exit status: 0 trained (and exported) / evaluated (the table printed); 1
+// the data, the model, a checkpoint or an output file failed (the message
+// names it); 2 bad command line or config.
 #include <cstdint>
 #include <iostream>
 #include <string>
@@ -17,6 +20,9 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "core/model/dataset.h"
+#include "core/model/goal_net.h"
+#include "training/goal_eval.h"
 #include "training/goal_trainer.h"
 
 namespace {
@@ -32,7 +38,13 @@ void PrintUsage(std::ostream& out) {
          "Defaults: the authors' sizes (512,512,64 / 3 / 32,16,8 / 32,16,8), 100 epochs,\n"
          "batch 32, Adam 1e-3, KL weight 0.1, seed 1.\n"
          "Writes OUT/checkpoint.pt (every epoch), OUT/losses.csv and OUT/goalnet.safetensors.\n"
-         "Exit status: 0 done, 1 data/checkpoint/output error, 2 usage or config error.\n";
+         "\n"
+         "usage: samp-train evaluate-goalnet --model=FILE.safetensors --data=DIR/goalnet.sampds\n"
+         "                  [--samples=N] [--seed=N]\n"
+         "Prints GoalNet's figures on the test split (held-out objects) beside the paper's:\n"
+         "best-of-N and mean errors, APD over N goals from the prior (default 10, seed 1).\n"
+         "\n"
+         "Exit status: 0 done, 1 data/model/checkpoint/output error, 2 usage or config error.\n";
 }
 
 // "512,512,64" -> {512, 512, 64}; an empty value is an empty list.
@@ -122,6 +134,54 @@ int RunGoalNet(const std::vector<std::string>& args) {
   return 0;
 }
 
+int RunEvaluateGoalNet(const std::vector<std::string>& args) {
+  samp::training::GoalEvalConfig config;
+  std::string model_path, data;
+  for (const std::string& arg : args) {
+    const size_t eq = arg.find('=');
+    const std::string name = arg.substr(0, eq);
+    const bool has_value = eq != std::string::npos;
+    const std::string value = has_value ? arg.substr(eq + 1) : "";
+    bool ok = has_value;
+    if (name == "--model") {
+      model_path = value;
+    } else if (name == "--data") {
+      data = value;
+    } else if (name == "--samples") {
+      ok = ok && absl::SimpleAtoi(value, &config.samples);
+    } else if (name == "--seed") {
+      ok = ok && absl::SimpleAtoi(value, &config.seed);
+    } else {
+      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
+    }
+    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
+  }
+  if (model_path.empty()) return UsageError("--model=FILE.safetensors is required");
+  if (data.empty()) return UsageError("--data=FILE is required");
+  if (config.samples < 2 || config.samples > samp::model::GoalNetLimits::kMaxGoals) {
+    return UsageError(absl::StrFormat("--samples: must be in [2, %d], got %d",
+                                      samp::model::GoalNetLimits::kMaxGoals, config.samples));
+  }
+  const auto net = samp::model::GoalNet::Load(model_path);
+  if (!net.ok()) {
+    std::cerr << "samp-train evaluate-goalnet: " << model_path << ": " << net.status() << "\n";
+    return kRunError;
+  }
+  const auto dataset = samp::model::GoalDatasetReader::Open(data);
+  if (!dataset.ok()) {
+    std::cerr << "samp-train evaluate-goalnet: " << data << ": " << dataset.status() << "\n";
+    return kRunError;
+  }
+  const absl::StatusOr<samp::training::GoalEvalReport> report =
+      samp::training::EvaluateGoalNet(**net, **dataset, config);
+  if (!report.ok()) {
+    std::cerr << "samp-train evaluate-goalnet: " << report.status() << "\n";
+    return kRunError;
+  }
+  std::cout << samp::training::FormatGoalEvalReport(*report);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,6 +191,9 @@ int main(int argc, char** argv) {
     PrintUsage(std::cout);
     return 0;
   }
-  if (command == "goalnet") return RunGoalNet(std::vector<std::string>(argv + 2, argv + argc));
-  return UsageError(absl::StrFormat("unknown command '%s' (commands: goalnet)", command));
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  if (command == "goalnet") return RunGoalNet(args);
+  if (command == "evaluate-goalnet") return RunEvaluateGoalNet(args);
+  return UsageError(
+      absl::StrFormat("unknown command '%s' (commands: goalnet, evaluate-goalnet)", command));
 }

@@ -6,3 +6,11 @@ samp_add_test(training_goal_trainer_test
 add_dependencies(training_goal_trainer_test samp-train)
 target_compile_definitions(training_goal_trainer_test
   PRIVATE SAMP_TRAIN_BINARY="$<TARGET_FILE:samp-train>")
+
+# The GoalNet evaluation (engine only) and `samp-train evaluate-goalnet`.
+samp_add_test(training_goal_eval_test
+  SOURCES goal_eval_test.cc
+  LIBS samp::training samp::model)
+add_dependencies(training_goal_eval_test samp-train)
+target_compile_definitions(training_goal_eval_test
+  PRIVATE SAMP_TRAIN_BINARY="$<TARGET_FILE:samp-train>")
