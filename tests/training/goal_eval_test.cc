@@ -1,6 +1,5 @@
 #include "training/goal_eval.h"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
@@ -21,6 +20,7 @@
 #include "core/model/goal_net.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/support/command_run.h"
 
 namespace samp::training {
 namespace {
@@ -270,23 +270,10 @@ TEST(GoalEvalTest, TableHasThePapersFigures) {
   EXPECT_THAT(table, HasSubstr("16.18 cm / 90.23 deg"));
 }
 
-struct CommandRun {
-  int exit_status = -1;
-  std::string output;
-};
+using ::samp::testing::CommandRun;
 
 CommandRun RunTrain(const std::string& arguments) {
-  const std::string command = std::string(SAMP_TRAIN_BINARY) + " " + arguments + " 2>&1";
-  CommandRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  if (WIFEXITED(status)) run.exit_status = WEXITSTATUS(status);
-  return run;
+  return ::samp::testing::RunCommand(SAMP_TRAIN_BINARY, arguments);
 }
 
 TEST(EvaluateCommandTest, UsageErrorsExitTwoNamingTheFlag) {
