@@ -693,11 +693,7 @@ absl::StatusOr<Room> VariantRoom(const furniture::FurnitureLibrary& library, con
   if (item != nullptr) {
     changed->item_index = *change.item_index;
     changed->short_id = item->short_id;
-    // As GenerateRoom builds it: an interactable category on a piece that
-    // is not interactable would get a grid nothing uses.
-    changed->category = interactable || !scene::IsInteractable(item->category)
-                            ? item->category
-                            : scene::ObjectCategory::kObstacle;
+    changed->category = BuiltCategory(*item, interactable);
     changed->held_out = item->held_out;
   }
   for (scene::ObjectInput& input : out.inputs) {

@@ -429,9 +429,7 @@ class RoomGenerator {
         const FurnitureItem& item = library_.items[p.item_index];
         scene::ObjectInput input;
         input.id = ids_[i];
-        input.category = p.interactable || !scene::IsInteractable(item.category)
-                             ? item.category
-                             : ObjectCategory::kObstacle;
+        input.category = BuiltCategory(item, p.interactable);
         input.local_mesh = item.mesh;
         input.pose = p.pose;
         room.inputs.push_back(std::move(input));
@@ -795,6 +793,11 @@ absl::StatusOr<RoomGoal> PieceGoal(const FurnitureLibrary& library, const RoomPi
                                                    ")"));
   }
   return PlaceGoal(item, goal_index, piece.pose, scene, options, facing);
+}
+
+scene::ObjectCategory BuiltCategory(const FurnitureItem& item, bool interactable) {
+  return interactable || !scene::IsInteractable(item.category) ? item.category
+                                                               : ObjectCategory::kObstacle;
 }
 
 absl::StatusOr<InteractionTarget> ToInteractionTarget(const RoomPiece& piece, const RoomGoal& goal,

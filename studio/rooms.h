@@ -216,6 +216,11 @@ absl::StatusOr<RoomGoal> PieceGoal(const furniture::FurnitureLibrary& library,
                                    const scene::Scene& scene, const RoomOptions& options,
                                    const geometry::Vec3& facing = geometry::Vec3::UnitZ());
 
+// The category a library item is built with in a room: its own, except
+// kObstacle for a seat or bed placed as clutter (not `interactable`), which
+// would otherwise get an interaction grid nothing uses.
+scene::ObjectCategory BuiltCategory(const furniture::FurnitureItem& item, bool interactable);
+
 // The studio's target for `goal` of `piece` (kSit or kLie move): the goal
 // pose and, lying, the edge seat whose stand point is nearest to
 // `approach_from` (x, z). Errors: FailedPrecondition for a lie goal with
