@@ -184,12 +184,7 @@ absl::StatusOr<std::unique_ptr<const GoalNet>> GoalNet::FromTensorFile(const nn:
 
 absl::StatusOr<std::unique_ptr<const GoalNet>> GoalNet::Load(const std::string& path,
                                                              const nn::TensorFileLimits& limits) {
-  SAMP_ASSIGN_OR_RETURN(const nn::TensorFile file, nn::ReadSafetensors(path, limits));
-  auto net = FromTensorFile(file);
-  if (!net.ok()) {
-    return absl::Status(net.status().code(), absl::StrCat(path, ": ", net.status().message()));
-  }
-  return net;
+  return internal::LoadNetwork<GoalNet>(path, limits);
 }
 
 absl::StatusOr<nn::TensorFile> GoalNet::ToTensorFile() const {

@@ -297,12 +297,7 @@ absl::StatusOr<std::unique_ptr<const MotionNet>> MotionNet::FromTensorFile(
 
 absl::StatusOr<std::unique_ptr<const MotionNet>> MotionNet::Load(
     const std::string& path, const nn::TensorFileLimits& limits) {
-  SAMP_ASSIGN_OR_RETURN(const nn::TensorFile file, nn::ReadSafetensors(path, limits));
-  auto net = FromTensorFile(file);
-  if (!net.ok()) {
-    return absl::Status(net.status().code(), absl::StrCat(path, ": ", net.status().message()));
-  }
-  return net;
+  return internal::LoadNetwork<MotionNet>(path, limits);
 }
 
 absl::StatusOr<nn::TensorFile> MotionNet::ToTensorFile() const {

@@ -14,12 +14,14 @@
 #define SAMP_CORE_MODEL_NETWORK_TENSORS_H_
 
 #include <cstdint>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "core/base/seeded_random.h"
 #include "core/nn/layers.h"
 #include "core/nn/safetensors.h"
@@ -56,6 +58,20 @@ absl::StatusOr<nn::Activation> GetActivation(const nn::TensorFile& file, const s
 absl::Status Expect(const nn::TensorFile& file, const std::string& key,
                     const std::string& expected);
 std::string JoinSizes(const std::vector<int>& sizes);
+
+// `Net::FromTensorFile` of the safetensors file at `path`, its errors
+// prefixed with the path (the networks' Load).
+template <typename Net>
+absl::StatusOr<std::unique_ptr<const Net>> LoadNetwork(const std::string& path,
+                                                       const nn::TensorFileLimits& limits) {
+  absl::StatusOr<nn::TensorFile> file = nn::ReadSafetensors(path, limits);
+  if (!file.ok()) return file.status();
+  absl::StatusOr<std::unique_ptr<const Net>> net = Net::FromTensorFile(*file);
+  if (!net.ok()) {
+    return absl::Status(net.status().code(), absl::StrCat(path, ": ", net.status().message()));
+  }
+  return net;
+}
 
 // Writes layout_hash, layout_version, layout_identity, layout_motion_size,
 // layout_interaction_size and layout_goal_size (core/model/feature_layout.h).
