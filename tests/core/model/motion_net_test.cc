@@ -17,6 +17,7 @@
 #include "core/nn/safetensors.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/core/model/odd_architecture.h"
 
 namespace samp::model {
 namespace {
@@ -38,19 +39,7 @@ void WriteAll(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
-// Odd sizes everywhere, so that partial row blocks, partial column groups
-// and every concatenation offset are exercised.
-MotionNetArchitecture OddArchitecture() {
-  MotionNetArchitecture a;
-  a.state_size = 41;
-  a.interaction_size = 67;
-  a.latent_size = 5;
-  a.experts = 4;
-  a.interaction_encoder = {23, 19};
-  a.gating_hidden = {17};
-  a.expert_hidden = {37, 29};
-  return a;
-}
+using testing::OddArchitecture;
 
 // The feature layout's X and I with small hidden layers: what a weight file
 // can hold, at a test's speed.

@@ -8,6 +8,7 @@
 #include "core/model/motion_net.h"
 #include "core/model/task_runner.h"
 #include "gtest/gtest.h"
+#include "tests/core/model/odd_architecture.h"
 #include "tests/core/model/torch_reference.h"
 
 namespace samp::model {
@@ -61,15 +62,7 @@ TEST_F(TorchComparisonTest, FullSizeMotionNetEqualsLibtorch) {
 }
 
 TEST_F(TorchComparisonTest, OddSizedMotionNetEqualsLibtorch) {
-  MotionNetArchitecture a;
-  a.state_size = 41;
-  a.interaction_size = 67;
-  a.latent_size = 5;
-  a.experts = 4;
-  a.interaction_encoder = {23, 19};
-  a.gating_hidden = {17};
-  a.expert_hidden = {37, 29};
-  ExpectMotionNetMatchesTorch(a, 30);
+  ExpectMotionNetMatchesTorch(testing::OddArchitecture(), 30);
 }
 
 TEST_F(TorchComparisonTest, GoalNetEqualsLibtorch) {
