@@ -128,13 +128,13 @@ void MeasureSeat(const scene::Scene& scene, InteractionTarget* target, bool lie)
   }
 }
 
-// A uniform index in [0, count), count > 0.
 // Names a room's files: its clips are "<name>-c<index>", its room file
 // "<name>.room" (what `samp-studio check --room=auto` looks for).
 std::string RoomName(uint64_t seed, uint64_t room_seed) {
   return absl::StrFormat("gen-s%d-r%d", seed, room_seed);
 }
 
+// A uniform index in [0, count), count > 0.
 size_t PickIndex(SeededRandom* random, size_t count) {
   return std::min(count - 1, static_cast<size_t>(random->Uniform() * static_cast<float>(count)));
 }
