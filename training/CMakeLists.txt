@@ -4,7 +4,10 @@
 # in the trainers' .cc files.
 # goal_eval.cc uses only the engine (no torch), so it measures what the
 # service runs.
-add_library(samp_training STATIC goal_trainer.cc goal_eval.cc)
+add_library(samp_training STATIC
+  goal_trainer.cc
+  goal_eval.cc
+  rollout_feedback.cc)
 add_library(samp::training ALIAS samp_training)
 target_link_libraries(samp_training
   PUBLIC samp::model
