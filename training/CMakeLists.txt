@@ -7,6 +7,7 @@
 add_library(samp_training STATIC
   goal_trainer.cc
   goal_eval.cc
+  motion_eval.cc
   rollout_feedback.cc)
 add_library(samp::training ALIAS samp_training)
 target_link_libraries(samp_training

@@ -6,10 +6,14 @@
 //                      [--decoder_hidden=N,..] [--encoder_hidden=N,..]
 //   samp-train evaluate-goalnet --model=FILE.safetensors --data=DIR/goalnet.sampds
 //                      [--samples=N] [--seed=N]
+//   samp-train evaluate-motionnet --model=FILE.safetensors --data=DIR/motionnet.sampds
+//                      [--starts=N] [--rollouts=N] [--seconds=X] [--apd_seconds=X]
+//                      [--max_test_frames=N] [--seed=N] [--sigma=X] [--threads=N]
 //
 // Exit status: 0 trained (and exported) / evaluated (the table printed); 1
 // the data, the model, a checkpoint or an output file failed (the message
 // names it); 2 bad command line or config.
+#include <algorithm>
 #include <cstdint>
 #include <iostream>
 #include <string>
@@ -22,8 +26,10 @@
 #include "absl/strings/string_view.h"
 #include "core/model/dataset.h"
 #include "core/model/goal_net.h"
+#include "core/model/motion_net.h"
 #include "training/goal_eval.h"
 #include "training/goal_trainer.h"
+#include "training/motion_eval.h"
 
 namespace {
 
@@ -43,6 +49,15 @@ void PrintUsage(std::ostream& out) {
          "                  [--samples=N] [--seed=N]\n"
          "Prints GoalNet's figures on the test split (held-out objects) beside the paper's:\n"
          "best-of-N and mean errors, APD over N goals from the prior (default 10, seed 1).\n"
+         "\n"
+         "usage: samp-train evaluate-motionnet --model=FILE.safetensors\n"
+         "                  --data=DIR/motionnet.sampds [--starts=N] [--rollouts=N]\n"
+         "                  [--seconds=X] [--apd_seconds=X] [--max_test_frames=N] [--seed=N]\n"
+         "                  [--sigma=X] [--threads=N]\n"
+         "Prints MotionNet's figures on the test split beside the paper's: teacher-forced\n"
+         "reconstruction (all test frames, or --max_test_frames evenly spaced), stability of\n"
+         "rollouts fed their own predictions (default 20 starts x 10 rollouts of 60 s) and\n"
+         "the APD of the rollouts of each start over their first 10 s (sigma 0.1, seed 1).\n"
          "\n"
          "Exit status: 0 done, 1 data/model/checkpoint/output error, 2 usage or config error.\n";
 }
@@ -182,6 +197,70 @@ int RunEvaluateGoalNet(const std::vector<std::string>& args) {
   return 0;
 }
 
+int RunEvaluateMotionNet(const std::vector<std::string>& args) {
+  samp::training::MotionEvalConfig config;
+  std::string model_path, data;
+  bool apd_given = false;
+  for (const std::string& arg : args) {
+    const size_t eq = arg.find('=');
+    const std::string name = arg.substr(0, eq);
+    const bool has_value = eq != std::string::npos;
+    const std::string value = has_value ? arg.substr(eq + 1) : "";
+    bool ok = has_value;
+    if (name == "--model") {
+      model_path = value;
+    } else if (name == "--data") {
+      data = value;
+    } else if (name == "--starts") {
+      ok = ok && absl::SimpleAtoi(value, &config.starts);
+    } else if (name == "--rollouts") {
+      ok = ok && absl::SimpleAtoi(value, &config.rollouts);
+    } else if (name == "--seconds") {
+      ok = ok && absl::SimpleAtod(value, &config.rollout_seconds);
+    } else if (name == "--apd_seconds") {
+      ok = ok && absl::SimpleAtod(value, &config.apd_seconds);
+      apd_given = true;
+    } else if (name == "--max_test_frames") {
+      ok = ok && absl::SimpleAtoi(value, &config.max_test_frames);
+    } else if (name == "--seed") {
+      ok = ok && absl::SimpleAtoi(value, &config.seed);
+    } else if (name == "--sigma") {
+      ok = ok && absl::SimpleAtof(value, &config.sigma);
+    } else if (name == "--threads") {
+      ok = ok && absl::SimpleAtoi(value, &config.threads);
+    } else {
+      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
+    }
+    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
+  }
+  if (model_path.empty()) return UsageError("--model=FILE.safetensors is required");
+  if (data.empty()) return UsageError("--data=FILE is required");
+  // Rollouts shorter than the default APD window are measured whole.
+  if (!apd_given) config.apd_seconds = std::min(config.apd_seconds, config.rollout_seconds);
+  if (const absl::Status status = config.Validate(); !status.ok()) {
+    return UsageError(std::string(status.message()));
+  }
+  const auto net = samp::model::MotionNet::Load(model_path);
+  if (!net.ok()) {
+    std::cerr << "samp-train evaluate-motionnet: " << model_path << ": " << net.status() << "\n";
+    return kRunError;
+  }
+  const auto dataset = samp::model::MotionDatasetReader::Open(data);
+  if (!dataset.ok()) {
+    std::cerr << "samp-train evaluate-motionnet: " << data << ": " << dataset.status() << "\n";
+    return kRunError;
+  }
+  config.progress = &std::cerr;
+  const absl::StatusOr<samp::training::MotionEvalReport> report =
+      samp::training::EvaluateMotionNet(**net, **dataset, config);
+  if (!report.ok()) {
+    std::cerr << "samp-train evaluate-motionnet: " << report.status() << "\n";
+    return kRunError;
+  }
+  std::cout << samp::training::FormatMotionEvalReport(*report);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,6 +273,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "goalnet") return RunGoalNet(args);
   if (command == "evaluate-goalnet") return RunEvaluateGoalNet(args);
+  if (command == "evaluate-motionnet") return RunEvaluateMotionNet(args);
   return UsageError(
       absl::StrFormat("unknown command '%s' (commands: goalnet, evaluate-goalnet)", command));
 }
