@@ -181,7 +181,7 @@ absl::StatusOr<DataRange> ScanTraining(const MotionDatasetReader& dataset,
 
 absl::Status Reconstruct(const model::MotionNet& net, const MotionDatasetReader& dataset,
                          const std::vector<TestFrame>& frames, model::TaskRunner* runner,
-                         MotionEvalReport* report) {
+                         std::ostream* progress, MotionEvalReport* report) {
   const std::vector<float>& stddev = dataset.stats().y.stddev;
   const int latent = net.architecture().latent_size;
   model::MotionNetScratch scratch;
@@ -190,6 +190,10 @@ absl::Status Reconstruct(const model::MotionNet& net, const MotionDatasetReader&
   std::vector<absl::Status> statuses(kReconColumns);
   double recon = 0, joint_cm = 0, root_cm = 0;
   for (size_t first = 0; first < frames.size(); first += kReconColumns) {
+    if (progress != nullptr) {
+      *progress << absl::StrFormat("\rreconstruction: frame %d/%d   ", first, frames.size())
+                << std::flush;
+    }
     const int columns = static_cast<int>(std::min<size_t>(kReconColumns, frames.size() - first));
     ParallelFor(runner, columns, [&](int begin, int end) {
       for (int c = begin; c < end; ++c) {
@@ -233,6 +237,7 @@ absl::Status Reconstruct(const model::MotionNet& net, const MotionDatasetReader&
   report->recon = recon / n;
   report->joint_cm = joint_cm / (n * FeatureLayout::kJoints);
   report->root_cm = root_cm / n;
+  if (progress != nullptr) *progress << "\rreconstruction: done" << std::string(20, ' ') << "\n";
   return absl::OkStatus();
 }
 
@@ -457,8 +462,9 @@ absl::StatusOr<MotionEvalReport> EvaluateMotionNet(const model::MotionNet& net,
   model::TaskRunner* runner = team.get();
 
   MotionEvalReport report;
-  if (absl::Status status = Reconstruct(
-          net, dataset, Pick(test, static_cast<uint64_t>(config.max_test_frames)), runner, &report);
+  if (absl::Status status =
+          Reconstruct(net, dataset, Pick(test, static_cast<uint64_t>(config.max_test_frames)),
+                      runner, config.progress, &report);
       !status.ok()) {
     return status;
   }

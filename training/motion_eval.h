@@ -18,7 +18,8 @@
 //    the largest root speed (m/s, from trajectory sample 6 of Y, times 30)
 //    beside the largest in the training split's Y, the share of rollout
 //    frames with any pose feature outside the training split's range by more
-//    than one standard deviation, and whether any value was not finite.
+//    than one standard deviation (the dataset's, which is 1 for a feature
+//    that is constant in the data), and whether any value was not finite.
 //    The training split's figures come from one pass over its frames. A
 //    rollout that produces a value that is not finite stops there: its
 //    remaining frames count as out of range and leave the maxima and the
@@ -72,8 +73,8 @@ struct MotionEvalConfig {
   float sigma = model::kMotionNetLatentSigma;  // [Limit: 0..kMaxLatentSigma]
   // Evaluate's threads (model::ThreadTeam); results do not depend on it.
   int threads = 1;  // [Limit: 1..64]
-  // Where a "\r"-updated progress line goes (the training scan, the
-  // rollouts); null: nowhere. Not owned.
+  // Where "\r"-updated progress lines go (reconstruction, the training scan,
+  // the rollouts); null: nowhere. Not owned.
   std::ostream* progress = nullptr;
 
   // Every field within its limit. Errors: InvalidArgument naming the field
