@@ -8,7 +8,9 @@ add_library(samp_training STATIC
   goal_trainer.cc
   goal_eval.cc
   motion_eval.cc
-  rollout_feedback.cc)
+  rollout_feedback.cc
+  torch_support.cc
+  motion_trainer.cc)
 add_library(samp::training ALIAS samp_training)
 target_link_libraries(samp_training
   PUBLIC samp::model

@@ -1,0 +1,68 @@
+// What the libtorch trainers share (training/goal_trainer.cc,
+// training/motion_trainer.cc): threads, seeds, the engine's activations in
+// torch, tensors to and from core/nn values, errors and atomic files.
+// Includes torch: only the trainers' .cc files include this header.
+//
+// Thread safety: UseThreads is process-wide; the rest are pure functions.
+#ifndef SAMP_TRAINING_TORCH_SUPPORT_H_
+#define SAMP_TRAINING_TORCH_SUPPORT_H_
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "core/nn/layers.h"
+
+namespace samp::training::internal {
+
+// torch's intra-op threads and OpenBLAS's (the BLAS under torch's matrix
+// products; looked up at run time because libtorch loads it, not us).
+// architecture.md: never both above 1.
+void UseThreads(int torch_threads, int blas_threads);
+
+// Independent, well-mixed seeds per epoch, so that epoch e's draws do not
+// depend on how many draws earlier epochs made.
+uint64_t EpochSeed(uint64_t seed, int epoch);
+
+// The engine's hidden-layer activation (core/nn) as torch ops.
+torch::Tensor Activated(nn::Activation activation, const torch::Tensor& x);
+
+using Linears = std::vector<std::shared_ptr<torch::nn::LinearImpl>>;
+// Registers `sizes.size()` Linear layers under `name` (a ModuleList, so the
+// parameters are "<name>.<i>.weight" / ".bias"), appends them to `linears`
+// and returns the last layer's output size (`inputs` for none).
+int RegisterLinears(torch::nn::Module* module, const char* name, int inputs,
+                    const std::vector<int>& sizes, Linears* linears);
+// `activation` after every layer but the last, or after every layer with
+// `activate_last`.
+torch::Tensor RunLinears(const Linears& layers, nn::Activation activation, torch::Tensor x,
+                         bool activate_last = false);
+// A trained Linear as the engine's layer.
+nn::Dense ToDense(const torch::nn::LinearImpl& linear);
+
+torch::Tensor ToTensor(const std::vector<float>& values);
+nn::Vector ToVector(const std::vector<float>& values);
+
+// c10::Error's what() carries a C++ backtrace; its first line is the reason.
+std::string TorchMessage(const std::exception& e);
+
+// Runs `write(partial)` for path + ".partial", then renames it to `path`, so
+// a reader never sees half a file. The partial file is removed on failure.
+// Errors: Internal naming the path.
+absl::Status WriteAtomically(const std::string& path,
+                             const std::function<absl::Status(const std::string&)>& write);
+
+// A text file written atomically: `write` fills the stream.
+absl::Status WriteTextAtomically(const std::string& path,
+                                 const std::function<void(std::ostream&)>& write);
+
+}  // namespace samp::training::internal
+
+#endif  // SAMP_TRAINING_TORCH_SUPPORT_H_
