@@ -21,6 +21,13 @@ target_link_libraries(samp_training
   PRIVATE absl::strings
   PRIVATE absl::str_format)
 
+# Config files (JSON) and the loss plot (cairo): no torch in either.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+target_sources(samp_training PRIVATE train_config.cc loss_plot.cc)
+target_link_libraries(samp_training
+  PRIVATE nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::CAIRO)
+
 # samp-train: the trainers' command line.
 add_executable(samp-train train_main.cc)
 target_link_libraries(samp-train PRIVATE samp::training absl::strings absl::str_format)

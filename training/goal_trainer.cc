@@ -16,6 +16,7 @@
 #include "core/base/seeded_random.h"
 #include "core/base/status_macros.h"
 #include "core/model/feature_layout.h"
+#include "training/loss_plot.h"
 
 namespace samp::training {
 namespace {
@@ -540,6 +541,7 @@ absl::StatusOr<GoalTrainingResult> TrainGoalNet(const GoalTrainerConfig& config,
     SAMP_RETURN_IF_ERROR(trainer->TrainEpoch(progress).status());
     SAMP_RETURN_IF_ERROR(trainer->SaveCheckpoint(checkpoint));
     SAMP_RETURN_IF_ERROR(WriteCsv(csv, trainer->history()));
+    SAMP_RETURN_IF_ERROR(WriteLossPlot(csv, out_dir + "/losses.png", GoalNetLossPlot()));
   }
   GoalTrainingResult result;
   result.history = trainer->history();

@@ -1,9 +1,15 @@
 // samp-train: trains the method's networks (docs/training.md).
 //
-//   samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--epochs=N] [--seed=N]
-//                      [--batch_size=N] [--learning_rate=X] [--kl_weight=X] [--resume]
-//                      [--condition_encoder=N,N,..] [--latent_size=N]
+//   samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--config=FILE] [--epochs=N]
+//                      [--seed=N] [--batch_size=N] [--learning_rate=X] [--kl_weight=X]
+//                      [--resume] [--condition_encoder=N,N,..] [--latent_size=N]
 //                      [--decoder_hidden=N,..] [--encoder_hidden=N,..]
+//   samp-train motionnet --data=DIR/motionnet.sampds --out=DIR [--config=FILE] [--resume]
+//                      [--epochs=N] [--seed=N] [--threads=N] [--batch_size=N]
+//                      [--learning_rate=X] [--max_windows_per_epoch=N]
+// --config reads a JSON config (training/train_config.h) first; the other
+// flags then override single fields of it. OUT/config.json records the
+// config a run trained with.
 //   samp-train evaluate-goalnet --model=FILE.safetensors --data=DIR/goalnet.sampds
 //                      [--samples=N] [--seed=N]
 //   samp-train evaluate-motionnet --model=FILE.safetensors --data=DIR/motionnet.sampds
@@ -19,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -30,6 +37,8 @@
 #include "training/goal_eval.h"
 #include "training/goal_trainer.h"
 #include "training/motion_eval.h"
+#include "training/motion_trainer.h"
+#include "training/train_config.h"
 
 namespace {
 
@@ -37,13 +46,22 @@ constexpr int kUsageError = 2;
 constexpr int kRunError = 1;
 
 void PrintUsage(std::ostream& out) {
-  out << "usage: samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--epochs=N]\n"
-         "                  [--seed=N] [--batch_size=N] [--learning_rate=X] [--kl_weight=X]\n"
-         "                  [--resume] [--condition_encoder=N,N,..] [--latent_size=N]\n"
-         "                  [--decoder_hidden=N,..] [--encoder_hidden=N,..]\n"
+  out << "usage: samp-train goalnet --data=DIR/goalnet.sampds --out=DIR [--config=FILE]\n"
+         "                  [--epochs=N] [--seed=N] [--batch_size=N] [--learning_rate=X]\n"
+         "                  [--kl_weight=X] [--resume] [--condition_encoder=N,N,..]\n"
+         "                  [--latent_size=N] [--decoder_hidden=N,..] [--encoder_hidden=N,..]\n"
          "Defaults: the authors' sizes (512,512,64 / 3 / 32,16,8 / 32,16,8), 100 epochs,\n"
          "batch 32, Adam 1e-3, KL weight 0.1, seed 1.\n"
-         "Writes OUT/checkpoint.pt (every epoch), OUT/losses.csv and OUT/goalnet.safetensors.\n"
+         "Writes OUT/config.json, OUT/checkpoint.pt, OUT/losses.csv and OUT/losses.png (every\n"
+         "epoch) and OUT/goalnet.safetensors.\n"
+         "\n"
+         "usage: samp-train motionnet --data=DIR/motionnet.sampds --out=DIR [--config=FILE]\n"
+         "                  [--resume] [--epochs=N] [--seed=N] [--threads=N] [--batch_size=N]\n"
+         "                  [--learning_rate=X] [--max_windows_per_epoch=N]\n"
+         "Defaults: MotionTrainerConfig's, the authors' full size (as in\n"
+         "training/configs/motionnet-full.json). Writes OUT/config.json, OUT/checkpoint.pt,\n"
+         "OUT/losses.csv (every epoch) and OUT/motionnet.safetensors.\n"
+         "--config=FILE: a JSON config read first; the other flags override its fields.\n"
          "\n"
          "usage: samp-train evaluate-goalnet --model=FILE.safetensors --data=DIR/goalnet.sampds\n"
          "                  [--samples=N] [--seed=N]\n"
@@ -80,8 +98,35 @@ int UsageError(const std::string& message) {
   return kUsageError;
 }
 
+// The value of the last --config=FILE in `args`, "" without one.
+std::string ConfigPath(const std::vector<std::string>& args) {
+  std::string path;
+  for (const std::string& arg : args) {
+    if (absl::StartsWith(arg, "--config=")) path = arg.substr(9);
+  }
+  return path;
+}
+
+// OUT/config.json, so that every model directory records its config.
+int RecordConfig(const std::string& command, const std::string& out, const std::string& json) {
+  const std::string path = out + "/" + std::string(samp::training::kConfigFileName);
+  const absl::Status status = samp::training::WriteFileAtomically(path, json);
+  if (!status.ok()) {
+    std::cerr << "samp-train " << command << ": " << status << "\n";
+    return kRunError;
+  }
+  return 0;
+}
+
 int RunGoalNet(const std::vector<std::string>& args) {
   samp::training::GoalTrainerConfig config;
+  // The file first, so that the flags below override single fields of it.
+  if (const std::string path = ConfigPath(args); !path.empty()) {
+    absl::StatusOr<samp::training::GoalTrainerConfig> read =
+        samp::training::ReadGoalTrainerConfig(path);
+    if (!read.ok()) return UsageError(std::string(read.status().message()));
+    config = *std::move(read);
+  }
   std::string data, out;
   bool resume = false;
   for (const std::string& arg : args) {
@@ -102,6 +147,8 @@ int RunGoalNet(const std::vector<std::string>& args) {
       data = value;
     } else if (name == "--out" && has_value) {
       out = value;
+    } else if (name == "--config" && has_value) {
+      // Read above.
     } else if (name == "--epochs") {
       ok = parse_int(&config.epochs);
     } else if (name == "--batch_size") {
@@ -132,11 +179,20 @@ int RunGoalNet(const std::vector<std::string>& args) {
   if (const absl::Status status = config.Validate(); !status.ok()) {
     return UsageError(std::string(status.message()));
   }
+  // A fresh run records its config before training, so that an interrupted
+  // run has it too; a resumed one only once the checkpoint accepted it.
+  const std::string config_json = samp::training::GoalTrainerConfigJson(config);
+  if (!resume) {
+    if (const int rc = RecordConfig("goalnet", out, config_json); rc != 0) return rc;
+  }
   const absl::StatusOr<samp::training::GoalTrainingResult> result =
       samp::training::TrainGoalNet(config, data, out, resume, &std::cerr);
   if (!result.ok()) {
     std::cerr << "samp-train goalnet: " << result.status() << "\n";
     return kRunError;
+  }
+  if (resume) {
+    if (const int rc = RecordConfig("goalnet", out, config_json); rc != 0) return rc;
   }
   const std::vector<samp::training::GoalEpochLosses>& h = result->history;
   std::cout << absl::StrFormat(
@@ -146,6 +202,75 @@ int RunGoalNet(const std::vector<std::string>& args) {
       h.size(), h.back().train_recon, h.back().train_kl, h.back().test_recon,
       100 * h.back().test_position_m, h.back().test_angle_deg, result->seconds,
       result->weights_path);
+  return 0;
+}
+
+int RunMotionNet(const std::vector<std::string>& args) {
+  samp::training::MotionTrainerConfig config;
+  if (const std::string path = ConfigPath(args); !path.empty()) {
+    absl::StatusOr<samp::training::MotionTrainerConfig> read =
+        samp::training::ReadMotionTrainerConfig(path);
+    if (!read.ok()) return UsageError(std::string(read.status().message()));
+    config = *std::move(read);
+  }
+  std::string data, out;
+  bool resume = false;
+  for (const std::string& arg : args) {
+    const size_t eq = arg.find('=');
+    const std::string name = arg.substr(0, eq);
+    const bool has_value = eq != std::string::npos;
+    const std::string value = has_value ? arg.substr(eq + 1) : "";
+    bool ok = has_value;
+    if (arg == "--resume") {
+      resume = true;
+      ok = true;
+    } else if (name == "--data") {
+      data = value;
+    } else if (name == "--out") {
+      out = value;
+    } else if (name == "--config") {
+      // Read above.
+    } else if (name == "--epochs") {
+      ok = ok && absl::SimpleAtoi(value, &config.epochs);
+    } else if (name == "--seed") {
+      ok = ok && absl::SimpleAtoi(value, &config.seed);
+    } else if (name == "--threads") {
+      ok = ok && absl::SimpleAtoi(value, &config.threads);
+    } else if (name == "--batch_size") {
+      ok = ok && absl::SimpleAtoi(value, &config.batch_size);
+    } else if (name == "--learning_rate") {
+      ok = ok && absl::SimpleAtod(value, &config.learning_rate);
+    } else if (name == "--max_windows_per_epoch") {
+      ok = ok && absl::SimpleAtoi(value, &config.max_windows_per_epoch);
+    } else {
+      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
+    }
+    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
+  }
+  if (data.empty()) return UsageError("--data=FILE is required");
+  if (out.empty()) return UsageError("--out=DIR is required");
+  if (const absl::Status status = config.Validate(); !status.ok()) {
+    return UsageError(std::string(status.message()));
+  }
+  const std::string config_json = samp::training::MotionTrainerConfigJson(config);
+  if (!resume) {
+    if (const int rc = RecordConfig("motionnet", out, config_json); rc != 0) return rc;
+  }
+  const absl::StatusOr<samp::training::MotionTrainingResult> result =
+      samp::training::TrainMotionNet(config, data, out, resume, &std::cerr);
+  if (!result.ok()) {
+    std::cerr << "samp-train motionnet: " << result.status() << "\n";
+    return kRunError;
+  }
+  if (resume) {
+    if (const int rc = RecordConfig("motionnet", out, config_json); rc != 0) return rc;
+  }
+  const std::vector<samp::training::MotionEpochLosses>& h = result->history;
+  std::cout << absl::StrFormat(
+      "motionnet: %d epochs, last: train recon %.4f, train kl %.4f, test recon %.4f "
+      "(%.2f cm); %.1f s this run; weights %s\n",
+      h.size(), h.back().train_recon, h.back().train_kl, h.back().test_recon,
+      h.back().test_joint_cm, result->seconds, result->weights_path);
   return 0;
 }
 
@@ -272,8 +397,11 @@ int main(int argc, char** argv) {
   }
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "goalnet") return RunGoalNet(args);
+  if (command == "motionnet") return RunMotionNet(args);
   if (command == "evaluate-goalnet") return RunEvaluateGoalNet(args);
   if (command == "evaluate-motionnet") return RunEvaluateMotionNet(args);
   return UsageError(
-      absl::StrFormat("unknown command '%s' (commands: goalnet, evaluate-goalnet)", command));
+      absl::StrFormat("unknown command '%s' (commands: goalnet, motionnet, evaluate-goalnet, "
+                      "evaluate-motionnet)",
+                      command));
 }

@@ -22,3 +22,15 @@ samp_add_test(training_motion_eval_test
 add_dependencies(training_motion_eval_test samp-train)
 target_compile_definitions(training_motion_eval_test
   PRIVATE SAMP_TRAIN_BINARY="$<TARGET_FILE:samp-train>")
+
+# Config files and the loss plot (no training run).
+samp_add_test(training_train_config_test
+  SOURCES train_config_test.cc
+  LIBS samp::training samp::model nlohmann_json::nlohmann_json)
+add_dependencies(training_train_config_test samp-train)
+target_compile_definitions(training_train_config_test
+  PRIVATE SAMP_TRAIN_BINARY="$<TARGET_FILE:samp-train>"
+  PRIVATE SAMP_TRAIN_CONFIGS="${CMAKE_SOURCE_DIR}/training/configs")
+samp_add_test(training_loss_plot_test
+  SOURCES loss_plot_test.cc
+  LIBS samp::training PkgConfig::CAIRO absl::str_format)
