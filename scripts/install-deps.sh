@@ -13,7 +13,7 @@ build_packages=(
   g++ cmake ninja-build ccache pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libeigen3-dev libcgal-dev libtinygltf-dev librecast-dev
-  libminizip-dev zlib1g-dev libssl-dev nlohmann-json3-dev
+  libminizip-dev zlib1g-dev libssl-dev nlohmann-json3-dev libcairo2-dev fonts-dejavu-core
 )
 test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev

@@ -1,6 +1,5 @@
 #include "training/goal_trainer.h"
 
-#include <dlfcn.h>
 #include <torch/torch.h>
 
 #include <chrono>
@@ -17,10 +16,17 @@
 #include "core/base/status_macros.h"
 #include "core/model/feature_layout.h"
 #include "training/loss_plot.h"
+#include "training/torch_support.h"
 
 namespace samp::training {
 namespace {
 
+using internal::Activated;
+using internal::EpochSeed;
+using internal::Linears;
+using internal::TorchMessage;
+using internal::ToTensor;
+using internal::ToVector;
 using model::GoalNetArchitecture;
 
 absl::Status CheckSizes(const std::vector<int>& sizes, const std::string& field) {
@@ -49,37 +55,8 @@ std::string ConfigKey(const GoalTrainerConfig& c) {
       absl::StrJoin(c.encoder_hidden, ","), c.batch_size, c.learning_rate, c.kl_weight, c.seed);
 }
 
-// Independent, well-mixed seeds per epoch, so that epoch e's shuffle and
-// noise do not depend on how many draws earlier epochs made.
-uint64_t EpochSeed(uint64_t seed, int epoch) {
-  base::SeededRandom mix(seed ^ (0xd1b54a32d192ed03ull * static_cast<uint64_t>(epoch + 1)));
-  return mix.NextBits();
-}
-
-void UseOneThread() {
-  torch::set_num_threads(1);
-  // OpenBLAS is loaded by libtorch, not linked by us: look its control up.
-  using SetThreads = void (*)(int);
-  auto set_threads = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
-  if (set_threads != nullptr) set_threads(1);
-}
-
-torch::Tensor Activated(nn::Activation activation, const torch::Tensor& x) {
-  switch (activation) {
-    case nn::Activation::kLinear:
-      return x;
-    case nn::Activation::kElu:
-      return torch::elu(x);
-    case nn::Activation::kRelu:
-      return torch::relu(x);
-  }
-  return x;
-}
-
 // GoalEpochLosses' fields as a checkpoint row.
 constexpr int64_t kHistoryColumns = 7;
-
-using Linears = std::vector<std::shared_ptr<torch::nn::LinearImpl>>;
 
 // The parameter names are the weight file's tensor names
 // ("condition_encoder.0.weight", "decoder.3.bias", ...).
@@ -87,32 +64,20 @@ struct CvaeImpl : torch::nn::Module {
   explicit CvaeImpl(const GoalTrainerConfig& config) : activation(config.architecture.activation) {
     const GoalNetArchitecture& a = config.architecture;
     const int cond = a.condition_encoder.back();
-    auto list = [this](const char* name, int inputs, const std::vector<int>& sizes,
-                       Linears* linears) {
-      torch::nn::ModuleList modules = register_module(name, torch::nn::ModuleList());
-      for (int size : sizes) {
-        modules->push_back(torch::nn::Linear(inputs, size));
-        linears->push_back(modules->ptr<torch::nn::LinearImpl>(modules->size() - 1));
-        inputs = size;
-      }
-      return inputs;
-    };
-    list("condition_encoder", a.interaction_size, a.condition_encoder, &condition_encoder);
-    const int encoded = list("encoder", a.goal_size + cond, config.encoder_hidden, &encoder);
+    internal::RegisterLinears(this, "condition_encoder", a.interaction_size, a.condition_encoder,
+                              &condition_encoder);
+    const int encoded = internal::RegisterLinears(this, "encoder", a.goal_size + cond,
+                                                  config.encoder_hidden, &encoder);
     mu = register_module("encoder_mu", torch::nn::Linear(encoded, a.latent_size));
     logvar = register_module("encoder_logvar", torch::nn::Linear(encoded, a.latent_size));
     std::vector<int> decoder_sizes = a.decoder_hidden;
     decoder_sizes.push_back(a.goal_size);
-    list("decoder", a.DecoderInputs(), decoder_sizes, &decoder);
+    internal::RegisterLinears(this, "decoder", a.DecoderInputs(), decoder_sizes, &decoder);
   }
 
   // Activation after every layer but the last.
   torch::Tensor Run(const Linears& layers, torch::Tensor x) const {
-    for (size_t l = 0; l < layers.size(); ++l) {
-      x = layers[l]->forward(x);
-      if (l + 1 < layers.size()) x = Activated(activation, x);
-    }
-    return x;
+    return internal::RunLinears(layers, activation, std::move(x));
   }
   torch::Tensor Condition(const torch::Tensor& grid_n) const {
     return Run(condition_encoder, grid_n);
@@ -133,14 +98,6 @@ struct CvaeImpl : torch::nn::Module {
 };
 TORCH_MODULE(Cvae);
 
-torch::Tensor ToTensor(const std::vector<float>& values) {
-  return torch::tensor(torch::ArrayRef<float>(values.data(), values.size()));
-}
-
-nn::Vector ToVector(const std::vector<float>& values) {
-  return Eigen::Map<const nn::Vector>(values.data(), static_cast<Eigen::Index>(values.size()));
-}
-
 // Normalised rows of one split.
 struct Split {
   torch::Tensor grid;  // [n, interaction]
@@ -158,13 +115,6 @@ absl::StatusOr<Split> LoadSplit(const model::GoalDatasetReader& dataset, model::
   out.grid = (torch::from_blob(arrays.grid.data(), {n, interaction}) - i_mean) / i_std;
   out.goal = (torch::from_blob(arrays.goal.data(), {n, goal}) - goal_mean) / goal_std;
   return out;
-}
-
-std::string TorchMessage(const std::exception& e) {
-  // c10::Error's what() carries a C++ backtrace; its first line is the reason.
-  std::string message = e.what();
-  const size_t newline = message.find('\n');
-  return newline == std::string::npos ? message : message.substr(0, newline);
 }
 
 }  // namespace
@@ -237,7 +187,7 @@ absl::StatusOr<std::unique_ptr<GoalTrainer>> GoalTrainer::Create(
   if (dataset.SampleCount(model::Split::kTrain) == 0) {
     return absl::FailedPreconditionError("GoalNet dataset: no training samples");
   }
-  UseOneThread();
+  internal::UseThreads(1, 1);
   auto state = std::make_unique<State>(config);
   // The statistics the dataset stores are the engine's normalisation:
   // training split only, tiny deviations already replaced by 1.
@@ -365,96 +315,35 @@ GoalTestErrors GoalTrainer::EvaluateTest() {
 
 absl::Status GoalTrainer::SaveCheckpoint(const std::string& path) const {
   const State& s = *state_;
-  const std::string partial = path + ".partial";
-  try {
-    torch::serialize::OutputArchive archive, module, optimizer;
-    s.module->save(module);
-    s.optimizer->save(optimizer);
-    archive.write("module", module);
-    archive.write("optimizer", optimizer);
-    archive.write("epoch", torch::tensor(static_cast<int64_t>(s.epochs_done)));
-    std::vector<double> history;
-    for (const GoalEpochLosses& l : s.history) {
-      history.insert(history.end(), {static_cast<double>(l.epoch), l.train_recon, l.train_kl,
-                                     l.test_recon, l.test_position_m, l.test_angle_deg, l.seconds});
-    }
-    archive.write("history",
-                  torch::tensor(history, torch::kFloat64).reshape({-1, kHistoryColumns}));
-    archive.write("config", c10::IValue(ConfigKey(s.config)));
-    archive.save_to(partial);
-  } catch (const std::exception& e) {
-    std::remove(partial.c_str());
-    return absl::InternalError(absl::StrCat("checkpoint ", path, ": ", TorchMessage(e)));
+  std::vector<std::vector<double>> history;
+  for (const GoalEpochLosses& l : s.history) {
+    history.push_back({static_cast<double>(l.epoch), l.train_recon, l.train_kl, l.test_recon,
+                       l.test_position_m, l.test_angle_deg, l.seconds});
   }
-  std::error_code error;
-  std::filesystem::rename(partial, path, error);
-  if (error) {
-    return absl::InternalError(absl::StrCat("checkpoint ", path, ": rename: ", error.message()));
-  }
-  return absl::OkStatus();
+  return internal::SaveCheckpoint(path, *s.module, *s.optimizer, s.epochs_done, history,
+                                  kHistoryColumns, ConfigKey(s.config));
 }
 
 absl::Status GoalTrainer::LoadCheckpoint(const std::string& path) {
   State& s = *state_;
-  if (!std::filesystem::exists(path)) {
-    return absl::NotFoundError(absl::StrCat("checkpoint ", path, ": no such file"));
+  SAMP_ASSIGN_OR_RETURN(std::vector<std::vector<double>> rows,
+                        internal::LoadCheckpoint(path, ConfigKey(s.config), kHistoryColumns,
+                                                 s.module.ptr().get(), s.optimizer.get()));
+  s.history.clear();
+  for (const std::vector<double>& row : rows) {
+    s.history.push_back({static_cast<int>(row[0]), row[1], row[2], row[3], row[4], row[5], row[6]});
   }
-  try {
-    torch::serialize::InputArchive archive, module, optimizer;
-    archive.load_from(path);
-    c10::IValue key;
-    archive.read("config", key);
-    if (!key.isString() || key.toStringRef() != ConfigKey(s.config)) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("checkpoint ", path, ": made with another config (",
-                       key.isString() ? key.toStringRef() : std::string("?"), "), this run has (",
-                       ConfigKey(s.config), ")"));
-    }
-    archive.read("module", module);
-    archive.read("optimizer", optimizer);
-    torch::Tensor epoch, history;
-    archive.read("epoch", epoch);
-    archive.read("history", history);
-    s.module->load(module);
-    s.optimizer->load(optimizer);
-    s.epochs_done = static_cast<int>(epoch.item<int64_t>());
-    if (history.dim() != 2 || history.size(1) != kHistoryColumns ||
-        history.scalar_type() != torch::kFloat64) {
-      return absl::DataLossError(absl::StrCat("checkpoint ", path, ": bad loss history"));
-    }
-    history = history.contiguous();
-    const double* rows = history.data_ptr<double>();
-    s.history.clear();
-    for (int64_t r = 0; r < history.size(0); ++r) {
-      const double* row = rows + kHistoryColumns * r;
-      s.history.push_back(
-          {static_cast<int>(row[0]), row[1], row[2], row[3], row[4], row[5], row[6]});
-    }
-    if (s.history.size() != static_cast<size_t>(s.epochs_done)) {
-      return absl::DataLossError(
-          absl::StrFormat("checkpoint %s: %d epochs done but %d history rows", path, s.epochs_done,
-                          s.history.size()));
-    }
-  } catch (const std::exception& e) {
-    return absl::DataLossError(absl::StrCat("checkpoint ", path, ": ", TorchMessage(e)));
-  }
+  s.epochs_done = static_cast<int>(s.history.size());
   return absl::OkStatus();
 }
 
 absl::StatusOr<std::unique_ptr<const model::GoalNet>> GoalTrainer::Export() const {
   const State& s = *state_;
   using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  auto dense = [](const std::shared_ptr<torch::nn::LinearImpl>& linear) {
-    const torch::Tensor w = linear->weight.detach().contiguous();
-    const torch::Tensor b = linear->bias.detach().contiguous();
-    nn::Dense d;
-    d.weight = Eigen::Map<const RowMajor>(w.data_ptr<float>(), w.size(0), w.size(1));
-    d.bias = Eigen::Map<const nn::Vector>(b.data_ptr<float>(), b.size(0));
-    return d;
-  };
   model::GoalNetWeights weights;
-  for (const auto& l : s.module->condition_encoder) weights.condition_encoder.push_back(dense(l));
-  for (const auto& l : s.module->decoder) weights.decoder.push_back(dense(l));
+  for (const auto& l : s.module->condition_encoder)
+    weights.condition_encoder.push_back(internal::ToDense(*l));
+  for (const auto& l : s.module->decoder) weights.decoder.push_back(internal::ToDense(*l));
   return model::GoalNet::Create(s.config.architecture, std::move(weights), s.normalization);
 }
 
@@ -495,22 +384,14 @@ std::vector<float> GoalTrainer::Parameters() const {
 namespace {
 
 absl::Status WriteCsv(const std::string& path, const std::vector<GoalEpochLosses>& history) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::trunc);
-    if (!out) return absl::InternalError(absl::StrCat(partial, ": cannot open for writing"));
+  return internal::WriteTextAtomically(path, [&](std::ostream& out) {
     out << "epoch,train_recon,train_kl,test_recon,test_position_cm,test_angle_deg,seconds\n";
     for (const GoalEpochLosses& l : history) {
       out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.4f,%.4f,%.4f\n", l.epoch, l.train_recon,
                              l.train_kl, l.test_recon, 100 * l.test_position_m, l.test_angle_deg,
                              l.seconds);
     }
-    if (!out.flush()) return absl::InternalError(absl::StrCat(partial, ": write failed"));
-  }
-  std::error_code error;
-  std::filesystem::rename(partial, path, error);
-  if (error) return absl::InternalError(absl::StrCat(path, ": rename: ", error.message()));
-  return absl::OkStatus();
+  });
 }
 
 }  // namespace

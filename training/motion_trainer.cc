@@ -13,6 +13,7 @@
 #include "core/base/status_macros.h"
 #include "core/model/feature_layout.h"
 #include "core/model/motion_state.h"
+#include "training/loss_plot.h"
 #include "training/rollout_feedback.h"
 #include "training/torch_support.h"
 
@@ -503,75 +504,26 @@ void MotionTrainer::State::Evaluate(MotionEpochLosses* losses) {
 
 absl::Status MotionTrainer::SaveCheckpoint(const std::string& path) const {
   const State& s = *state_;
-  return ti::WriteAtomically(path, [&](const std::string& partial) -> absl::Status {
-    try {
-      torch::serialize::OutputArchive archive, module, optimizer;
-      s.module->save(module);
-      s.optimizer->save(optimizer);
-      archive.write("module", module);
-      archive.write("optimizer", optimizer);
-      archive.write("epoch", torch::tensor(static_cast<int64_t>(s.epochs_done)));
-      std::vector<double> history;
-      for (const MotionEpochLosses& l : s.history) {
-        history.insert(history.end(),
-                       {static_cast<double>(l.epoch), l.train_recon, l.train_kl, l.test_recon,
-                        l.test_joint_cm, l.sampling_probability, l.learning_rate, l.seconds});
-      }
-      archive.write("history",
-                    torch::tensor(history, torch::kFloat64).reshape({-1, kHistoryColumns}));
-      archive.write("config", c10::IValue(ConfigKey(s.config)));
-      archive.save_to(partial);
-    } catch (const std::exception& e) {
-      return absl::InternalError(absl::StrCat("checkpoint ", path, ": ", ti::TorchMessage(e)));
-    }
-    return absl::OkStatus();
-  });
+  std::vector<std::vector<double>> history;
+  for (const MotionEpochLosses& l : s.history) {
+    history.push_back({static_cast<double>(l.epoch), l.train_recon, l.train_kl, l.test_recon,
+                       l.test_joint_cm, l.sampling_probability, l.learning_rate, l.seconds});
+  }
+  return ti::SaveCheckpoint(path, *s.module, *s.optimizer, s.epochs_done, history, kHistoryColumns,
+                            ConfigKey(s.config));
 }
 
 absl::Status MotionTrainer::LoadCheckpoint(const std::string& path) {
   State& s = *state_;
-  if (!std::filesystem::exists(path)) {
-    return absl::NotFoundError(absl::StrCat("checkpoint ", path, ": no such file"));
+  SAMP_ASSIGN_OR_RETURN(std::vector<std::vector<double>> rows,
+                        ti::LoadCheckpoint(path, ConfigKey(s.config), kHistoryColumns,
+                                           s.module.ptr().get(), s.optimizer.get()));
+  s.history.clear();
+  for (const std::vector<double>& row : rows) {
+    s.history.push_back(
+        {static_cast<int>(row[0]), row[1], row[2], row[3], row[4], row[5], row[6], row[7]});
   }
-  try {
-    torch::serialize::InputArchive archive, module, optimizer;
-    archive.load_from(path);
-    c10::IValue key;
-    archive.read("config", key);
-    if (!key.isString() || key.toStringRef() != ConfigKey(s.config)) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("checkpoint ", path, ": made with another config (",
-                       key.isString() ? key.toStringRef() : std::string("?"), "), this run has (",
-                       ConfigKey(s.config), ")"));
-    }
-    archive.read("module", module);
-    archive.read("optimizer", optimizer);
-    torch::Tensor epoch, history;
-    archive.read("epoch", epoch);
-    archive.read("history", history);
-    s.module->load(module);
-    s.optimizer->load(optimizer);
-    s.epochs_done = static_cast<int>(epoch.item<int64_t>());
-    if (history.dim() != 2 || history.size(1) != kHistoryColumns ||
-        history.scalar_type() != torch::kFloat64) {
-      return absl::DataLossError(absl::StrCat("checkpoint ", path, ": bad loss history"));
-    }
-    history = history.contiguous();
-    const double* rows = history.data_ptr<double>();
-    s.history.clear();
-    for (int64_t r = 0; r < history.size(0); ++r) {
-      const double* row = rows + kHistoryColumns * r;
-      s.history.push_back(
-          {static_cast<int>(row[0]), row[1], row[2], row[3], row[4], row[5], row[6], row[7]});
-    }
-    if (s.history.size() != static_cast<size_t>(s.epochs_done)) {
-      return absl::DataLossError(
-          absl::StrFormat("checkpoint %s: %d epochs done but %d history rows", path, s.epochs_done,
-                          s.history.size()));
-    }
-  } catch (const std::exception& e) {
-    return absl::DataLossError(absl::StrCat("checkpoint ", path, ": ", ti::TorchMessage(e)));
-  }
+  s.epochs_done = static_cast<int>(s.history.size());
   return absl::OkStatus();
 }
 
@@ -660,9 +612,9 @@ absl::StatusOr<MotionTrainingResult> TrainMotionNet(const MotionTrainerConfig& c
                                    trainer->epochs_done(), config.epochs);
     }
   }
-  while (trainer->epochs_done() < config.epochs) {
-    SAMP_RETURN_IF_ERROR(trainer->TrainEpoch(progress).status());
-    SAMP_RETURN_IF_ERROR(trainer->SaveCheckpoint(checkpoint));
+  // losses.csv and losses.png after every epoch, and once for a resumed run
+  // that had nothing left to train.
+  auto record = [&]() -> absl::Status {
     SAMP_RETURN_IF_ERROR(ti::WriteTextAtomically(csv, [&](std::ostream& out) {
       out << "epoch,train_recon,train_kl,test_recon,test_joint_cm,sampling_probability,"
              "learning_rate,seconds\n";
@@ -672,7 +624,15 @@ absl::StatusOr<MotionTrainingResult> TrainMotionNet(const MotionTrainerConfig& c
                                l.learning_rate, l.seconds);
       }
     }));
+    return WriteLossPlot(csv, out_dir + "/losses.png", MotionNetLossPlot());
+  };
+  const int first_epoch = trainer->epochs_done();
+  while (trainer->epochs_done() < config.epochs) {
+    SAMP_RETURN_IF_ERROR(trainer->TrainEpoch(progress).status());
+    SAMP_RETURN_IF_ERROR(trainer->SaveCheckpoint(checkpoint));
+    SAMP_RETURN_IF_ERROR(record());
   }
+  if (trainer->epochs_done() == first_epoch && first_epoch > 0) SAMP_RETURN_IF_ERROR(record());
   MotionTrainingResult result;
   result.history = trainer->history();
   result.weights_path = out_dir + "/motionnet.safetensors";

@@ -106,4 +106,74 @@ absl::Status WriteTextAtomically(const std::string& path,
   });
 }
 
+absl::Status SaveCheckpoint(const std::string& path, const torch::nn::Module& module,
+                            const torch::optim::Optimizer& optimizer, int epochs_done,
+                            const std::vector<std::vector<double>>& history, int columns,
+                            const std::string& config_key) {
+  return WriteAtomically(path, [&](const std::string& partial) -> absl::Status {
+    try {
+      torch::serialize::OutputArchive archive, module_archive, optimizer_archive;
+      module.save(module_archive);
+      optimizer.save(optimizer_archive);
+      archive.write("module", module_archive);
+      archive.write("optimizer", optimizer_archive);
+      archive.write("epoch", torch::tensor(static_cast<int64_t>(epochs_done)));
+      std::vector<double> flat;
+      for (const std::vector<double>& row : history)
+        flat.insert(flat.end(), row.begin(), row.end());
+      archive.write("history", torch::tensor(flat, torch::kFloat64).reshape({-1, columns}));
+      archive.write("config", c10::IValue(config_key));
+      archive.save_to(partial);
+    } catch (const std::exception& e) {
+      return absl::InternalError(absl::StrCat("checkpoint ", path, ": ", TorchMessage(e)));
+    }
+    return absl::OkStatus();
+  });
+}
+
+absl::StatusOr<std::vector<std::vector<double>>> LoadCheckpoint(
+    const std::string& path, const std::string& config_key, int columns, torch::nn::Module* module,
+    torch::optim::Optimizer* optimizer) {
+  if (!std::filesystem::exists(path)) {
+    return absl::NotFoundError(absl::StrCat("checkpoint ", path, ": no such file"));
+  }
+  std::vector<std::vector<double>> rows;
+  try {
+    torch::serialize::InputArchive archive, module_archive, optimizer_archive;
+    archive.load_from(path);
+    c10::IValue key;
+    archive.read("config", key);
+    if (!key.isString() || key.toStringRef() != config_key) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("checkpoint ", path, ": made with another config (",
+                       key.isString() ? key.toStringRef() : std::string("?"), "), this run has (",
+                       config_key, ")"));
+    }
+    archive.read("module", module_archive);
+    archive.read("optimizer", optimizer_archive);
+    torch::Tensor epoch, history;
+    archive.read("epoch", epoch);
+    archive.read("history", history);
+    module->load(module_archive);
+    optimizer->load(optimizer_archive);
+    if (history.dim() != 2 || history.size(1) != columns ||
+        history.scalar_type() != torch::kFloat64) {
+      return absl::DataLossError(absl::StrCat("checkpoint ", path, ": bad loss history"));
+    }
+    history = history.contiguous();
+    const double* values = history.data_ptr<double>();
+    for (int64_t r = 0; r < history.size(0); ++r) {
+      rows.emplace_back(values + columns * r, values + columns * (r + 1));
+    }
+    const int64_t epochs_done = epoch.item<int64_t>();
+    if (static_cast<int64_t>(rows.size()) != epochs_done) {
+      return absl::DataLossError(absl::StrCat("checkpoint ", path, ": ", epochs_done,
+                                              " epochs done but ", rows.size(), " history rows"));
+    }
+  } catch (const std::exception& e) {
+    return absl::DataLossError(absl::StrCat("checkpoint ", path, ": ", TorchMessage(e)));
+  }
+  return rows;
+}
+
 }  // namespace samp::training::internal

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "core/nn/layers.h"
 
 namespace samp::training::internal {
@@ -62,6 +63,23 @@ absl::Status WriteAtomically(const std::string& path,
 // A text file written atomically: `write` fills the stream.
 absl::Status WriteTextAtomically(const std::string& path,
                                  const std::function<void(std::ostream&)>& write);
+
+// Trainer checkpoints (torch::save archives): the module, the optimiser,
+// the epochs done, the loss history (one row of `columns` numbers per epoch)
+// and the config key (what must agree for a resume). Written atomically.
+// Errors: Internal naming the path.
+absl::Status SaveCheckpoint(const std::string& path, const torch::nn::Module& module,
+                            const torch::optim::Optimizer& optimizer, int epochs_done,
+                            const std::vector<std::vector<double>>& history, int columns,
+                            const std::string& config_key);
+// Restores `module` and `optimizer` and returns the history (its row count
+// is the epochs done). Errors: NotFound without the file; FailedPrecondition
+// for another config key (both named); DataLoss for a damaged archive.
+absl::StatusOr<std::vector<std::vector<double>>> LoadCheckpoint(const std::string& path,
+                                                                const std::string& config_key,
+                                                                int columns,
+                                                                torch::nn::Module* module,
+                                                                torch::optim::Optimizer* optimizer);
 
 }  // namespace samp::training::internal
 

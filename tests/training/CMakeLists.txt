@@ -34,3 +34,14 @@ target_compile_definitions(training_train_config_test
 samp_add_test(training_loss_plot_test
   SOURCES loss_plot_test.cc
   LIBS samp::training PkgConfig::CAIRO absl::str_format)
+
+# The MotionNet trainer: feedback of scheduled sampling, parity with the
+# engine, resume, and a tiny run on the studio's mini dataset.
+samp_add_test(training_motion_trainer_test
+  SOURCES motion_trainer_test.cc
+  LIBS samp::training samp::model samp_model_test_clips)
+add_dependencies(training_motion_trainer_test samp-train samp-studio)
+target_compile_definitions(training_motion_trainer_test
+  PRIVATE SAMP_TRAIN_BINARY="$<TARGET_FILE:samp-train>"
+  PRIVATE SAMP_STUDIO_BINARY="$<TARGET_FILE:samp-studio>"
+  PRIVATE SAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
