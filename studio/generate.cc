@@ -15,6 +15,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/base/progress_bar.h"
 #include "core/base/status_macros.h"
 #include "core/model/dataset.h"
 #include "core/model/feature_layout.h"
@@ -501,13 +502,10 @@ std::vector<std::vector<ClipResult>> MakeClips(const furniture::FurnitureLibrary
 
 void PrintProgress(std::FILE* out, uint64_t done, uint64_t total, uint64_t rooms, double seconds) {
   if (out == nullptr) return;
-  constexpr int kWidth = 30;
   const double share = std::min(1.0, static_cast<double>(done) / static_cast<double>(total));
-  const int filled = static_cast<int>(share * kWidth);
   const double eta = share > 0.0 ? seconds * (1.0 - share) / share : 0.0;
-  std::fprintf(out, "\rgenerate [%s%s] %3.0f%% %llu/%llu frames, %llu rooms, %.0f s, ETA %.0f s ",
-               std::string(static_cast<size_t>(filled), '#').c_str(),
-               std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), 100.0 * share,
+  std::fprintf(out, "\rgenerate %s %3.0f%% %llu/%llu frames, %llu rooms, %.0f s, ETA %.0f s ",
+               base::ProgressBar(share).c_str(), 100.0 * share,
                static_cast<unsigned long long>(done), static_cast<unsigned long long>(total),
                static_cast<unsigned long long>(rooms), seconds, eta);
   std::fflush(out);

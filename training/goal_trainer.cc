@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "core/base/progress_bar.h"
 #include "core/base/seeded_random.h"
 #include "core/base/status_macros.h"
 #include "core/model/feature_layout.h"
@@ -253,8 +254,10 @@ absl::StatusOr<GoalEpochLosses> GoalTrainer::TrainEpoch(std::ostream* progress) 
     kl_sum += kl.item<double>() * count;
     seen += count;
     if (progress != nullptr && ((b + 1) % s.config.progress_every == 0 || b + 1 == batches)) {
-      *progress << absl::StrFormat("\rgoalnet epoch %d/%d  batch %d/%d  recon %.5f  kl %.5f", epoch,
-                                   s.config.epochs, b + 1, batches, recon_sum / seen, kl_sum / seen)
+      *progress << absl::StrFormat("\rgoalnet epoch %d/%d %s batch %d/%d  recon %.5f  kl %.5f",
+                                   epoch, s.config.epochs,
+                                   base::ProgressBar(static_cast<double>(b + 1) / batches, 20),
+                                   b + 1, batches, recon_sum / seen, kl_sum / seen)
                 << std::flush;
     }
   }

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "core/base/progress_bar.h"
 #include "core/base/seeded_random.h"
 #include "core/base/status_macros.h"
 #include "core/model/feature_layout.h"
@@ -435,10 +436,12 @@ absl::StatusOr<MotionEpochLosses> MotionTrainer::TrainEpoch(std::ostream* progre
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double rate = seen / std::max(elapsed, 1e-9);
         *progress << absl::StrFormat(
-                         "\rmotionnet epoch %d/%d  batch %d/%d  recon %.4f  kl %.4f  p %.2f  "
+                         "\rmotionnet epoch %d/%d %s batch %d/%d  recon %.4f  kl %.4f  p %.2f  "
                          "%.0f frames/s  epoch left %s  ",
-                         epoch, c.epochs, b + 1, batches, recon_sum / seen, kl_sum / seen, p_feed,
-                         rate, Duration((epoch_frames - seen) / rate))
+                         epoch, c.epochs,
+                         base::ProgressBar(static_cast<double>(seen) / epoch_frames, 20), b + 1,
+                         batches, recon_sum / seen, kl_sum / seen, p_feed, rate,
+                         Duration((epoch_frames - seen) / rate))
                   << std::flush;
       }
     }
