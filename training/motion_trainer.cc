@@ -219,7 +219,8 @@ absl::Status MotionTrainerConfig::Validate() const {
   SAMP_RETURN_IF_ERROR(in_range("epochs", epochs, 1, 100000));
   SAMP_RETURN_IF_ERROR(in_range("batch_size", batch_size, 1, 65536));
   SAMP_RETURN_IF_ERROR(in_range("rollout_length", rollout_length, 1, 10000));
-  SAMP_RETURN_IF_ERROR(in_range("sampling_start_epoch", sampling_start_epoch, 0, epochs));
+  // Beyond `epochs` is allowed: a shortened trial of a config trains on the truth only.
+  SAMP_RETURN_IF_ERROR(in_range("sampling_start_epoch", sampling_start_epoch, 0, 100000));
   SAMP_RETURN_IF_ERROR(
       in_range("sampling_full_epoch", sampling_full_epoch, sampling_start_epoch, 100000));
   SAMP_RETURN_IF_ERROR(in_range("max_windows_per_epoch", max_windows_per_epoch, 0, 1 << 30));

@@ -77,7 +77,7 @@ struct MotionTrainerConfig {
   double learning_rate = 5e-5;              // [Limit: (0, 1]] Adam's, at epoch 1
   double final_learning_rate_share = 0.02;  // [Limit: (0, 1]] of it at the last epoch
   double kl_weight = 0.1;                   // [Limit: [0, 1000]] beta1
-  int sampling_start_epoch = 30;            // [Limit: 0..epochs] C1: truth only up to it
+  int sampling_start_epoch = 30;            // [Limit: 0..100000] C1: truth only up to it
   int sampling_full_epoch = 60;             // [Limit: C1..100000] C2: predictions only from it
   // Windows per epoch, drawn from the shuffled windows (0: all). For short
   // runs and tests. [Limit: >= 0]
