@@ -21,6 +21,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/support/command_run.h"
+#include "tests/training/training_test_support.h"
 
 namespace samp::training {
 namespace {
@@ -30,12 +31,7 @@ using ::testing::HasSubstr;
 
 constexpr double kDegrees = 57.29577951308232;
 
-std::string TempPath(const std::string& name) {
-  // Per process: ctest runs each test case in its own process, maybe in parallel.
-  const std::string dir = ::testing::TempDir() + "/samp_goal_eval_test_" + std::to_string(getpid());
-  std::filesystem::create_directories(dir);
-  return dir + "/" + name;
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("goal_eval_test", name); }
 
 // Boxes with random grids and goals that vary per sample (position within
 // the box, forward's yaw within +-60 degrees of +Z), the last `test_objects`
@@ -272,27 +268,23 @@ TEST(GoalEvalTest, TableHasThePapersFigures) {
 
 using ::samp::testing::CommandRun;
 
-CommandRun RunTrain(const std::string& arguments) {
-  return ::samp::testing::RunCommand(SAMP_TRAIN_BINARY, arguments);
-}
-
 TEST(EvaluateCommandTest, UsageErrorsExitTwoNamingTheFlag) {
-  CommandRun run = RunTrain("evaluate-goalnet --data=a");
+  CommandRun run = testing::RunTrain("evaluate-goalnet --data=a");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--model"));
-  run = RunTrain("evaluate-goalnet --model=a");
+  run = testing::RunTrain("evaluate-goalnet --model=a");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--data"));
-  run = RunTrain("evaluate-goalnet --model=a --data=b --samples=1");
+  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --samples=1");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--samples"));
-  run = RunTrain("evaluate-goalnet --model=a --data=b --samples=x");
+  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --samples=x");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--samples=x"));
-  run = RunTrain("evaluate-goalnet --model=a --data=b --seed");
+  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --seed");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--seed"));
-  run = RunTrain("evaluate-goalnet --model=a --data=b --epochs=3");
+  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --epochs=3");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--epochs=3"));
 }
@@ -300,14 +292,14 @@ TEST(EvaluateCommandTest, UsageErrorsExitTwoNamingTheFlag) {
 TEST(EvaluateCommandTest, EvaluatesATrainedModel) {
   const std::string out = TempPath("trained");
   std::filesystem::remove_all(out);
-  const CommandRun trained =
-      RunTrain("goalnet --data=" + Dataset() + " --out=" + out +
-               " --epochs=3 --condition_encoder=32,8 --decoder_hidden=8 --encoder_hidden=8");
+  const CommandRun trained = testing::RunTrain(
+      "goalnet --data=" + Dataset() + " --out=" + out +
+      " --epochs=3 --condition_encoder=32,8 --decoder_hidden=8 --encoder_hidden=8");
   ASSERT_EQ(trained.exit_status, 0) << trained.output;
   const std::string model = out + "/goalnet.safetensors";
 
-  const CommandRun run =
-      RunTrain("evaluate-goalnet --model=" + model + " --data=" + Dataset() + " --samples=4");
+  const CommandRun run = testing::RunTrain("evaluate-goalnet --model=" + model +
+                                           " --data=" + Dataset() + " --samples=4");
   ASSERT_EQ(run.exit_status, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("2 objects, 24 goals, 4 goals drawn"));
   EXPECT_THAT(run.output, HasSubstr("| error, best of 4 (position / forward angle) |"));
@@ -325,10 +317,11 @@ TEST(EvaluateCommandTest, EvaluatesATrainedModel) {
 
   // A missing model or dataset is a run error.
   EXPECT_EQ(
-      RunTrain("evaluate-goalnet --model=" + TempPath("none") + " --data=" + Dataset()).exit_status,
+      testing::RunTrain("evaluate-goalnet --model=" + TempPath("none") + " --data=" + Dataset())
+          .exit_status,
       1);
   const CommandRun no_data =
-      RunTrain("evaluate-goalnet --model=" + model + " --data=" + TempPath("none.sampds"));
+      testing::RunTrain("evaluate-goalnet --model=" + model + " --data=" + TempPath("none.sampds"));
   EXPECT_EQ(no_data.exit_status, 1);
   EXPECT_THAT(no_data.output, HasSubstr("none.sampds"));
 }

@@ -17,6 +17,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/support/command_run.h"
+#include "tests/training/training_test_support.h"
 
 namespace samp::training {
 namespace {
@@ -25,11 +26,7 @@ using model::FeatureLayout;
 using ::testing::HasSubstr;
 
 std::string TempPath(const std::string& name) {
-  // Per process: ctest runs each test case in its own process, maybe in parallel.
-  const std::string dir =
-      ::testing::TempDir() + "/samp_goal_trainer_test_" + std::to_string(getpid());
-  std::filesystem::create_directories(dir);
-  return dir + "/" + name;
+  return testing::TempPath("goal_trainer_test", name);
 }
 
 // A learnable GoalNet dataset: each object is a box whose lower part (up to
@@ -247,10 +244,6 @@ TEST(GoalTrainerTest, ResumeReproducesTheUninterruptedRun) {
 
 using ::samp::testing::CommandRun;
 
-CommandRun RunTrain(const std::string& arguments) {
-  return ::samp::testing::RunCommand(SAMP_TRAIN_BINARY, arguments);
-}
-
 int CountLines(const std::string& path) {
   std::ifstream in(path);
   int lines = 0;
@@ -259,31 +252,32 @@ int CountLines(const std::string& path) {
 }
 
 TEST(TrainCommandTest, UsageErrorsExitTwo) {
-  EXPECT_EQ(RunTrain("").exit_status, 2);
-  EXPECT_EQ(RunTrain("motionnet").exit_status, 2);
-  EXPECT_EQ(RunTrain("goalnet --out=/tmp/x").exit_status, 2);
-  const CommandRun bad = RunTrain("goalnet --data=a --out=b --epochs=0");
+  EXPECT_EQ(testing::RunTrain("").exit_status, 2);
+  EXPECT_EQ(testing::RunTrain("motionnet").exit_status, 2);
+  EXPECT_EQ(testing::RunTrain("goalnet --out=/tmp/x").exit_status, 2);
+  const CommandRun bad = testing::RunTrain("goalnet --data=a --out=b --epochs=0");
   EXPECT_EQ(bad.exit_status, 2);
   EXPECT_THAT(bad.output, HasSubstr("GoalTrainerConfig.epochs"));
-  EXPECT_EQ(RunTrain("goalnet --data=a --out=b --seed=x").exit_status, 2);
-  EXPECT_EQ(RunTrain("goalnet --data=a --out=b --decoder_hidden=8,x").exit_status, 2);
-  const CommandRun empty = RunTrain("goalnet --data=a --out=b --condition_encoder=");
+  EXPECT_EQ(testing::RunTrain("goalnet --data=a --out=b --seed=x").exit_status, 2);
+  EXPECT_EQ(testing::RunTrain("goalnet --data=a --out=b --decoder_hidden=8,x").exit_status, 2);
+  const CommandRun empty = testing::RunTrain("goalnet --data=a --out=b --condition_encoder=");
   EXPECT_EQ(empty.exit_status, 2);
   EXPECT_THAT(empty.output, HasSubstr("GoalTrainerConfig.architecture"));
-  EXPECT_EQ(RunTrain("--help").exit_status, 0);
+  EXPECT_EQ(testing::RunTrain("--help").exit_status, 0);
 }
 
 TEST(TrainCommandTest, TrainsResumesAndExports) {
   static const std::string data = WriteDataset("command.sampds", 3, 1, 12);
   const std::string out = TempPath("command_out");
   std::filesystem::remove_all(out);
-  EXPECT_EQ(RunTrain("goalnet --data=" + TempPath("nothing.sampds") + " --out=" + out).exit_status,
+  EXPECT_EQ(testing::RunTrain("goalnet --data=" + TempPath("nothing.sampds") + " --out=" + out)
+                .exit_status,
             1);
   // Smaller sizes than the authors' (the shipped default may be smaller).
   const std::string sizes =
       " --condition_encoder=64,16 --latent_size=2 --decoder_hidden=8 --encoder_hidden=8";
   const CommandRun run =
-      RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=2" + sizes);
+      testing::RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=2" + sizes);
   ASSERT_EQ(run.exit_status, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("goalnet epoch 2/2"));
   EXPECT_EQ(CountLines(out + "/losses.csv"), 3);
@@ -293,14 +287,15 @@ TEST(TrainCommandTest, TrainsResumesAndExports) {
   EXPECT_EQ((*net)->architecture().latent_size, 2);
   EXPECT_EQ((*net)->architecture().decoder_hidden, (std::vector<int>{8}));
 
-  const CommandRun resumed =
-      RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=3 --resume" + sizes);
+  const CommandRun resumed = testing::RunTrain("goalnet --data=" + data + " --out=" + out +
+                                               " --epochs=3 --resume" + sizes);
   ASSERT_EQ(resumed.exit_status, 0) << resumed.output;
   EXPECT_THAT(resumed.output, HasSubstr("resumed"));
   EXPECT_THAT(resumed.output, HasSubstr("goalnet epoch 3/3"));
   EXPECT_EQ(CountLines(out + "/losses.csv"), 4);
   // Another seed does not match the checkpoint.
-  EXPECT_EQ(RunTrain("goalnet --data=" + data + " --out=" + out + " --epochs=4 --resume --seed=9")
+  EXPECT_EQ(testing::RunTrain("goalnet --data=" + data + " --out=" + out +
+                              " --epochs=4 --resume --seed=9")
                 .exit_status,
             1);
 }

@@ -12,22 +12,17 @@
 #include "absl/strings/str_format.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/training/training_test_support.h"
 
 namespace samp::training {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string TempPath(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/samp_loss_plot_test_" + std::to_string(getpid());
-  std::filesystem::create_directories(dir);
-  return dir + "/" + name;
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("loss_plot_test", name); }
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = TempPath(name);
-  std::ofstream(path) << text;
-  return path;
+  return testing::WriteFile("loss_plot_test", name, text);
 }
 
 // A GoalNet-like run: falling losses, a KL that collapses then recovers.

@@ -23,6 +23,7 @@
 #include "gtest/gtest.h"
 #include "tests/core/model/test_clips.h"
 #include "tests/support/command_run.h"
+#include "tests/training/training_test_support.h"
 
 namespace samp::training {
 namespace {
@@ -35,11 +36,7 @@ constexpr int kRootX = FeatureLayout::kTrajectory.At(FeatureLayout::kCurrentSamp
 constexpr int kPoseSize = FeatureLayout::kPose.size();
 
 std::string TempPath(const std::string& name) {
-  // Per process: ctest runs each test case in its own process, maybe in parallel.
-  const std::string dir =
-      ::testing::TempDir() + "/samp_motion_eval_test_" + std::to_string(getpid());
-  std::filesystem::create_directories(dir);
-  return dir + "/" + name;
+  return testing::TempPath("motion_eval_test", name);
 }
 
 struct ClipSpec {
@@ -482,27 +479,23 @@ TEST(MotionEvalTest, TableHasThePapersFigures) {
 
 using ::samp::testing::CommandRun;
 
-CommandRun RunTrain(const std::string& arguments) {
-  return ::samp::testing::RunCommand(SAMP_TRAIN_BINARY, arguments);
-}
-
 TEST(EvaluateMotionNetCommandTest, UsageErrorsExitTwoNamingTheFlag) {
-  CommandRun run = RunTrain("evaluate-motionnet --data=a");
+  CommandRun run = testing::RunTrain("evaluate-motionnet --data=a");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--model"));
-  run = RunTrain("evaluate-motionnet --model=a");
+  run = testing::RunTrain("evaluate-motionnet --model=a");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--data"));
-  run = RunTrain("evaluate-motionnet --model=a --data=b --rollouts=1");
+  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --rollouts=1");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("rollouts"));
-  run = RunTrain("evaluate-motionnet --model=a --data=b --seconds=x");
+  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --seconds=x");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--seconds=x"));
-  run = RunTrain("evaluate-motionnet --model=a --data=b --sigma");
+  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --sigma");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--sigma"));
-  run = RunTrain("evaluate-motionnet --model=a --data=b --samples=3");
+  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --samples=3");
   EXPECT_EQ(run.exit_status, 2);
   EXPECT_THAT(run.output, HasSubstr("--samples=3"));
 }
@@ -512,7 +505,7 @@ TEST(EvaluateMotionNetCommandTest, PrintsTheLibrarysReport) {
   const std::string model_path = TempPath("random.safetensors");
   ASSERT_TRUE(RandomNet(*reader, 4, 0.1f)->Save(model_path).ok());
   const std::string flags = " --data=" + Dataset() + " --starts=4 --rollouts=3 --seconds=2";
-  const CommandRun run = RunTrain("evaluate-motionnet --model=" + model_path + flags);
+  const CommandRun run = testing::RunTrain("evaluate-motionnet --model=" + model_path + flags);
   ASSERT_EQ(run.exit_status, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("rollouts: done"));
   auto net = model::MotionNet::Load(model_path);
@@ -528,11 +521,11 @@ TEST(EvaluateMotionNetCommandTest, PrintsTheLibrarysReport) {
 
   // A missing model or dataset is a run error naming it.
   const CommandRun no_model =
-      RunTrain("evaluate-motionnet --model=" + TempPath("none.safetensors") + flags);
+      testing::RunTrain("evaluate-motionnet --model=" + TempPath("none.safetensors") + flags);
   EXPECT_EQ(no_model.exit_status, 1);
   EXPECT_THAT(no_model.output, HasSubstr("none.safetensors"));
-  const CommandRun no_data =
-      RunTrain("evaluate-motionnet --model=" + model_path + " --data=" + TempPath("none.sampds"));
+  const CommandRun no_data = testing::RunTrain("evaluate-motionnet --model=" + model_path +
+                                               " --data=" + TempPath("none.sampds"));
   EXPECT_EQ(no_data.exit_status, 1);
   EXPECT_THAT(no_data.output, HasSubstr("none.sampds"));
 }

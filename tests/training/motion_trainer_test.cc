@@ -22,6 +22,7 @@
 #include "gtest/gtest.h"
 #include "tests/core/model/test_clips.h"
 #include "tests/support/command_run.h"
+#include "tests/training/training_test_support.h"
 #include "training/rollout_feedback.h"
 
 namespace samp::training {
@@ -36,11 +37,7 @@ constexpr int kState = FeatureLayout::kMotionSize;
 constexpr int kInteraction = FeatureLayout::kInteractionSize;
 
 std::string TempPath(const std::string& name) {
-  // Per process: ctest runs each test case in its own process, maybe in parallel.
-  const std::string dir =
-      ::testing::TempDir() + "/samp_motion_trainer_test_" + std::to_string(getpid());
-  std::filesystem::create_directories(dir);
-  return dir + "/" + name;
+  return testing::TempPath("motion_trainer_test", name);
 }
 
 // A box fixed in the world (near TurningWalk's path) as the grid the
@@ -306,14 +303,14 @@ TEST(MotionTrainerTest, ConfigErrorsNameTheField) {
 // the command, with scheduled sampling switched on after the first epoch.
 TEST(MotionTrainerCommandTest, ATinyRunOnTheMiniDatasetLowersTheLosses) {
   const std::string data = TempPath("mini");
-  const testing::CommandRun generated =
-      testing::RunCommand(SAMP_STUDIO_BINARY, "generate --mini --out=" + data);
+  const ::samp::testing::CommandRun generated =
+      ::samp::testing::RunCommand(SAMP_STUDIO_BINARY, "generate --mini --out=" + data);
   // 3: written, but the mini set misses a quality target (docs/quality.md).
   ASSERT_TRUE(generated.exit_status == 0 || generated.exit_status == 3) << generated.output;
   const std::string out = TempPath("run");
-  const testing::CommandRun run = testing::RunCommand(
-      SAMP_TRAIN_BINARY, "motionnet --data=" + data + "/motionnet.sampds --out=" + out +
-                             " --config=" SAMP_SOURCE_DIR "/training/configs/motionnet-tiny.json");
+  const ::samp::testing::CommandRun run =
+      testing::RunTrain("motionnet --data=" + data + "/motionnet.sampds --out=" + out +
+                        " --config=" SAMP_SOURCE_DIR "/training/configs/motionnet-tiny.json");
   ASSERT_EQ(run.exit_status, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("motionnet epoch 4/4"));
   std::ifstream csv(out + "/losses.csv");

@@ -14,6 +14,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/support/command_run.h"
+#include "tests/training/training_test_support.h"
 
 namespace samp::training {
 namespace {
@@ -22,16 +23,11 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 std::string TempPath(const std::string& name) {
-  const std::string dir =
-      ::testing::TempDir() + "/samp_train_config_test_" + std::to_string(getpid());
-  std::filesystem::create_directories(dir);
-  return dir + "/" + name;
+  return testing::TempPath("train_config_test", name);
 }
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = TempPath(name);
-  std::ofstream(path) << text;
-  return path;
+  return testing::WriteFile("train_config_test", name, text);
 }
 
 std::string ReadText(const std::string& path) {
@@ -318,10 +314,6 @@ std::string WriteGoalDataset(const std::string& name) {
   return path;
 }
 
-::samp::testing::CommandRun RunTrain(const std::string& arguments) {
-  return ::samp::testing::RunCommand(SAMP_TRAIN_BINARY, arguments);
-}
-
 TEST(TrainConfigCommandTest, FlagsOverrideTheFileAndTheOutputRecordsTheConfig) {
   GoalTrainerConfig small;
   small.architecture.condition_encoder = {32, 8};
@@ -335,7 +327,7 @@ TEST(TrainConfigCommandTest, FlagsOverrideTheFileAndTheOutputRecordsTheConfig) {
   const std::string out = TempPath("goal_out");
   std::filesystem::remove_all(out);
 
-  const ::samp::testing::CommandRun run = RunTrain(
+  const ::samp::testing::CommandRun run = testing::RunTrain(
       "goalnet --config=" + config + " --data=" + data + " --out=" + out + " --epochs=2 --seed=5");
   ASSERT_EQ(run.exit_status, 0) << run.output;
   const absl::StatusOr<GoalTrainerConfig> recorded = ReadGoalTrainerConfig(out + "/config.json");
@@ -352,8 +344,8 @@ TEST(TrainConfigCommandTest, FlagsOverrideTheFileAndTheOutputRecordsTheConfig) {
 
   // Resumed to 3 epochs: the record follows.
   const ::samp::testing::CommandRun resumed =
-      RunTrain("goalnet --config=" + out + "/config.json --data=" + data + " --out=" + out +
-               " --epochs=3 --resume");
+      testing::RunTrain("goalnet --config=" + out + "/config.json --data=" + data +
+                        " --out=" + out + " --epochs=3 --resume");
   ASSERT_EQ(resumed.exit_status, 0) << resumed.output;
   const absl::StatusOr<GoalTrainerConfig> after = ReadGoalTrainerConfig(out + "/config.json");
   ASSERT_TRUE(after.ok()) << after.status();
@@ -364,33 +356,33 @@ TEST(TrainConfigCommandTest, FlagsOverrideTheFileAndTheOutputRecordsTheConfig) {
 TEST(TrainConfigCommandTest, ConfigErrorsExitTwo) {
   const std::string typo = WriteFile("typo_goal.json", R"({"epcohs": 3})");
   const ::samp::testing::CommandRun bad =
-      RunTrain("goalnet --config=" + typo + " --data=a --out=" + TempPath("never"));
+      testing::RunTrain("goalnet --config=" + typo + " --data=a --out=" + TempPath("never"));
   EXPECT_EQ(bad.exit_status, 2);
   EXPECT_THAT(bad.output, HasSubstr("key \"epcohs\" is not a config field"));
   EXPECT_FALSE(std::filesystem::exists(TempPath("never")));
 
   const ::samp::testing::CommandRun missing =
-      RunTrain("goalnet --config=" + TempPath("absent.json") + " --data=a --out=b");
+      testing::RunTrain("goalnet --config=" + TempPath("absent.json") + " --data=a --out=b");
   EXPECT_EQ(missing.exit_status, 2);
   EXPECT_THAT(missing.output, HasSubstr("absent.json"));
 
   // The other trainer's file, and a flag that makes the file's config invalid.
   const std::string goal_file = std::string(SAMP_TRAIN_CONFIGS) + "/goalnet-default.json";
   const ::samp::testing::CommandRun other =
-      RunTrain("motionnet --config=" + goal_file + " --data=a --out=b");
+      testing::RunTrain("motionnet --config=" + goal_file + " --data=a --out=b");
   EXPECT_EQ(other.exit_status, 2);
   EXPECT_THAT(other.output, HasSubstr("not a motionnet config"));
   const ::samp::testing::CommandRun invalid =
-      RunTrain("motionnet --config=" + std::string(SAMP_TRAIN_CONFIGS) + "/motionnet-full.json" +
-               " --data=a --out=b --epochs=10");
+      testing::RunTrain("motionnet --config=" + std::string(SAMP_TRAIN_CONFIGS) +
+                        "/motionnet-full.json" + " --data=a --out=b --learning_rate=2");
   EXPECT_EQ(invalid.exit_status, 2);
-  EXPECT_THAT(invalid.output, HasSubstr("MotionTrainerConfig.sampling_start_epoch"));
-  EXPECT_EQ(RunTrain("motionnet --data=a --out=b --batch_size=x").exit_status, 2);
-  EXPECT_EQ(RunTrain("motionnet --out=b").exit_status, 2);
+  EXPECT_THAT(invalid.output, HasSubstr("MotionTrainerConfig.learning_rate"));
+  EXPECT_EQ(testing::RunTrain("motionnet --data=a --out=b --batch_size=x").exit_status, 2);
+  EXPECT_EQ(testing::RunTrain("motionnet --out=b").exit_status, 2);
   // A valid command line whose dataset does not exist fails in the trainer.
   const ::samp::testing::CommandRun no_data =
-      RunTrain("motionnet --data=" + TempPath("absent.sampds") +
-               " --out=" + TempPath("motion_out") + " --max_windows_per_epoch=1");
+      testing::RunTrain("motionnet --data=" + TempPath("absent.sampds") +
+                        " --out=" + TempPath("motion_out") + " --max_windows_per_epoch=1");
   EXPECT_EQ(no_data.exit_status, 1) << no_data.output;
 }
 
