@@ -228,10 +228,10 @@ TEST(TrainConfigTest, ErrorsNameTheFileAndTheKey) {
               HasSubstr("this is not a goalnet config"));
 
   const absl::StatusOr<MotionTrainerConfig> motion =
-      ParseMotionTrainerConfig(R"({"epochs": 10, "sampling_start_epoch": 30})", "m.json");
+      ParseMotionTrainerConfig(R"({"epochs": 10, "sampling_full_epoch": 5})", "m.json");
   ASSERT_FALSE(motion.ok());
   EXPECT_THAT(std::string(motion.status().message()),
-              HasSubstr("m.json: MotionTrainerConfig.sampling_start_epoch"));
+              HasSubstr("m.json: MotionTrainerConfig.sampling_full_epoch"));
   const absl::StatusOr<MotionTrainerConfig> typo =
       ParseMotionTrainerConfig(R"({"architecture": {"expert": 4}})", "m.json");
   ASSERT_FALSE(typo.ok());
