@@ -30,20 +30,6 @@ using internal::ToTensor;
 using internal::ToVector;
 using model::GoalNetArchitecture;
 
-absl::Status CheckSizes(const std::vector<int>& sizes, const std::string& field) {
-  if (sizes.size() > 16) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("%s: at most 16 layers, got %d", field, sizes.size()));
-  }
-  for (size_t i = 0; i < sizes.size(); ++i) {
-    if (sizes[i] < 1 || sizes[i] > 16384) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("%s[%d]: must be in [1, 16384], got %d", field, i, sizes[i]));
-    }
-  }
-  return absl::OkStatus();
-}
-
 // What must agree between a checkpoint and the trainer resuming it (the
 // epoch count may grow, the progress cadence is cosmetic).
 std::string ConfigKey(const GoalTrainerConfig& c) {
@@ -138,7 +124,8 @@ absl::Status GoalTrainerConfig::Validate() const {
         absl::StrFormat("GoalTrainerConfig.architecture.goal_size: must be the layout's %d, got %d",
                         model::FeatureLayout::kGoalNetGoalSize, architecture.goal_size));
   }
-  SAMP_RETURN_IF_ERROR(CheckSizes(encoder_hidden, "GoalTrainerConfig.encoder_hidden"));
+  SAMP_RETURN_IF_ERROR(
+      internal::CheckLayerSizes(encoder_hidden, "GoalTrainerConfig.encoder_hidden", 0));
   if (epochs < 1 || epochs > 100000) {
     return absl::InvalidArgumentError(
         absl::StrFormat("GoalTrainerConfig.epochs: must be in [1, 100000], got %d", epochs));

@@ -28,20 +28,6 @@ namespace ti = internal;
 constexpr int kState = FeatureLayout::kMotionSize;
 constexpr int kInteraction = FeatureLayout::kInteractionSize;
 
-absl::Status CheckLayers(const std::vector<int>& sizes, const std::string& field) {
-  if (sizes.empty() || sizes.size() > 16) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("%s: must have 1 to 16 layers, got %d", field, sizes.size()));
-  }
-  for (size_t i = 0; i < sizes.size(); ++i) {
-    if (sizes[i] < 1 || sizes[i] > 16384) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("%s[%d]: must be in [1, 16384], got %d", field, i, sizes[i]));
-    }
-  }
-  return absl::OkStatus();
-}
-
 // What must agree between a checkpoint and the trainer resuming it: all
 // that shapes the weights, except the epoch count (a run may be extended;
 // the schedules are then those of the new count from the next epoch on) and
@@ -205,10 +191,10 @@ absl::Status MotionTrainerConfig::Validate() const {
         "MotionTrainerConfig.architecture.interaction_size: must be the layout's %d, got %d",
         kInteraction, architecture.interaction_size));
   }
-  SAMP_RETURN_IF_ERROR(
-      CheckLayers(encoder_state_hidden, "MotionTrainerConfig.encoder_state_hidden"));
-  SAMP_RETURN_IF_ERROR(
-      CheckLayers(encoder_interaction_hidden, "MotionTrainerConfig.encoder_interaction_hidden"));
+  SAMP_RETURN_IF_ERROR(internal::CheckLayerSizes(encoder_state_hidden,
+                                                 "MotionTrainerConfig.encoder_state_hidden", 1));
+  SAMP_RETURN_IF_ERROR(internal::CheckLayerSizes(
+      encoder_interaction_hidden, "MotionTrainerConfig.encoder_interaction_hidden", 1));
   auto in_range = [](const char* field, int value, int min, int max) -> absl::Status {
     if (value < min || value > max) {
       return absl::InvalidArgumentError(absl::StrFormat(

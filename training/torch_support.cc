@@ -7,9 +7,26 @@
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "core/base/seeded_random.h"
 
 namespace samp::training::internal {
+
+absl::Status CheckLayerSizes(const std::vector<int>& sizes, const std::string& field,
+                             int min_layers) {
+  constexpr int kMaxLayers = 16, kMaxSize = 16384;
+  if (static_cast<int>(sizes.size()) < min_layers || sizes.size() > kMaxLayers) {
+    return absl::InvalidArgumentError(absl::StrFormat("%s: must have %d to %d layers, got %d",
+                                                      field, min_layers, kMaxLayers, sizes.size()));
+  }
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    if (sizes[i] < 1 || sizes[i] > kMaxSize) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s[%d]: must be in [1, %d], got %d", field, i, kMaxSize, sizes[i]));
+    }
+  }
+  return absl::OkStatus();
+}
 
 void UseThreads(int torch_threads, int blas_threads) {
   torch::set_num_threads(torch_threads);

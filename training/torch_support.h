@@ -23,6 +23,11 @@
 
 namespace samp::training::internal {
 
+// A config's list of layer sizes: between `min_layers` and 16 layers, each
+// in [1, 16384]. Errors: InvalidArgument naming `field` (and the index).
+absl::Status CheckLayerSizes(const std::vector<int>& sizes, const std::string& field,
+                             int min_layers);
+
 // torch's intra-op threads and OpenBLAS's (the BLAS under torch's matrix
 // products; looked up at run time because libtorch loads it, not us).
 // architecture.md: never both above 1.

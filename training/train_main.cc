@@ -118,6 +118,29 @@ int RecordConfig(const std::string& command, const std::string& out, const std::
   return 0;
 }
 
+// What both training commands do once their flags are read: record the
+// config, train, print one summary line. A fresh run records its config
+// before training, so that an interrupted run has it too; a resumed one only
+// once the checkpoint accepted it.
+template <typename TrainFn, typename SummaryFn>
+int Train(const std::string& command, const std::string& out, bool resume,
+          const std::string& config_json, TrainFn train, SummaryFn summary) {
+  if (!resume) {
+    if (const int rc = RecordConfig(command, out, config_json); rc != 0) return rc;
+  }
+  const auto result = train();
+  if (!result.ok()) {
+    std::cerr << "samp-train " << command << ": " << result.status() << "\n";
+    return kRunError;
+  }
+  if (resume) {
+    if (const int rc = RecordConfig(command, out, config_json); rc != 0) return rc;
+  }
+  std::cout << absl::StrFormat("%s: %s; %.1f s this run; weights %s\n", command, summary(*result),
+                               result->seconds, result->weights_path);
+  return 0;
+}
+
 int RunGoalNet(const std::vector<std::string>& args) {
   samp::training::GoalTrainerConfig config;
   // The file first, so that the flags below override single fields of it.
@@ -179,30 +202,17 @@ int RunGoalNet(const std::vector<std::string>& args) {
   if (const absl::Status status = config.Validate(); !status.ok()) {
     return UsageError(std::string(status.message()));
   }
-  // A fresh run records its config before training, so that an interrupted
-  // run has it too; a resumed one only once the checkpoint accepted it.
-  const std::string config_json = samp::training::GoalTrainerConfigJson(config);
-  if (!resume) {
-    if (const int rc = RecordConfig("goalnet", out, config_json); rc != 0) return rc;
-  }
-  const absl::StatusOr<samp::training::GoalTrainingResult> result =
-      samp::training::TrainGoalNet(config, data, out, resume, &std::cerr);
-  if (!result.ok()) {
-    std::cerr << "samp-train goalnet: " << result.status() << "\n";
-    return kRunError;
-  }
-  if (resume) {
-    if (const int rc = RecordConfig("goalnet", out, config_json); rc != 0) return rc;
-  }
-  const std::vector<samp::training::GoalEpochLosses>& h = result->history;
-  std::cout << absl::StrFormat(
-      "goalnet: %d epochs, last: train recon %.5f, train kl %.5f, test recon %.5f "
-      "(%.2f cm, %.2f deg); "
-      "%.1f s this run; weights %s\n",
-      h.size(), h.back().train_recon, h.back().train_kl, h.back().test_recon,
-      100 * h.back().test_position_m, h.back().test_angle_deg, result->seconds,
-      result->weights_path);
-  return 0;
+  return Train(
+      "goalnet", out, resume, samp::training::GoalTrainerConfigJson(config),
+      [&] { return samp::training::TrainGoalNet(config, data, out, resume, &std::cerr); },
+      [](const samp::training::GoalTrainingResult& result) {
+        const samp::training::GoalEpochLosses& last = result.history.back();
+        return absl::StrFormat(
+            "%d epochs, last: train recon %.5f, train kl %.5f, test recon %.5f (%.2f cm, %.2f "
+            "deg)",
+            result.history.size(), last.train_recon, last.train_kl, last.test_recon,
+            100 * last.test_position_m, last.test_angle_deg);
+      });
 }
 
 int RunMotionNet(const std::vector<std::string>& args) {
@@ -252,26 +262,16 @@ int RunMotionNet(const std::vector<std::string>& args) {
   if (const absl::Status status = config.Validate(); !status.ok()) {
     return UsageError(std::string(status.message()));
   }
-  const std::string config_json = samp::training::MotionTrainerConfigJson(config);
-  if (!resume) {
-    if (const int rc = RecordConfig("motionnet", out, config_json); rc != 0) return rc;
-  }
-  const absl::StatusOr<samp::training::MotionTrainingResult> result =
-      samp::training::TrainMotionNet(config, data, out, resume, &std::cerr);
-  if (!result.ok()) {
-    std::cerr << "samp-train motionnet: " << result.status() << "\n";
-    return kRunError;
-  }
-  if (resume) {
-    if (const int rc = RecordConfig("motionnet", out, config_json); rc != 0) return rc;
-  }
-  const std::vector<samp::training::MotionEpochLosses>& h = result->history;
-  std::cout << absl::StrFormat(
-      "motionnet: %d epochs, last: train recon %.4f, train kl %.4f, test recon %.4f "
-      "(%.2f cm); %.1f s this run; weights %s\n",
-      h.size(), h.back().train_recon, h.back().train_kl, h.back().test_recon,
-      h.back().test_joint_cm, result->seconds, result->weights_path);
-  return 0;
+  return Train(
+      "motionnet", out, resume, samp::training::MotionTrainerConfigJson(config),
+      [&] { return samp::training::TrainMotionNet(config, data, out, resume, &std::cerr); },
+      [](const samp::training::MotionTrainingResult& result) {
+        const samp::training::MotionEpochLosses& last = result.history.back();
+        return absl::StrFormat(
+            "%d epochs, last: train recon %.4f, train kl %.4f, test recon %.4f (%.2f cm)",
+            result.history.size(), last.train_recon, last.train_kl, last.test_recon,
+            last.test_joint_cm);
+      });
 }
 
 int RunEvaluateGoalNet(const std::vector<std::string>& args) {
