@@ -39,3 +39,9 @@ if(Torch_FOUND)
     SOURCES motion_net_torch_test.cc
     LIBS samp::model samp_model_torch_reference)
 endif()
+
+# The default models shipped in models/ (issue 6).
+samp_add_test(model_shipped_models_test
+  SOURCES shipped_models_test.cc
+  LIBS samp::model)
+target_compile_definitions(model_shipped_models_test PRIVATE SAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
