@@ -363,12 +363,7 @@ absl::StatusOr<nn::Matrix> GoalTrainer::TorchDecode(const nn::Vector& grid,
 }
 
 std::vector<float> GoalTrainer::Parameters() const {
-  std::vector<float> values;
-  for (const torch::Tensor& p : state_->module->parameters()) {
-    const torch::Tensor c = p.detach().contiguous();
-    values.insert(values.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-  }
-  return values;
+  return internal::FlatParameters(*state_->module);
 }
 
 namespace {

@@ -566,14 +566,7 @@ absl::StatusOr<nn::Matrix> MotionTrainer::TorchEvaluate(const nn::Matrix& x_raw,
   return out;
 }
 
-std::vector<float> MotionTrainer::Parameters() const {
-  std::vector<float> values;
-  for (const torch::Tensor& p : state_->module->parameters()) {
-    const torch::Tensor c = p.detach().contiguous();
-    values.insert(values.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-  }
-  return values;
-}
+std::vector<float> MotionTrainer::Parameters() const { return ti::FlatParameters(*state_->module); }
 
 absl::StatusOr<MotionTrainingResult> TrainMotionNet(const MotionTrainerConfig& config,
                                                     const std::string& dataset_path,

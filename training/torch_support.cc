@@ -82,6 +82,15 @@ nn::Dense ToDense(const torch::nn::LinearImpl& linear) {
   return dense;
 }
 
+std::vector<float> FlatParameters(const torch::nn::Module& module) {
+  std::vector<float> values;
+  for (const torch::Tensor& p : module.parameters()) {
+    const torch::Tensor c = p.detach().contiguous();
+    values.insert(values.end(), c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  }
+  return values;
+}
+
 torch::Tensor ToTensor(const std::vector<float>& values) {
   return torch::tensor(torch::ArrayRef<float>(values.data(), values.size()));
 }

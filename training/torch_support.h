@@ -53,6 +53,10 @@ torch::Tensor RunLinears(const Linears& layers, nn::Activation activation, torch
 // A trained Linear as the engine's layer.
 nn::Dense ToDense(const torch::nn::LinearImpl& linear);
 
+// A module's parameters, flattened in registration order (tests compare
+// trainers with them).
+std::vector<float> FlatParameters(const torch::nn::Module& module);
+
 torch::Tensor ToTensor(const std::vector<float>& values);
 nn::Vector ToVector(const std::vector<float>& values);
 

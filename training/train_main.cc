@@ -118,6 +118,16 @@ int RecordConfig(const std::string& command, const std::string& out, const std::
   return 0;
 }
 
+// The arguments both training commands require, and their config's
+// validity: 0 when all is well, else the usage error's exit status.
+int CheckTrainingArguments(const std::string& data, const std::string& out,
+                           const absl::Status& validity) {
+  if (data.empty()) return UsageError("--data=FILE is required");
+  if (out.empty()) return UsageError("--out=DIR is required");
+  if (!validity.ok()) return UsageError(std::string(validity.message()));
+  return 0;
+}
+
 // What both training commands do once their flags are read: record the
 // config, train, print one summary line. A fresh run records its config
 // before training, so that an interrupted run has it too; a resumed one only
@@ -197,11 +207,7 @@ int RunGoalNet(const std::vector<std::string>& args) {
     }
     if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
   }
-  if (data.empty()) return UsageError("--data=FILE is required");
-  if (out.empty()) return UsageError("--out=DIR is required");
-  if (const absl::Status status = config.Validate(); !status.ok()) {
-    return UsageError(std::string(status.message()));
-  }
+  if (const int rc = CheckTrainingArguments(data, out, config.Validate()); rc != 0) return rc;
   return Train(
       "goalnet", out, resume, samp::training::GoalTrainerConfigJson(config),
       [&] { return samp::training::TrainGoalNet(config, data, out, resume, &std::cerr); },
@@ -257,11 +263,7 @@ int RunMotionNet(const std::vector<std::string>& args) {
     }
     if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
   }
-  if (data.empty()) return UsageError("--data=FILE is required");
-  if (out.empty()) return UsageError("--out=DIR is required");
-  if (const absl::Status status = config.Validate(); !status.ok()) {
-    return UsageError(std::string(status.message()));
-  }
+  if (const int rc = CheckTrainingArguments(data, out, config.Validate()); rc != 0) return rc;
   return Train(
       "motionnet", out, resume, samp::training::MotionTrainerConfigJson(config),
       [&] { return samp::training::TrainMotionNet(config, data, out, resume, &std::cerr); },
