@@ -21,7 +21,10 @@
 // names it); 2 bad command line or config.
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <iostream>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -98,6 +101,72 @@ int UsageError(const std::string& message) {
   return kUsageError;
 }
 
+// One command's flags: each `--name=VALUE` parsed into its field, each bare
+// `--name` a switch. Parse reports the first argument that is no flag of the
+// command or whose value does not parse.
+class Flags {
+ public:
+  Flags& Text(const std::string& name, std::string* field) {
+    return Valued(name, [field](const std::string& v) { return *field = v, true; });
+  }
+  Flags& Int(const std::string& name, int* field) {
+    return Valued(name, [field](const std::string& v) { return absl::SimpleAtoi(v, field); });
+  }
+  Flags& Seed(const std::string& name, uint64_t* field) {
+    return Valued(name, [field](const std::string& v) { return absl::SimpleAtoi(v, field); });
+  }
+  Flags& Double(const std::string& name, double* field) {
+    return Valued(name, [field](const std::string& v) { return absl::SimpleAtod(v, field); });
+  }
+  Flags& Float(const std::string& name, float* field) {
+    return Valued(name, [field](const std::string& v) { return absl::SimpleAtof(v, field); });
+  }
+  Flags& Sizes(const std::string& name, std::vector<int>* field) {
+    return Valued(name, [field](const std::string& v) { return ParseSizes(v, field); });
+  }
+  Flags& Switch(const std::string& name, bool* field) {
+    switches_[name] = field;
+    return *this;
+  }
+
+  // 0 when every argument is one of the flags with a good value, else the
+  // usage error's exit status (the message quotes the argument).
+  int Parse(const std::vector<std::string>& args) {
+    for (const std::string& arg : args) {
+      const size_t eq = arg.find('=');
+      if (eq == std::string::npos) {
+        const auto sw = switches_.find(arg);
+        if (sw != switches_.end()) {
+          *sw->second = true;
+          continue;
+        }
+        if (valued_.count(arg) == 0) {
+          return UsageError(absl::StrFormat("unknown argument '%s'", arg));
+        }
+        return UsageError(absl::StrFormat("bad value in '%s'", arg));
+      }
+      const auto flag = valued_.find(arg.substr(0, eq));
+      if (flag == valued_.end()) return UsageError(absl::StrFormat("unknown argument '%s'", arg));
+      if (!flag->second(arg.substr(eq + 1))) {
+        return UsageError(absl::StrFormat("bad value in '%s'", arg));
+      }
+      given_.insert(flag->first);
+    }
+    return 0;
+  }
+  // Whether Parse saw `--name=VALUE`.
+  bool Given(const std::string& name) const { return given_.count(name) > 0; }
+
+ private:
+  Flags& Valued(const std::string& name, std::function<bool(const std::string&)> parse) {
+    valued_[name] = std::move(parse);
+    return *this;
+  }
+  std::map<std::string, std::function<bool(const std::string&)>> valued_;
+  std::map<std::string, bool*> switches_;
+  std::set<std::string> given_;
+};
+
 // The value of the last --config=FILE in `args`, "" without one.
 std::string ConfigPath(const std::vector<std::string>& args) {
   std::string path;
@@ -105,6 +174,31 @@ std::string ConfigPath(const std::vector<std::string>& args) {
     if (absl::StartsWith(arg, "--config=")) path = arg.substr(9);
   }
   return path;
+}
+
+// The config file of --config=FILE, if given, into `config`: read before the
+// other flags are parsed, so that they override single fields of it. 0, or
+// the usage error's exit status.
+template <typename Config>
+int ReadConfigFile(const std::vector<std::string>& args,
+                   absl::StatusOr<Config> (*read)(const std::string&), Config* config) {
+  const std::string path = ConfigPath(args);
+  if (path.empty()) return 0;
+  absl::StatusOr<Config> file = read(path);
+  if (!file.ok()) return UsageError(std::string(file.status().message()));
+  *config = *std::move(file);
+  return 0;
+}
+
+// The flags both training commands have (--config's file is read by
+// ReadConfigFile first; Parse only accepts the flag).
+Flags TrainingFlags(std::string* data, std::string* out, std::string* config_path, bool* resume) {
+  Flags flags;
+  flags.Text("--data", data)
+      .Text("--out", out)
+      .Text("--config", config_path)
+      .Switch("--resume", resume);
+  return flags;
 }
 
 // OUT/config.json, so that every model directory records its config.
@@ -153,59 +247,25 @@ int Train(const std::string& command, const std::string& out, bool resume,
 
 int RunGoalNet(const std::vector<std::string>& args) {
   samp::training::GoalTrainerConfig config;
-  // The file first, so that the flags below override single fields of it.
-  if (const std::string path = ConfigPath(args); !path.empty()) {
-    absl::StatusOr<samp::training::GoalTrainerConfig> read =
-        samp::training::ReadGoalTrainerConfig(path);
-    if (!read.ok()) return UsageError(std::string(read.status().message()));
-    config = *std::move(read);
+  if (const int rc = ReadConfigFile(args, samp::training::ReadGoalTrainerConfig, &config);
+      rc != 0) {
+    return rc;
   }
-  std::string data, out;
+  std::string data, out, config_path;
   bool resume = false;
-  for (const std::string& arg : args) {
-    const size_t eq = arg.find('=');
-    const std::string name = arg.substr(0, eq);
-    const std::string value = eq == std::string::npos ? "" : arg.substr(eq + 1);
-    const bool has_value = eq != std::string::npos;
-    auto parse_int = [&](int* field) {
-      if (!has_value || !absl::SimpleAtoi(value, field)) return false;
-      return true;
-    };
-    auto parse_double = [&](double* field) {
-      if (!has_value || !absl::SimpleAtod(value, field)) return false;
-      return true;
-    };
-    bool ok = true;
-    if (name == "--data" && has_value) {
-      data = value;
-    } else if (name == "--out" && has_value) {
-      out = value;
-    } else if (name == "--config" && has_value) {
-      // Read above.
-    } else if (name == "--epochs") {
-      ok = parse_int(&config.epochs);
-    } else if (name == "--batch_size") {
-      ok = parse_int(&config.batch_size);
-    } else if (name == "--seed") {
-      ok = has_value && absl::SimpleAtoi(value, &config.seed);
-    } else if (name == "--learning_rate") {
-      ok = parse_double(&config.learning_rate);
-    } else if (name == "--kl_weight") {
-      ok = parse_double(&config.kl_weight);
-    } else if (name == "--condition_encoder") {
-      ok = has_value && ParseSizes(value, &config.architecture.condition_encoder);
-    } else if (name == "--decoder_hidden") {
-      ok = has_value && ParseSizes(value, &config.architecture.decoder_hidden);
-    } else if (name == "--encoder_hidden") {
-      ok = has_value && ParseSizes(value, &config.encoder_hidden);
-    } else if (name == "--latent_size") {
-      ok = parse_int(&config.architecture.latent_size);
-    } else if (arg == "--resume") {
-      resume = true;
-    } else {
-      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
-    }
-    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
+  if (const int rc = TrainingFlags(&data, &out, &config_path, &resume)
+                         .Int("--epochs", &config.epochs)
+                         .Int("--batch_size", &config.batch_size)
+                         .Seed("--seed", &config.seed)
+                         .Double("--learning_rate", &config.learning_rate)
+                         .Double("--kl_weight", &config.kl_weight)
+                         .Sizes("--condition_encoder", &config.architecture.condition_encoder)
+                         .Sizes("--decoder_hidden", &config.architecture.decoder_hidden)
+                         .Sizes("--encoder_hidden", &config.encoder_hidden)
+                         .Int("--latent_size", &config.architecture.latent_size)
+                         .Parse(args);
+      rc != 0) {
+    return rc;
   }
   if (const int rc = CheckTrainingArguments(data, out, config.Validate()); rc != 0) return rc;
   return Train(
@@ -223,45 +283,22 @@ int RunGoalNet(const std::vector<std::string>& args) {
 
 int RunMotionNet(const std::vector<std::string>& args) {
   samp::training::MotionTrainerConfig config;
-  if (const std::string path = ConfigPath(args); !path.empty()) {
-    absl::StatusOr<samp::training::MotionTrainerConfig> read =
-        samp::training::ReadMotionTrainerConfig(path);
-    if (!read.ok()) return UsageError(std::string(read.status().message()));
-    config = *std::move(read);
+  if (const int rc = ReadConfigFile(args, samp::training::ReadMotionTrainerConfig, &config);
+      rc != 0) {
+    return rc;
   }
-  std::string data, out;
+  std::string data, out, config_path;
   bool resume = false;
-  for (const std::string& arg : args) {
-    const size_t eq = arg.find('=');
-    const std::string name = arg.substr(0, eq);
-    const bool has_value = eq != std::string::npos;
-    const std::string value = has_value ? arg.substr(eq + 1) : "";
-    bool ok = has_value;
-    if (arg == "--resume") {
-      resume = true;
-      ok = true;
-    } else if (name == "--data") {
-      data = value;
-    } else if (name == "--out") {
-      out = value;
-    } else if (name == "--config") {
-      // Read above.
-    } else if (name == "--epochs") {
-      ok = ok && absl::SimpleAtoi(value, &config.epochs);
-    } else if (name == "--seed") {
-      ok = ok && absl::SimpleAtoi(value, &config.seed);
-    } else if (name == "--threads") {
-      ok = ok && absl::SimpleAtoi(value, &config.threads);
-    } else if (name == "--batch_size") {
-      ok = ok && absl::SimpleAtoi(value, &config.batch_size);
-    } else if (name == "--learning_rate") {
-      ok = ok && absl::SimpleAtod(value, &config.learning_rate);
-    } else if (name == "--max_windows_per_epoch") {
-      ok = ok && absl::SimpleAtoi(value, &config.max_windows_per_epoch);
-    } else {
-      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
-    }
-    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
+  if (const int rc = TrainingFlags(&data, &out, &config_path, &resume)
+                         .Int("--epochs", &config.epochs)
+                         .Seed("--seed", &config.seed)
+                         .Int("--threads", &config.threads)
+                         .Int("--batch_size", &config.batch_size)
+                         .Double("--learning_rate", &config.learning_rate)
+                         .Int("--max_windows_per_epoch", &config.max_windows_per_epoch)
+                         .Parse(args);
+      rc != 0) {
+    return rc;
   }
   if (const int rc = CheckTrainingArguments(data, out, config.Validate()); rc != 0) return rc;
   return Train(
@@ -279,24 +316,14 @@ int RunMotionNet(const std::vector<std::string>& args) {
 int RunEvaluateGoalNet(const std::vector<std::string>& args) {
   samp::training::GoalEvalConfig config;
   std::string model_path, data;
-  for (const std::string& arg : args) {
-    const size_t eq = arg.find('=');
-    const std::string name = arg.substr(0, eq);
-    const bool has_value = eq != std::string::npos;
-    const std::string value = has_value ? arg.substr(eq + 1) : "";
-    bool ok = has_value;
-    if (name == "--model") {
-      model_path = value;
-    } else if (name == "--data") {
-      data = value;
-    } else if (name == "--samples") {
-      ok = ok && absl::SimpleAtoi(value, &config.samples);
-    } else if (name == "--seed") {
-      ok = ok && absl::SimpleAtoi(value, &config.seed);
-    } else {
-      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
-    }
-    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
+  if (const int rc = Flags()
+                         .Text("--model", &model_path)
+                         .Text("--data", &data)
+                         .Int("--samples", &config.samples)
+                         .Seed("--seed", &config.seed)
+                         .Parse(args);
+      rc != 0) {
+    return rc;
   }
   if (model_path.empty()) return UsageError("--model=FILE.safetensors is required");
   if (data.empty()) return UsageError("--data=FILE is required");
@@ -327,43 +354,23 @@ int RunEvaluateGoalNet(const std::vector<std::string>& args) {
 int RunEvaluateMotionNet(const std::vector<std::string>& args) {
   samp::training::MotionEvalConfig config;
   std::string model_path, data;
-  bool apd_given = false;
-  for (const std::string& arg : args) {
-    const size_t eq = arg.find('=');
-    const std::string name = arg.substr(0, eq);
-    const bool has_value = eq != std::string::npos;
-    const std::string value = has_value ? arg.substr(eq + 1) : "";
-    bool ok = has_value;
-    if (name == "--model") {
-      model_path = value;
-    } else if (name == "--data") {
-      data = value;
-    } else if (name == "--starts") {
-      ok = ok && absl::SimpleAtoi(value, &config.starts);
-    } else if (name == "--rollouts") {
-      ok = ok && absl::SimpleAtoi(value, &config.rollouts);
-    } else if (name == "--seconds") {
-      ok = ok && absl::SimpleAtod(value, &config.rollout_seconds);
-    } else if (name == "--apd_seconds") {
-      ok = ok && absl::SimpleAtod(value, &config.apd_seconds);
-      apd_given = true;
-    } else if (name == "--max_test_frames") {
-      ok = ok && absl::SimpleAtoi(value, &config.max_test_frames);
-    } else if (name == "--seed") {
-      ok = ok && absl::SimpleAtoi(value, &config.seed);
-    } else if (name == "--sigma") {
-      ok = ok && absl::SimpleAtof(value, &config.sigma);
-    } else if (name == "--threads") {
-      ok = ok && absl::SimpleAtoi(value, &config.threads);
-    } else {
-      return UsageError(absl::StrFormat("unknown argument '%s'", arg));
-    }
-    if (!ok) return UsageError(absl::StrFormat("bad value in '%s'", arg));
-  }
+  Flags flags;
+  flags.Text("--model", &model_path)
+      .Text("--data", &data)
+      .Int("--starts", &config.starts)
+      .Int("--rollouts", &config.rollouts)
+      .Double("--seconds", &config.rollout_seconds)
+      .Double("--apd_seconds", &config.apd_seconds)
+      .Int("--max_test_frames", &config.max_test_frames)
+      .Seed("--seed", &config.seed)
+      .Float("--sigma", &config.sigma)
+      .Int("--threads", &config.threads);
+  if (const int rc = flags.Parse(args); rc != 0) return rc;
   if (model_path.empty()) return UsageError("--model=FILE.safetensors is required");
   if (data.empty()) return UsageError("--data=FILE is required");
   // Rollouts shorter than the default APD window are measured whole.
-  if (!apd_given) config.apd_seconds = std::min(config.apd_seconds, config.rollout_seconds);
+  if (!flags.Given("--apd_seconds"))
+    config.apd_seconds = std::min(config.apd_seconds, config.rollout_seconds);
   if (const absl::Status status = config.Validate(); !status.ok()) {
     return UsageError(std::string(status.message()));
   }
