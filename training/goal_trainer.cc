@@ -16,6 +16,7 @@
 #include "core/base/seeded_random.h"
 #include "core/base/status_macros.h"
 #include "core/model/feature_layout.h"
+#include "training/epoch_loop.h"
 #include "training/loss_plot.h"
 #include "training/torch_support.h"
 
@@ -329,7 +330,6 @@ absl::Status GoalTrainer::LoadCheckpoint(const std::string& path) {
 
 absl::StatusOr<std::unique_ptr<const model::GoalNet>> GoalTrainer::Export() const {
   const State& s = *state_;
-  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   model::GoalNetWeights weights;
   for (const auto& l : s.module->condition_encoder)
     weights.condition_encoder.push_back(internal::ToDense(*l));
@@ -391,31 +391,13 @@ absl::StatusOr<GoalTrainingResult> TrainGoalNet(const GoalTrainerConfig& config,
                         model::GoalDatasetReader::Open(dataset_path));
   SAMP_ASSIGN_OR_RETURN(std::unique_ptr<GoalTrainer> trainer,
                         GoalTrainer::Create(config, *dataset));
-  std::error_code error;
-  std::filesystem::create_directories(out_dir, error);
-  if (error) return absl::InternalError(absl::StrCat(out_dir, ": ", error.message()));
-  const std::string checkpoint = out_dir + "/checkpoint.pt";
-  const std::string csv = out_dir + "/losses.csv";
-  if (resume) {
-    SAMP_RETURN_IF_ERROR(trainer->LoadCheckpoint(checkpoint));
-    if (progress != nullptr) {
-      *progress << absl::StrFormat("goalnet: resumed %s after epoch %d of %d\n", checkpoint,
-                                   trainer->epochs_done(), config.epochs);
-    }
-  }
-  while (trainer->epochs_done() < config.epochs) {
-    SAMP_RETURN_IF_ERROR(trainer->TrainEpoch(progress).status());
-    SAMP_RETURN_IF_ERROR(trainer->SaveCheckpoint(checkpoint));
-    SAMP_RETURN_IF_ERROR(WriteCsv(csv, trainer->history()));
-    SAMP_RETURN_IF_ERROR(WriteLossPlot(csv, out_dir + "/losses.png", GoalNetLossPlot()));
-  }
-  GoalTrainingResult result;
-  result.history = trainer->history();
-  result.weights_path = out_dir + "/goalnet.safetensors";
-  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<const model::GoalNet> net, trainer->Export());
-  SAMP_RETURN_IF_ERROR(net->Save(result.weights_path));
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return internal::RunEpochs<GoalTrainingResult>(
+      "goalnet", trainer.get(), config.epochs, out_dir, "goalnet.safetensors", resume, progress,
+      [&](const std::string& csv) -> absl::Status {
+        SAMP_RETURN_IF_ERROR(WriteCsv(csv, trainer->history()));
+        return WriteLossPlot(csv, out_dir + "/losses.png", GoalNetLossPlot());
+      },
+      start);
 }
 
 }  // namespace samp::training

@@ -14,6 +14,7 @@
 #include "core/base/status_macros.h"
 #include "core/model/feature_layout.h"
 #include "core/model/motion_state.h"
+#include "training/epoch_loop.h"
 #include "training/loss_plot.h"
 #include "training/rollout_feedback.h"
 #include "training/torch_support.h"
@@ -583,46 +584,21 @@ absl::StatusOr<MotionTrainingResult> TrainMotionNet(const MotionTrainerConfig& c
   }
   SAMP_ASSIGN_OR_RETURN(std::unique_ptr<MotionTrainer> trainer,
                         MotionTrainer::Create(config, *dataset));
-  std::error_code error;
-  std::filesystem::create_directories(out_dir, error);
-  if (error) return absl::InternalError(absl::StrCat(out_dir, ": ", error.message()));
-  const std::string checkpoint = out_dir + "/checkpoint.pt";
-  const std::string csv = out_dir + "/losses.csv";
-  if (resume) {
-    SAMP_RETURN_IF_ERROR(trainer->LoadCheckpoint(checkpoint));
-    if (progress != nullptr) {
-      *progress << absl::StrFormat("motionnet: resumed %s after epoch %d of %d\n", checkpoint,
-                                   trainer->epochs_done(), config.epochs);
-    }
-  }
-  // losses.csv and losses.png after every epoch, and once for a resumed run
-  // that had nothing left to train.
-  auto record = [&]() -> absl::Status {
-    SAMP_RETURN_IF_ERROR(ti::WriteTextAtomically(csv, [&](std::ostream& out) {
-      out << "epoch,train_recon,train_kl,test_recon,test_joint_cm,sampling_probability,"
-             "learning_rate,seconds\n";
-      for (const MotionEpochLosses& l : trainer->history()) {
-        out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.4f,%.4f,%.6g,%.3f\n", l.epoch, l.train_recon,
-                               l.train_kl, l.test_recon, l.test_joint_cm, l.sampling_probability,
-                               l.learning_rate, l.seconds);
-      }
-    }));
-    return WriteLossPlot(csv, out_dir + "/losses.png", MotionNetLossPlot());
-  };
-  const int first_epoch = trainer->epochs_done();
-  while (trainer->epochs_done() < config.epochs) {
-    SAMP_RETURN_IF_ERROR(trainer->TrainEpoch(progress).status());
-    SAMP_RETURN_IF_ERROR(trainer->SaveCheckpoint(checkpoint));
-    SAMP_RETURN_IF_ERROR(record());
-  }
-  if (trainer->epochs_done() == first_epoch && first_epoch > 0) SAMP_RETURN_IF_ERROR(record());
-  MotionTrainingResult result;
-  result.history = trainer->history();
-  result.weights_path = out_dir + "/motionnet.safetensors";
-  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<const model::MotionNet> net, trainer->Export());
-  SAMP_RETURN_IF_ERROR(net->Save(result.weights_path));
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return ti::RunEpochs<MotionTrainingResult>(
+      "motionnet", trainer.get(), config.epochs, out_dir, "motionnet.safetensors", resume, progress,
+      [&](const std::string& csv) -> absl::Status {
+        SAMP_RETURN_IF_ERROR(ti::WriteTextAtomically(csv, [&](std::ostream& out) {
+          out << "epoch,train_recon,train_kl,test_recon,test_joint_cm,sampling_probability,"
+                 "learning_rate,seconds\n";
+          for (const MotionEpochLosses& l : trainer->history()) {
+            out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.4f,%.4f,%.6g,%.3f\n", l.epoch,
+                                   l.train_recon, l.train_kl, l.test_recon, l.test_joint_cm,
+                                   l.sampling_probability, l.learning_rate, l.seconds);
+          }
+        }));
+        return WriteLossPlot(csv, out_dir + "/losses.png", MotionNetLossPlot());
+      },
+      start);
 }
 
 }  // namespace samp::training
