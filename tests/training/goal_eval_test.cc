@@ -269,24 +269,12 @@ TEST(GoalEvalTest, TableHasThePapersFigures) {
 using ::samp::testing::CommandRun;
 
 TEST(EvaluateCommandTest, UsageErrorsExitTwoNamingTheFlag) {
-  CommandRun run = testing::RunTrain("evaluate-goalnet --data=a");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--model"));
-  run = testing::RunTrain("evaluate-goalnet --model=a");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--data"));
-  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --samples=1");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--samples"));
-  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --samples=x");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--samples=x"));
-  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --seed");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--seed"));
-  run = testing::RunTrain("evaluate-goalnet --model=a --data=b --epochs=3");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--epochs=3"));
+  testing::ExpectUsageError("evaluate-goalnet --data=a", "--model");
+  testing::ExpectUsageError("evaluate-goalnet --model=a", "--data");
+  testing::ExpectUsageError("evaluate-goalnet --model=a --data=b --samples=1", "--samples");
+  testing::ExpectUsageError("evaluate-goalnet --model=a --data=b --samples=x", "--samples=x");
+  testing::ExpectUsageError("evaluate-goalnet --model=a --data=b --seed", "--seed");
+  testing::ExpectUsageError("evaluate-goalnet --model=a --data=b --epochs=3", "--epochs=3");
 }
 
 TEST(EvaluateCommandTest, EvaluatesATrainedModel) {

@@ -480,24 +480,12 @@ TEST(MotionEvalTest, TableHasThePapersFigures) {
 using ::samp::testing::CommandRun;
 
 TEST(EvaluateMotionNetCommandTest, UsageErrorsExitTwoNamingTheFlag) {
-  CommandRun run = testing::RunTrain("evaluate-motionnet --data=a");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--model"));
-  run = testing::RunTrain("evaluate-motionnet --model=a");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--data"));
-  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --rollouts=1");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("rollouts"));
-  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --seconds=x");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--seconds=x"));
-  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --sigma");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--sigma"));
-  run = testing::RunTrain("evaluate-motionnet --model=a --data=b --samples=3");
-  EXPECT_EQ(run.exit_status, 2);
-  EXPECT_THAT(run.output, HasSubstr("--samples=3"));
+  testing::ExpectUsageError("evaluate-motionnet --data=a", "--model");
+  testing::ExpectUsageError("evaluate-motionnet --model=a", "--data");
+  testing::ExpectUsageError("evaluate-motionnet --model=a --data=b --rollouts=1", "rollouts");
+  testing::ExpectUsageError("evaluate-motionnet --model=a --data=b --seconds=x", "--seconds=x");
+  testing::ExpectUsageError("evaluate-motionnet --model=a --data=b --sigma", "--sigma");
+  testing::ExpectUsageError("evaluate-motionnet --model=a --data=b --samples=3", "--samples=3");
 }
 
 TEST(EvaluateMotionNetCommandTest, PrintsTheLibrarysReport) {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/support/command_run.h"
 
@@ -33,6 +34,15 @@ inline std::string WriteFile(const std::string& suite, const std::string& name,
 #ifdef SAMP_TRAIN_BINARY
 inline ::samp::testing::CommandRun RunTrain(const std::string& arguments) {
   return ::samp::testing::RunCommand(SAMP_TRAIN_BINARY, arguments);
+}
+
+// `samp-train arguments` is refused as a usage error (exit status 2) whose
+// message contains `named` (the flag or value at fault).
+inline void ExpectUsageError(const std::string& arguments, const std::string& named) {
+  SCOPED_TRACE("samp-train " + arguments);
+  const ::samp::testing::CommandRun run = RunTrain(arguments);
+  EXPECT_EQ(run.exit_status, 2);
+  EXPECT_THAT(run.output, ::testing::HasSubstr(named));
 }
 #endif
 
