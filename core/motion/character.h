@@ -1,0 +1,211 @@
+// One virtual human: its state, the command it carries out, and the
+// per-frame controller of method.md ("Run-time loop", "Path planning and the
+// task") around MotionNet.
+//
+// A frame is split in two so that a scheduler can evaluate many characters as
+// one batch (core/motion/batch.h):
+//   PrepareFrame: build X and I from the state (shared feature layout,
+//     core/model/motion_state.h) and draw z from the character's own source;
+//   (the caller evaluates MotionNet on the column)
+//   FinishFrame:  apply Y: pose blend, bone lengths, root update, goal-
+//     relative takeover near the goal, the trajectory/goal control of the
+//     running command, grounding on the floor; advance the task.
+// Step() does both around a batch of one. A character's frames depend only on
+// its start, its seed and its commands (with the frame at which each was
+// given), never on the batch it was evaluated in.
+//
+// Frames: world, right-handed, +Y up, metres, characters face +Z
+// (method.md); time in seconds since Create, one frame = 1/30 s.
+//
+// Thread safety: a Character is used by one thread at a time; different
+// characters may run concurrently (the World is shared and immutable).
+#ifndef SAMP_CORE_MOTION_CHARACTER_H_
+#define SAMP_CORE_MOTION_CHARACTER_H_
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/base/seeded_random.h"
+#include "core/clip/clip.h"
+#include "core/geometry/geometry.h"
+#include "core/model/motion_net.h"
+#include "core/model/task_runner.h"
+#include "core/motion/goals.h"
+#include "core/motion/world.h"
+#include "core/skeleton/skeleton.h"
+
+namespace samp::motion {
+
+using geometry::Quat;
+using geometry::Rigid;
+using geometry::Vec3;
+
+inline constexpr double kFrameSeconds = 1.0 / 30.0;
+inline constexpr float kWalkSpeed = 1.0f;  // [Units: m/s] method.md
+inline constexpr float kRunSpeed = 3.0f;   // [Units: m/s]
+inline constexpr double kDefaultTaskBudgetSeconds = 180.0;  // the paper's
+inline constexpr double kMaxTaskBudgetSeconds = 3600.0;
+
+// ---------------------------------------------------------------------------
+// Commands. Field names in errors are given relative to the command, e.g.
+// "interact.object_id"; callers prefix their own path ("command.").
+// ---------------------------------------------------------------------------
+
+struct IdleCommand {};
+// Walk or run in a world direction (horizontal; normalised here).
+struct LocomoteCommand {
+  Vec3 direction = Vec3::UnitZ();
+  float speed = 0.0f;  // [Units: m/s] [Limit: 0 .. 5] 0 = kWalkSpeed, or kRunSpeed when run
+  bool run = false;
+};
+// Walk (or run) along a planned path to a point on the floor; reached when
+// the root is within CharacterOptions::arrive_tolerance_m of it.
+struct GoToCommand {
+  Vec3 target = Vec3::Zero();
+  bool run = false;
+};
+// Walk to an object along a planned path and sit or lie on it.
+struct InteractCommand {
+  std::string object_id;
+  clip::Action action = clip::Action::kSit;  // kSit or kLieDown
+  std::optional<InteractionGoal> goal;       // unset: sampled by GoalNet
+};
+// Leave the seat or bed, then stand idle. Reached when standing (sit/lie
+// weight below 0.25 and the pelvis at standing height).
+struct StandUpCommand {};
+
+struct Command {
+  std::variant<IdleCommand, LocomoteCommand, GoToCommand, InteractCommand, StandUpCommand> kind;
+  // Motion time after which a task (go to, interact, stand up) fails.
+  double time_budget_s = kDefaultTaskBudgetSeconds;  // [Units: s] [Limit: > 0 .. kMax...]
+};
+
+// ---------------------------------------------------------------------------
+// Phases, tasks, frames
+// ---------------------------------------------------------------------------
+
+enum class Phase {
+  kIdle,
+  kLocomoting,   // a locomote command
+  kNavigating,   // following the path's waypoints
+  kApproaching,  // the final leg: the goal is switched on
+  kSittingDown,
+  kSeated,
+  kLyingDown,
+  kLying,
+  kStandingUp,
+};
+const char* PhaseName(Phase phase);  // "idle", "navigating", ...
+
+enum class TaskState {
+  kNone,     // idle or locomote: no end condition
+  kRunning,
+  kReached,  // stays reached until the next command
+  kFailed,   // stays failed until the next command
+};
+
+struct TaskStatus {
+  TaskState state = TaskState::kNone;
+  // kFailed: why, for people ("time budget of 30 s exhausted 0.84 m from the
+  // goal", "no path: the goal's floor is not reachable from here", ...).
+  std::string detail;
+  double started_at = 0.0;  // [Units: s] character time of the command
+};
+
+// What SetCommand decided: the route and, for an interaction, the goal.
+struct TaskPlan {
+  std::vector<Vec3> waypoints;  // empty for idle, locomote, stand up
+  bool partial = false;         // the path ends short of the goal
+  std::optional<InteractionGoal> goal;
+  clip::Action action = clip::Action::kIdle;
+};
+
+// One output frame.
+struct CharacterFrame {
+  double time = 0.0;  // [Units: s] since Create; the first frame is 1/30
+  Rigid root;         // on the floor, +Z its forward (skeleton::RootFrame)
+  skeleton::JointRotations local_rotations;  // per joint, relative to its parent's
+  skeleton::JointPositions global_positions;  // world
+  clip::ContactLabels contacts;  // pelvis, right_wrist, left_wrist, right_ankle, left_ankle
+  clip::ActionWeights actions;   // idle, walk, run, sit, lie_down
+  Phase phase = Phase::kIdle;
+};
+
+// ---------------------------------------------------------------------------
+// The character
+// ---------------------------------------------------------------------------
+
+struct CharacterOptions {
+  Vec3 start_position = Vec3::Zero();  // world; y is replaced by the floor height
+  float start_heading = 0.0f;          // [Units: rad] about +Y; 0 faces +Z
+  uint64_t seed = 0;
+  // MotionNet's latent code z ~ N(0, sigma^2) every frame (latent.h).
+  float latent_sigma = model::kMotionNetLatentSigma;  // [Limit: 0 .. kMaxLatentSigma]
+  float arrive_tolerance_m = 0.3f;  // [Units: m] go-to target, horizontal
+  // An interaction is reached when the pelvis lies within goal_tolerance_m of
+  // the goal and the action's weight exceeds reached_action_weight.
+  float goal_tolerance_m = 0.2f;       // [Units: m]
+  float reached_action_weight = 0.75f;  // [Limit: 0 .. 1]
+};
+
+class Character {
+ public:
+  // A character standing idle at the start. Errors: InvalidArgument naming
+  // "start_position" (not finite, or outside the scene bounds),
+  // "start_heading", "latent_sigma" and the tolerances; FailedPrecondition
+  // when the world lacks a member or its MotionNet's state and interaction
+  // sizes are not the feature layout's.
+  static absl::StatusOr<std::unique_ptr<Character>> Create(std::shared_ptr<const World> world,
+                                                           const CharacterOptions& options);
+  ~Character();
+  Character(const Character&) = delete;
+  Character& operator=(const Character&) = delete;
+
+  // Replaces the running command from the next frame on; the motion stays
+  // continuous (the state is kept, only the control changes). Plans the
+  // route (core/nav) and, for an interaction without a goal, samples one
+  // with SampleInteractionGoals from the character's random source.
+  // Errors (the running command is then unchanged): InvalidArgument naming
+  // the field ("locomote.direction" not finite or without horizontal extent,
+  // "locomote.speed", "go_to.target", "interact.action" for an action the
+  // object does not afford, "interact.goal.position", "time_budget");
+  // NotFound naming "interact.object_id" for an unknown object. An
+  // unreachable target is not an error: the task runs and fails with a
+  // reason (a partial path is followed to its end first).
+  absl::StatusOr<TaskPlan> SetCommand(const Command& command);
+
+  // The two halves of a frame (see the top of this file). `x` is 647 floats,
+  // `i` 2048, `z` the MotionNet's latent size; `y` 647. Every PrepareFrame
+  // must be followed by exactly one FinishFrame before the next
+  // PrepareFrame or SetCommand (a programming error otherwise: aborts).
+  void PrepareFrame(absl::Span<float> x, absl::Span<float> i, absl::Span<float> z);
+  CharacterFrame FinishFrame(absl::Span<const float> y);
+
+  // One frame on its own (a batch of one).
+  absl::StatusOr<CharacterFrame> Step(model::MotionNetScratch* scratch,
+                                      model::TaskRunner* runner = nullptr);
+
+  const TaskStatus& task() const;
+  Phase phase() const;
+  double time() const;  // [Units: s] of the last finished frame
+  const skeleton::Skeleton& skeleton() const;
+  // The frame the character is in now (before any step: its start).
+  const CharacterFrame& current() const;
+
+ private:
+  struct State;
+  explicit Character(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace samp::motion
+
+#endif  // SAMP_CORE_MOTION_CHARACTER_H_

@@ -1,0 +1,59 @@
+// What every character in one scene shares: the scene, its navigation mesh,
+// the floor heights and the networks. Immutable after construction and shared
+// by all threads (characters hold a shared_ptr to it).
+#ifndef SAMP_CORE_MOTION_WORLD_H_
+#define SAMP_CORE_MOTION_WORLD_H_
+
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/geometry/geometry.h"
+#include "core/model/goal_net.h"
+#include "core/model/motion_net.h"
+#include "core/nav/navmesh.h"
+#include "core/scene/scene.h"
+
+namespace samp::motion {
+
+using geometry::Vec3;
+
+// Heights of the walkable floor: a grid over the scene's horizontal bounds
+// holding, per cell, the highest FLOOR-object surface below 0.5 m above the
+// scene's lowest floor point (so a table top never counts as floor). A
+// scene without FLOOR objects is taken as a level floor at bounds().min.y().
+// Thread-safe (immutable).
+class FloorMap {
+ public:
+  static constexpr float kDefaultCellSize = 0.05f;  // [Units: m]
+  static constexpr size_t kMaxCells = 16u << 20;
+
+  // Errors: InvalidArgument for a cell size outside [0.01, 1];
+  // ResourceExhausted when the grid would exceed kMaxCells.
+  static absl::StatusOr<std::unique_ptr<const FloorMap>> Build(const scene::Scene& scene,
+                                                               float cell_size = kDefaultCellSize);
+
+  // The floor's world height under (x, z); outside the grid, the height of
+  // the nearest cell. Cells no floor triangle covers take the nearest
+  // covered cell's height.
+  float HeightAt(float x, float z) const;
+
+ private:
+  FloorMap() = default;
+  float min_x_ = 0, min_z_ = 0, cell_size_ = kDefaultCellSize;
+  int columns_ = 1, rows_ = 1;
+  std::vector<float> heights_;  // rows_ x columns_, row-major (z slowest)
+};
+
+// Everything a Character reads besides its own state. All members non-null.
+struct World {
+  std::shared_ptr<const scene::Scene> scene;
+  std::shared_ptr<const nav::NavMesh> navmesh;  // for the characters' agent size
+  std::shared_ptr<const FloorMap> floor;
+  std::shared_ptr<const model::MotionNet> motion_net;
+  std::shared_ptr<const model::GoalNet> goal_net;
+};
+
+}  // namespace samp::motion
+
+#endif  // SAMP_CORE_MOTION_WORLD_H_
