@@ -60,6 +60,88 @@ void ToProto(const Vec3& v, v1::Vec3* out) {
 
 Vec3 FromProto(const v1::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
+Quaternion FromProto(const v1::Quaternion& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+
+v1::Action ToProto(Action action) {
+  switch (action) {
+    case Action::kIdle:
+      return v1::ACTION_IDLE;
+    case Action::kWalk:
+      return v1::ACTION_WALK;
+    case Action::kRun:
+      return v1::ACTION_RUN;
+    case Action::kSit:
+      return v1::ACTION_SIT;
+    case Action::kLieDown:
+      return v1::ACTION_LIE_DOWN;
+  }
+  return v1::ACTION_UNSPECIFIED;
+}
+
+Action FromProto(v1::Action action) {
+  switch (action) {
+    case v1::ACTION_WALK:
+      return Action::kWalk;
+    case v1::ACTION_RUN:
+      return Action::kRun;
+    case v1::ACTION_SIT:
+      return Action::kSit;
+    case v1::ACTION_LIE_DOWN:
+      return Action::kLieDown;
+    default:
+      return Action::kIdle;
+  }
+}
+
+Phase FromProto(v1::Phase phase) {
+  switch (phase) {
+    case v1::PHASE_IDLE:
+      return Phase::kIdle;
+    case v1::PHASE_NAVIGATING:
+      return Phase::kNavigating;
+    case v1::PHASE_APPROACHING:
+      return Phase::kApproaching;
+    case v1::PHASE_SITTING_DOWN:
+      return Phase::kSittingDown;
+    case v1::PHASE_SEATED:
+      return Phase::kSeated;
+    case v1::PHASE_LYING_DOWN:
+      return Phase::kLyingDown;
+    case v1::PHASE_LYING:
+      return Phase::kLying;
+    case v1::PHASE_STANDING_UP:
+      return Phase::kStandingUp;
+    case v1::PHASE_LOCOMOTING:
+      return Phase::kLocomoting;
+    default:
+      return Phase::kUnspecified;
+  }
+}
+
+EndReason FromProto(v1::EndReason reason) {
+  switch (reason) {
+    case v1::END_REASON_BUDGET_EXHAUSTED:
+      return EndReason::kBudgetExhausted;
+    case v1::END_REASON_TASK_REACHED:
+      return EndReason::kTaskReached;
+    case v1::END_REASON_TASK_FAILED:
+      return EndReason::kTaskFailed;
+    case v1::END_REASON_SESSION_CLOSED:
+      return EndReason::kSessionClosed;
+    default:
+      return EndReason::kUnspecified;
+  }
+}
+
+void ToProto(const Goal& goal, v1::Goal* out) {
+  ToProto(goal.position, out->mutable_position());
+  ToProto(goal.forward, out->mutable_forward());
+}
+
+Goal FromProto(const v1::Goal& goal) {
+  return {FromProto(goal.position()), FromProto(goal.forward())};
+}
+
 void ToProto(const ObjectSpec& object, v1::SceneObject* out) {
   out->set_id(object.id);
   out->set_category(ToProto(object.category));
@@ -110,6 +192,63 @@ void ToProto(const std::string& scene_id, const Vec3& start, const Vec3& goal, c
   request->mutable_agent()->set_height(agent.height);
 }
 
+void ToProto(const std::string& scene_id, const SessionOptions& options,
+             v1::CreateSessionRequest* request) {
+  request->Clear();
+  request->set_scene_id(scene_id);
+  ToProto(options.start_position, request->mutable_start_position());
+  request->set_start_heading(options.start_heading);
+  request->set_seed(options.seed);
+  if (options.latent_sigma) request->set_latent_sigma(*options.latent_sigma);
+  request->mutable_agent()->set_radius(options.agent.radius);
+  request->mutable_agent()->set_height(options.agent.height);
+}
+
+void ToProto(const std::string& scene_id, const std::string& object_id, Action action,
+             uint32_t count, uint64_t seed, v1::SampleGoalsRequest* request) {
+  request->Clear();
+  request->set_scene_id(scene_id);
+  request->set_object_id(object_id);
+  request->set_action(ToProto(action));
+  request->set_count(count);
+  request->set_seed(seed);
+}
+
+void ToProto(const std::string& session_id, const Command& command, uint32_t frame_budget,
+             Pacing pacing, v1::StepFramesRequest* request) {
+  request->Clear();
+  request->set_session_id(session_id);
+  request->set_frame_budget(frame_budget);
+  request->set_pacing(pacing == Pacing::kAsFastAsPossible ? v1::PACING_AS_FAST_AS_POSSIBLE
+                                                          : v1::PACING_REAL_TIME);
+  if (std::holds_alternative<Continue>(command.kind)) return;
+  v1::Command* out = request->mutable_command();
+  out->set_time_budget(command.time_budget_seconds);
+  std::visit(
+      [out](const auto& kind) {
+        using T = std::decay_t<decltype(kind)>;
+        if constexpr (std::is_same_v<T, Idle>) {
+          out->mutable_idle();
+        } else if constexpr (std::is_same_v<T, Locomote>) {
+          v1::Command::Locomote* locomote = out->mutable_locomote();
+          ToProto(kind.direction, locomote->mutable_direction());
+          locomote->set_speed(kind.speed);
+          locomote->set_run(kind.run);
+        } else if constexpr (std::is_same_v<T, GoTo>) {
+          ToProto(kind.target, out->mutable_go_to()->mutable_target());
+          out->mutable_go_to()->set_run(kind.run);
+        } else if constexpr (std::is_same_v<T, Interact>) {
+          v1::Command::Interact* interact = out->mutable_interact();
+          interact->set_object_id(kind.object_id);
+          interact->set_action(ToProto(kind.action));
+          if (kind.goal) ToProto(*kind.goal, interact->mutable_goal());
+        } else if constexpr (std::is_same_v<T, StandUp>) {
+          out->mutable_stand_up();
+        }
+      },
+      command.kind);
+}
+
 SceneInfo FromProto(const v1::SetSceneResponse& response) {
   SceneInfo info;
   info.scene_id = response.scene_id();
@@ -143,6 +282,51 @@ Path FromProto(const v1::PlanPathResponse& response) {
   path.goal_distance = response.goal_distance();
   return path;
 }
+
+std::vector<Goal> FromProto(const v1::SampleGoalsResponse& response) {
+  std::vector<Goal> goals;
+  goals.reserve(response.goals_size());
+  for (const v1::Goal& goal : response.goals()) goals.push_back(FromProto(goal));
+  return goals;
+}
+
+Skeleton FromProto(const v1::Skeleton& skeleton) {
+  Skeleton out;
+  out.joint_names.assign(skeleton.joint_names().begin(), skeleton.joint_names().end());
+  out.parents.assign(skeleton.parents().begin(), skeleton.parents().end());
+  out.rest_offsets.reserve(skeleton.rest_offsets_size());
+  for (const v1::Vec3& v : skeleton.rest_offsets()) out.rest_offsets.push_back(FromProto(v));
+  return out;
+}
+
+TaskPlan FromProto(const v1::TaskPlan& plan) {
+  TaskPlan out;
+  out.waypoints.reserve(plan.waypoints_size());
+  for (const v1::Vec3& w : plan.waypoints()) out.waypoints.push_back(FromProto(w));
+  out.partial = plan.partial();
+  if (plan.has_goal()) out.goal = FromProto(plan.goal());
+  out.action = FromProto(plan.action());
+  return out;
+}
+
+Frame FromProto(const v1::Frame& frame) {
+  Frame out;
+  out.time = frame.time();
+  out.root_translation = FromProto(frame.root().translation());
+  // The wire's unset rotation means the identity, not (0, 0, 0, 0).
+  if (frame.root().has_rotation()) out.root_rotation = FromProto(frame.root().rotation());
+  out.local_rotations.reserve(frame.local_rotations_size());
+  for (const v1::Quaternion& q : frame.local_rotations())
+    out.local_rotations.push_back(FromProto(q));
+  out.global_positions.reserve(frame.global_positions_size());
+  for (const v1::Vec3& p : frame.global_positions()) out.global_positions.push_back(FromProto(p));
+  out.contacts.assign(frame.contacts().begin(), frame.contacts().end());
+  out.action_weights.assign(frame.action_weights().begin(), frame.action_weights().end());
+  out.phase = FromProto(frame.phase());
+  return out;
+}
+
+StreamEnd FromProto(const v1::StreamEnd& end) { return {FromProto(end.reason()), end.detail()}; }
 
 Error FromStatus(const grpc::Status& status) {
   const int code = static_cast<int>(status.error_code());

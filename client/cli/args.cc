@@ -1,5 +1,6 @@
 #include "client/cli/args.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -29,13 +30,30 @@ const char kUsage[] =
             [--radius M] [--height M] [--timeout S]
       Plans a walking path (agent radius 0.25 m, height 1.8 m by default);
       prints the waypoints, the length and whether the path is partial.
-  samp demo --server ADDR [--library PATH] [--timeout S]
+  samp demo --server ADDR [--library PATH] [--out_dir DIR] [--seed N] [--timeout S]
       Builds the demo room from a Sweet Home 3D furniture library (default
       /usr/share/sweethome3d/furniture/BlendSwap-CC-0.sh3f), uploads it twice
-      (the id is a content hash) and plans paths in it.
+      (the id is a content hash) and plans paths in it. Then a character
+      walks to the sofa and sits on a GoalNet goal, stands up, walks to the
+      bed and lies down; the motion goes to DIR/demo.bvh and a top view to
+      DIR/top_view.png (DIR default out/demo).
+  samp step --server ADDR --command CMD [--command CMD ...] --out FILE.bvh
+            [--start X,Y,Z] [--heading_deg D] [--seed N] [--sigma S]
+            [--frames N] [--time_budget S] [--pacing fast|realtime]
+            [--top_view FILE.png] [--library PATH] [--timeout S]
+      Uploads the demo room, creates a character at --start (default
+      0,0,0, facing +Z turned by D degrees about +Y), runs the commands in
+      order, each until its task is reached or failed or its frame budget
+      (--frames, default 1800 = 60 s) is used, prints each command's phases
+      and outcome, and writes the whole motion as BVH (and a top view).
+      CMD: NAME[:ARGS][@FRAMES], one of
+        idle | continue | stand-up | sit:OBJECT | lie:OBJECT
+        | walk-to:X,Z | walk-to:X,Y,Z | run-to:X,Z | locomote:DX,DZ[,run]
+      e.g. --command=sit:sofa --command=stand-up --command=lie:bed@3000
   samp help
 Options are written --name VALUE or --name=VALUE. --timeout is the deadline
-of each call in seconds (default 30).
+of each call in seconds (default 30); a motion stream gets its frame budget
+in real time (frames / 30 s) on top.
 Exit status: 0 success, 1 RPC or I/O error, 2 usage error.
 )";
 
@@ -177,14 +195,119 @@ absl::StatusOr<Command> ParsePlan(const std::vector<std::string>& args) {
 }
 
 absl::StatusOr<Command> ParseDemo(const std::vector<std::string>& args) {
-  SAMP_ASSIGN_OR_RETURN(const OptionMap options,
-                        CollectOptions(args, {"server", "timeout", "library"}, {}));
+  SAMP_ASSIGN_OR_RETURN(
+      const OptionMap options,
+      CollectOptions(args, {"server", "timeout", "library", "out_dir", "seed"}, {}));
   DemoArgs result;
   SAMP_ASSIGN_OR_RETURN(result.connection, ParseConnection(options));
   if (Single(options, "library") != nullptr) {
     SAMP_ASSIGN_OR_RETURN(result.library, Required(options, "library"));
   }
+  if (Single(options, "out_dir") != nullptr) {
+    SAMP_ASSIGN_OR_RETURN(result.out_dir, Required(options, "out_dir"));
+  }
+  if (const std::string* seed = Single(options, "seed")) {
+    absl::StatusOr<uint64_t> value = ParseUint64(*seed);
+    if (!value.ok()) return Named("--seed", value.status());
+    result.seed = *value;
+  }
   return result;
+}
+
+absl::StatusOr<uint32_t> FrameBudget(absl::string_view name, absl::string_view text) {
+  absl::StatusOr<uint64_t> value = ParseUint64(text);
+  if (!value.ok()) return Named(name, value.status());
+  if (*value < 1 || *value > kMaxFrameBudget) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(name, ": must be in [1, ", kMaxFrameBudget, "], got ", text));
+  }
+  return static_cast<uint32_t>(*value);
+}
+
+absl::StatusOr<Command> ParseStep(const std::vector<std::string>& args) {
+  SAMP_ASSIGN_OR_RETURN(
+      const OptionMap options,
+      CollectOptions(args,
+                     {"server", "timeout", "library", "start", "heading_deg", "seed", "sigma",
+                      "command", "frames", "time_budget", "pacing", "out", "top_view"},
+                     {"command"}));
+  StepArgs result;
+  SAMP_ASSIGN_OR_RETURN(result.connection, ParseConnection(options));
+  if (Single(options, "library") != nullptr) {
+    SAMP_ASSIGN_OR_RETURN(result.library, Required(options, "library"));
+  }
+  SAMP_ASSIGN_OR_RETURN(result.out, Required(options, "out"));
+  if (Single(options, "top_view") != nullptr) {
+    SAMP_ASSIGN_OR_RETURN(result.top_view, Required(options, "top_view"));
+  }
+  if (const std::string* start = Single(options, "start")) {
+    absl::StatusOr<client::Vec3> v = ParseVec3(*start);
+    if (!v.ok()) return Named("--start", v.status());
+    result.session.start_position = *v;
+  }
+  if (const std::string* heading = Single(options, "heading_deg")) {
+    absl::StatusOr<float> degrees = ParseFloat(*heading);
+    if (!degrees.ok()) return Named("--heading_deg", degrees.status());
+    result.session.start_heading = static_cast<float>(*degrees * M_PI / 180.0);
+  }
+  if (const std::string* seed = Single(options, "seed")) {
+    absl::StatusOr<uint64_t> value = ParseUint64(*seed);
+    if (!value.ok()) return Named("--seed", value.status());
+    result.session.seed = *value;
+  }
+  if (const std::string* sigma = Single(options, "sigma")) {
+    absl::StatusOr<float> value = ParseFloat(*sigma);
+    if (!value.ok()) return Named("--sigma", value.status());
+    if (*value < 0 || *value > 10) {
+      return absl::InvalidArgumentError(absl::StrCat("--sigma: must be in [0, 10], got ", *sigma));
+    }
+    result.session.latent_sigma = *value;
+  }
+  if (const std::string* frames = Single(options, "frames")) {
+    SAMP_ASSIGN_OR_RETURN(result.frames, FrameBudget("--frames", *frames));
+  }
+  if (const std::string* budget = Single(options, "time_budget")) {
+    absl::StatusOr<float> value = ParseFloat(*budget);
+    if (!value.ok()) return Named("--time_budget", value.status());
+    if (*value <= 0 || *value > 3600) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--time_budget: must be in (0, 3600], got ", *budget));
+    }
+    result.time_budget_seconds = *value;
+  }
+  if (const std::string* pacing = Single(options, "pacing")) {
+    if (*pacing == "fast") {
+      result.pacing = client::Pacing::kAsFastAsPossible;
+    } else if (*pacing == "realtime") {
+      result.pacing = client::Pacing::kRealTime;
+    } else {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--pacing: '", *pacing, "' is not fast or realtime"));
+    }
+  }
+  const auto commands = options.find("command");
+  if (commands == options.end()) return absl::InvalidArgumentError("--command is required");
+  for (size_t i = 0; i < commands->second.size(); ++i) {
+    absl::StatusOr<StepCommandArg> command = ParseStepCommand(commands->second[i]);
+    if (!command.ok()) return Named(absl::StrCat("--command #", i + 1), command.status());
+    command->command.time_budget_seconds = result.time_budget_seconds;
+    result.commands.push_back(*std::move(command));
+  }
+  return result;
+}
+
+// "X,Z" (on the floor, y = 0) or "X,Y,Z".
+absl::StatusOr<client::Vec3> ParseFloorPoint(absl::string_view text) {
+  const std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
+  if (parts.size() == 3) return ParseVec3(text);
+  if (parts.size() != 2) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("'", text, "' is not x,z or x,y,z (", parts.size(), " components)"));
+  }
+  client::Vec3 v;
+  SAMP_ASSIGN_OR_RETURN(v.x, ParseFloat(parts[0]));
+  SAMP_ASSIGN_OR_RETURN(v.z, ParseFloat(parts[1]));
+  return v;
 }
 
 }  // namespace
@@ -199,6 +322,7 @@ absl::StatusOr<Command> ParseCommandLine(const std::vector<std::string>& args) {
   if (sub == "set-scene") return ParseSetScene(args);
   if (sub == "plan") return ParsePlan(args);
   if (sub == "demo") return ParseDemo(args);
+  if (sub == "step") return ParseStep(args);
   return absl::InvalidArgumentError(absl::StrCat("unknown subcommand '", sub, "'"));
 }
 
@@ -348,6 +472,97 @@ absl::StatusOr<ObjectArg> ParseObject(absl::string_view text) {
     object.format = *format;
   }
   return object;
+}
+
+absl::StatusOr<uint64_t> ParseUint64(absl::string_view text) {
+  if (text.empty() || !std::all_of(text.begin(), text.end(), absl::ascii_isdigit)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("'", text, "' is not a non-negative whole number"));
+  }
+  const std::string s(text);
+  errno = 0;
+  const unsigned long long value = std::strtoull(s.c_str(), nullptr, 10);
+  if (errno == ERANGE) {
+    return absl::InvalidArgumentError(absl::StrCat("'", text, "' is too large"));
+  }
+  return static_cast<uint64_t>(value);
+}
+
+absl::StatusOr<StepCommandArg> ParseStepCommand(absl::string_view text) {
+  StepCommandArg result;
+  result.text = std::string(text);
+  absl::string_view body = text;
+  if (const size_t at = body.rfind('@'); at != absl::string_view::npos) {
+    SAMP_ASSIGN_OR_RETURN(result.frames, FrameBudget("@FRAMES", body.substr(at + 1)));
+    body = body.substr(0, at);
+  }
+  absl::string_view name = body;
+  absl::string_view argument;
+  bool has_argument = false;
+  if (const size_t colon = body.find(':'); colon != absl::string_view::npos) {
+    name = body.substr(0, colon);
+    argument = body.substr(colon + 1);
+    has_argument = true;
+  }
+  const auto no_argument = [&]() -> absl::Status {
+    if (has_argument) return absl::InvalidArgumentError(absl::StrCat(name, " takes no argument"));
+    return absl::OkStatus();
+  };
+  const auto needs_argument = [&](absl::string_view what) -> absl::Status {
+    if (argument.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(name, " needs ", what, " (", name, ":", what, ")"));
+    }
+    return absl::OkStatus();
+  };
+  client::Command& command = result.command;
+  if (name == "idle") {
+    SAMP_RETURN_IF_ERROR(no_argument());
+    command.kind = client::Idle{};
+  } else if (name == "continue") {
+    SAMP_RETURN_IF_ERROR(no_argument());
+    command.kind = client::Continue{};
+  } else if (name == "stand-up") {
+    SAMP_RETURN_IF_ERROR(no_argument());
+    command.kind = client::StandUp{};
+  } else if (name == "sit" || name == "lie") {
+    SAMP_RETURN_IF_ERROR(needs_argument("OBJECT"));
+    client::Interact interact;
+    interact.object_id = std::string(argument);
+    interact.action = name == "sit" ? client::Action::kSit : client::Action::kLieDown;
+    command.kind = std::move(interact);
+  } else if (name == "walk-to" || name == "run-to") {
+    SAMP_RETURN_IF_ERROR(needs_argument("X,Z"));
+    absl::StatusOr<client::Vec3> target = ParseFloorPoint(argument);
+    if (!target.ok()) return Named(name, target.status());
+    command.kind = client::GoTo{*target, name == "run-to"};
+  } else if (name == "locomote") {
+    SAMP_RETURN_IF_ERROR(needs_argument("DX,DZ"));
+    std::vector<absl::string_view> parts = absl::StrSplit(argument, ',');
+    client::Locomote locomote;
+    if (parts.size() == 3 && parts[2] == "run") {
+      locomote.run = true;
+      parts.pop_back();
+    }
+    if (parts.size() != 2) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("locomote: '", argument, "' is not DX,DZ or DX,DZ,run"));
+    }
+    absl::StatusOr<float> dx = ParseFloat(parts[0]);
+    absl::StatusOr<float> dz = ParseFloat(parts[1]);
+    if (!dx.ok()) return Named("locomote", dx.status());
+    if (!dz.ok()) return Named("locomote", dz.status());
+    if (*dx == 0 && *dz == 0) {
+      return absl::InvalidArgumentError("locomote: the direction 0,0 has no heading");
+    }
+    locomote.direction = {*dx, 0, *dz};
+    command.kind = locomote;
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat("unknown command '", name,
+                     "' (one of idle, continue, stand-up, sit, lie, walk-to, run-to, locomote)"));
+  }
+  return result;
 }
 
 client::Quaternion YawQuaternion(float yaw_deg) {

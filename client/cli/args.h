@@ -4,6 +4,7 @@
 #ifndef SAMP_CLIENT_CLI_ARGS_H_
 #define SAMP_CLIENT_CLI_ARGS_H_
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <variant>
@@ -50,14 +51,43 @@ struct PlanArgs {
   client::Agent agent;
 };
 
+inline constexpr char kDefaultLibrary[] = "/usr/share/sweethome3d/furniture/BlendSwap-CC-0.sh3f";
+
 struct DemoArgs {
   Connection connection;
-  std::string library = "/usr/share/sweethome3d/furniture/BlendSwap-CC-0.sh3f";
+  std::string library = kDefaultLibrary;
+  std::string out_dir = "out/demo";  // --out_dir: demo.bvh and top_view.png go here
+  uint64_t seed = 1;                 // --seed: the character's and GoalNet's draws
+};
+
+// One --command of `samp step`: NAME[:ARGS][@FRAMES].
+//   idle | continue | stand-up | sit:OBJECT | lie:OBJECT
+//   | walk-to:X,Z | walk-to:X,Y,Z | run-to:(same) | locomote:DX,DZ[,run]
+struct StepCommandArg {
+  std::string text;  // as given, for the report
+  client::Command command;
+  std::optional<uint32_t> frames;  // @FRAMES; unset: StepArgs::frames
+};
+
+// Frame budgets of one stream [Limit: 1 .. kMaxFrameBudget]: an hour at 30
+// fps. The server may allow fewer (then it answers RESOURCE_EXHAUSTED).
+inline constexpr uint32_t kMaxFrameBudget = 108000;
+
+struct StepArgs {
+  Connection connection;
+  std::string library = kDefaultLibrary;  // --library: the demo room's furniture
+  client::SessionOptions session;         // --start, --heading_deg, --seed, --sigma
+  std::vector<StepCommandArg> commands;   // --command, repeatable, in order; at least one
+  uint32_t frames = 1800;                 // --frames: budget per command (60 s)
+  float time_budget_seconds = 0;          // --time_budget: per task; 0 = server default
+  client::Pacing pacing = client::Pacing::kAsFastAsPossible;  // --pacing fast|realtime
+  std::string out;                                            // --out FILE.bvh, required
+  std::string top_view;                                       // --top_view FILE.png, optional
 };
 
 struct HelpArgs {};
 
-using Command = std::variant<HelpArgs, SetSceneArgs, PlanArgs, DemoArgs>;
+using Command = std::variant<HelpArgs, SetSceneArgs, PlanArgs, DemoArgs, StepArgs>;
 
 // Parses argv[1..] (without the program name). Errors are InvalidArgument
 // with a message naming the offending argument; the caller prints it with
@@ -69,6 +99,10 @@ absl::StatusOr<Command> ParseCommandLine(const std::vector<std::string>& args);
 absl::StatusOr<float> ParseFloat(absl::string_view text);
 absl::StatusOr<client::Vec3> ParseVec3(absl::string_view text);  // "x,y,z"
 absl::StatusOr<ObjectArg> ParseObject(absl::string_view text);
+// A --command value (see StepCommandArg); errors name the part at fault.
+absl::StatusOr<StepCommandArg> ParseStepCommand(absl::string_view text);
+// A whole non-negative decimal integer.
+absl::StatusOr<uint64_t> ParseUint64(absl::string_view text);
 // "sofa", "l_shaped_sofa", ... (the lower-case names of samp.v1.ObjectCategory).
 absl::StatusOr<client::ObjectCategory> ParseCategory(absl::string_view name);
 absl::string_view CategoryName(client::ObjectCategory category);

@@ -3,14 +3,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/cli/args.h"
+#include "client/cli/motion.h"
+#include "client/cli/motion_bvh.h"
 #include "client/cli/print.h"
 #include "client/cli/scene_spec.h"
+#include "client/cli/top_view.h"
 #include "core/furniture/catalog.h"
 #include "core/furniture/demo_room.h"
 
@@ -29,6 +34,11 @@ constexpr float kCornerInset = 0.6f;    // metres
 constexpr float kFreeClearance = 0.4f;  // metres
 // How far outside the room the deliberately bad goal lies.
 constexpr float kOutsideMargin = 5.0f;  // metres
+// GoalNet draws shown on the sofa; the first is used.
+constexpr uint32_t kSampledGoals = 8;
+// Each motion step's frame budget: the paper's 180 s task budget at 30 fps,
+// so a step ends by reaching or failing its task, not by the budget.
+constexpr uint32_t kStepFrames = 180 * 30;
 
 client::Vec3 ToClient(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -95,7 +105,8 @@ class Demo {
   Demo(client::Client& client, std::ostream& out, std::ostream& err)
       : client_(client), out_(out), err_(err) {}
 
-  int Run(const std::string& library_path) {
+  int Run(const DemoArgs& args) {
+    const std::string& library_path = args.library;
     absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
         furniture::Catalog::Open(library_path);
     if (!catalog.ok()) {
@@ -136,7 +147,9 @@ class Demo {
       return 1;
     }
     scene_id_ = first->scene_id;
-    return PlanAll(*first) ? 0 : 1;
+    const bool paths_ok = PlanAll(*first);
+    const bool motion_ok = RunMotion(scene, args);
+    return paths_ok && motion_ok ? 0 : 1;
   }
 
  private:
@@ -270,6 +283,153 @@ class Demo {
     return ok;
   }
 
+  // The character's part (see RunDemo). False when a call fails
+  // unexpectedly or an output cannot be written.
+  bool RunMotion(const client::SceneSpec& scene, const DemoArgs& args) {
+    out_ << "\n== motion: a character walks to the sofa, sits, stands up, walks to the bed and "
+            "lies down\n";
+    const std::optional<Placed> floor = FindFirst(objects_, scene::ObjectCategory::kFloor);
+    const std::optional<Placed> sofa = FindFirst(objects_, scene::ObjectCategory::kSofa);
+    const std::optional<Placed> bed = FindFirst(objects_, scene::ObjectCategory::kBed);
+    if (!floor || !sofa || !bed) {
+      err_ << "samp demo: the demo room lacks a floor, a sofa or a bed\n";
+      return false;
+    }
+    const std::optional<geometry::Vec3> start =
+        NearestFreePoint(floor->bounds, floor->bounds.max.y(), floor->bounds.min, objects_);
+    if (!start) {
+      err_ << "samp demo: no free floor to start on\n";
+      return false;
+    }
+    client::SessionOptions session;
+    session.start_position = ToClient(*start);
+    session.start_heading = 0;
+    session.seed = args.seed;
+    const client::Result<std::string> created = client_.CreateSession(scene_id_, session);
+    if (!created.ok()) {
+      PrintError(created.error(), err_);
+      return false;
+    }
+    const std::string& session_id = created.value();
+    out_ << "session_id: " << session_id << "\n"
+         << "start: " << FormatVec3(session.start_position) << ", heading 0 (facing +z), seed "
+         << args.seed << "\n";
+
+    const auto start_goals = std::chrono::steady_clock::now();
+    const client::Result<std::vector<client::Goal>> goals = client_.SampleGoals(
+        scene_id_, sofa->object->id, client::Action::kSit, kSampledGoals, args.seed);
+    if (!goals.ok() || goals.value().empty()) {
+      if (goals.ok()) {
+        err_ << "samp demo: SampleGoals returned no goals\n";
+      } else {
+        PrintError(goals.error(), err_);
+      }
+      client_.CloseSession(session_id);
+      return false;
+    }
+    out_ << absl::StrFormat("\nGoalNet: %d sit goals on '%s' in %.1f ms\n", goals.value().size(),
+                            sofa->object->id, 1e3 * SecondsSince(start_goals));
+    for (size_t i = 0; i < goals.value().size(); ++i) {
+      const client::Goal& g = goals.value()[i];
+      out_ << absl::StrFormat("  goal %d: %s facing %s%s\n", i + 1, FormatVec3(g.position),
+                              FormatVec3(g.forward), i == 0 ? "  <- used" : "");
+    }
+
+    struct Step {
+      std::string label;
+      client::Command command;
+    };
+    std::vector<Step> steps;
+    client::Interact sit;
+    sit.object_id = sofa->object->id;
+    sit.action = client::Action::kSit;
+    sit.goal = goals.value().front();
+    steps.push_back({absl::StrCat("sit on '", sit.object_id, "' (GoalNet goal 1)"), {sit}});
+    steps.push_back({"stand up", {client::StandUp{}}});
+    client::Interact lie;
+    lie.object_id = bed->object->id;
+    lie.action = client::Action::kLieDown;
+    steps.push_back(
+        {absl::StrCat("lie down on '", lie.object_id, "' (goal sampled by the server)"), {lie}});
+
+    Recording recording;
+    bool ok = true;
+    const auto start_motion = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < steps.size(); ++i) {
+      out_ << absl::StrFormat("\n-- step %d: %s\n", i + 1, steps[i].label);
+      const auto start_step = std::chrono::steady_clock::now();
+      const client::Result<std::monostate> ran =
+          RunCommand(client_, session_id, steps[i].label, steps[i].command, kStepFrames,
+                     client::Pacing::kAsFastAsPossible, &recording);
+      const CommandRun& run = recording.runs.back();
+      if (run.plan) PrintPlan(*run.plan, "  ", out_);
+      if (!ran.ok()) {
+        out_ << absl::StrFormat("  motion: %u frames before the error\n", run.frames);
+        PrintError(ran.error(), err_);
+        ok = false;
+        break;
+      }
+      PrintRun(run, "  ", out_);
+      out_ << absl::StrFormat("  streamed in %.2f s (%.0f frames/s)\n", SecondsSince(start_step),
+                              run.frames / std::max(1e-9, SecondsSince(start_step)));
+    }
+    const double stream_seconds = SecondsSince(start_motion);
+    if (const client::Result<std::monostate> closed = client_.CloseSession(session_id);
+        !closed.ok()) {
+      PrintError(closed.error(), err_);
+      ok = false;
+    }
+
+    out_ << "\n== motion summary\n";
+    int reached = 0;
+    for (const CommandRun& run : recording.runs) {
+      const bool is_reached =
+          !run.summary.cancelled && run.summary.end.reason == client::EndReason::kTaskReached;
+      reached += is_reached ? 1 : 0;
+      out_ << absl::StrFormat("  %-52s %-16s %7.2f s", run.label, OutcomeName(run.summary),
+                              run.Seconds());
+      if (!run.summary.end.detail.empty()) out_ << "  (" << run.summary.end.detail << ")";
+      out_ << "\n";
+    }
+    out_ << absl::StrFormat(
+        "  tasks reached: %d of %d; motion %.2f s (%d frames) streamed in %.2f s\n", reached,
+        steps.size(), recording.frames.size() / 30.0, recording.frames.size(), stream_seconds);
+
+    if (!recording.skeleton || recording.frames.empty()) {
+      err_ << "samp demo: no frames were streamed\n";
+      return false;
+    }
+    std::error_code error;
+    std::filesystem::create_directories(args.out_dir, error);
+    if (error) {
+      err_ << "samp demo: cannot create '" << args.out_dir << "': " << error.message() << "\n";
+      return false;
+    }
+    const std::string bvh_path = (std::filesystem::path(args.out_dir) / "demo.bvh").string();
+    const std::string png_path = (std::filesystem::path(args.out_dir) / "top_view.png").string();
+    if (absl::Status written = WriteMotionBvh(*recording.skeleton, recording.frames, bvh_path);
+        !written.ok()) {
+      err_ << "samp demo: " << written.message() << "\n";
+      return false;
+    }
+    TopView view;
+    view.title = absl::StrFormat("samp demo: sofa, stand up, bed (seed %u)", args.seed);
+    view.objects = FootprintsOf(scene);
+    for (size_t i = 0; i < goals.value().size(); ++i) {
+      // The used goal comes again with the plan, drawn bold.
+      if (i > 0) view.goals.push_back({goals.value()[i], false});
+    }
+    AddRecording(recording, &view);
+    if (absl::Status drawn = WriteTopViewPng(view, {}, png_path); !drawn.ok()) {
+      err_ << "samp demo: " << drawn.message() << "\n";
+      return false;
+    }
+    out_ << "\nbvh: " << bvh_path
+         << absl::StrFormat(" (%d frames at 30 fps)\n", recording.frames.size())
+         << "top_view: " << png_path << "\n";
+    return ok;
+  }
+
   client::Client& client_;
   std::ostream& out_;
   std::ostream& err_;
@@ -279,9 +439,8 @@ class Demo {
 
 }  // namespace
 
-int RunDemo(client::Client& client, const std::string& library_path, std::ostream& out,
-            std::ostream& err) {
-  return Demo(client, out, err).Run(library_path);
+int RunDemo(client::Client& client, const DemoArgs& args, std::ostream& out, std::ostream& err) {
+  return Demo(client, out, err).Run(args);
 }
 
 }  // namespace samp::cli

@@ -1,4 +1,4 @@
-// The `samp` command-line tool: set-scene, plan and demo against a server.
+// The `samp` command-line tool: set-scene, plan, step and demo against a server.
 // Exit status: 0 success, 1 RPC or I/O error, 2 usage error.
 #include <fstream>
 #include <iomanip>
@@ -10,6 +10,7 @@
 #include "client/cli/args.h"
 #include "client/cli/demo.h"
 #include "client/cli/print.h"
+#include "client/cli/step.h"
 #include "samp/client/client.h"
 
 namespace samp::cli {
@@ -78,8 +79,11 @@ int Main(int argc, char** argv) {
   }
   if (const auto* set_scene = std::get_if<SetSceneArgs>(&*command)) return RunSetScene(*set_scene);
   if (const auto* plan = std::get_if<PlanArgs>(&*command)) return RunPlan(*plan);
+  if (const auto* step = std::get_if<StepArgs>(&*command)) {
+    return RunStep(*Connect(step->connection), *step, std::cout, std::cerr);
+  }
   const auto& demo = std::get<DemoArgs>(*command);
-  return RunDemo(*Connect(demo.connection), demo.library, std::cout, std::cerr);
+  return RunDemo(*Connect(demo.connection), demo, std::cout, std::cerr);
 }
 
 }  // namespace

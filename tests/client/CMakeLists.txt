@@ -2,6 +2,9 @@
 # in-process server over a real loopback channel, the library's exported
 # symbols, and the installed CMake package used by a separate project.
 samp_add_test(samp_cli_args_test SOURCES cli_args_test.cc LIBS samp_cli_lib)
+# The BVH and the top view the tool writes, from hand-made streams.
+samp_add_test(samp_cli_output_test SOURCES cli_output_test.cc
+  LIBS samp_cli_output samp::skeleton PkgConfig::CAIRO)
 
 add_test(NAME client.exports_only_public_api
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh" "$<TARGET_FILE:samp_client>")

@@ -14,7 +14,13 @@ soname=$(objdump -p "$lib" | awk '$1 == "SONAME" { print $2 }')
 symbols=$(nm -D --defined-only -C "$lib" | cut -d' ' -f3-)
 for wanted in 'samp::client::Version()' 'samp::client::ErrorCodeName(' \
               'samp::client::Client::Connect(' 'samp::client::Client::SetScene(' \
-              'samp::client::Client::PlanPath(' 'samp::client::Client::~Client()'; do
+              'samp::client::Client::PlanPath(' 'samp::client::Client::~Client()' \
+              'samp::client::Client::CreateSession(' 'samp::client::Client::CloseSession(' \
+              'samp::client::Client::SampleGoals(' 'samp::client::Client::StepFrames(' \
+              'samp::client::Client::OpenFrameStream(' 'samp::client::FrameStream::Next()' \
+              'samp::client::FrameStream::Finish()' 'samp::client::FrameStream::Cancel()' \
+              'samp::client::PhaseName(' 'samp::client::EndReasonName(' \
+              'samp::client::ActionName('; do
   grep -qF "$wanted" <<<"$symbols" || fail "missing export: $wanted"
 done
 leaked=$(grep -v -E 'samp::client::|samp::v1::|samp_2fv1_2fsamp_2eproto' <<<"$symbols" || true)

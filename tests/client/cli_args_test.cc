@@ -157,6 +157,147 @@ TEST(ParseCommandLineTest, DemoHasADefaultLibrary) {
   EXPECT_THAT(std::get<DemoArgs>(*command).library, HasSubstr("BlendSwap-CC-0.sh3f"));
 }
 
+TEST(ParseCommandLineTest, DemoHasADefaultOutputFolderAndSeed) {
+  const absl::StatusOr<Command> command = ParseCommandLine({"demo", "--server", "h:3"});
+  ASSERT_TRUE(command.ok()) << command.status();
+  EXPECT_EQ(std::get<DemoArgs>(*command).out_dir, "out/demo");
+  const absl::StatusOr<Command> custom =
+      ParseCommandLine({"demo", "--server", "h:3", "--out_dir=/tmp/x", "--seed", "42"});
+  ASSERT_TRUE(custom.ok()) << custom.status();
+  EXPECT_EQ(std::get<DemoArgs>(*custom).out_dir, "/tmp/x");
+  EXPECT_EQ(std::get<DemoArgs>(*custom).seed, 42u);
+  EXPECT_THAT(ParseCommandLine({"demo", "--server", "h:3", "--out_dir="}),
+              IsInvalidArgumentWith("--out_dir is empty"));
+  EXPECT_THAT(ParseCommandLine({"demo", "--server", "h:3", "--seed=-1"}),
+              IsInvalidArgumentWith("--seed:"));
+}
+
+TEST(ParseUint64Test, AcceptsWholeNonNegativeNumbersOnly) {
+  EXPECT_EQ(*ParseUint64("0"), 0u);
+  EXPECT_EQ(*ParseUint64("18446744073709551615"), 18446744073709551615u);
+  EXPECT_FALSE(ParseUint64("18446744073709551616").ok());
+  EXPECT_FALSE(ParseUint64("-1").ok());
+  EXPECT_FALSE(ParseUint64("1.0").ok());
+  EXPECT_FALSE(ParseUint64("").ok());
+  EXPECT_FALSE(ParseUint64(" 1").ok());
+}
+
+TEST(ParseStepCommandTest, ParsesEveryKind) {
+  const StepCommandArg sit = *ParseStepCommand("sit:sofa");
+  const auto& interact = std::get<client::Interact>(sit.command.kind);
+  EXPECT_EQ(interact.object_id, "sofa");
+  EXPECT_EQ(interact.action, client::Action::kSit);
+  EXPECT_FALSE(interact.goal.has_value());
+  EXPECT_FALSE(sit.frames.has_value());
+  EXPECT_EQ(sit.text, "sit:sofa");
+
+  const StepCommandArg lie = *ParseStepCommand("lie:bed@3000");
+  EXPECT_EQ(std::get<client::Interact>(lie.command.kind).action, client::Action::kLieDown);
+  EXPECT_EQ(lie.frames, 3000u);
+
+  const auto walk = std::get<client::GoTo>(ParseStepCommand("walk-to:1.5,-2")->command.kind);
+  EXPECT_FLOAT_EQ(walk.target.x, 1.5f);
+  EXPECT_FLOAT_EQ(walk.target.y, 0.0f);
+  EXPECT_FLOAT_EQ(walk.target.z, -2.0f);
+  EXPECT_FALSE(walk.run);
+  const auto run = std::get<client::GoTo>(ParseStepCommand("run-to:1,0.1,2")->command.kind);
+  EXPECT_FLOAT_EQ(run.target.y, 0.1f);
+  EXPECT_TRUE(run.run);
+
+  const auto locomote =
+      std::get<client::Locomote>(ParseStepCommand("locomote:1,-1,run")->command.kind);
+  EXPECT_FLOAT_EQ(locomote.direction.x, 1.0f);
+  EXPECT_FLOAT_EQ(locomote.direction.z, -1.0f);
+  EXPECT_TRUE(locomote.run);
+  EXPECT_FALSE(std::get<client::Locomote>(ParseStepCommand("locomote:0,1")->command.kind).run);
+
+  EXPECT_TRUE(std::holds_alternative<client::StandUp>(ParseStepCommand("stand-up")->command.kind));
+  EXPECT_TRUE(std::holds_alternative<client::Idle>(ParseStepCommand("idle@30")->command.kind));
+  EXPECT_TRUE(std::holds_alternative<client::Continue>(ParseStepCommand("continue")->command.kind));
+}
+
+TEST(ParseStepCommandTest, RejectsMalformedCommandsNamingThePart) {
+  EXPECT_THAT(ParseStepCommand("fly:x"), IsInvalidArgumentWith("unknown command 'fly'"));
+  EXPECT_THAT(ParseStepCommand("sit"), IsInvalidArgumentWith("sit needs OBJECT"));
+  EXPECT_THAT(ParseStepCommand("sit:"), IsInvalidArgumentWith("sit needs OBJECT"));
+  EXPECT_THAT(ParseStepCommand("idle:now"), IsInvalidArgumentWith("idle takes no argument"));
+  EXPECT_THAT(ParseStepCommand("walk-to:1"), IsInvalidArgumentWith("walk-to: '1' is not x,z"));
+  EXPECT_THAT(ParseStepCommand("walk-to:a,1"), IsInvalidArgumentWith("walk-to: 'a'"));
+  EXPECT_THAT(ParseStepCommand("locomote:0,0"), IsInvalidArgumentWith("has no heading"));
+  EXPECT_THAT(ParseStepCommand("locomote:1,0,fast"), IsInvalidArgumentWith("locomote:"));
+  EXPECT_THAT(ParseStepCommand("idle@0"), IsInvalidArgumentWith("@FRAMES: must be in [1, "));
+  EXPECT_THAT(ParseStepCommand("idle@x"), IsInvalidArgumentWith("@FRAMES:"));
+}
+
+TEST(ParseCommandLineTest, ParsesStepWithEveryOption) {
+  const absl::StatusOr<Command> command = ParseCommandLine(
+      {"step", "--server", "h:3", "--command=sit:sofa", "--command", "stand-up@60", "--out=a.bvh",
+       "--start=1,0,-2", "--heading_deg=90", "--seed=7", "--sigma=0.5", "--frames=300",
+       "--time_budget=20", "--pacing=realtime", "--top_view=a.png", "--library=lib.sh3f"});
+  ASSERT_TRUE(command.ok()) << command.status();
+  const StepArgs& step = std::get<StepArgs>(*command);
+  ASSERT_EQ(step.commands.size(), 2u);
+  EXPECT_EQ(step.commands[0].text, "sit:sofa");
+  EXPECT_EQ(step.commands[1].frames, 60u);
+  EXPECT_FLOAT_EQ(step.commands[0].command.time_budget_seconds, 20.0f);
+  EXPECT_EQ(step.out, "a.bvh");
+  EXPECT_EQ(step.top_view, "a.png");
+  EXPECT_EQ(step.library, "lib.sh3f");
+  EXPECT_FLOAT_EQ(step.session.start_position.x, 1.0f);
+  EXPECT_FLOAT_EQ(step.session.start_position.z, -2.0f);
+  EXPECT_NEAR(step.session.start_heading, M_PI / 2, 1e-6);
+  EXPECT_EQ(step.session.seed, 7u);
+  EXPECT_FLOAT_EQ(*step.session.latent_sigma, 0.5f);
+  EXPECT_EQ(step.frames, 300u);
+  EXPECT_EQ(step.pacing, client::Pacing::kRealTime);
+}
+
+TEST(ParseCommandLineTest, StepDefaults) {
+  const absl::StatusOr<Command> command =
+      ParseCommandLine({"step", "--server", "h:3", "--command=idle", "--out=a.bvh"});
+  ASSERT_TRUE(command.ok()) << command.status();
+  const StepArgs& step = std::get<StepArgs>(*command);
+  EXPECT_EQ(step.frames, 1800u);
+  EXPECT_EQ(step.pacing, client::Pacing::kAsFastAsPossible);
+  EXPECT_FALSE(step.session.latent_sigma.has_value());
+  EXPECT_FLOAT_EQ(step.commands[0].command.time_budget_seconds, 0.0f);
+  EXPECT_TRUE(step.top_view.empty());
+  EXPECT_THAT(step.library, HasSubstr("BlendSwap-CC-0.sh3f"));
+}
+
+TEST(ParseCommandLineTest, StepUsageErrorsNameTheFlag) {
+  const std::vector<std::string> base = {"step", "--server", "h:3"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return ParseCommandLine(args);
+  };
+  EXPECT_THAT(with({"--out=a.bvh"}), IsInvalidArgumentWith("--command is required"));
+  EXPECT_THAT(with({"--command=idle"}), IsInvalidArgumentWith("--out is required"));
+  EXPECT_THAT(with({"--command=idle", "--command=fly", "--out=a.bvh"}),
+              IsInvalidArgumentWith("--command #2: unknown command 'fly'"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--start=1,2"}),
+              IsInvalidArgumentWith("--start:"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--heading_deg=east"}),
+              IsInvalidArgumentWith("--heading_deg:"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--seed=x"}),
+              IsInvalidArgumentWith("--seed:"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--sigma=11"}),
+              IsInvalidArgumentWith("--sigma: must be in [0, 10]"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--frames=0"}),
+              IsInvalidArgumentWith("--frames: must be in [1, "));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--frames=108001"}),
+              IsInvalidArgumentWith("--frames: must be in [1, "));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--time_budget=0"}),
+              IsInvalidArgumentWith("--time_budget: must be in (0, 3600]"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--pacing=slow"}),
+              IsInvalidArgumentWith("--pacing: 'slow' is not fast or realtime"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--out=b.bvh"}),
+              IsInvalidArgumentWith("--out given more than once"));
+  EXPECT_THAT(with({"--command=idle", "--out=a.bvh", "--scene=x"}),
+              IsInvalidArgumentWith("unknown option --scene for 'step'"));
+}
+
 TEST(ParseCommandLineTest, HelpTakesNoArguments) {
   EXPECT_TRUE(std::holds_alternative<HelpArgs>(*ParseCommandLine({"help"})));
   EXPECT_TRUE(std::holds_alternative<HelpArgs>(*ParseCommandLine({"--help"})));
