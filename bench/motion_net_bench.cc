@@ -1,7 +1,14 @@
 // The neural engine at the authors' full size (K = 12, 512 hidden, latent 64,
 // 15.1 M parameters, 30.2 MFLOP per frame) with random weights, batches of
 // 1, 8, 32, 128 and 512 characters, in one run:
-//   BM_MotionNet_Stacked      our engine (packed kernel, caller's threads)
+//   BM_MotionNet_Stacked      our engine (packed kernel, caller's threads), on
+//                             the kernel variant the engine picked
+//                             (kernel_isa.h: the best this CPU runs, or
+//                             SAMP_KERNEL)
+//   BM_MotionNet_Kernel       the same at batch 1, 8 and 128 on two threads,
+//                             on each kernel variant this CPU runs
+//                             (kernel:2|3|4 = x86-64-v2|v3|v4), compared in
+//                             one run
 //   BM_MotionNet_CoreNnStacked  the same stacked form through core/nn's Eigen
 //                             products (single-threaded: Eigen without OpenMP)
 //   BM_MotionNet_Blended      per-character weight blending (nn::ApplyBlended,
@@ -18,7 +25,8 @@
 // GFLOP_per_s (30.2 MFLOP per frame, every expert counted, for every engine
 // alike) and peak_fraction (of the 450 GFLOP/s fp32 peak of our two Zen 5
 // cores, architecture.md). The context and each label give SAMP_ARCH, the
-// SIMD instruction sets Eigen compiled in and the thread counts.
+// kernel variant, the SIMD instruction sets Eigen compiled in and the thread
+// counts.
 // SAMP_BENCH_THREADS overrides the thread count (default: the hardware's).
 #include <benchmark/benchmark.h>
 
@@ -33,6 +41,7 @@
 #include "Eigen/Core"
 #include "core/base/seeded_random.h"
 #include "core/model/goal_net.h"
+#include "core/model/kernel_isa.h"
 #include "core/model/latent.h"
 #include "core/model/motion_net.h"
 #include "core/model/task_runner.h"
@@ -69,6 +78,23 @@ const MotionNet& Net() {
     return made->release();
   }();
   return *net;
+}
+
+// Net() packed for `isa` (KernelIsa::kV2 + level - 2), or null where this
+// CPU does not run it.
+const MotionNet* NetOn(samp::model::KernelIsa isa) {
+  static const MotionNet* nets[3] = {};
+  const int index = static_cast<int>(isa);
+  if (nets[index] == nullptr && samp::model::KernelIsaSupported(isa)) {
+    auto made = Net().WithKernel(isa);
+    if (!made.ok()) Die("MotionNet::WithKernel", made.status());
+    nets[index] = made->release();
+  }
+  return nets[index];
+}
+
+std::string KernelName(const MotionNet& net) {
+  return std::string(samp::model::KernelIsaName(net.kernel()));
 }
 
 struct Inputs {
@@ -131,20 +157,34 @@ void SetCounters(benchmark::State& state, int batch, int threads, const std::str
   state.SetLabel(engine + " SAMP_ARCH=" SAMP_ARCH_NAME);
 }
 
-void BM_MotionNet_Stacked(benchmark::State& state) {
-  const int batch = static_cast<int>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
+void RunStacked(benchmark::State& state, const MotionNet& net, int batch, int threads) {
   const Inputs& in = AllInputs();
   samp::model::ThreadTeam team(threads);
   samp::model::MotionNetScratch scratch;
   Matrix y;
   for (auto _ : state) {
-    const absl::Status status = Net().Evaluate(in.x.leftCols(batch), in.i.leftCols(batch),
-                                               in.z.leftCols(batch), &scratch, &y, &team);
+    const absl::Status status = net.Evaluate(in.x.leftCols(batch), in.i.leftCols(batch),
+                                             in.z.leftCols(batch), &scratch, &y, &team);
     if (!status.ok()) Die("Evaluate", status);
     benchmark::DoNotOptimize(y.data());
   }
-  SetCounters(state, batch, threads, "packed kernel");
+  SetCounters(state, batch, threads, "packed kernel " + KernelName(net));
+}
+
+void BM_MotionNet_Stacked(benchmark::State& state) {
+  RunStacked(state, Net(), static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+}
+
+// range(1): the x86-64 level of the kernel variant.
+void BM_MotionNet_Kernel(benchmark::State& state) {
+  const auto isa = static_cast<samp::model::KernelIsa>(
+      static_cast<int>(samp::model::KernelIsa::kV2) + state.range(1) - 2);
+  const MotionNet* net = NetOn(isa);
+  if (net == nullptr) {
+    state.SkipWithError("this CPU does not run the kernel variant");
+    return;
+  }
+  RunStacked(state, *net, static_cast<int>(state.range(0)), static_cast<int>(state.range(2)));
 }
 
 void BM_MotionNet_CoreNnStacked(benchmark::State& state) {
@@ -242,6 +282,11 @@ BENCHMARK(BM_MotionNet_Stacked)
     ->ArgNames({"batch", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MotionNet_Kernel)
+    ->ArgsProduct({{1, 8, 128}, {2, 3, 4}, {2}})
+    ->ArgNames({"batch", "kernel", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MotionNet_CoreNnStacked)->Apply(Batches)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MotionNet_Blended)->Apply(Batches)->UseRealTime()->Unit(benchmark::kMillisecond);
 #if SAMP_WITH_TORCH
@@ -255,6 +300,7 @@ BENCHMARK(BM_GoalNet_SampleGoals100)->UseRealTime()->Unit(benchmark::kMicrosecon
 
 int main(int argc, char** argv) {
   benchmark::AddCustomContext("samp_arch", SAMP_ARCH_NAME);
+  benchmark::AddCustomContext("kernel", KernelName(Net()));
   benchmark::AddCustomContext("simd", Simd());
   benchmark::AddCustomContext("compiler_isa", CompilerIsa());
   benchmark::AddCustomContext("threads", std::to_string(Threads()));

@@ -6,6 +6,7 @@ add_library(samp_model
   dataset.cc
   feature_layout.cc
   goal_net.cc
+  kernel_isa.cc
   latent.cc
   motion_net.cc
   motion_state.cc
@@ -29,3 +30,18 @@ target_link_libraries(samp_model
   PRIVATE absl::flat_hash_set
   PRIVATE absl::strings
   PRIVATE absl::str_format)
+
+# The packed kernel once per x86-64 level, whatever SAMP_ARCH is (a later
+# -march overrides the directory's); packed_layer.cc picks one per layer at
+# run time (kernel_isa.h). kernel_impl.cc includes no inline library code, so
+# none of its AVX-512 code can stand in for the portable program's
+# (kernel_variants.h). -ffp-contract=off: the only fused multiply-adds are
+# the kernel's own, the same for every column.
+foreach(level IN ITEMS 2 3 4)
+  set(kernel samp_model_kernel_v${level})
+  add_library(${kernel} OBJECT kernel_impl.cc)
+  target_compile_options(${kernel} PRIVATE -march=x86-64-v${level} -ffp-contract=off)
+  target_compile_definitions(${kernel} PRIVATE SAMP_KERNEL_NAMESPACE=v${level})
+  target_include_directories(${kernel} PRIVATE "${PROJECT_SOURCE_DIR}")
+  target_sources(samp_model PRIVATE $<TARGET_OBJECTS:${kernel}>)
+endforeach()

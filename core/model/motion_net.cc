@@ -192,13 +192,32 @@ absl::StatusOr<std::unique_ptr<const MotionNet>> MotionNet::Create(
   net->architecture_ = architecture;
   net->weights_ = std::move(weights);
   net->normalization_ = std::move(normalization);
-  for (const nn::Dense& layer : net->weights_.interaction_encoder) {
-    net->packed_encoder_.emplace_back(layer);
+  net->Pack(DefaultKernelIsa());
+  return std::unique_ptr<const MotionNet>(std::move(net));
+}
+
+void MotionNet::Pack(KernelIsa isa) {
+  kernel_ = isa;
+  packed_encoder_.clear();
+  packed_gating_.clear();
+  packed_prediction_.clear();
+  for (const nn::Dense& layer : weights_.interaction_encoder) {
+    packed_encoder_.emplace_back(layer, isa);
   }
-  for (const nn::Dense& layer : net->weights_.gating) net->packed_gating_.emplace_back(layer);
-  for (const nn::Mixture& layer : net->weights_.prediction) {
-    net->packed_prediction_.emplace_back(layer);
+  for (const nn::Dense& layer : weights_.gating) packed_gating_.emplace_back(layer, isa);
+  for (const nn::Mixture& layer : weights_.prediction) packed_prediction_.emplace_back(layer, isa);
+}
+
+absl::StatusOr<std::unique_ptr<const MotionNet>> MotionNet::WithKernel(KernelIsa isa) const {
+  if (!KernelIsaSupported(isa)) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "motionnet: kernel variant ", KernelIsaName(isa), " needs instructions this CPU lacks"));
   }
+  std::unique_ptr<MotionNet> net(new MotionNet());
+  net->architecture_ = architecture_;
+  net->weights_ = weights_;
+  net->normalization_ = normalization_;
+  net->Pack(isa);
   return std::unique_ptr<const MotionNet>(std::move(net));
 }
 

@@ -21,7 +21,10 @@
 // bit for bit, whatever the batch size, its position in the batch, the
 // thread count or the build's memory alignment (see packed_layer.h); with
 // latent codes drawn from a per-character source (latent.h) a character
-// evaluated alone and inside a batch of 200 gives the same frames.
+// evaluated alone and inside a batch of 200 gives the same frames. This
+// holds within one kernel variant (kernel_isa.h): Create and Load pack for
+// DefaultKernelIsa(), the best this CPU runs unless SAMP_KERNEL says
+// otherwise, and WithKernel gives the same network on another variant.
 //
 // Ownership and threads: a MotionNet is immutable after Create/Load and
 // shared by every thread (Evaluate is const). Each concurrent Evaluate call
@@ -43,6 +46,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/model/feature_layout.h"
+#include "core/model/kernel_isa.h"
 #include "core/model/packed_layer.h"
 #include "core/model/task_runner.h"
 #include "core/nn/layers.h"
@@ -154,6 +158,13 @@ class MotionNet {
   absl::StatusOr<nn::TensorFile> ToTensorFile() const;
   absl::Status Save(const std::string& path) const;
 
+  // The same network packed for another kernel variant (tests and
+  // benchmarks compare them in one process). FailedPrecondition when this
+  // CPU does not run `isa`.
+  absl::StatusOr<std::unique_ptr<const MotionNet>> WithKernel(KernelIsa isa) const;
+  // The variant Evaluate runs.
+  KernelIsa kernel() const { return kernel_; }
+
   const MotionNetArchitecture& architecture() const { return architecture_; }
   const MotionNetWeights& weights() const { return weights_; }
   // With the effective deviations (never below kMinStddev).
@@ -197,7 +208,11 @@ class MotionNet {
                  const Eigen::Ref<const nn::Matrix>& i_raw, const Eigen::Ref<const nn::Matrix>& z,
                  MotionNetScratch* scratch) const;
 
+  // Fills the packed_* layers from weights_.
+  void Pack(KernelIsa isa);
+
   MotionNetArchitecture architecture_;
+  KernelIsa kernel_ = KernelIsa::kV2;
   MotionNetWeights weights_;
   MotionNetNormalization normalization_;
   std::vector<PackedLayer> packed_encoder_;

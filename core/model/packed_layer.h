@@ -17,43 +17,55 @@
 //   activation are applied to each tile while it is in registers, so the K
 //   expert outputs never go to memory.
 //
-// Layout: rows are grouped in blocks of kRowBlock (two SIMD registers; the
-// last block is zero-padded). Block r of expert k is one contiguous panel of
-// inputs x kRowBlock floats, panel[i * kRowBlock + j] = W_k[r * kRowBlock + j][i],
-// and the panels are stored block-major, expert-minor, which is the order a
-// thread walks them. Memory: about the size of the weights.
+// Instruction set: the kernel exists for x86-64-v2, -v3 and -v4
+// (kernel_isa.h) whatever -march the program is built with, and each layer
+// is packed for the variant it is built with. Results are bit-identical per
+// column within one variant, not across variants.
+//
+// Layout: rows are grouped in blocks of row_block() rows (two SIMD registers
+// of the variant: 8, 16 or 32; the last block is zero-padded). Block r of
+// expert k is one contiguous panel of inputs x row_block() floats,
+// panel[i * row_block() + j] = W_k[r * row_block() + j][i], and the panels are
+// stored block-major, expert-minor, which is the order a thread walks them.
+// Memory: about the size of the weights.
 //
 // Thread safety: immutable after construction; Apply is const and may run
 // concurrently on disjoint row-block ranges of the same output.
 #ifndef SAMP_CORE_MODEL_PACKED_LAYER_H_
 #define SAMP_CORE_MODEL_PACKED_LAYER_H_
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "Eigen/Core"
+#include "core/model/kernel_isa.h"
 #include "core/nn/layers.h"
 
 namespace samp::model {
 
 class PackedLayer {
  public:
-  // Rows per block: two SIMD registers of floats (32 with AVX-512, 16 with
-  // AVX2, 8 with SSE).
-  static const int kRowBlock;
-  // The most batch columns one kernel call holds in registers.
-  static const int kColumnBlock;
-
   PackedLayer() = default;
-  explicit PackedLayer(const nn::Dense& layer);
-  explicit PackedLayer(const nn::Mixture& layer);
+  // Packed for `isa`, which this CPU must run (KernelIsaSupported; not
+  // checked here: MotionNet checks it where it can say so).
+  explicit PackedLayer(const nn::Dense& layer, KernelIsa isa = DefaultKernelIsa());
+  explicit PackedLayer(const nn::Mixture& layer, KernelIsa isa = DefaultKernelIsa());
 
+  KernelIsa isa() const { return isa_; }
   int inputs() const { return inputs_; }
   int outputs() const { return outputs_; }
   int experts() const { return experts_; }  // 1 for a dense layer
   int row_blocks() const { return row_blocks_; }
+  // Rows per block: two SIMD registers of floats (8 with v2's SSE, 16 with
+  // v3's AVX2, 32 with v4's AVX-512).
+  int row_block() const;
+  // The most batch columns one kernel call holds in registers (6, 6, 12).
+  int column_block() const;
 
-  // Floats of per-task scratch that Apply needs for `batch` columns.
+  // Floats of per-task scratch that Apply needs for `batch` columns, with
+  // any variant.
   static int64_t ScratchFloats(int batch);
 
   // For every column b < batch and every output row o in row blocks
@@ -71,14 +83,32 @@ class PackedLayer {
              float* scratch) const;
 
  private:
+  // Cache-line aligned storage, so that no SIMD load of a panel straddles
+  // two lines.
+  template <typename T>
+  struct CacheLineAllocator {
+    using value_type = T;
+    CacheLineAllocator() = default;
+    template <typename U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) {}
+    T* allocate(size_t n) {
+      return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{64}));
+    }
+    void deallocate(T* p, size_t) { ::operator delete (p, std::align_val_t{64}); }
+    bool operator==(const CacheLineAllocator&) const { return true; }
+    bool operator!=(const CacheLineAllocator&) const { return false; }
+  };
+  using Floats = std::vector<float, CacheLineAllocator<float>>;
+
   void Pack(const Eigen::Ref<const nn::Matrix>& stacked_weight, const nn::Matrix& biases);
 
+  KernelIsa isa_ = KernelIsa::kV2;
   int inputs_ = 0;
   int outputs_ = 0;
   int experts_ = 0;
   int row_blocks_ = 0;
-  std::vector<float, Eigen::aligned_allocator<float>> panels_;  // see the layout above
-  std::vector<float, Eigen::aligned_allocator<float>> biases_;  // [block][expert][kRowBlock]
+  Floats panels_;  // see the layout above
+  Floats biases_;  // [block][expert][row_block()]
 };
 
 }  // namespace samp::model

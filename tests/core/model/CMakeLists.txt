@@ -23,6 +23,10 @@ samp_add_test(model_task_runner_test
 samp_add_test(model_packed_layer_test
   SOURCES packed_layer_test.cc
   LIBS samp::model)
+# The variant override (kernel_isa.h): the default follows SAMP_KERNEL.
+add_test(NAME model_packed_layer_test.SampKernelV2
+  COMMAND model_packed_layer_test --gtest_filter=KernelIsaTest.*)
+set_tests_properties(model_packed_layer_test.SampKernelV2 PROPERTIES ENVIRONMENT SAMP_KERNEL=v2)
 
 samp_add_test(model_motion_net_test
   SOURCES motion_net_test.cc

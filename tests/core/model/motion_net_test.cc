@@ -8,10 +8,13 @@
 #include <iterator>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/base/seeded_random.h"
+#include "core/model/kernel_isa.h"
 #include "core/model/latent.h"
 #include "core/model/task_runner.h"
 #include "core/nn/safetensors.h"
@@ -81,6 +84,27 @@ std::unique_ptr<const MotionNet> MakeRandom(const MotionNetArchitecture& a, uint
   auto net = MotionNet::Random(a, seed);
   EXPECT_TRUE(net.ok()) << net.status();
   return std::move(net).value();
+}
+
+std::unique_ptr<const MotionNet> OnKernel(const MotionNet& net, KernelIsa isa) {
+  auto other = net.WithKernel(isa);
+  EXPECT_TRUE(other.ok()) << other.status();
+  return std::move(other).value();
+}
+
+std::unique_ptr<const MotionNet> MakeRandom(const MotionNetArchitecture& a, uint64_t seed,
+                                            KernelIsa isa) {
+  return OnKernel(*MakeRandom(a, seed), isa);
+}
+
+// Every architecture on every kernel variant this CPU runs.
+std::vector<std::pair<MotionNetArchitecture, KernelIsa>> ArchitecturesAndKernels(
+    const std::vector<MotionNetArchitecture>& architectures) {
+  std::vector<std::pair<MotionNetArchitecture, KernelIsa>> all;
+  for (const MotionNetArchitecture& a : architectures) {
+    for (KernelIsa isa : SupportedKernelIsas()) all.emplace_back(a, isa);
+  }
+  return all;
 }
 
 Matrix Evaluate(const MotionNet& net, const Inputs& in, TaskRunner* runner = nullptr) {
@@ -174,8 +198,10 @@ TEST(MotionNetArchitectureTest, CreateRejectsLayersThatDoNotMatch) {
 // Evaluation
 
 TEST(MotionNetTest, StackedEngineEqualsPerCharacterBlending) {
-  for (const MotionNetArchitecture& a : {OddArchitecture(), LayoutSizedArchitecture()}) {
-    const auto net = MakeRandom(a, 5);
+  for (const auto& [a, isa] :
+       ArchitecturesAndKernels({OddArchitecture(), LayoutSizedArchitecture()})) {
+    SCOPED_TRACE(absl::StrCat("kernel ", KernelIsaName(isa)));
+    const auto net = MakeRandom(a, 5, isa);
     const Inputs in = RandomInputs(a, 19, 100);
     const Matrix y = Evaluate(*net, in);
     MotionNetScratch scratch;
@@ -198,12 +224,40 @@ TEST(MotionNetTest, FullSizeStackedEngineEqualsPerCharacterBlending) {
   const MotionNetArchitecture a;
   const auto net = MakeRandom(a, 6);
   const Inputs in = RandomInputs(a, 3, 200);
-  const Matrix y = Evaluate(*net, in);
   MotionNetScratch scratch;
   Matrix blended;
   ASSERT_TRUE(net->EvaluateBlended(in.x, in.i, in.z, &scratch, &blended).ok());
-  EXPECT_LT(RelativeError(y, blended), 1e-5f);
-  EXPECT_TRUE(y.allFinite());
+  for (KernelIsa isa : SupportedKernelIsas()) {
+    SCOPED_TRACE(absl::StrCat("kernel ", KernelIsaName(isa)));
+    const Matrix y = Evaluate(*OnKernel(*net, isa), in);
+    EXPECT_LT(RelativeError(y, blended), 1e-5f);
+    EXPECT_TRUE(y.allFinite());
+  }
+}
+
+TEST(MotionNetTest, CreatePacksForTheDefaultKernelAndWithKernelForAnother) {
+  const MotionNetArchitecture a = OddArchitecture();
+  const auto net = MakeRandom(a, 7);
+  EXPECT_EQ(net->kernel(), DefaultKernelIsa());
+  const Inputs in = RandomInputs(a, 5, 11);
+  const Matrix y = Evaluate(*net, in);
+  for (KernelIsa isa : SupportedKernelIsas()) {
+    const auto other = OnKernel(*net, isa);
+    EXPECT_EQ(other->kernel(), isa);
+    // The same weights: the frames differ by rounding at most, and not at
+    // all on the default's own kernel.
+    const Matrix y_other = Evaluate(*other, in);
+    EXPECT_LT(RelativeError(y_other, y), 1e-5f) << KernelIsaName(isa);
+    if (isa == net->kernel()) {
+      EXPECT_TRUE((y_other.array() == y.array()).all());
+    }
+  }
+  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4}) {
+    if (KernelIsaSupported(isa)) continue;
+    const auto refused = net->WithKernel(isa);
+    EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
+    EXPECT_THAT(Message(refused.status()), HasSubstr(KernelIsaName(isa)));
+  }
 }
 
 // Y depends on X and I only through (X - mean) / std and (I - mean) / std,
@@ -270,9 +324,11 @@ TEST(MotionNetTest, ReportsInputsOfTheWrongShape) {
 
 // The determinism contract: a character evaluated alone and inside a
 // batch of 200 gets the same Y bit for bit, with z from its own seed, on one
-// thread or two, whatever the other characters are.
-void ExpectBatchInvariance(const MotionNetArchitecture& a) {
-  const auto net = MakeRandom(a, 12);
+// thread or two, whatever the other characters are; on every kernel variant
+// this CPU runs.
+void ExpectBatchInvariance(const MotionNetArchitecture& a, KernelIsa isa) {
+  SCOPED_TRACE(absl::StrCat("kernel ", KernelIsaName(isa)));
+  const auto net = MakeRandom(a, 12, isa);
   const int batch = 200;
   const Inputs in = RandomInputs(a, batch, 5000);
   ThreadTeam team(2);
@@ -298,11 +354,11 @@ void ExpectBatchInvariance(const MotionNetArchitecture& a) {
 }
 
 TEST(MotionNetTest, CharacterAloneEqualsCharacterInsideABatchOf200) {
-  ExpectBatchInvariance(OddArchitecture());
+  for (KernelIsa isa : SupportedKernelIsas()) ExpectBatchInvariance(OddArchitecture(), isa);
 }
 
 TEST(MotionNetTest, FullSizeCharacterAloneEqualsCharacterInsideABatchOf200) {
-  ExpectBatchInvariance(MotionNetArchitecture());
+  for (KernelIsa isa : SupportedKernelIsas()) ExpectBatchInvariance(MotionNetArchitecture(), isa);
 }
 
 TEST(MotionNetTest, SteadyStateReusesScratchAndGivesTheSameFrames) {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "core/base/seeded_random.h"
@@ -39,7 +42,19 @@ float RelativeError(const Matrix& got, const Matrix& want) {
   return (got - want).cwiseAbs().maxCoeff() / std::max(want.cwiseAbs().maxCoeff(), 1e-30f);
 }
 
-TEST(PackedLayerTest, DenseMatchesHandComputedValues) {
+// Every test below runs once per kernel variant; a variant this CPU cannot
+// run is skipped (and says so).
+class PackedLayerTest : public ::testing::TestWithParam<KernelIsa> {
+ protected:
+  void SetUp() override {
+    if (!KernelIsaSupported(GetParam())) {
+      GTEST_SKIP() << "this CPU does not run kernel " << KernelIsaName(GetParam());
+    }
+  }
+  KernelIsa isa() const { return GetParam(); }
+};
+
+TEST_P(PackedLayerTest, DenseMatchesHandComputedValues) {
   nn::Dense dense;
   dense.weight.resize(2, 3);
   dense.weight << 1, 2, 3,  //
@@ -50,7 +65,7 @@ TEST(PackedLayerTest, DenseMatchesHandComputedValues) {
   in << 1, -1,  //
       2, 0,     //
       3, 1;
-  const PackedLayer layer(dense);
+  const PackedLayer layer(dense, isa());
   EXPECT_EQ(layer.inputs(), 3);
   EXPECT_EQ(layer.outputs(), 2);
   EXPECT_EQ(layer.experts(), 1);
@@ -70,7 +85,7 @@ TEST(PackedLayerTest, DenseMatchesHandComputedValues) {
   EXPECT_FLOAT_EQ(elu(0, 1), 2.5f);
 }
 
-TEST(PackedLayerTest, MixtureMatchesHandComputedBlend) {
+TEST_P(PackedLayerTest, MixtureMatchesHandComputedBlend) {
   // Two experts, one output, two inputs: y = g0 (W0 x + b0) + g1 (W1 x + b1).
   nn::Mixture mixture;
   mixture.stacked_weight.resize(2, 2);
@@ -82,13 +97,13 @@ TEST(PackedLayerTest, MixtureMatchesHandComputedBlend) {
   in << 2, 3;  // W0 x = 8, W1 x = -3
   Matrix gating(2, 1);
   gating << 0.25f, 0.75f;
-  const PackedLayer layer(mixture);
+  const PackedLayer layer(mixture, isa());
   EXPECT_EQ(layer.experts(), 2);
   const Matrix out = ApplyAll(layer, in, &gating, Activation::kLinear);
   EXPECT_FLOAT_EQ(out(0, 0), 0.25f * 18.0f + 0.75f * -13.0f);
 }
 
-TEST(PackedLayerTest, MixtureEqualsCoreNnStackedForOddSizes) {
+TEST_P(PackedLayerTest, MixtureEqualsCoreNnStackedForOddSizes) {
   SeededRandom random(7);
   // Sizes that leave partial row blocks and partial column groups.
   for (const auto& [experts, outputs, inputs, batch] :
@@ -103,18 +118,19 @@ TEST(PackedLayerTest, MixtureEqualsCoreNnStackedForOddSizes) {
     Matrix want;
     nn::ApplyStacked(mixture, in, gating, &scratch, &want);
     nn::Activate(Activation::kElu, want);
-    const Matrix got = ApplyAll(PackedLayer(mixture), in, &gating, Activation::kElu);
+    const Matrix got = ApplyAll(PackedLayer(mixture, isa()), in, &gating, Activation::kElu);
     EXPECT_LT(RelativeError(got, want), 1e-5f) << experts << " " << outputs << " " << inputs;
   }
 }
 
-TEST(PackedLayerTest, BlockRangesWriteOnlyTheirRowsAndLeaveOtherMemoryAlone) {
+TEST_P(PackedLayerTest, BlockRangesWriteOnlyTheirRowsAndLeaveOtherMemoryAlone) {
   SeededRandom random(11);
   nn::Dense dense;
-  const int outputs = 2 * PackedLayer::kRowBlock + 3;  // two full blocks and a partial one
+  const int row_block = PackedLayer(dense, isa()).row_block();
+  const int outputs = 2 * row_block + 3;  // two full blocks and a partial one
   dense.weight = RandomMatrix(random, outputs, 19);
   dense.bias = RandomMatrix(random, outputs, 1);
-  const PackedLayer layer(dense);
+  const PackedLayer layer(dense, isa());
   ASSERT_EQ(layer.row_blocks(), 3);
   const Matrix in = RandomMatrix(random, 19, 5);
   const Matrix want = ApplyAll(layer, in, nullptr, Activation::kLinear);
@@ -133,19 +149,19 @@ TEST(PackedLayerTest, BlockRangesWriteOnlyTheirRowsAndLeaveOtherMemoryAlone) {
   EXPECT_TRUE((buffer.middleRows(top, outputs).array() == want.array()).all());
 }
 
-TEST(PackedLayerTest, ColumnsAreBitIdenticalAloneAndInsideABatch) {
+TEST_P(PackedLayerTest, ColumnsAreBitIdenticalAloneAndInsideABatch) {
   SeededRandom random(3);
   nn::Mixture mixture;
   const int experts = 4;
   const int outputs = 45;
   const int inputs = 33;
-  const int batch = 2 * PackedLayer::kColumnBlock + 5;
   mixture.stacked_weight = RandomMatrix(random, Eigen::Index{experts} * outputs, inputs);
   mixture.biases = RandomMatrix(random, outputs, experts);
+  const int batch = 2 * PackedLayer(mixture, isa()).column_block() + 5;
   const Matrix in = RandomMatrix(random, inputs, batch);
   Matrix gating = RandomMatrix(random, experts, batch);
   nn::SoftmaxColumns(gating);
-  const PackedLayer layer(mixture);
+  const PackedLayer layer(mixture, isa());
   const Matrix all = ApplyAll(layer, in, &gating, Activation::kElu);
   for (int b = 0; b < batch; ++b) {
     const Matrix in_b = in.col(b);
@@ -153,6 +169,113 @@ TEST(PackedLayerTest, ColumnsAreBitIdenticalAloneAndInsideABatch) {
     const Matrix alone = ApplyAll(layer, in_b, &gating_b, Activation::kElu);
     EXPECT_TRUE((alone.col(0).array() == all.col(b).array()).all()) << "column " << b;
   }
+}
+
+TEST_P(PackedLayerTest, HasTheVariantsRowAndColumnBlocks) {
+  nn::Dense dense;
+  dense.weight = Matrix::Ones(70, 3);
+  dense.bias = Matrix::Zero(70, 1);
+  const PackedLayer layer(dense, isa());
+  EXPECT_EQ(layer.isa(), isa());
+  const int simd_floats = isa() == KernelIsa::kV4 ? 16 : isa() == KernelIsa::kV3 ? 8 : 4;
+  EXPECT_EQ(layer.row_block(), 2 * simd_floats);
+  EXPECT_EQ(layer.row_blocks(), (70 + layer.row_block() - 1) / layer.row_block());
+  EXPECT_EQ(layer.column_block(), isa() == KernelIsa::kV4 ? 12 : 6);
+}
+
+// The kernel's own expm1 (no library call may be compiled into the kernel's
+// translation units) against std::expm1 over ELU's whole negative range,
+// tiny inputs included, where expm1(x) ~ x must keep its relative accuracy.
+TEST_P(PackedLayerTest, EluAgreesWithStdExpm1ToOneUlp) {
+  std::vector<float> xs;
+  for (float x = -30.0f; x < 3.0f; x += 0.00731f) xs.push_back(x);
+  for (float x = -1e-3f; x > -1e-30f; x *= 0.37f) xs.push_back(x);
+  xs.push_back(0.0f);
+  xs.push_back(-std::numeric_limits<float>::denorm_min());
+  xs.push_back(-88.0f);
+  xs.push_back(-1e30f);
+  // A 1 x 1 identity layer, every x its own column.
+  nn::Dense dense;
+  dense.weight = Matrix::Ones(1, 1);
+  dense.bias = Matrix::Zero(1, 1);
+  const PackedLayer layer(dense, isa());
+  Matrix in(1, static_cast<Eigen::Index>(xs.size()));
+  for (size_t c = 0; c < xs.size(); ++c) in(0, static_cast<Eigen::Index>(c)) = xs[c];
+  const Matrix out = ApplyAll(layer, in, nullptr, Activation::kElu);
+  double worst_ulp = 0.0;
+  float worst_x = 0.0f;
+  for (size_t c = 0; c < xs.size(); ++c) {
+    const float x = xs[c];
+    const double want = x > 0 ? double{x} : std::expm1(double{x});
+    const float got = out(0, static_cast<Eigen::Index>(c));
+    const double ulp = std::max(double{std::numeric_limits<float>::denorm_min()},
+                                std::abs(want) * std::numeric_limits<float>::epsilon());
+    const double error = std::abs(got - want) / ulp;
+    if (error > worst_ulp) {
+      worst_ulp = error;
+      worst_x = x;
+    }
+  }
+  EXPECT_LE(worst_ulp, 1.0) << "at x = " << worst_x;
+}
+
+std::string VariantName(const ::testing::TestParamInfo<KernelIsa>& info) {
+  return std::string(KernelIsaName(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, PackedLayerTest,
+                         ::testing::Values(KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4),
+                         VariantName);
+
+// ---------------------------------------------------------------------------
+// Choosing the variant
+
+TEST(KernelIsaTest, NamesRoundTripAndUnknownNamesAreRefusedByName) {
+  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4}) {
+    const absl::StatusOr<KernelIsa> parsed = ParseKernelIsa(KernelIsaName(isa));
+    ASSERT_TRUE(parsed.ok()) << parsed.status();
+    EXPECT_EQ(*parsed, isa);
+  }
+  const absl::StatusOr<KernelIsa> bad = ParseKernelIsa("avx512");
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("\"avx512\""));
+}
+
+TEST(KernelIsaTest, SupportedVariantsStartWithV2AndTheBestIsTheLast) {
+  const std::vector<KernelIsa> supported = SupportedKernelIsas();
+  ASSERT_FALSE(supported.empty());
+  EXPECT_EQ(supported.front(), KernelIsa::kV2);
+  EXPECT_EQ(BestKernelIsa(), supported.back());
+  // x86-64-v4 includes v3.
+  if (KernelIsaSupported(KernelIsa::kV4)) {
+    EXPECT_TRUE(KernelIsaSupported(KernelIsa::kV3));
+  }
+}
+
+// CTest runs this file's KernelIsaTest cases a second time with
+// SAMP_KERNEL=v2 (tests/core/model/CMakeLists.txt).
+TEST(KernelIsaTest, DefaultIsSampKernelWhenSetElseTheBest) {
+  const char* forced = std::getenv("SAMP_KERNEL");
+  if (forced == nullptr || *forced == '\0') {
+    EXPECT_EQ(DefaultKernelIsa(), BestKernelIsa());
+  } else {
+    EXPECT_EQ(KernelIsaName(DefaultKernelIsa()), forced);
+  }
+  nn::Dense dense;
+  dense.weight = Matrix::Ones(2, 2);
+  dense.bias = Matrix::Zero(2, 1);
+  EXPECT_EQ(PackedLayer(dense).isa(), DefaultKernelIsa());
+}
+
+TEST(KernelIsaDeathTest, AnUnknownSampKernelStopsTheProcessNamingTheVariable) {
+  // A fresh process, so that DefaultKernelIsa reads the variable set here.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_DEATH(
+      {
+        setenv("SAMP_KERNEL", "v9", 1);
+        DefaultKernelIsa();
+      },
+      "SAMP_KERNEL: kernel variant \"v9\" is none of v2, v3, v4");
 }
 
 }  // namespace
