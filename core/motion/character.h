@@ -49,8 +49,8 @@ using geometry::Rigid;
 using geometry::Vec3;
 
 inline constexpr double kFrameSeconds = 1.0 / 30.0;
-inline constexpr float kWalkSpeed = 1.0f;  // [Units: m/s] method.md
-inline constexpr float kRunSpeed = 3.0f;   // [Units: m/s]
+inline constexpr float kWalkSpeed = 1.0f;                   // [Units: m/s] method.md
+inline constexpr float kRunSpeed = 3.0f;                    // [Units: m/s]
 inline constexpr double kDefaultTaskBudgetSeconds = 180.0;  // the paper's
 inline constexpr double kMaxTaskBudgetSeconds = 3600.0;
 
@@ -106,7 +106,7 @@ enum class Phase {
 const char* PhaseName(Phase phase);  // "idle", "navigating", ...
 
 enum class TaskState {
-  kNone,     // idle or locomote: no end condition
+  kNone,  // idle or locomote: no end condition
   kRunning,
   kReached,  // stays reached until the next command
   kFailed,   // stays failed until the next command
@@ -130,9 +130,9 @@ struct TaskPlan {
 
 // One output frame.
 struct CharacterFrame {
-  double time = 0.0;  // [Units: s] since Create; the first frame is 1/30
-  Rigid root;         // on the floor, +Z its forward (skeleton::RootFrame)
-  skeleton::JointRotations local_rotations;  // per joint, relative to its parent's
+  double time = 0.0;                          // [Units: s] since Create; the first frame is 1/30
+  Rigid root;                                 // on the floor, +Z its forward (skeleton::RootFrame)
+  skeleton::JointRotations local_rotations;   // per joint, relative to its parent's
   skeleton::JointPositions global_positions;  // world
   clip::ContactLabels contacts;  // pelvis, right_wrist, left_wrist, right_ankle, left_ankle
   clip::ActionWeights actions;   // idle, walk, run, sit, lie_down
@@ -149,10 +149,10 @@ struct CharacterOptions {
   uint64_t seed = 0;
   // MotionNet's latent code z ~ N(0, sigma^2) every frame (latent.h).
   float latent_sigma = model::kMotionNetLatentSigma;  // [Limit: 0 .. kMaxLatentSigma]
-  float arrive_tolerance_m = 0.3f;  // [Units: m] go-to target, horizontal
+  float arrive_tolerance_m = 0.3f;                    // [Units: m] go-to target, horizontal
   // An interaction is reached when the pelvis lies within goal_tolerance_m of
   // the goal and the action's weight exceeds reached_action_weight.
-  float goal_tolerance_m = 0.2f;       // [Units: m]
+  float goal_tolerance_m = 0.2f;        // [Units: m]
   float reached_action_weight = 0.75f;  // [Limit: 0 .. 1]
 };
 
@@ -188,6 +188,11 @@ class Character {
   // PrepareFrame or SetCommand (a programming error otherwise: aborts).
   void PrepareFrame(absl::Span<float> x, absl::Span<float> i, absl::Span<float> z);
   CharacterFrame FinishFrame(absl::Span<const float> y);
+  // Ends a PrepareFrame whose network evaluation failed, without a frame:
+  // the state is as before PrepareFrame except that the latent code was
+  // drawn and the interaction grid's filter advanced one step. No-op when
+  // no frame is prepared.
+  void AbandonFrame();
 
   // One frame on its own (a batch of one).
   absl::StatusOr<CharacterFrame> Step(model::MotionNetScratch* scratch,
@@ -197,6 +202,7 @@ class Character {
   Phase phase() const;
   double time() const;  // [Units: s] of the last finished frame
   const skeleton::Skeleton& skeleton() const;
+  const World& world() const;
   // The frame the character is in now (before any step: its start).
   const CharacterFrame& current() const;
 

@@ -54,6 +54,16 @@ struct World {
   std::shared_ptr<const model::GoalNet> goal_net;
 };
 
+// A World over `scene`: its navigation mesh for `agent` (nav::NavMesh::Build
+// of NavInputFromScene with default options) and its FloorMap at the default
+// cell size, with the given networks. Errors: InvalidArgument naming
+// "motion_net" / "goal_net" when null; those of NavMesh::Build and
+// FloorMap::Build.
+absl::StatusOr<std::shared_ptr<const World>> BuildWorld(
+    std::shared_ptr<const scene::Scene> scene, const nav::AgentParams& agent,
+    std::shared_ptr<const model::MotionNet> motion_net,
+    std::shared_ptr<const model::GoalNet> goal_net);
+
 }  // namespace samp::motion
 
 #endif  // SAMP_CORE_MOTION_WORLD_H_

@@ -1,0 +1,312 @@
+// samp-motion-eval: the motion controller's acceptance figures on the demo
+// room (issue 7): runs of sitting on the sofa and lying on the bed from
+// fixed starts and seeds, in-process with the shipped models, and per task
+// the reached count, times to reach, the share of frames penetrating the
+// furniture (studio/penetration.h, the measure docs/quality.md uses for the
+// data) and the goal precision at the end.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
+#include "core/clip/clip.h"
+#include "core/furniture/catalog.h"
+#include "core/furniture/demo_room.h"
+#include "core/model/goal_net.h"
+#include "core/model/motion_net.h"
+#include "core/motion/character.h"
+#include "core/motion/world.h"
+#include "core/scene/scene.h"
+#include "core/skeleton/skeleton.h"
+#include "studio/penetration.h"
+
+ABSL_FLAG(std::string, models, "models",
+          "folder holding motionnet.safetensors and goalnet.safetensors");
+ABSL_FLAG(std::string, furniture, std::string(samp::furniture::kDefaultCc0Library),
+          "the CC0 furniture library the demo room is built from");
+ABSL_FLAG(std::string, tasks, "sofa:sit,bed:lie",
+          "comma-separated object:action pairs (action sit or lie)");
+ABSL_FLAG(int, runs, 10, "runs per task: run r uses start r mod the start count and seed seed+r");
+ABSL_FLAG(uint64_t, seed, 1, "seed of run 0");
+ABSL_FLAG(double, budget, 30.0, "motion seconds a task may take");
+ABSL_FLAG(double, hold, 1.0, "seconds stepped on after reaching (counted for penetration)");
+ABSL_FLAG(std::string, starts, "",
+          "semicolon-separated x,z,heading_deg starts; empty: the default ten");
+ABSL_FLAG(float, agent_radius, 0.3f, "navmesh agent radius (m)");
+ABSL_FLAG(bool, list, false, "print the room's objects and exit");
+ABSL_FLAG(bool, verbose, false, "print every run");
+ABSL_FLAG(int, trace, -1, "print the root and phase every 0.5 s for this run index");
+
+namespace {
+
+using samp::geometry::Vec3;
+namespace motion = samp::motion;
+
+struct Start {
+  float x, z, heading_deg;
+};
+
+// Ten starts on the free floor of the demo room, each at least 1.5 m from
+// the sofa, spread over its open areas (docs/quality.md lists them).
+const std::vector<Start> kDefaultStarts = {
+    {0.0f, 0.0f, 0.0f},   {1.0f, 0.6f, 90.0f},   {-0.8f, 0.5f, 180.0f},  {2.0f, -0.3f, -90.0f},
+    {-2.0f, 0.2f, 45.0f}, {0.4f, -1.2f, 135.0f}, {-1.2f, -0.6f, -45.0f}, {0.3f, 2.0f, 200.0f},
+    {3.0f, 0.3f, 270.0f}, {-2.6f, 0.5f, 10.0f},
+};
+
+bool ParseStarts(const std::string& text, std::vector<Start>* out) {
+  out->clear();
+  for (absl::string_view item : absl::StrSplit(text, ';', absl::SkipEmpty())) {
+    std::vector<std::string> parts = absl::StrSplit(item, ',');
+    Start s;
+    if (parts.size() != 3 || !absl::SimpleAtof(parts[0], &s.x) ||
+        !absl::SimpleAtof(parts[1], &s.z) || !absl::SimpleAtof(parts[2], &s.heading_deg)) {
+      return false;
+    }
+    out->push_back(s);
+  }
+  return !out->empty();
+}
+
+struct RunResult {
+  bool reached = false;
+  double time = 0.0;
+  float pelvis_error = 0.0f;  // m, at the end
+  float facing_error = 0.0f;  // degrees, at the end
+  size_t frames = 0;
+  size_t penetrating = 0;
+  std::string detail;
+};
+
+float AngleDeg(const Vec3& a, const Vec3& b) {
+  const Vec3 ha(a.x(), 0, a.z());
+  const Vec3 hb(b.x(), 0, b.z());
+  if (ha.norm() < 1e-6f || hb.norm() < 1e-6f) return 180.0f;
+  const float c = std::clamp(ha.normalized().dot(hb.normalized()), -1.0f, 1.0f);
+  return std::acos(c) * 180.0f / 3.14159265f;
+}
+
+int Main() {
+  std::vector<Start> starts = kDefaultStarts;
+  if (!absl::GetFlag(FLAGS_starts).empty() && !ParseStarts(absl::GetFlag(FLAGS_starts), &starts)) {
+    std::fprintf(stderr, "--starts: expected x,z,heading_deg;...\n");
+    return 2;
+  }
+  const std::string models = absl::GetFlag(FLAGS_models) + "/";
+  auto motion_net = samp::model::MotionNet::Load(models + "motionnet.safetensors");
+  if (!motion_net.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(motion_net.status().message()).c_str());
+    return 1;
+  }
+  auto goal_net = samp::model::GoalNet::Load(models + "goalnet.safetensors");
+  if (!goal_net.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(goal_net.status().message()).c_str());
+    return 1;
+  }
+  auto catalog = samp::furniture::Catalog::Open(absl::GetFlag(FLAGS_furniture));
+  if (!catalog.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(catalog.status().message()).c_str());
+    return 1;
+  }
+  auto room = samp::furniture::BuildDemoRoom(**catalog);
+  if (!room.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(room.status().message()).c_str());
+    return 1;
+  }
+  auto scene = samp::scene::Scene::Build(samp::furniture::ToObjectInputs(*room),
+                                         samp::scene::SceneBuildOptions{});
+  if (!scene.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(scene.status().message()).c_str());
+    return 1;
+  }
+  std::shared_ptr<const samp::scene::Scene> shared_scene(*std::move(scene));
+  if (absl::GetFlag(FLAGS_list)) {
+    for (const auto& o : shared_scene->objects()) {
+      std::printf("%-14s %-14s x [%6.2f, %6.2f] y [%5.2f, %5.2f] z [%6.2f, %6.2f]\n", o.id.c_str(),
+                  std::string(samp::scene::CategoryName(o.category)).c_str(),
+                  o.world_bounds.min.x(), o.world_bounds.max.x(), o.world_bounds.min.y(),
+                  o.world_bounds.max.y(), o.world_bounds.min.z(), o.world_bounds.max.z());
+    }
+    return 0;
+  }
+  samp::nav::AgentParams agent;
+  agent.radius = absl::GetFlag(FLAGS_agent_radius);
+  auto world = motion::BuildWorld(
+      shared_scene, agent, std::shared_ptr<const samp::model::MotionNet>(*std::move(motion_net)),
+      std::shared_ptr<const samp::model::GoalNet>(*std::move(goal_net)));
+  if (!world.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(world.status().message()).c_str());
+    return 1;
+  }
+
+  const int runs = absl::GetFlag(FLAGS_runs);
+  const double budget = absl::GetFlag(FLAGS_budget);
+  const double hold = absl::GetFlag(FLAGS_hold);
+  samp::model::MotionNetScratch scratch;
+  auto wall_start = std::chrono::steady_clock::now();
+  size_t total_frames = 0;
+  for (absl::string_view task :
+       absl::StrSplit(absl::GetFlag(FLAGS_tasks), ',', absl::SkipEmpty())) {
+    std::vector<std::string> parts = absl::StrSplit(task, ':');
+    if (parts.size() != 2 || (parts[1] != "sit" && parts[1] != "lie")) {
+      std::fprintf(stderr, "--tasks: expected object:sit or object:lie, got %s\n",
+                   std::string(task).c_str());
+      return 2;
+    }
+    const bool lie = parts[1] == "lie";
+    std::vector<RunResult> results;
+    for (int r = 0; r < runs; ++r) {
+      const Start& st = starts[static_cast<size_t>(r) % starts.size()];
+      motion::CharacterOptions options;
+      options.start_position = Vec3(st.x, 0.0f, st.z);
+      options.start_heading = st.heading_deg * 3.14159265f / 180.0f;
+      options.seed = absl::GetFlag(FLAGS_seed) + static_cast<uint64_t>(r);
+      auto character = motion::Character::Create(*world, options);
+      if (!character.ok()) {
+        std::fprintf(stderr, "run %d: %s\n", r, std::string(character.status().message()).c_str());
+        return 1;
+      }
+      motion::Command command;
+      command.kind = motion::InteractCommand{
+          parts[0], lie ? samp::clip::Action::kLieDown : samp::clip::Action::kSit, std::nullopt};
+      command.time_budget_s = budget;
+      auto plan = (*character)->SetCommand(command);
+      if (!plan.ok()) {
+        std::fprintf(stderr, "run %d: %s\n", r, std::string(plan.status().message()).c_str());
+        return 1;
+      }
+      const motion::InteractionGoal goal = *plan->goal;
+      if (absl::GetFlag(FLAGS_trace) == r) {
+        std::printf("  goal (%.2f, %.2f, %.2f) facing (%.2f, %.2f), %zu waypoints%s\n",
+                    goal.position.x(), goal.position.y(), goal.position.z(), goal.forward.x(),
+                    goal.forward.z(), plan->waypoints.size(), plan->partial ? " (partial)" : "");
+      }
+      samp::clip::Clip clip;
+      RunResult result;
+      double reached_at = -1.0;
+      const int trace = absl::GetFlag(FLAGS_trace);
+      while (true) {
+        auto frame = (*character)->Step(&scratch);
+        if (!frame.ok()) {
+          std::fprintf(stderr, "run %d: %s\n", r, std::string(frame.status().message()).c_str());
+          return 1;
+        }
+        samp::clip::Frame f;
+        f.joints.positions = frame->global_positions;
+        f.joints.rotations =
+            samp::skeleton::ForwardKinematics(
+                (*character)->skeleton(),
+                samp::skeleton::Pose{frame->global_positions[0], frame->local_rotations})
+                .rotations;
+        f.root = frame->root;
+        f.actions = frame->actions;
+        f.contacts = frame->contacts;
+        clip.frames.push_back(f);
+        const motion::TaskStatus& ts = (*character)->task();
+        if (trace == r && clip.frames.size() % 15 == 0) {
+          const Vec3 p = frame->root.translation();
+          const Vec3 fw = frame->root.linear() * Vec3::UnitZ();
+          std::printf(
+              "  t %5.1f root (%5.2f, %5.2f) fwd (%5.2f, %5.2f) pelvis y %.2f d %.2f "
+              "a [%.2f %.2f %.2f %.2f %.2f] %s\n",
+              frame->time, p.x(), p.z(), fw.x(), fw.z(), frame->global_positions[0].y(),
+              (frame->global_positions[0] - goal.position).norm(), frame->actions[0],
+              frame->actions[1], frame->actions[2], frame->actions[3], frame->actions[4],
+              motion::PhaseName(frame->phase));
+        }
+        if (ts.state == motion::TaskState::kReached && reached_at < 0) reached_at = frame->time;
+        if (ts.state == motion::TaskState::kFailed) {
+          result.detail = ts.detail;
+          break;
+        }
+        if (reached_at >= 0 && frame->time >= reached_at + hold) break;
+      }
+      result.reached = reached_at >= 0;
+      result.time = result.reached ? reached_at : (*character)->time();
+      const auto& last = (*character)->current();
+      result.pelvis_error = (last.global_positions[0] - goal.position).norm();
+      if (lie) {
+        const Vec3 head =
+            last.global_positions[samp::skeleton::Index(samp::skeleton::Joint::kNeck)] -
+            last.global_positions[0];
+        result.facing_error = AngleDeg(head, goal.forward);
+      } else {
+        result.facing_error = AngleDeg(last.root.linear() * Vec3::UnitZ(), goal.forward);
+      }
+      clip.frame_rate = 30.0f;
+      auto pen = samp::studio::MeasurePenetration(clip, *shared_scene);
+      if (!pen.ok()) {
+        std::fprintf(stderr, "run %d: %s\n", r, std::string(pen.status().message()).c_str());
+        return 1;
+      }
+      if (absl::GetFlag(FLAGS_trace) == r) {
+        for (int c = 0; c < samp::studio::kBodyCapsuleCount; ++c) {
+          if (pen->frames_per_capsule[c] > 0) {
+            std::printf("  %s: %zu frames\n", samp::studio::CapsuleName(c).c_str(),
+                        pen->frames_per_capsule[c]);
+          }
+        }
+        std::printf(
+            "  worst %.3f m (%s) at frame %zu\n", pen->worst.depth,
+            pen->worst.capsule >= 0 ? samp::studio::CapsuleName(pen->worst.capsule).c_str() : "-",
+            pen->worst.frame);
+      }
+      result.frames = pen->frames;
+      result.penetrating = pen->penetrating_frames;
+      total_frames += clip.frames.size();
+      if (absl::GetFlag(FLAGS_verbose)) {
+        std::printf(
+            "%s run %d start (%.1f, %.1f, %.0f) seed %llu: %s at %.1f s, pelvis %.3f m, "
+            "facing %.1f deg, penetrating %.1f%% %s\n",
+            std::string(task).c_str(), r, st.x, st.z, st.heading_deg,
+            static_cast<unsigned long long>(options.seed), result.reached ? "reached" : "FAILED",
+            result.time, result.pelvis_error, result.facing_error,
+            100.0 * static_cast<double>(result.penetrating) / std::max<size_t>(1, result.frames),
+            result.detail.c_str());
+      }
+      results.push_back(result);
+    }
+    int reached = 0;
+    double sum_time = 0, max_time = 0, sum_pe = 0, sum_fe = 0;
+    size_t frames = 0, penetrating = 0;
+    for (const RunResult& r : results) {
+      frames += r.frames;
+      penetrating += r.penetrating;
+      if (!r.reached) continue;
+      ++reached;
+      sum_time += r.time;
+      max_time = std::max(max_time, r.time);
+      sum_pe += r.pelvis_error;
+      sum_fe += r.facing_error;
+    }
+    const double n = std::max(1, reached);
+    std::printf(
+        "%-12s reached %d/%zu  time mean %.1f s max %.1f s  penetrating %.1f%% of %zu "
+        "frames  pelvis error %.1f cm  facing error %.1f deg (means over reached runs)\n",
+        std::string(task).c_str(), reached, results.size(), sum_time / n, max_time,
+        100.0 * static_cast<double>(penetrating) / std::max<size_t>(1, frames), frames,
+        100.0 * sum_pe / n, sum_fe / n);
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::printf("%zu frames in %.1f s wall (%.2f ms per frame)\n", total_frames, wall,
+              1000.0 * wall / std::max<size_t>(1, total_frames));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "samp-motion-eval [--runs=10] [--tasks=sofa:sit,bed:lie] [--budget=30]: the motion "
+      "controller's acceptance figures on the demo room");
+  absl::ParseCommandLine(argc, argv);
+  return Main();
+}
