@@ -36,9 +36,11 @@ constexpr float kFreeClearance = 0.4f;  // metres
 constexpr float kOutsideMargin = 5.0f;  // metres
 // GoalNet draws shown on the sofa; the first is used.
 constexpr uint32_t kSampledGoals = 8;
-// Each motion step's frame budget: the paper's 180 s task budget at 30 fps,
-// so a step ends by reaching or failing its task, not by the budget.
-constexpr uint32_t kStepFrames = 180 * 30;
+// Each motion step's task budget (the paper's) and frame budget: one second
+// more, so that a step ends by reaching or failing its task (with the
+// server's reason), not by running out of frames.
+constexpr float kTaskSeconds = 180.0f;
+constexpr uint32_t kStepFrames = (180 + 1) * 30;
 
 client::Vec3 ToClient(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -295,15 +297,40 @@ class Demo {
       err_ << "samp demo: the demo room lacks a floor, a sofa or a bed\n";
       return false;
     }
-    const std::optional<geometry::Vec3> start =
-        NearestFreePoint(floor->bounds, floor->bounds.max.y(), floor->bounds.min, objects_);
-    if (!start) {
-      err_ << "samp demo: no free floor to start on\n";
+    // Start at the free floor near a corner from which the path to the sofa
+    // turns most, so that the walk goes around furniture; face its first leg.
+    const float floor_y = floor->bounds.max.y();
+    const geometry::Vec3 seat(sofa->bounds.Centre().x(),
+                              std::min(floor_y + kSeatHeight, sofa->bounds.max.y()),
+                              sofa->bounds.Centre().z());
+    const geometry::Aabb& f = floor->bounds;
+    std::optional<client::Path> best;
+    for (const geometry::Vec3& corner : {f.min, geometry::Vec3(f.max.x(), f.min.y(), f.min.z()),
+                                         geometry::Vec3(f.min.x(), f.min.y(), f.max.z()), f.max}) {
+      const std::optional<geometry::Vec3> free = NearestFreePoint(f, floor_y, corner, objects_);
+      if (!free) continue;
+      client::Result<client::Path> path =
+          client_.PlanPath(scene_id_, ToClient(*free), ToClient(seat));
+      if (!path.ok()) {
+        PrintError(path.error(), err_);
+        return false;
+      }
+      const client::Path& p = path.value();
+      if (p.partial || p.waypoints.size() < 2) continue;
+      if (!best || p.waypoints.size() > best->waypoints.size() ||
+          (p.waypoints.size() == best->waypoints.size() && p.length > best->length)) {
+        best = p;
+      }
+    }
+    if (!best) {
+      err_ << "samp demo: no free corner of the room reaches the sofa\n";
       return false;
     }
     client::SessionOptions session;
-    session.start_position = ToClient(*start);
-    session.start_heading = 0;
+    session.start_position = best->waypoints[0];
+    const client::Vec3& next = best->waypoints[1];
+    session.start_heading =
+        std::atan2(next.x - session.start_position.x, next.z - session.start_position.z);
     session.seed = args.seed;
     const client::Result<std::string> created = client_.CreateSession(scene_id_, session);
     if (!created.ok()) {
@@ -312,8 +339,13 @@ class Demo {
     }
     const std::string& session_id = created.value();
     out_ << "session_id: " << session_id << "\n"
-         << "start: " << FormatVec3(session.start_position) << ", heading 0 (facing +z), seed "
-         << args.seed << "\n";
+         << "start: " << FormatVec3(session.start_position)
+         << absl::StrFormat(", heading %.1f deg, seed %u", session.start_heading * 180 / M_PI,
+                            args.seed)
+         << absl::StrFormat(
+                " (the free corner whose path to the sofa turns most: %d waypoints, "
+                "%.2f m)\n",
+                best->waypoints.size(), best->length);
 
     const auto start_goals = std::chrono::steady_clock::now();
     const client::Result<std::vector<client::Goal>> goals = client_.SampleGoals(
@@ -344,8 +376,9 @@ class Demo {
     sit.object_id = sofa->object->id;
     sit.action = client::Action::kSit;
     sit.goal = goals.value().front();
-    steps.push_back({absl::StrCat("sit on '", sit.object_id, "' (GoalNet goal 1)"), {sit}});
-    steps.push_back({"stand up", {client::StandUp{}}});
+    steps.push_back(
+        {absl::StrCat("sit on '", sit.object_id, "' (GoalNet goal 1)"), {sit, kTaskSeconds}});
+    steps.push_back({"stand up", {client::StandUp{}, kTaskSeconds}});
     client::Interact lie;
     lie.object_id = bed->object->id;
     lie.action = client::Action::kLieDown;

@@ -18,10 +18,11 @@ namespace samp::cli {
 // goal outside the room (the server must answer INVALID_ARGUMENT).
 //
 // Then the motion: a character (seed args.seed) starts on the free floor
-// nearest the room's -x,-z corner, GoalNet samples goals on the sofa, and
+// near the room corner from which the path to the sofa turns most (facing
+// its first leg), GoalNet samples goals on the sofa, and
 // the character walks to the sofa and sits on the first goal, stands up,
 // walks to the bed and lies down on a goal the server samples; each step
-// streamed as fast as possible with a budget of 180 s of motion. The whole
+// streamed as fast as possible with a task budget of 180 s of motion. The whole
 // motion goes to args.out_dir/demo.bvh, a top view (footprints, planned
 // paths, goals, the root trajectory coloured by phase) to
 // args.out_dir/top_view.png (the folder is created); each step's phases,

@@ -24,3 +24,13 @@ endif()
 
 # Integration: the library over a real channel to an in-process server.
 samp_add_test(samp_client_test SOURCES client_test.cc LIBS samp::client samp::server)
+
+# Sessions and motion streams against an in-process server with the shipped
+# models; the demo-room cases skip without the furniture library.
+samp_add_test(samp_client_motion_test SOURCES client_motion_test.cc
+  LIBS samp::client samp::server samp::cli_scene)
+
+# `samp step` and `samp demo` against an in-process server: their BVH and
+# PNG read back. Skipped without the furniture library.
+samp_add_test(samp_cli_step_test SOURCES cli_step_test.cc
+  LIBS samp_cli_commands samp::server samp::bvh PkgConfig::CAIRO)
