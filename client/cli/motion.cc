@@ -1,5 +1,6 @@
 #include "client/cli/motion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <variant>
@@ -11,6 +12,9 @@
 
 namespace samp::cli {
 namespace {
+
+// More spans than this are summed per phase in PrintRun.
+constexpr size_t kMaxListedSpans = 8;
 
 bool SameVec3(const client::Vec3& a, const client::Vec3& b) {
   return a.x == b.x && a.y == b.y && a.z == b.z;
@@ -126,10 +130,31 @@ void PrintPlan(const client::TaskPlan& plan, const std::string& indent, std::ost
 
 void PrintRun(const CommandRun& run, const std::string& indent, std::ostream& out) {
   std::vector<std::string> phases;
-  for (const PhaseSpan& span : run.phases) {
-    phases.push_back(absl::StrFormat("%s %.2f s", client::PhaseName(span.phase), span.Seconds()));
+  if (run.phases.size() <= kMaxListedSpans) {
+    for (const PhaseSpan& span : run.phases) {
+      phases.push_back(absl::StrFormat("%s %.2f s", client::PhaseName(span.phase), span.Seconds()));
+    }
+    out << indent << "phases: " << (phases.empty() ? "none" : absl::StrJoin(phases, ", "));
+  } else {
+    // A phase that flickers would make a line of hundreds of spans: sum them
+    // per phase, in order of first appearance.
+    std::vector<std::pair<client::Phase, uint32_t>> totals;
+    for (const PhaseSpan& span : run.phases) {
+      auto it = std::find_if(totals.begin(), totals.end(),
+                             [&](const auto& total) { return total.first == span.phase; });
+      if (it == totals.end()) {
+        totals.emplace_back(span.phase, span.frames);
+      } else {
+        it->second += span.frames;
+      }
+    }
+    for (const auto& [phase, frames] : totals) {
+      phases.push_back(absl::StrFormat("%s %.2f s", client::PhaseName(phase), frames / 30.0));
+    }
+    out << indent << "phases: " << run.phases.size() << " changes, in all "
+        << absl::StrJoin(phases, ", ");
   }
-  out << indent << "phases: " << (phases.empty() ? "none" : absl::StrJoin(phases, ", ")) << "\n"
+  out << "\n"
       << indent << absl::StrFormat("motion: %u frames, %.2f s", run.frames, run.Seconds()) << "\n"
       << indent << "outcome: " << OutcomeName(run.summary);
   if (!run.summary.end.detail.empty()) out << ": " << run.summary.end.detail;

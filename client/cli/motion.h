@@ -57,9 +57,11 @@ client::Result<std::monostate> RunCommand(client::Client& client, const std::str
 std::vector<PhaseSpan> GroupPhases(const std::vector<client::Frame>& frames, size_t first,
                                    size_t count);
 
-// Two lines for a run: "phases: navigating 4.20 s, approaching 0.93 s, ..."
-// and "outcome: reached|failed: DETAIL|budget exhausted|...", indented by
-// `indent`.
+// Three lines for a run, indented by `indent`: "phases: navigating 4.20 s,
+// approaching 0.93 s, ..." (motion time of each span in order; beyond 8
+// spans, "phases: N changes, in all ..." with the time summed per phase),
+// "motion: F frames, S s" and "outcome: reached|failed|budget
+// exhausted|...[: DETAIL]".
 void PrintRun(const CommandRun& run, const std::string& indent, std::ostream& out);
 
 // One line: the plan's waypoint count, horizontal length, whether it is

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,32 @@ TEST(GroupPhasesTest, ConsecutiveFramesOfOnePhaseFormOneSpan) {
   EXPECT_EQ(spans[2].phase, client::Phase::kStandingUp);
   EXPECT_EQ(spans[3].frames, 4u);
   EXPECT_EQ(GroupPhases(frames, 10, 5).size(), 1u);
+}
+
+TEST(PrintRunTest, ListsShortRunsSpanBySpanAndSumsFlickeringOnesPerPhase) {
+  CommandRun run;
+  run.frames = 90;
+  run.phases = {{client::Phase::kNavigating, 60, 0, 2}, {client::Phase::kApproaching, 30, 2, 3}};
+  run.summary.end = {client::EndReason::kTaskFailed, "time budget of 3 s exhausted"};
+  std::ostringstream out;
+  PrintRun(run, "  ", out);
+  EXPECT_EQ(out.str(),
+            "  phases: navigating 2.00 s, approaching 1.00 s\n"
+            "  motion: 90 frames, 3.00 s\n"
+            "  outcome: failed: time budget of 3 s exhausted\n");
+
+  CommandRun flicker;
+  for (int i = 0; i < 10; ++i) {
+    flicker.phases.push_back(
+        {i % 2 == 0 ? client::Phase::kSittingDown : client::Phase::kLyingDown, 3, 0, 0});
+  }
+  flicker.frames = 30;
+  flicker.summary.end.reason = client::EndReason::kTaskReached;
+  std::ostringstream summed;
+  PrintRun(flicker, "", summed);
+  EXPECT_THAT(summed.str(),
+              HasSubstr("phases: 10 changes, in all sitting_down 0.50 s, lying_down 0.50 s\n"));
+  EXPECT_THAT(summed.str(), HasSubstr("outcome: reached\n"));
 }
 
 // An axis-aligned box [min, max] as inline triangles (only the vertices
