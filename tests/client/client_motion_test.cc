@@ -331,6 +331,25 @@ TEST_F(ClientMotionTest, BadCommandsAreRefusedWithCodesNamingTheField) {
   EXPECT_THAT(nowhere.error().message, HasSubstr("direction"));
 }
 
+TEST(ClientMotionConnectTest, StreamToAnUnreachableServerIsUnavailableAndDeliversNothing) {
+  ClientOptions options;
+  options.timeout_seconds = 3;
+  const std::unique_ptr<Client> client = Client::Connect("127.0.0.1:1", options);
+  int events = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const Result<StreamSummary> summary =
+      client->StepFrames("any", Command{Idle{}}, 30, Pacing::kRealTime, [&](const StreamEvent&) {
+        ++events;
+        return true;
+      });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_FALSE(summary.ok());
+  EXPECT_EQ(summary.error().code, ErrorCode::kUnavailable) << summary.error().message;
+  EXPECT_EQ(events, 0);
+  EXPECT_LT(seconds, options.timeout_seconds + 1.0 + 1.0);
+}
+
 class ClientDemoRoomTest : public ClientMotionTest {
  protected:
   void SetUp() override {
