@@ -33,30 +33,52 @@ constexpr int kDense = 2 * FeatureLayout::kFrameRate + 1;
 constexpr int kNow = FeatureLayout::kFrameRate;
 constexpr int kStep = FeatureLayout::kFramesPerSample;
 
-// Controller constants. method.md gives the blend weights; the rest were
-// tuned with samp-motion-eval on the demo room (docs/quality.md).
+// Controller constants. method.md gives the blend weights; the stand-in's
+// speeds and turning rates are the studio's (studio/root_motion.cc); the
+// rest were tuned with samp-motion-eval on the demo room (docs/quality.md).
 struct Control {
   // Network goal corrections kept per frame (method.md run-time step 5).
   float net_goal_idle = 0.1f;
-  float net_goal_walk = 0.25f;
-  // The user's desired goal path blended in per frame while locomoting.
+  float net_goal_walk = 0.0f;
+  // The stand-in's goal path blended into the goal series per frame.
   float user_goal = 0.25f;
-  // The desired root path blended into the future trajectory per frame,
-  // scaled by how far ahead the sub-sample lies (0 now, 1 at +1 s).
-  float user_trajectory = 0.5f;
+  // The stand-in's root path blended into the future trajectory per frame,
+  // scaled by how far ahead the sub-sample lies (0 now, 1 at +1 s); during
+  // the approach, until release_distance from where it ends.
+  float user_trajectory = 0.0f;
+  float approach_trajectory = 0.0f;
+  float user_direction = 1.0f;
+  float release_distance = 0.3f;  // [Units: m]
   // The static goal's per-frame weight at sub-sample i: ((i+1)/61)^2 x this.
   float static_goal = 0.25f;
-  // The desired actions blended into the future trajectory's labels.
+  // The stand-in's actions blended into the future trajectory's labels.
   float user_actions = 0.5f;
   float stand_up_actions = 0.5f;
+  float moving_speed = 0.3f;  // [Units: m/s] above: walking labels
+  // The stand-in (studio/root_motion.cc: cruise 0.9 .. 1.6 m/s, about
+  // 1.3 m/s^2, 2.5 rad/s moving and 1.6 rad/s on the spot).
+  float navigation_speed = 1.2f;  // [Units: m/s]
+  float acceleration = 1.3f;      // [Units: m/s^2]
+  float deceleration = 1.5f;      // [Units: m/s^2]
+  float yaw_rate_moving = 2.5f;   // [Units: rad/s]
+  float yaw_rate_on_spot = 1.6f;  // [Units: rad/s]
+  float turn_above = 0.7854f;     // [Units: rad] 45 deg: stop and turn
+  float walk_within = 0.1745f;    // [Units: rad] 10 deg: walk again
+  float lookahead = 0.5f;         // [Units: m] pursuit point along the path
+  float end_radius = 0.08f;       // [Units: m] at the path's end
+  float hold_radius = 0.3f;       // [Units: m] idle: walk back beyond this
+  float locomote_reach = 20.0f;   // [Units: m] a locomote command's line
   // Path following (method.md: 0.3-0.5 m).
   float waypoint_radius = 0.4f;
   // The sit/lie goal and the object's grid come on for the final leg, or
   // when the path's end is closer than this.
-  float approach_distance = 2.5f;
-  // How far in front of a sit goal the character walks to (a thigh and a
-  // little: where the studio's stand points lie).
-  float stand_distance = 0.5f;
+  float approach_distance = -1.0f;
+  float arrive_radius = 0.3f;  // [Units: m]
+  float arrive_facing = 1.0f;  // [Units: rad]
+  // How far in front of a sit goal the character walks to (the studio's
+  // StandDistance: about a thigh, at least the seat's depth ahead of the
+  // pelvis plus 0.15 m).
+  float stand_distance = 0.55f;
   // A partial path ending further than this from its target fails the task.
   float partial_tolerance = 0.5f;
   // The interaction grid glides onto (and off) the object at this factor.
@@ -64,7 +86,29 @@ struct Control {
   // Standing up: the object stays sensed until sit + lie weight falls below.
   float release_weight = 0.25f;
 };
-constexpr Control kControl;
+Control kControl;  // TUNING-ONLY: mutable, overridden from SAMP_TUNE_* below
+void TuneFromEnvironment() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+#define SAMP_TUNE(name)                                           \
+  if (const char* v = std::getenv("SAMP_TUNE_" #name)) {          \
+    kControl.name = std::strtof(v, nullptr);                      \
+    std::fprintf(stderr, "tune %s = %g\n", #name, kControl.name); \
+  }
+  SAMP_TUNE(net_goal_idle)
+  SAMP_TUNE(net_goal_walk) SAMP_TUNE(user_goal) SAMP_TUNE(user_trajectory)
+      SAMP_TUNE(approach_trajectory) SAMP_TUNE(user_direction) SAMP_TUNE(release_distance)
+          SAMP_TUNE(static_goal) SAMP_TUNE(user_actions) SAMP_TUNE(stand_up_actions)
+              SAMP_TUNE(moving_speed) SAMP_TUNE(navigation_speed) SAMP_TUNE(acceleration)
+                  SAMP_TUNE(deceleration) SAMP_TUNE(yaw_rate_moving) SAMP_TUNE(yaw_rate_on_spot)
+                      SAMP_TUNE(turn_above) SAMP_TUNE(walk_within) SAMP_TUNE(lookahead)
+                          SAMP_TUNE(end_radius) SAMP_TUNE(hold_radius) SAMP_TUNE(waypoint_radius)
+                              SAMP_TUNE(approach_distance) SAMP_TUNE(arrive_radius)
+                                  SAMP_TUNE(arrive_facing) SAMP_TUNE(stand_distance)
+                                      SAMP_TUNE(grid_filter) SAMP_TUNE(release_weight)
+#undef SAMP_TUNE
+}
 
 float Clamp01(float v) { return std::clamp(v, 0.0f, 1.0f); }
 
@@ -168,6 +212,8 @@ struct Character::State {
   const scene::SceneObject* target_object = nullptr;
   clip::Goal static_goal;
   bool approaching = false;
+  Vec3 approach_point = Vec3::Zero();    // where the approach's walk ends
+  Vec3 approach_facing = Vec3::UnitZ();  // and the way the body turns there
   Vec3 idle_spot = Vec3::Zero();
   Vec3 idle_forward = Vec3::UnitZ();
   TaskStatus task;
@@ -207,54 +253,100 @@ struct Character::State {
     return lingering_object;
   }
 
-  // Remaining length of the path from the root's projection on the current
-  // leg to the end, and the point `ahead` metres further along it.
-  Vec3 PathAhead(float ahead, Vec3* direction, float* remaining) const {
-    const std::vector<Vec3>& w = plan.waypoints;
-    const Vec3 here = root.translation();
-    if (w.size() < 2 || next_waypoint >= w.size()) {
-      const Vec3 end = w.empty() ? here : w.back();
-      *direction = UnitHorizontal(end - here, ForwardOf(root));
-      *remaining = HorizontalDistance(end, here);
-      return Vec3(end.x(), here.y(), end.z());
+  // ---- The desired motion: a kinematic stand-in for the person the data
+  // recorded (studio/root_motion.cc's rules), simulated over the next 2 s
+  // along a polyline so that the trajectory and goal series the network is
+  // shown look like the data's: walk forward when the way ahead is within
+  // kWalkWithin of the heading, else stop and turn on the spot; ease into
+  // and out of the cruise speed; stop at the polyline's end and turn to
+  // `final_facing` there.
+  void BuildPolyline(const Vec3& here) {
+    polyline_count = 0;
+    polyline[polyline_count++] = Horizontal(here);
+    float length = 0.0f;
+    for (size_t w = next_waypoint; w < plan.waypoints.size() && polyline_count < kMaxPolyline;
+         ++w) {
+      const Vec3 p = Horizontal(plan.waypoints[w]);
+      length += (p - polyline[polyline_count - 1]).norm();
+      polyline[polyline_count++] = p;
+      if (length > kPolylineReach) break;
     }
-    // Start at the root's projection onto the current leg (clamped), so the
-    // desired path pulls the character back onto the route.
-    const Vec3 a = Horizontal(w[next_waypoint - 1]);
-    const Vec3 b = Horizontal(w[next_waypoint]);
-    const Vec3 ab = b - a;
-    const float len2 = ab.squaredNorm();
-    float t = len2 > 1e-8f ? (Horizontal(here) - a).dot(ab) / len2 : 1.0f;
-    t = std::clamp(t, 0.0f, 1.0f);
-    Vec3 p = a + t * ab;
-    float left = ahead;
-    float total = 0.0f;
-    Vec3 dir = UnitHorizontal(ab, ForwardOf(root));
-    Vec3 out = p;
-    bool placed = false;
-    Vec3 cursor = p;
-    for (size_t s = next_waypoint; s < w.size(); ++s) {
-      const Vec3 target = Horizontal(w[s]);
-      const float l = (target - cursor).norm();
-      const Vec3 d = UnitHorizontal(target - cursor, dir);
-      if (!placed) {
-        if (left <= l) {
-          out = cursor + left * d;
-          dir = d;
-          placed = true;
-        } else {
-          left -= l;
-          out = target;
-          dir = d;
-        }
-      }
-      total += l;
-      cursor = target;
-    }
-    *direction = dir;
-    *remaining = total;
-    return Vec3(out.x(), here.y(), out.z());
   }
+
+  void Simulate(const Vec3& here, const Vec3& heading, float cruise, const Vec3* final_facing) {
+    constexpr float kDtSim = static_cast<float>(kFrameSeconds);
+    std::array<float, kMaxPolyline> arc;
+    arc[0] = 0.0f;
+    for (int k = 1; k < polyline_count; ++k) {
+      arc[k] = arc[k - 1] + (polyline[k] - polyline[k - 1]).norm();
+    }
+    const float total = arc[polyline_count - 1];
+    auto point_at = [&](float s) {
+      if (polyline_count == 1 || s >= total) return polyline[polyline_count - 1];
+      int k = 1;
+      while (k < polyline_count - 1 && arc[k] < s) ++k;
+      const float l = arc[k] - arc[k - 1];
+      const float t = l > 1e-6f ? (s - arc[k - 1]) / l : 1.0f;
+      return Vec3(polyline[k - 1] + t * (polyline[k] - polyline[k - 1]));
+    };
+    Vec3 p = Horizontal(here);
+    float yaw = std::atan2(heading.x(), heading.z());
+    // The speed now, from the last sixth of a second of the trajectory.
+    float speed = std::min(cruise * 1.2f, HorizontalDistance(trajectory[kNow].position,
+                                                             trajectory[kNow - kStep].position) *
+                                              (1.0f / FeatureLayout::kSampleSeconds));
+    float progress = 0.0f;
+    bool turning = false;
+    for (int m = 0; m < kDense; ++m) {
+      desired_position[m] = Vec3(p.x(), here.y(), p.z());
+      desired_direction[m] = Vec3(std::sin(yaw), 0.0f, std::cos(yaw));
+      desired_speed[m] = speed;
+      // Progress: the nearest point of the polyline ahead of the last one.
+      if (polyline_count > 1) {
+        float best = progress;
+        float best_d = (point_at(progress) - p).squaredNorm();
+        for (float s = progress; s <= std::min(total, progress + 0.2f); s += 0.02f) {
+          const float d = (point_at(s) - p).squaredNorm();
+          if (d < best_d) {
+            best_d = d;
+            best = s;
+          }
+        }
+        progress = best;
+      }
+      const float remaining = polyline_count > 1 ? total - progress : (polyline[0] - p).norm();
+      const Vec3 target = point_at(progress + kControl.lookahead);
+      const Vec3 to_target = target - p;
+      float target_yaw = yaw;
+      const bool at_end = (polyline[polyline_count - 1] - p).norm() < kControl.end_radius;
+      if (!at_end && to_target.norm() > 1e-3f) {
+        target_yaw = std::atan2(to_target.x(), to_target.z());
+      } else if (final_facing != nullptr) {
+        target_yaw = std::atan2(final_facing->x(), final_facing->z());
+      }
+      float error = std::remainder(target_yaw - yaw, 2.0f * 3.14159265f);
+      // The authors' demo: forward while within 45 degrees, turning beyond 10.
+      if (std::fabs(error) > kControl.turn_above) turning = true;
+      if (std::fabs(error) < kControl.walk_within) turning = false;
+      float v_target = (turning || at_end) ? 0.0f : cruise;
+      const float to_end = std::max(0.0f, remaining - 0.5f * kControl.end_radius);
+      v_target = std::min(v_target, std::sqrt(2.0f * kControl.deceleration * to_end));
+      const float dv = v_target - speed;
+      speed += std::clamp(dv, -kControl.deceleration * kDtSim, kControl.acceleration * kDtSim);
+      const float rate = speed > 0.3f ? kControl.yaw_rate_moving : kControl.yaw_rate_on_spot;
+      yaw += std::clamp(error, -rate * kDtSim, rate * kDtSim);
+      p += speed * kDtSim * Vec3(std::sin(yaw), 0.0f, std::cos(yaw));
+    }
+  }
+
+  static constexpr int kMaxPolyline = 16;
+  static constexpr float kPolylineReach = 6.0f;  // m: beyond 2 s of walking
+  std::array<Vec3, kMaxPolyline> polyline;
+  int polyline_count = 0;
+  // desired_*[m]: the stand-in m frames from now (m = 0 .. 60).
+  std::array<Vec3, kDense> desired_position;
+  std::array<Vec3, kDense> desired_direction;
+  std::array<float, kDense> desired_speed;
 };
 
 const char* PhaseName(Phase phase) {
@@ -331,6 +423,7 @@ absl::StatusOr<std::unique_ptr<Character>> Character::Create(std::shared_ptr<con
     return absl::InvalidArgumentError(absl::StrFormat(
         "reached_action_weight: must be in [0, 1], got %g", options.reached_action_weight));
   }
+  TuneFromEnvironment();
   absl::StatusOr<skeleton::Skeleton> sk = skeleton::Skeleton::Create();
   if (!sk.ok()) return sk.status();
 
@@ -406,6 +499,8 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
   task.state = TaskState::kRunning;
   bool fail_at_end = false;
   float shortfall = 0.0f;
+  Vec3 approach_point = here;
+  Vec3 approach_facing = ForwardOf(s.root);
 
   auto plan_path = [&](const Vec3& target, float tolerance) {
     absl::StatusOr<nav::Path> path = navmesh.FindPath(here, target);
@@ -452,7 +547,7 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
     }
     mode = Mode::kGoTo;
     gait = c->run ? Action::kRun : Action::kWalk;
-    speed = c->run ? kRunSpeed : kWalkSpeed;
+    speed = c->run ? kRunSpeed : kControl.navigation_speed;
     Vec3 target = c->target;
     target.y() = s.world->floor->HeightAt(target.x(), target.z());
     plan_path(target, s.options.arrive_tolerance_m);
@@ -510,10 +605,40 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
       beside.y() = approach.y();
       plan_path(beside, kControl.partial_tolerance + 0.6f);
     }
+    if (task.state != TaskState::kFailed && !plan.partial && c->action == Action::kSit &&
+        HorizontalDistance(plan.waypoints.back(), approach) > 0.02f &&
+        HorizontalDistance(plan.waypoints.back(), approach) < kControl.partial_tolerance) {
+      // The navmesh keeps the agent's radius from the seat, but the studio's
+      // people stand closer, with their calves near the seat's front: the
+      // last step is taken off the mesh.
+      plan.waypoints.push_back(approach);
+    }
     plan.goal = goal;
     plan.action = c->action;
     gait = Action::kWalk;
-    speed = kWalkSpeed;
+    speed = kControl.navigation_speed;
+    approach_point = plan.waypoints.back();
+    if (c->action == Action::kSit) {
+      approach_facing = goal.forward;
+    } else {
+      // Lying starts seated on the bed's edge facing out of it (the studio's
+      // edge seats): out along the object's axis nearest the way from the
+      // goal to where the walk ends.
+      const Vec3 out = Horizontal(approach_point - goal.position);
+      const Eigen::Matrix3f axes = object->pose.linear();
+      float best = -2.0f;
+      approach_facing = UnitHorizontal(out, goal.forward);
+      for (int axis : {0, 2}) {
+        for (float sign : {-1.0f, 1.0f}) {
+          const Vec3 a = UnitHorizontal(sign * axes.col(axis), Vec3::UnitZ());
+          const float c = a.dot(UnitHorizontal(out, a));
+          if (c > best) {
+            best = c;
+            approach_facing = a;
+          }
+        }
+      }
+    }
   } else {
     mode = Mode::kStandUp;
     plan.action = Action::kIdle;
@@ -538,6 +663,8 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
   s.target_object = object;
   s.static_goal = static_goal;
   s.approaching = false;
+  s.approach_point = approach_point;
+  s.approach_facing = approach_facing;
   s.task = task;
   if (mode == Mode::kIdle || mode == Mode::kStandUp) {
     s.idle_spot = here;
@@ -668,76 +795,103 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   // ---- Control (step 5).
   const Vec3 here = root.translation();
   const Vec3 facing = ForwardOf(root);
-  float net_goal = 0.0f;
-  bool user_path = false;  // desired goal/trajectory path from speed and direction
-  bool hold = false;       // desired: stand at idle_spot
-  clip::ActionWeights desired_action = OneHot(kA);
-  float action_weight = kControl.user_actions;
-  float remaining = 0.0f;
-  Vec3 path_direction = facing;
-
   // Path following: advance the waypoint within the radius.
-  if (s.mode == Mode::kGoTo || (s.mode == Mode::kInteract && !s.approaching)) {
+  if (s.mode == Mode::kGoTo || s.mode == Mode::kInteract) {
     while (s.next_waypoint + 1 < s.plan.waypoints.size() &&
            HorizontalDistance(here, s.plan.waypoints[s.next_waypoint]) < kControl.waypoint_radius) {
       ++s.next_waypoint;
     }
-    s.PathAhead(0.0f, &path_direction, &remaining);
+  }
+  float remaining = 0.0f;
+  for (size_t w = s.next_waypoint; w < s.plan.waypoints.size(); ++w) {
+    remaining += HorizontalDistance(w == s.next_waypoint ? here : s.plan.waypoints[w - 1],
+                                    s.plan.waypoints[w]);
   }
   if (s.mode == Mode::kInteract && !s.approaching && s.task.state == TaskState::kRunning) {
     const bool last_leg = s.next_waypoint + 1 >= s.plan.waypoints.size();
-    if (last_leg || remaining < kControl.approach_distance) {
-      if (s.path_failed_at_end && remaining < kControl.waypoint_radius) {
+    // Either on the final leg (method.md: the goal comes on at the last
+    // corner), or, with a negative approach_distance, once standing at the
+    // approach point facing the way the body turns there (the studio's
+    // people turn in front of the seat before they sit).
+    const bool arrived = last_leg && remaining < kControl.arrive_radius &&
+                         facing.dot(s.approach_facing) > std::cos(kControl.arrive_facing);
+    if (kControl.approach_distance < 0.0f ? arrived
+                                          : (last_leg || remaining < kControl.approach_distance)) {
+      if (!s.path_failed_at_end) {
+        s.approaching = true;
+        if (s.lingering_object == s.target_object) s.lingering_object = nullptr;
+      } else if (remaining < kControl.waypoint_radius) {
         s.task.state = TaskState::kFailed;
         s.task.detail = absl::StrFormat(
             "no path: the goal's floor is not reachable from here (the path ends %.2f m from "
             "where the approach begins)",
             s.path_shortfall);
-      } else if (!s.path_failed_at_end) {
-        s.approaching = true;
-        if (s.lingering_object == s.target_object) s.lingering_object = nullptr;
       }
     }
   }
 
+  enum class Drive { kHold, kLocomote, kPath, kApproach };
+  Drive drive = Drive::kHold;
+  float net_goal = kControl.net_goal_idle;
+  float actions_weight = kControl.user_actions;
+  clip::ActionWeights moving_action = OneHot(static_cast<int>(s.locomotion_action));
   switch (s.mode) {
     case Mode::kIdle:
-      net_goal = kControl.net_goal_idle;
-      hold = true;
       break;
     case Mode::kStandUp:
-      net_goal = kControl.net_goal_idle;
-      hold = true;
-      action_weight = kControl.stand_up_actions;
+      actions_weight = kControl.stand_up_actions;
       break;
     case Mode::kLocomote:
+      drive = Drive::kLocomote;
       net_goal = kControl.net_goal_walk;
-      user_path = true;
-      path_direction = s.locomote_direction;
-      desired_action = OneHot(static_cast<int>(s.locomotion_action));
       break;
     case Mode::kGoTo:
       if (s.task.state == TaskState::kRunning) {
+        drive = Drive::kPath;
         net_goal = kControl.net_goal_walk;
-        user_path = true;
-        desired_action = OneHot(static_cast<int>(s.locomotion_action));
-      } else {
-        net_goal = kControl.net_goal_idle;
-        hold = true;
       }
       break;
     case Mode::kInteract:
-      if (s.task.state == TaskState::kFailed) {
-        net_goal = kControl.net_goal_idle;
-        hold = true;
-      } else if (!s.approaching) {
-        net_goal = kControl.net_goal_walk;
-        user_path = true;
-        desired_action = OneHot(kW);
-      }
+      if (s.task.state == TaskState::kFailed) break;
+      drive = s.approaching ? Drive::kApproach : Drive::kPath;
+      net_goal = s.approaching ? 0.0f : kControl.net_goal_walk;
+      moving_action = OneHot(kW);
+      break;
+  }
+  switch (drive) {
+    case Drive::kHold:
+      s.polyline_count = 1;
+      s.polyline[0] = HorizontalDistance(here, s.idle_spot) > kControl.hold_radius
+                          ? Horizontal(s.idle_spot)
+                          : Horizontal(here);
+      s.Simulate(here, facing, s.speed, nullptr);
+      break;
+    case Drive::kLocomote:
+      s.polyline_count = 2;
+      s.polyline[0] = Horizontal(here);
+      s.polyline[1] = Horizontal(here) + kControl.locomote_reach * s.locomote_direction;
+      s.Simulate(here, facing, s.speed, nullptr);
+      break;
+    case Drive::kPath:
+      s.BuildPolyline(here);
+      s.Simulate(here, facing, s.speed, s.mode == Mode::kInteract ? &s.approach_facing : nullptr);
+      break;
+    case Drive::kApproach:
+      s.BuildPolyline(here);
+      s.Simulate(here, facing, s.speed, &s.approach_facing);
       break;
   }
 
+  if (std::getenv("SAMP_DEBUG_SIM") && static_cast<int>(s.time * 30) % 15 == 0) {
+    std::fprintf(stderr,
+                 "sim: poly %d (%.2f %.2f)->(%.2f %.2f) d30 (%.2f %.2f) d60 (%.2f %.2f) v %.2f "
+                 "%.2f traj60 (%.2f %.2f)\n",
+                 s.polyline_count, s.polyline[0].x(), s.polyline[0].z(),
+                 s.polyline[s.polyline_count - 1].x(), s.polyline[s.polyline_count - 1].z(),
+                 s.desired_position[30].x(), s.desired_position[30].z(), s.desired_position[60].x(),
+                 s.desired_position[60].z(), s.desired_speed[0], s.desired_speed[30],
+                 s.trajectory[60].position.x(), s.trajectory[60].position.z());
+  }
   // Network goal corrections (future sub-samples, interpolated keys).
   if (net_goal > 0.0f) {
     for (int i = kNow; i < kDense; ++i) {
@@ -755,8 +909,10 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       }
     }
   }
-
-  if (static_goal) {
+  auto action_at = [&](int m) {
+    return s.desired_speed[m] > kControl.moving_speed ? moving_action : OneHot(kA);
+  };
+  if (drive == Drive::kApproach) {
     // The static goal, blended over the whole window with ((i+1)/61)^2 x 0.25.
     for (int i = 0; i < kDense; ++i) {
       const float r = static_cast<float>(i + 1) / kDense;
@@ -766,44 +922,37 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       g.forward = UnitHorizontal(Lerp(g.forward, s.static_goal.forward, w), g.forward);
       g.action = LerpActions(g.action, s.static_goal.action, w);
     }
-  } else if (user_path || hold) {
-    // The desired path: the goal is the root 1 s ahead (the data's walking
-    // goal), so sub-sample i wants the desired root at (i - 30) / 30 + 1 s;
-    // the future trajectory is pulled toward the desired root at (i - 30) / 30 s.
-    const bool along_path = s.mode == Mode::kGoTo || s.mode == Mode::kInteract;
+  } else {
+    // The data's walking goal is the root 1 s ahead: sub-sample i wants the
+    // stand-in at (i - 30) / 30 + 1 s, which is desired index i.
     for (int i = kNow; i < kDense; ++i) {
-      const float ahead_s = static_cast<float>(i - kNow) / FeatureLayout::kFrameRate;
-      Vec3 goal_p, goal_d, traj_p, traj_d;
-      clip::ActionWeights goal_a = desired_action;
-      if (hold) {
-        goal_p = traj_p = Vec3(s.idle_spot.x(), here.y(), s.idle_spot.z());
-        goal_d = traj_d = s.idle_forward;
-        goal_a = OneHot(kA);
-      } else if (along_path) {
-        float rem = 0.0f;
-        goal_p = s.PathAhead(s.speed * (ahead_s + 1.0f), &goal_d, &rem);
-        traj_p = s.PathAhead(s.speed * ahead_s, &traj_d, &rem);
-        // Past the end of the path the goal stands still: idle there.
-        if (s.speed * (ahead_s + 1.0f) > remaining + 0.05f && s.mode == Mode::kGoTo) {
-          goal_a = OneHot(kA);
-        }
-      } else {
-        goal_d = traj_d = path_direction;
-        goal_p = here + s.speed * (ahead_s + 1.0f) * path_direction;
-        traj_p = here + s.speed * ahead_s * path_direction;
-      }
       clip::Goal& g = s.goals[i];
-      const float wg = kControl.user_goal;
-      g.position = Lerp(g.position, goal_p, wg);
-      g.forward = UnitHorizontal(Lerp(g.forward, goal_d, wg), g.forward);
-      g.action = LerpActions(g.action, goal_a, wg);
-      if (i > kNow) {
-        const float wt = kControl.user_trajectory * ahead_s;
-        TrajectorySample& t = s.trajectory[i];
-        t.position = Lerp(t.position, traj_p, wt);
-        t.direction = UnitHorizontal(Lerp(t.direction, traj_d, wt), t.direction);
-        t.actions = LerpActions(t.actions, hold ? OneHot(kA) : goal_a, action_weight * ahead_s);
-      }
+      const float w = kControl.user_goal;
+      g.position = Lerp(g.position, s.desired_position[i], w);
+      g.forward = UnitHorizontal(Lerp(g.forward, s.desired_direction[i], w), g.forward);
+      g.action = LerpActions(g.action, action_at(i), w);
+    }
+  }
+  // The future trajectory is pulled toward the stand-in, the more the
+  // further ahead; near a static goal the network (and its goal-relative
+  // prediction) is left alone to sit or lie.
+  float trajectory_weight = kControl.user_trajectory;
+  if (drive == Drive::kApproach) {
+    const float d = HorizontalDistance(here, s.approach_point);
+    trajectory_weight = d > kControl.release_distance ? kControl.approach_trajectory : 0.0f;
+  }
+  for (int i = kNow + 1; i < kDense; ++i) {
+    const int m = i - kNow;
+    const float ramp = static_cast<float>(m) / kNow;
+    TrajectorySample& t = s.trajectory[i];
+    const float wt = trajectory_weight * ramp;
+    if (wt > 0.0f) t.position = Lerp(t.position, s.desired_position[m], wt);
+    const float wd = (drive == Drive::kApproach ? 0.0f : kControl.user_direction) * ramp;
+    if (wd > 0.0f) {
+      t.direction = UnitHorizontal(Lerp(t.direction, s.desired_direction[m], wd), t.direction);
+    }
+    if (drive != Drive::kApproach) {
+      t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
     }
   }
   s.RefreshKeys();

@@ -32,7 +32,7 @@ ABSL_FLAG(std::string, models, "models",
 ABSL_FLAG(std::string, furniture, std::string(samp::furniture::kDefaultCc0Library),
           "the CC0 furniture library the demo room is built from");
 ABSL_FLAG(std::string, tasks, "sofa:sit,bed:lie",
-          "comma-separated object:action pairs (action sit or lie)");
+          "comma-separated object:action pairs (action sit or lie), or go:x:z for a go-to");
 ABSL_FLAG(int, runs, 10, "runs per task: run r uses start r mod the start count and seed seed+r");
 ABSL_FLAG(uint64_t, seed, 1, "seed of run 0");
 ABSL_FLAG(double, budget, 30.0, "motion seconds a task may take");
@@ -155,12 +155,16 @@ int Main() {
   for (absl::string_view task :
        absl::StrSplit(absl::GetFlag(FLAGS_tasks), ',', absl::SkipEmpty())) {
     std::vector<std::string> parts = absl::StrSplit(task, ':');
-    if (parts.size() != 2 || (parts[1] != "sit" && parts[1] != "lie")) {
+    float go_x = 0, go_z = 0;
+    const bool go = parts.size() == 3 && (parts[0] == "go" || parts[0] == "loco") &&
+                    absl::SimpleAtof(parts[1], &go_x) && absl::SimpleAtof(parts[2], &go_z);
+    const bool loco = go && parts[0] == "loco";
+    if (!go && (parts.size() != 2 || (parts[1] != "sit" && parts[1] != "lie"))) {
       std::fprintf(stderr, "--tasks: expected object:sit or object:lie, got %s\n",
                    std::string(task).c_str());
       return 2;
     }
-    const bool lie = parts[1] == "lie";
+    const bool lie = !go && parts[1] == "lie";
     std::vector<RunResult> results;
     for (int r = 0; r < runs; ++r) {
       const Start& st = starts[static_cast<size_t>(r) % starts.size()];
@@ -174,15 +178,27 @@ int Main() {
         return 1;
       }
       motion::Command command;
-      command.kind = motion::InteractCommand{
-          parts[0], lie ? samp::clip::Action::kLieDown : samp::clip::Action::kSit, std::nullopt};
+      if (loco) {
+        command.kind = motion::LocomoteCommand{Vec3(go_x, 0.0f, go_z), 0.0f, false};
+      } else if (go) {
+        command.kind = motion::GoToCommand{Vec3(go_x, 0.0f, go_z), false};
+      } else {
+        command.kind = motion::InteractCommand{
+            parts[0], lie ? samp::clip::Action::kLieDown : samp::clip::Action::kSit, std::nullopt};
+      }
       command.time_budget_s = budget;
       auto plan = (*character)->SetCommand(command);
       if (!plan.ok()) {
         std::fprintf(stderr, "run %d: %s\n", r, std::string(plan.status().message()).c_str());
         return 1;
       }
-      const motion::InteractionGoal goal = *plan->goal;
+      motion::InteractionGoal goal;
+      if (plan->goal.has_value()) {
+        goal = *plan->goal;
+      } else if (!plan->waypoints.empty()) {
+        goal.position = plan->waypoints.back() + Vec3(0.0f, 0.9f, 0.0f);
+        goal.forward = Vec3::UnitZ();
+      }
       if (absl::GetFlag(FLAGS_trace) == r) {
         std::printf("  goal (%.2f, %.2f, %.2f) facing (%.2f, %.2f), %zu waypoints%s\n",
                     goal.position.x(), goal.position.y(), goal.position.z(), goal.forward.x(),
