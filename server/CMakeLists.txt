@@ -41,21 +41,36 @@ add_library(samp_server_lib STATIC
   config.cc
   convert.cc
   deferred_call.cc
+  frame_scheduler.cc
+  models.cc
   motion_service.cc
   scene_store.cc
   server.cc
+  session_store.cc
   worker_pool.cc)
 add_library(samp::server ALIAS samp_server_lib)
+# The shipped weights (models/): ServerConfig's default paths. The Docker
+# image installs them elsewhere and passes --models_dir.
+target_compile_definitions(samp_server_lib
+  PRIVATE SAMP_DEFAULT_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(samp_server_lib
   PUBLIC samp::base
   PUBLIC absl::status absl::statusor absl::synchronization absl::time
   PRIVATE absl::flat_hash_map absl::strings absl::str_format
   PRIVATE samp::proto
-  PRIVATE samp::scene
-  PRIVATE samp::nav
+  # The service's internal headers (scene and session stores, the scheduler)
+  # hold core types; the tests include them.
+  PUBLIC samp::scene
+  PUBLIC samp::nav
+  PUBLIC samp::model
   PRIVATE gRPC::grpc++
   PRIVATE gRPC::grpc++_reflection
   PRIVATE OpenSSL::Crypto)
+# core/motion is being written alongside; until its target exists the
+# library compiles against its headers only.
+if(TARGET samp::motion)
+  target_link_libraries(samp_server_lib PUBLIC samp::motion)
+endif()
 
 add_executable(samp-server main.cc)
 target_link_libraries(samp-server

@@ -24,6 +24,14 @@ absl::Status InRange(const char* field, long long value, long long lo, long long
 
 }  // namespace
 
+std::string DefaultModelsDir() { return SAMP_DEFAULT_MODELS_DIR; }
+
+std::string ModelPath(const std::string& dir, const std::string& file) {
+  if (dir.empty()) return file;
+  if (dir.back() == '/') return absl::StrCat(dir, file);
+  return absl::StrCat(dir, "/", file);
+}
+
 absl::Status ServerConfig::Validate() const {
   if (host.empty()) return absl::InvalidArgumentError("host: must not be empty");
   if (absl::Status s = InRange("port", port, 0, 65535); !s.ok()) return s;
@@ -38,6 +46,15 @@ absl::Status ServerConfig::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat(
         "shutdown_grace_seconds: must be finite and >= 0, got ", shutdown_grace_seconds));
   }
+  if (motionnet_path.empty())
+    return absl::InvalidArgumentError("motionnet_path: must not be empty");
+  if (goalnet_path.empty()) return absl::InvalidArgumentError("goalnet_path: must not be empty");
+  if (absl::Status s = InRange("motion_threads", motion_threads, 1, 256); !s.ok()) return s;
+  constexpr double kMaxTtl = 30 * 86400.0;
+  if (!(session_ttl_seconds > 0 && session_ttl_seconds <= kMaxTtl)) {
+    return absl::InvalidArgumentError(absl::StrCat("session_ttl_seconds: must be in (0, ", kMaxTtl,
+                                                   "], got ", session_ttl_seconds));
+  }
   // gRPC takes the message size as an int.
   if (limits.max_message_bytes == 0 || limits.max_message_bytes > size_t{INT_MAX}) {
     return absl::InvalidArgumentError(absl::StrCat("limits.max_message_bytes: must be in [1, ",
@@ -51,6 +68,8 @@ absl::Status ServerConfig::Validate() const {
       {"limits.max_occupancy_cells", limits.max_occupancy_cells},
       {"limits.max_nav_heightfield_cells", limits.max_nav_heightfield_cells},
       {"limits.max_agent_variants", limits.max_agent_variants},
+      {"limits.max_sessions", limits.max_sessions},
+      {"limits.max_streams", limits.max_streams},
   };
   for (const auto& [field, value] : sizes) {
     if (absl::Status s = Positive(field, value); !s.ok()) return s;
@@ -63,6 +82,13 @@ absl::Status ServerConfig::Validate() const {
   }
   if (absl::Status s = InRange("limits.max_path_waypoints", limits.max_path_waypoints, 2, 65535);
       !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = InRange("limits.max_frame_budget", limits.max_frame_budget, 1, INT_MAX);
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = InRange("limits.max_goals", limits.max_goals, 1, kMaxGoalsLimit); !s.ok()) {
     return s;
   }
   return absl::OkStatus();

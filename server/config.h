@@ -30,7 +30,25 @@ struct RequestLimits {
   int max_path_search_nodes = 4096;  // [Limit: 4 .. 65535] Detour A* node pool per query
   int max_path_waypoints = 256;      // [Limit: 2 .. 65535] a longer path is partial
   size_t max_agent_variants = 8;     // [Limit: > 0] navmeshes per scene (agent sizes)
+  // Characters (docs/sessions.md).
+  size_t max_sessions = 1000;  // [Limit: > 0] open sessions, all scenes together
+  size_t max_streams = 500;    // [Limit: > 0] StepFrames calls running at once
+  // [Limit: 1 .. 2^31 - 1] frames one StepFrames may ask for (10 min at 30 fps).
+  uint32_t max_frame_budget = 30 * 600;
+  int max_goals = 64;  // [Limit: 1 .. kMaxGoalsLimit] goals per SampleGoals
 };
+
+// GoalNet's own bound on goals per evaluation (model::GoalNetLimits::kMaxGoals;
+// the service asserts the two agree).
+inline constexpr int kMaxGoalsLimit = 4096;
+
+// The shipped weights' directory this build was configured with (the
+// repository's models/, SAMP_DEFAULT_MODELS_DIR), and the file names in it.
+inline constexpr char kMotionNetFileName[] = "motionnet.safetensors";
+inline constexpr char kGoalNetFileName[] = "goalnet.safetensors";
+std::string DefaultModelsDir();
+// `dir` + "/" + `file` (`dir` without a trailing slash needed).
+std::string ModelPath(const std::string& dir, const std::string& file);
 
 struct ServerConfig {
   std::string host = "0.0.0.0";  // [Limit: non-empty] address to listen on
@@ -44,6 +62,16 @@ struct ServerConfig {
   // change and stop routing here before new calls would be refused.
   double shutdown_notice_seconds = 0.0;  // [Units: s] [Limit: 0 .. 300]
   double shutdown_grace_seconds = 10.0;  // [Units: s] [Limit: >= 0] drain time after SIGTERM
+  // The networks' weight files (docs/weights.md), loaded once at start.
+  std::string motionnet_path =
+      ModelPath(DefaultModelsDir(), kMotionNetFileName);                       // [Limit: non-empty]
+  std::string goalnet_path = ModelPath(DefaultModelsDir(), kGoalNetFileName);  // [Limit: non-empty]
+  // Threads that evaluate the characters' frames (the scheduler's thread plus
+  // motion_threads - 1 helpers), separate from the worker pool so that scene
+  // builds never delay a frame.
+  int motion_threads = 2;  // [Limit: 1 .. 256]
+  // A session nobody streams, creates or closes for this long is closed.
+  double session_ttl_seconds = 600.0;  // [Units: s] [Limit: > 0 .. 2592000 (30 days)]
   RequestLimits limits;
 
   // Errors name the field, e.g. "port: must be in [0, 65535], got -1".

@@ -11,6 +11,7 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "core/base/status_macros.h"
+#include "core/model/latent.h"
 
 namespace samp::server {
 namespace {
@@ -364,6 +365,106 @@ absl::StatusOr<PathQuery> ToPathQuery(const samp::v1::PlanPathRequest& request) 
   return query;
 }
 
+absl::StatusOr<SessionStart> ToSessionStart(const samp::v1::CreateSessionRequest& request) {
+  if (request.scene_id().empty()) return Invalid("scene_id", "must be set");
+  SessionStart start;
+  SAMP_ASSIGN_OR_RETURN(start.options.start_position,
+                        ToPoint(request.start_position(), "start_position"));
+  SAMP_RETURN_IF_ERROR(CheckFinite(request.start_heading(), "start_heading"));
+  start.options.start_heading = request.start_heading();
+  start.options.seed = request.seed();
+  if (request.has_latent_sigma()) {
+    const float sigma = request.latent_sigma();
+    if (!std::isfinite(sigma) || sigma < 0.0f || sigma > model::kMaxLatentSigma) {
+      return Invalid("latent_sigma",
+                     absl::StrCat("must be in [0, ", model::kMaxLatentSigma, "], got ", sigma));
+    }
+    start.options.latent_sigma = sigma;
+  }
+  SAMP_ASSIGN_OR_RETURN(start.agent, ToAgent(request.agent()));
+  return start;
+}
+
+absl::StatusOr<clip::Action> ToInteractionAction(samp::v1::Action action, absl::string_view path) {
+  switch (action) {
+    case samp::v1::ACTION_SIT:
+      return clip::Action::kSit;
+    case samp::v1::ACTION_LIE_DOWN:
+      return clip::Action::kLieDown;
+    default:
+      return Invalid(path, absl::StrCat("must be ACTION_SIT or ACTION_LIE_DOWN, got ",
+                                        samp::v1::Action_IsValid(action)
+                                            ? samp::v1::Action_Name(action)
+                                            : absl::StrCat(static_cast<int>(action))));
+  }
+}
+
+absl::StatusOr<motion::Command> ToMotionCommand(const samp::v1::Command& command) {
+  motion::Command out;
+  const float budget = command.time_budget();
+  if (!std::isfinite(budget) || budget < 0.0f || budget > motion::kMaxTaskBudgetSeconds) {
+    return Invalid("command.time_budget",
+                   absl::StrCat("must be in [0, ", motion::kMaxTaskBudgetSeconds,
+                                "] seconds (0 for the default ", motion::kDefaultTaskBudgetSeconds,
+                                "), got ", budget));
+  }
+  out.time_budget_s = budget == 0.0f ? motion::kDefaultTaskBudgetSeconds : budget;
+  switch (command.kind_case()) {
+    case samp::v1::Command::kLocomote: {
+      motion::LocomoteCommand locomote;
+      SAMP_ASSIGN_OR_RETURN(locomote.direction,
+                            ToPoint(command.locomote().direction(), "command.locomote.direction"));
+      SAMP_RETURN_IF_ERROR(CheckFinite(command.locomote().speed(), "command.locomote.speed"));
+      locomote.speed = command.locomote().speed();
+      locomote.run = command.locomote().run();
+      out.kind = locomote;
+      break;
+    }
+    case samp::v1::Command::kGoTo: {
+      motion::GoToCommand go_to;
+      SAMP_ASSIGN_OR_RETURN(go_to.target,
+                            ToPoint(command.go_to().target(), "command.go_to.target"));
+      go_to.run = command.go_to().run();
+      out.kind = go_to;
+      break;
+    }
+    case samp::v1::Command::kInteract: {
+      const samp::v1::Command::Interact& interact = command.interact();
+      motion::InteractCommand converted;
+      if (interact.object_id().empty()) return Invalid("command.interact.object_id", "must be set");
+      converted.object_id = interact.object_id();
+      SAMP_ASSIGN_OR_RETURN(converted.action,
+                            ToInteractionAction(interact.action(), "command.interact.action"));
+      if (interact.has_goal()) {
+        motion::InteractionGoal goal;
+        SAMP_ASSIGN_OR_RETURN(
+            goal.position, ToPoint(interact.goal().position(), "command.interact.goal.position"));
+        SAMP_ASSIGN_OR_RETURN(goal.forward,
+                              ToPoint(interact.goal().forward(), "command.interact.goal.forward"));
+        converted.goal = goal;
+      }
+      out.kind = std::move(converted);
+      break;
+    }
+    case samp::v1::Command::kStandUp:
+      out.kind = motion::StandUpCommand{};
+      break;
+    case samp::v1::Command::kIdle:
+      out.kind = motion::IdleCommand{};
+      break;
+    case samp::v1::Command::KIND_NOT_SET:
+      return Invalid("command",
+                     "set one of locomote, go_to, interact, stand_up or idle "
+                     "(or leave the whole command unset to go on with the current one)");
+  }
+  return out;
+}
+
+absl::Status WithCommandPath(const absl::Status& status) {
+  if (status.ok()) return status;
+  return absl::Status(status.code(), absl::StrCat("command.", status.message()));
+}
+
 nav::PathLimits ToPathLimits(const RequestLimits& limits) {
   nav::PathLimits path;
   path.max_search_nodes = limits.max_path_search_nodes;
@@ -402,6 +503,85 @@ void ToProto(const nav::Path& path, samp::v1::PlanPathResponse* out) {
   out->set_length(path.length);
   out->set_partial(path.partial);
   out->set_goal_distance(path.goal_distance);
+}
+
+void ToProto(const geometry::Quat& q, samp::v1::Quaternion* out) {
+  out->set_x(q.x());
+  out->set_y(q.y());
+  out->set_z(q.z());
+  out->set_w(q.w());
+}
+
+samp::v1::Phase ToProto(motion::Phase phase) {
+  switch (phase) {
+    case motion::Phase::kIdle:
+      return samp::v1::PHASE_IDLE;
+    case motion::Phase::kLocomoting:
+      return samp::v1::PHASE_LOCOMOTING;
+    case motion::Phase::kNavigating:
+      return samp::v1::PHASE_NAVIGATING;
+    case motion::Phase::kApproaching:
+      return samp::v1::PHASE_APPROACHING;
+    case motion::Phase::kSittingDown:
+      return samp::v1::PHASE_SITTING_DOWN;
+    case motion::Phase::kSeated:
+      return samp::v1::PHASE_SEATED;
+    case motion::Phase::kLyingDown:
+      return samp::v1::PHASE_LYING_DOWN;
+    case motion::Phase::kLying:
+      return samp::v1::PHASE_LYING;
+    case motion::Phase::kStandingUp:
+      return samp::v1::PHASE_STANDING_UP;
+  }
+  return samp::v1::PHASE_UNSPECIFIED;
+}
+
+samp::v1::Action ToProto(clip::Action action) {
+  switch (action) {
+    case clip::Action::kIdle:
+      return samp::v1::ACTION_IDLE;
+    case clip::Action::kWalk:
+      return samp::v1::ACTION_WALK;
+    case clip::Action::kRun:
+      return samp::v1::ACTION_RUN;
+    case clip::Action::kSit:
+      return samp::v1::ACTION_SIT;
+    case clip::Action::kLieDown:
+      return samp::v1::ACTION_LIE_DOWN;
+  }
+  return samp::v1::ACTION_UNSPECIFIED;
+}
+
+void ToProto(const skeleton::Skeleton& skeleton, samp::v1::Skeleton* out) {
+  for (skeleton::Joint joint : skeleton::AllJoints()) {
+    out->add_joint_names(std::string(skeleton::JointName(joint)));
+    out->add_parents(skeleton::Parent(joint));
+    ToProto(skeleton.RestOffset(joint), out->add_rest_offsets());
+  }
+}
+
+void ToProto(const motion::TaskPlan& plan, samp::v1::TaskPlan* out) {
+  for (const Vec3& p : plan.waypoints) ToProto(p, out->add_waypoints());
+  out->set_partial(plan.partial);
+  if (plan.goal.has_value()) {
+    ToProto(plan.goal->position, out->mutable_goal()->mutable_position());
+    ToProto(plan.goal->forward, out->mutable_goal()->mutable_forward());
+  }
+  if (plan.action == clip::Action::kSit || plan.action == clip::Action::kLieDown) {
+    out->set_action(ToProto(plan.action));
+  }
+}
+
+void ToProto(const motion::CharacterFrame& frame, samp::v1::Frame* out) {
+  out->Clear();
+  out->set_time(frame.time);
+  ToProto(Vec3(frame.root.translation()), out->mutable_root()->mutable_translation());
+  ToProto(geometry::Quat(frame.root.rotation()), out->mutable_root()->mutable_rotation());
+  for (const geometry::Quat& q : frame.local_rotations) ToProto(q, out->add_local_rotations());
+  for (const Vec3& p : frame.global_positions) ToProto(p, out->add_global_positions());
+  for (float c : frame.contacts) out->add_contacts(c);
+  for (float a : frame.actions) out->add_action_weights(a);
+  out->set_phase(ToProto(frame.phase));
 }
 
 std::string QuoteForError(absl::string_view s) {

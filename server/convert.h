@@ -15,6 +15,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "core/geometry/geometry.h"
+#include "core/motion/character.h"
 #include "core/nav/navmesh.h"
 #include "core/scene/mesh_import.h"
 #include "core/scene/scene.h"
@@ -82,6 +83,30 @@ absl::StatusOr<PathQuery> ToPathQuery(const samp::v1::PlanPathRequest& request);
 // The Detour limits a PlanPath runs under.
 nav::PathLimits ToPathLimits(const RequestLimits& limits);
 
+// The CreateSession request decoded (the scene is looked up by the caller).
+// Errors name "scene_id", "start_position.x", "start_heading",
+// "latent_sigma", "agent.radius", ...
+struct SessionStart {
+  motion::CharacterOptions options;
+  nav::AgentParams agent;
+};
+absl::StatusOr<SessionStart> ToSessionStart(const samp::v1::CreateSessionRequest& request);
+
+// ACTION_SIT or ACTION_LIE_DOWN; anything else is InvalidArgument naming
+// `path`.
+absl::StatusOr<clip::Action> ToInteractionAction(samp::v1::Action action, absl::string_view path);
+
+// A command for motion::Character::SetCommand. Errors name the field under
+// "command." ("command.go_to.target.x: must be finite, got nan",
+// "command.interact.action: ...", "command.time_budget: ..."); a command
+// message without a kind is InvalidArgument too (leave the whole command
+// unset to go on with the current one).
+absl::StatusOr<motion::Command> ToMotionCommand(const samp::v1::Command& command);
+
+// Puts "command." in front of a motion::Character::SetCommand error, whose
+// field names are relative to the command.
+absl::Status WithCommandPath(const absl::Status& status);
+
 // ---- core -> proto ---------------------------------------------------------
 
 void ToProto(const geometry::Vec3& v, samp::v1::Vec3* out);
@@ -91,6 +116,17 @@ void ToProto(const geometry::Vec3& v, samp::v1::Vec3* out);
 void ToProto(const scene::Scene& scene, samp::v1::SetSceneResponse* out);
 
 void ToProto(const nav::Path& path, samp::v1::PlanPathResponse* out);
+
+void ToProto(const geometry::Quat& q, samp::v1::Quaternion* out);
+samp::v1::Phase ToProto(motion::Phase phase);
+samp::v1::Action ToProto(clip::Action action);
+// Joint names, parents (-1 for the root) and rest offsets, skeleton order.
+void ToProto(const skeleton::Skeleton& skeleton, samp::v1::Skeleton* out);
+void ToProto(const motion::TaskPlan& plan, samp::v1::TaskPlan* out);
+// Every field of the frame, global positions included. Clears `out` first
+// but keeps its repeated fields' memory (the scheduler reuses one message
+// per stream).
+void ToProto(const motion::CharacterFrame& frame, samp::v1::Frame* out);
 
 // A client-sent string for an error message: quoted, escaped, and cut after
 // 40 characters ("'abc'", "'0123...'"), so errors never echo megabytes.

@@ -1,7 +1,8 @@
 // samp-server: the SAMP motion service. Flags fill a ServerConfig (defaults
-// are ServerConfig's); SIGTERM or SIGINT drains and stops it (health turns
-// NOT_SERVING, calls are still accepted for --shutdown_notice_seconds, then
-// calls in flight get --shutdown_grace_seconds), then it exits 0.
+// are ServerConfig's); the networks load before the port opens, and a bad
+// weight file is an error naming it (exit status 1); SIGTERM or SIGINT drains and stops it (health
+// turns NOT_SERVING, calls are still accepted for --shutdown_notice_seconds, then calls in flight
+// get --shutdown_grace_seconds), then it exits 0.
 #include <pthread.h>
 #include <signal.h>
 
@@ -37,6 +38,24 @@ ABSL_FLAG(double, shutdown_notice_seconds, kDefaults.shutdown_notice_seconds,
           "service already reports NOT_SERVING (time for load balancers to notice).");
 ABSL_FLAG(double, shutdown_grace_seconds, kDefaults.shutdown_grace_seconds,
           "After SIGTERM, how long calls in flight may take before they are cancelled.");
+ABSL_FLAG(std::string, models_dir, "",
+          "Directory holding motionnet.safetensors and goalnet.safetensors; empty: the "
+          "repository's models/ this binary was built from.");
+ABSL_FLAG(std::string, motionnet, "",
+          "MotionNet weight file; empty: motionnet.safetensors in --models_dir.");
+ABSL_FLAG(std::string, goalnet, "",
+          "GoalNet weight file; empty: goalnet.safetensors in --models_dir.");
+ABSL_FLAG(int, motion_threads, kDefaults.motion_threads,
+          "Threads that compute the characters' frames (separate from --worker_threads).");
+ABSL_FLAG(double, session_ttl_seconds, kDefaults.session_ttl_seconds,
+          "A session not streamed, created or closed for this long is closed.");
+ABSL_FLAG(uint64_t, max_sessions, kDefaults.limits.max_sessions,
+          "Sessions open at once; CreateSession beyond it fails RESOURCE_EXHAUSTED.");
+ABSL_FLAG(uint64_t, max_streams, kDefaults.limits.max_streams,
+          "StepFrames streams running at once; beyond it they fail RESOURCE_EXHAUSTED.");
+ABSL_FLAG(uint32_t, max_frame_budget, kDefaults.limits.max_frame_budget,
+          "Frames one StepFrames may ask for.");
+ABSL_FLAG(int, max_goals, kDefaults.limits.max_goals, "Goals one SampleGoals may ask for.");
 ABSL_FLAG(uint64_t, max_message_mb, kDefaults.limits.max_message_bytes / kMiB,
           "Largest request (MiB).");
 ABSL_FLAG(uint64_t, max_objects, kDefaults.limits.max_objects, "Objects per scene.");
@@ -68,6 +87,18 @@ samp::server::ServerConfig ConfigFromFlags() {
   config.scene_store_bytes = absl::GetFlag(FLAGS_scene_store_mb) * kMiB;
   config.shutdown_notice_seconds = absl::GetFlag(FLAGS_shutdown_notice_seconds);
   config.shutdown_grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
+  const std::string models_dir = absl::GetFlag(FLAGS_models_dir).empty()
+                                     ? samp::server::DefaultModelsDir()
+                                     : absl::GetFlag(FLAGS_models_dir);
+  config.motionnet_path =
+      absl::GetFlag(FLAGS_motionnet).empty()
+          ? samp::server::ModelPath(models_dir, samp::server::kMotionNetFileName)
+          : absl::GetFlag(FLAGS_motionnet);
+  config.goalnet_path = absl::GetFlag(FLAGS_goalnet).empty()
+                            ? samp::server::ModelPath(models_dir, samp::server::kGoalNetFileName)
+                            : absl::GetFlag(FLAGS_goalnet);
+  config.motion_threads = absl::GetFlag(FLAGS_motion_threads);
+  config.session_ttl_seconds = absl::GetFlag(FLAGS_session_ttl_seconds);
   samp::server::RequestLimits& limits = config.limits;
   limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) * kMiB;
   limits.max_objects = absl::GetFlag(FLAGS_max_objects);
@@ -79,6 +110,10 @@ samp::server::ServerConfig ConfigFromFlags() {
   limits.max_path_search_nodes = absl::GetFlag(FLAGS_max_path_search_nodes);
   limits.max_path_waypoints = absl::GetFlag(FLAGS_max_path_waypoints);
   limits.max_agent_variants = absl::GetFlag(FLAGS_max_agent_variants);
+  limits.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  limits.max_streams = absl::GetFlag(FLAGS_max_streams);
+  limits.max_frame_budget = absl::GetFlag(FLAGS_max_frame_budget);
+  limits.max_goals = absl::GetFlag(FLAGS_max_goals);
   return config;
 }
 
@@ -112,6 +147,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "samp-server: %s\n", server.status().ToString().c_str());
     return 1;
   }
+  std::fprintf(stderr, "samp-server: networks %s, %s\n", config.motionnet_path.c_str(),
+               config.goalnet_path.c_str());
   // Scripts and tests read the port from this line when --port=0.
   std::printf("samp-server listening on %s:%d\n", config.host.c_str(), (*server)->port());
   std::fflush(stdout);

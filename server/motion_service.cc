@@ -1,5 +1,7 @@
 #include "server/motion_service.h"
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -7,6 +9,9 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "core/base/seeded_random.h"
+#include "core/model/goal_net.h"
+#include "core/motion/goals.h"
 #include "core/nav/navmesh.h"
 #include "core/scene/scene.h"
 #include "server/convert.h"
@@ -35,6 +40,34 @@ void FillSceneResponse(const StoredScene& stored, bool already_present,
   response->set_scene_id(stored.id);
   response->set_already_present(already_present);
   ToProto(*stored.scene, response);
+}
+
+static_assert(kMaxGoalsLimit == model::GoalNetLimits::kMaxGoals,
+              "config.h's bound on max_goals must be GoalNet's");
+
+grpc::Status SessionNotFound(const std::string& session_id) {
+  return grpc::Status(grpc::StatusCode::NOT_FOUND,
+                      absl::StrCat("session_id: no session ", QuoteForError(session_id),
+                                   " on this server (closed, expired after the server's "
+                                   "--session_ttl_seconds without use, or never created here)"));
+}
+
+// The floor map's cells: the default size where the scene is small enough,
+// coarser for a huge one rather than refusing it.
+absl::StatusOr<std::unique_ptr<const motion::FloorMap>> BuildFloor(const scene::Scene& scene) {
+  const geometry::Vec3 extent = scene.bounds().max - scene.bounds().min;
+  float cell = motion::FloorMap::kDefaultCellSize;
+  const double area = std::max(0.0f, extent.x()) * std::max(0.0f, extent.z());
+  // A margin of two cells per axis for the rounding of the grid's edges.
+  const double cells_wanted = area / (cell * cell) + 4.0 * (extent.x() + extent.z()) / cell;
+  if (cells_wanted > 0.9 * motion::FloorMap::kMaxCells) {
+    cell = static_cast<float>(std::sqrt(area / (0.8 * motion::FloorMap::kMaxCells)));
+  }
+  if (cell > 1.0f) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "scene bounds: %.0f x %.0f m is too large for the floor map", extent.x(), extent.z()));
+  }
+  return motion::FloorMap::Build(scene, cell);
 }
 
 struct BuiltScene {
@@ -71,6 +104,12 @@ absl::StatusOr<BuiltScene> Build(const std::string& id, const samp::v1::SetScene
                         absl::StrCat("navigation mesh: ", navmesh.status().message()));
   }
   built.stored->built_agents.Add(default_agent);
+  absl::StatusOr<std::unique_ptr<const motion::FloorMap>> floor = BuildFloor(*built.stored->scene);
+  if (!floor.ok()) {
+    return absl::Status(floor.status().code(),
+                        absl::StrCat("floor map: ", floor.status().message()));
+  }
+  built.stored->floor = *std::move(floor);
   const absl::Time navmesh_done = absl::Now();
   built.scene_seconds = absl::ToDoubleSeconds(scene_done - start);
   built.navmesh_seconds = absl::ToDoubleSeconds(navmesh_done - scene_done);
@@ -80,8 +119,15 @@ absl::StatusOr<BuiltScene> Build(const std::string& id, const samp::v1::SetScene
 }  // namespace
 
 MotionService::MotionService(const RequestLimits& limits, SceneStore* store, WorkerPool* pool,
+                             SessionStore* sessions, FrameScheduler* scheduler, ServerModels models,
                              LogSink log)
-    : limits_(limits), store_(store), pool_(pool), log_(std::move(log)) {}
+    : limits_(limits),
+      store_(store),
+      pool_(pool),
+      sessions_(sessions),
+      scheduler_(scheduler),
+      models_(std::move(models)),
+      log_(std::move(log)) {}
 
 grpc::ServerUnaryReactor* MotionService::SetScene(grpc::CallbackServerContext* context,
                                                   const samp::v1::SetSceneRequest* request,
@@ -237,6 +283,204 @@ grpc::ServerUnaryReactor* MotionService::PlanPath(grpc::CallbackServerContext* c
   });
   if (!queued.ok()) call->Finish(ToGrpcStatus(queued));
   return reactor;
+}
+
+absl::StatusOr<std::shared_ptr<const motion::World>> MotionService::WorldFor(
+    const std::shared_ptr<const StoredScene>& stored, const nav::AgentParams& agent) {
+  if (std::shared_ptr<const motion::World> world = stored->worlds.Find(agent)) return world;
+  if (stored->floor == nullptr) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("scene_id: scene ", stored->id, " was stored without a floor map"));
+  }
+  absl::StatusOr<std::shared_ptr<const nav::NavMesh>> navmesh = stored->navmeshes->Get(agent);
+  if (!navmesh.ok()) {
+    return absl::Status(navmesh.status().code(),
+                        absl::StrCat("agent: ", navmesh.status().message()));
+  }
+  if (!stored->built_agents.Contains(agent)) {
+    stored->built_agents.Add(agent);
+    // The scene grew by a navmesh: account for it (may evict others).
+    store_->Resize(stored->id, MemoryBytesOf(*stored));
+  }
+  auto world = std::make_shared<motion::World>();
+  world->scene = stored->scene;
+  world->navmesh = *std::move(navmesh);
+  world->floor = stored->floor;
+  world->motion_net = models_.motion_net;
+  world->goal_net = models_.goal_net;
+  return stored->worlds.Add(agent, std::move(world));
+}
+
+absl::StatusOr<std::string> MotionService::NewSession(
+    const std::shared_ptr<const StoredScene>& stored, std::shared_ptr<const motion::World> world,
+    const motion::CharacterOptions& options) {
+  absl::StatusOr<std::unique_ptr<motion::Character>> character =
+      motion::Character::Create(world, options);
+  if (!character.ok()) return character.status();
+  absl::StatusOr<std::shared_ptr<Session>> session =
+      sessions_->Create(stored, std::move(world), *std::move(character));
+  if (!session.ok()) return session.status();
+  return (*session)->id();
+}
+
+grpc::ServerUnaryReactor* MotionService::CreateSession(
+    grpc::CallbackServerContext* context, const samp::v1::CreateSessionRequest* request,
+    samp::v1::CreateSessionResponse* response) {
+  absl::StatusOr<SessionStart> start = ToSessionStart(*request);
+  if (!start.ok()) return Finished(context, ToGrpcStatus(start.status()));
+  std::shared_ptr<const StoredScene> stored = store_->Get(request->scene_id());
+  if (stored == nullptr) return Finished(context, NotFound(request->scene_id()));
+
+  // With the agent's navmesh built, a world is a few pointers and a
+  // character a few microseconds of set-up: no reason to queue behind scene
+  // builds.
+  if (stored->worlds.Find(start->agent) != nullptr || stored->built_agents.Contains(start->agent)) {
+    absl::StatusOr<std::shared_ptr<const motion::World>> world = WorldFor(stored, start->agent);
+    if (!world.ok()) return Finished(context, ToGrpcStatus(world.status()));
+    absl::StatusOr<std::string> id = NewSession(stored, *std::move(world), start->options);
+    if (!id.ok()) return Finished(context, ToGrpcStatus(id.status()));
+    response->set_session_id(*id);
+    return Finished(context, grpc::Status::OK);
+  }
+  auto [reactor, deferred] = DeferredCall::Create(response);
+  std::shared_ptr<DeferredCall> call = std::move(deferred);  // a lambda captures it
+  absl::Status queued = pool_->Submit([this, stored, s = *start, call] {
+    if (!call->BeginWork()) return;
+    absl::StatusOr<std::shared_ptr<const motion::World>> world = WorldFor(stored, s.agent);
+    if (!world.ok()) {
+      call->Finish(ToGrpcStatus(world.status()));
+      return;
+    }
+    absl::StatusOr<std::string> id = NewSession(stored, *std::move(world), s.options);
+    if (!id.ok()) {
+      call->Finish(ToGrpcStatus(id.status()));
+      return;
+    }
+    static_cast<samp::v1::CreateSessionResponse*>(call->response())->set_session_id(*id);
+    call->Finish(grpc::Status::OK);
+  });
+  if (!queued.ok()) call->Finish(ToGrpcStatus(queued));
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* MotionService::CloseSession(
+    grpc::CallbackServerContext* context, const samp::v1::CloseSessionRequest* request,
+    samp::v1::CloseSessionResponse* /*response*/) {
+  if (request->session_id().empty()) {
+    return Finished(context,
+                    grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "session_id: must be set"));
+  }
+  if (!sessions_->Close(request->session_id())) {
+    return Finished(context, SessionNotFound(request->session_id()));
+  }
+  // A stream driving the session ends at the loop's next tick.
+  scheduler_->Wake();
+  return Finished(context, grpc::Status::OK);
+}
+
+grpc::ServerUnaryReactor* MotionService::SampleGoals(grpc::CallbackServerContext* context,
+                                                     const samp::v1::SampleGoalsRequest* request,
+                                                     samp::v1::SampleGoalsResponse* response) {
+  auto invalid = [&](const char* field, const std::string& what) {
+    return Finished(
+        context, grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, absl::StrCat(field, ": ", what)));
+  };
+  if (request->scene_id().empty()) return invalid("scene_id", "must be set");
+  if (request->object_id().empty()) return invalid("object_id", "must be set");
+  absl::StatusOr<clip::Action> action = ToInteractionAction(request->action(), "action");
+  if (!action.ok()) return Finished(context, ToGrpcStatus(action.status()));
+  const uint32_t max_goals = static_cast<uint32_t>(limits_.max_goals);
+  if (request->count() == 0) {
+    return invalid("count", absl::StrCat("must be in [1, ", max_goals, "], got 0"));
+  }
+  if (request->count() > max_goals) {
+    return Finished(
+        context, grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                              absl::StrCat("count: ", request->count(),
+                                           " goals, more than the server's limit of ", max_goals)));
+  }
+  std::shared_ptr<const StoredScene> stored = store_->Get(request->scene_id());
+  if (stored == nullptr) return Finished(context, NotFound(request->scene_id()));
+  const scene::SceneObject* object = stored->scene->FindObject(request->object_id());
+  if (object == nullptr) {
+    return Finished(context, grpc::Status(grpc::StatusCode::NOT_FOUND,
+                                          absl::StrCat("object_id: no object ",
+                                                       QuoteForError(request->object_id()),
+                                                       " in scene ", stored->id)));
+  }
+  // One GoalNet evaluation for all goals (a condition encoder pass and a
+  // small decoder per goal): well under a millisecond at the limit's 64
+  // goals, cheaper than a round trip through the pool behind scene builds.
+  base::SeededRandom random(request->seed());
+  absl::StatusOr<std::vector<motion::InteractionGoal>> goals = motion::SampleInteractionGoals(
+      *stored->scene, *object, *action, static_cast<int>(request->count()), *models_.goal_net,
+      &random);
+  if (!goals.ok()) return Finished(context, ToGrpcStatus(goals.status()));
+  for (const motion::InteractionGoal& goal : *goals) {
+    samp::v1::Goal* out = response->add_goals();
+    ToProto(goal.position, out->mutable_position());
+    ToProto(goal.forward, out->mutable_forward());
+  }
+  return Finished(context, grpc::Status::OK);
+}
+
+namespace {
+
+// A StepFrames call answered with an error before any message.
+class RefusedStream final : public grpc::ServerWriteReactor<samp::v1::StepFramesResponse> {
+ public:
+  explicit RefusedStream(const grpc::Status& status) { Finish(status); }
+  void OnDone() override { delete this; }
+};
+
+absl::StatusOr<uint32_t> ToFrameBudget(uint32_t budget, uint32_t limit) {
+  constexpr uint32_t kLargestPlausible = 0x7fffffffu;
+  if (budget == 0 || budget > kLargestPlausible) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("frame_budget: must be in [1, ", limit, "], got ", budget,
+                     budget > kLargestPlausible ? " (a negative number sent as unsigned?)" : ""));
+  }
+  if (budget > limit) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("frame_budget: ", budget, " frames, more than the server's limit of ", limit,
+                     " (--max_frame_budget); ask for the rest with another StepFrames"));
+  }
+  return budget;
+}
+
+}  // namespace
+
+grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* MotionService::StepFrames(
+    grpc::CallbackServerContext* /*context*/, const samp::v1::StepFramesRequest* request) {
+  auto refuse = [](const absl::Status& status) { return new RefusedStream(ToGrpcStatus(status)); };
+  if (request->session_id().empty()) {
+    return refuse(absl::InvalidArgumentError("session_id: must be set"));
+  }
+  StreamRequest stream;
+  absl::StatusOr<uint32_t> budget =
+      ToFrameBudget(request->frame_budget(), limits_.max_frame_budget);
+  if (!budget.ok()) return refuse(budget.status());
+  stream.frame_budget = *budget;
+  switch (request->pacing()) {
+    case samp::v1::PACING_UNSPECIFIED:
+    case samp::v1::PACING_REAL_TIME:
+      stream.real_time = true;
+      break;
+    case samp::v1::PACING_AS_FAST_AS_POSSIBLE:
+      stream.real_time = false;
+      break;
+    default:
+      return refuse(absl::InvalidArgumentError(
+          absl::StrCat("pacing: unknown value ", static_cast<int>(request->pacing()))));
+  }
+  if (request->has_command()) {
+    absl::StatusOr<motion::Command> command = ToMotionCommand(request->command());
+    if (!command.ok()) return refuse(command.status());
+    stream.command = *std::move(command);
+  }
+  stream.session = sessions_->Get(request->session_id());
+  if (stream.session == nullptr) return new RefusedStream(SessionNotFound(request->session_id()));
+  return scheduler_->Start(std::move(stream));
 }
 
 }  // namespace samp::server

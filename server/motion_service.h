@@ -1,8 +1,8 @@
 // samp.v1.MotionService over gRPC's callback API. Thin: decode and validate
 // on the RPC thread, do heavy work (mesh import, scene and navmesh builds) on
-// the worker pool, encode, finish. CreateSession, CloseSession, SampleGoals
-// and StepFrames are not provided yet: the generated base class answers them
-// UNIMPLEMENTED.
+// the worker pool, encode, finish. StepFrames streams are run by the
+// FrameScheduler (server/frame_scheduler.h); docs/sessions.md describes the
+// session RPCs.
 #ifndef SAMP_SERVER_MOTION_SERVICE_H_
 #define SAMP_SERVER_MOTION_SERVICE_H_
 
@@ -17,7 +17,10 @@
 #include "samp/v1/samp.grpc.pb.h"
 #include "server/config.h"
 #include "server/deferred_call.h"
+#include "server/frame_scheduler.h"
+#include "server/models.h"
 #include "server/scene_store.h"
+#include "server/session_store.h"
 #include "server/worker_pool.h"
 
 namespace samp::server {
@@ -27,10 +30,12 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   // Receives one line per SetScene (no newline). Called from any thread.
   using LogSink = std::function<void(const std::string& line)>;
 
-  // `store` and `pool` must outlive the service, and the pool must be drained
-  // (WorkerPool::Shutdown) before the service is destroyed: its tasks call
-  // back into the service.
-  MotionService(const RequestLimits& limits, SceneStore* store, WorkerPool* pool, LogSink log);
+  // Everything it points to must outlive the service, and the pool must be
+  // drained (WorkerPool::Shutdown) before the service is destroyed: its tasks
+  // call back into the service. `models` must be non-null.
+  MotionService(const RequestLimits& limits, SceneStore* store, WorkerPool* pool,
+                SessionStore* sessions, FrameScheduler* scheduler, ServerModels models,
+                LogSink log);
 
   grpc::ServerUnaryReactor* SetScene(grpc::CallbackServerContext* context,
                                      const samp::v1::SetSceneRequest* request,
@@ -38,8 +43,29 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   grpc::ServerUnaryReactor* PlanPath(grpc::CallbackServerContext* context,
                                      const samp::v1::PlanPathRequest* request,
                                      samp::v1::PlanPathResponse* response) override;
+  grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* context,
+                                          const samp::v1::CreateSessionRequest* request,
+                                          samp::v1::CreateSessionResponse* response) override;
+  grpc::ServerUnaryReactor* CloseSession(grpc::CallbackServerContext* context,
+                                         const samp::v1::CloseSessionRequest* request,
+                                         samp::v1::CloseSessionResponse* response) override;
+  grpc::ServerUnaryReactor* SampleGoals(grpc::CallbackServerContext* context,
+                                        const samp::v1::SampleGoalsRequest* request,
+                                        samp::v1::SampleGoalsResponse* response) override;
+  grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* StepFrames(
+      grpc::CallbackServerContext* context, const samp::v1::StepFramesRequest* request) override;
 
  private:
+  // The shared world of `stored`'s characters of this agent size, built (and
+  // cached in the scene) if needed: building a navmesh for a new agent size
+  // takes milliseconds to seconds, so only the pool calls it then.
+  absl::StatusOr<std::shared_ptr<const motion::World>> WorldFor(
+      const std::shared_ptr<const StoredScene>& stored, const nav::AgentParams& agent);
+  // A character at `options` in `world`, stored as a new session.
+  absl::StatusOr<std::string> NewSession(const std::shared_ptr<const StoredScene>& stored,
+                                         std::shared_ptr<const motion::World> world,
+                                         const motion::CharacterOptions& options);
+
   // Runs on the pool: import, repair, voxelise, build the default navmesh,
   // store, then answer the builder and every call waiting for the same id.
   void BuildScene(const std::string& id, const samp::v1::SetSceneRequest* request,
@@ -51,6 +77,9 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   const RequestLimits limits_;
   SceneStore* const store_;
   WorkerPool* const pool_;
+  SessionStore* const sessions_;
+  FrameScheduler* const scheduler_;
+  const ServerModels models_;
   const LogSink log_;
 
   // Scenes being built, by id, with the calls that asked for the same scene

@@ -104,6 +104,18 @@ std::pair<long, long> BuiltAgents::Key(const nav::AgentParams& agent) {
   return {std::lround(agent.radius * 100.0f), std::lround(agent.height * 100.0f)};
 }
 
+std::shared_ptr<const motion::World> SceneWorlds::Find(const nav::AgentParams& agent) const {
+  absl::MutexLock lock(&mu_);
+  auto it = worlds_.find(BuiltAgents::Key(agent));
+  return it == worlds_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<const motion::World> SceneWorlds::Add(const nav::AgentParams& agent,
+                                                      std::shared_ptr<const motion::World> world) {
+  absl::MutexLock lock(&mu_);
+  return worlds_.try_emplace(BuiltAgents::Key(agent), std::move(world)).first->second;
+}
+
 size_t MemoryBytesOf(const StoredScene& stored) {
   size_t bytes = sizeof(StoredScene) + stored.id.size();
   if (stored.scene != nullptr) bytes += stored.scene->MemoryBytes();

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <list>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -15,6 +16,7 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "core/motion/world.h"
 #include "core/nav/navmesh.h"
 #include "core/scene/scene.h"
 #include "samp/v1/samp.pb.h"
@@ -37,20 +39,43 @@ class BuiltAgents {
  public:
   bool Contains(const nav::AgentParams& agent) const;
   void Add(const nav::AgentParams& agent);
+  // Radius and height in whole centimetres.
+  static std::pair<long, long> Key(const nav::AgentParams& agent);
 
  private:
-  static std::pair<long, long> Key(const nav::AgentParams& agent);
   mutable absl::Mutex mu_;
   std::set<std::pair<long, long>> keys_ ABSL_GUARDED_BY(mu_);  // radius, height in cm
 };
 
+// The motion::World of each agent size a scene has characters for, built
+// once and shared by all its sessions. Keyed like BuiltAgents (1 cm).
+// Thread-safe.
+class SceneWorlds {
+ public:
+  // nullptr if none was added for this agent size.
+  std::shared_ptr<const motion::World> Find(const nav::AgentParams& agent) const;
+  // Keeps and returns the world already added for this size, if any (two
+  // sessions may build one at the same time; both are equal).
+  std::shared_ptr<const motion::World> Add(const nav::AgentParams& agent,
+                                           std::shared_ptr<const motion::World> world);
+
+ private:
+  mutable absl::Mutex mu_;
+  std::map<std::pair<long, long>, std::shared_ptr<const motion::World>> worlds_
+      ABSL_GUARDED_BY(mu_);
+};
+
 // One stored scene. Immutable except for the navmesh set, which builds agent
-// variants on demand, and the record of them; both are thread-safe.
+// variants on demand, the record of them, and the worlds; all thread-safe.
 struct StoredScene {
   std::string id;
   std::shared_ptr<const scene::Scene> scene;
   std::shared_ptr<nav::NavMeshSet> navmeshes;
+  // The floor's heights, built with the scene (every character's world
+  // shares it). Null only in tests that store bare scenes.
+  std::shared_ptr<const motion::FloorMap> floor;
   mutable BuiltAgents built_agents;
+  mutable SceneWorlds worlds;
 };
 
 // Bytes a stored scene occupies: the scene plus every navmesh built so far.

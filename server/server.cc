@@ -9,14 +9,18 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "core/model/goal_net.h"
+#include "core/model/motion_net.h"
 #include "grpc/grpc.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server.h"
 #include "grpcpp/server_builder.h"
+#include "server/frame_scheduler.h"
 #include "server/motion_service.h"
 #include "server/scene_store.h"
+#include "server/session_store.h"
 #include "server/worker_pool.h"
 
 namespace samp::server {
@@ -39,20 +43,31 @@ void LogToStderr(const std::string& line) {
   std::fflush(stderr);
 }
 
+FrameScheduler::Options SchedulerOptions(const ServerConfig& config) {
+  FrameScheduler::Options options;
+  options.motion_threads = config.motion_threads;
+  options.max_streams = config.limits.max_streams;
+  return options;
+}
+
 }  // namespace
 
 struct Server::Impl {
-  explicit Impl(const ServerConfig& c)
+  Impl(const ServerConfig& c, ServerModels models)
       : config(c),
         pool(c.worker_threads, c.worker_queue_size),
         store(c.scene_store_bytes),
-        service(c.limits, &store, &pool, LogToStderr) {}
+        sessions(c.limits.max_sessions, absl::Seconds(c.session_ttl_seconds)),
+        scheduler(SchedulerOptions(c), &sessions, LogToStderr),
+        service(c.limits, &store, &pool, &sessions, &scheduler, std::move(models), LogToStderr) {}
 
   const ServerConfig config;
   // Declaration order is destruction order reversed: the gRPC server goes
   // first, then the service it calls, then what the service uses.
   WorkerPool pool;
   SceneStore store;
+  SessionStore sessions;
+  FrameScheduler scheduler;
   MotionService service;
   std::unique_ptr<grpc::Server> server;
   int port = 0;
@@ -64,7 +79,21 @@ struct Server::Impl {
 
 absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& config) {
   if (absl::Status valid = config.Validate(); !valid.ok()) return valid;
-  auto impl = std::make_unique<Impl>(config);
+  absl::StatusOr<ServerModels> models = LoadServerModels(config);
+  if (!models.ok()) return models.status();
+  return Start(config, *std::move(models));
+}
+
+absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& config,
+                                                      ServerModels models) {
+  if (absl::Status valid = config.Validate(); !valid.ok()) return valid;
+  if (models.motion_net == nullptr) {
+    return absl::InvalidArgumentError("models.motion_net: must not be null");
+  }
+  if (models.goal_net == nullptr) {
+    return absl::InvalidArgumentError("models.goal_net: must not be null");
+  }
+  auto impl = std::make_unique<Impl>(config, std::move(models));
 
   grpc::EnableDefaultHealthCheckService(true);
   EnableReflectionOnce();
@@ -114,12 +143,18 @@ void Server::Shutdown(double grace_seconds) {
   // Still serving: whoever routes by health has this long to move away.
   absl::SleepFor(absl::Seconds(impl_->config.shutdown_notice_seconds));
   health->Shutdown();
+  // Streams run for minutes and their sessions die with this process, so
+  // they end now (SESSION_CLOSED) rather than at the grace's end: the
+  // clients learn at once that they must start over elsewhere.
+  impl_->scheduler.Drain(absl::ZeroDuration());
   // New calls get UNAVAILABLE from here on; calls in flight get the grace
   // period, then are cancelled. Calls still queued for the pool finish with
   // CANCELLED at once; a build already running finishes first.
   const auto grace = std::chrono::duration_cast<std::chrono::system_clock::duration>(
       std::chrono::duration<double>(grace_seconds > 0 ? grace_seconds : 0));
   impl_->server->Shutdown(std::chrono::system_clock::now() + grace);
+  // Every call is done now, so no stream is left to the loop.
+  impl_->scheduler.Stop();
   // Every queued task has an answered or cancelled call now; draining runs
   // them (they see the cancellation and return).
   impl_->pool.Shutdown();
@@ -128,6 +163,10 @@ void Server::Shutdown(double grace_seconds) {
     impl_->shutdown_done = true;
   }
 }
+
+StreamStats Server::stream_stats() const { return impl_->scheduler.stats(); }
+
+size_t Server::open_sessions() const { return impl_->sessions.size(); }
 
 void Server::Wait() {
   absl::MutexLock lock(&impl_->mu);

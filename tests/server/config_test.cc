@@ -2,6 +2,7 @@
 
 #include <climits>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -63,7 +64,36 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"limits.max_path_search_nodes",
                  [](ServerConfig& c) { c.limits.max_path_search_nodes = 0; }},
         BadField{"limits.max_path_waypoints",
-                 [](ServerConfig& c) { c.limits.max_path_waypoints = 1; }}));
+                 [](ServerConfig& c) { c.limits.max_path_waypoints = 1; }},
+        BadField{"motionnet_path", [](ServerConfig& c) { c.motionnet_path.clear(); }},
+        BadField{"goalnet_path", [](ServerConfig& c) { c.goalnet_path.clear(); }},
+        BadField{"motion_threads", [](ServerConfig& c) { c.motion_threads = 0; }},
+        BadField{"motion_threads", [](ServerConfig& c) { c.motion_threads = 257; }},
+        BadField{"session_ttl_seconds", [](ServerConfig& c) { c.session_ttl_seconds = 0; }},
+        BadField{"session_ttl_seconds",
+                 [](ServerConfig& c) { c.session_ttl_seconds = std::nan(""); }},
+        BadField{"session_ttl_seconds", [](ServerConfig& c) { c.session_ttl_seconds = 1e9; }},
+        BadField{"limits.max_sessions", [](ServerConfig& c) { c.limits.max_sessions = 0; }},
+        BadField{"limits.max_streams", [](ServerConfig& c) { c.limits.max_streams = 0; }},
+        BadField{"limits.max_frame_budget", [](ServerConfig& c) { c.limits.max_frame_budget = 0; }},
+        BadField{"limits.max_frame_budget",
+                 [](ServerConfig& c) { c.limits.max_frame_budget = 0x80000000u; }},
+        BadField{"limits.max_goals", [](ServerConfig& c) { c.limits.max_goals = 0; }},
+        BadField{"limits.max_goals", [](ServerConfig& c) { c.limits.max_goals = 4097; }}));
+
+TEST(ServerConfigTest, DefaultModelsAreTheRepositorysShippedWeights) {
+  const ServerConfig config;
+  EXPECT_EQ(config.motionnet_path, DefaultModelsDir() + "/motionnet.safetensors");
+  EXPECT_EQ(config.goalnet_path, DefaultModelsDir() + "/goalnet.safetensors");
+  EXPECT_TRUE(std::ifstream(config.motionnet_path).good()) << config.motionnet_path;
+  EXPECT_TRUE(std::ifstream(config.goalnet_path).good()) << config.goalnet_path;
+}
+
+TEST(ServerConfigTest, ModelPathJoinsWithOneSlash) {
+  EXPECT_EQ(ModelPath("/opt/samp/models", "m.safetensors"), "/opt/samp/models/m.safetensors");
+  EXPECT_EQ(ModelPath("/opt/samp/models/", "m.safetensors"), "/opt/samp/models/m.safetensors");
+  EXPECT_EQ(ModelPath("", "m.safetensors"), "m.safetensors");
+}
 
 }  // namespace
 }  // namespace samp::server

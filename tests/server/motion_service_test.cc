@@ -24,17 +24,6 @@ using ::testing::StartsWith;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-std::string Describe(const grpc::Status& status) {
-  return absl::StrCat(status.error_code(), ": ", status.error_message());
-}
-
-#define EXPECT_CODE(status, code, substring)                               \
-  do {                                                                     \
-    const grpc::Status& s_ = (status);                                     \
-    EXPECT_EQ(s_.error_code(), (code)) << Describe(s_);                    \
-    EXPECT_THAT(s_.error_message(), HasSubstr(substring)) << Describe(s_); \
-  } while (false)
-
 // The crate of BoxRoom, seen from above.
 constexpr float kCrateX0 = -1, kCrateX1 = 1, kCrateZ0 = -2, kCrateZ1 = 2;
 
@@ -540,39 +529,6 @@ TEST_F(PlanPathTest, TooManyAgentSizesIsResourceExhausted) {
   ASSERT_TRUE(PlanPath(request, &response).ok());
   request.mutable_agent()->set_radius(0.4f);
   EXPECT_CODE(PlanPath(request, &response), grpc::StatusCode::RESOURCE_EXHAUSTED, "agent");
-  ExpectStillServes();
-}
-
-// ---------------------------------------------------------------- the rest
-
-using UnimplementedTest = ServerTest;
-
-TEST_F(UnimplementedTest, SessionGoalAndFrameRpcsAnswerUnimplemented) {
-  {
-    grpc::ClientContext context;
-    samp::v1::CreateSessionResponse response;
-    EXPECT_EQ(stub_->CreateSession(&context, {}, &response).error_code(),
-              grpc::StatusCode::UNIMPLEMENTED);
-  }
-  {
-    grpc::ClientContext context;
-    samp::v1::CloseSessionResponse response;
-    EXPECT_EQ(stub_->CloseSession(&context, {}, &response).error_code(),
-              grpc::StatusCode::UNIMPLEMENTED);
-  }
-  {
-    grpc::ClientContext context;
-    samp::v1::SampleGoalsResponse response;
-    EXPECT_EQ(stub_->SampleGoals(&context, {}, &response).error_code(),
-              grpc::StatusCode::UNIMPLEMENTED);
-  }
-  {
-    grpc::ClientContext context;
-    auto reader = stub_->StepFrames(&context, {});
-    samp::v1::StepFramesResponse frame;
-    EXPECT_FALSE(reader->Read(&frame));
-    EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  }
   ExpectStillServes();
 }
 

@@ -3,9 +3,12 @@
 #ifndef SAMP_TESTS_SERVER_SERVER_FIXTURE_H_
 #define SAMP_TESTS_SERVER_SERVER_FIXTURE_H_
 
+#include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "gmock/gmock.h"
 #include "grpcpp/channel.h"
 #include "gtest/gtest.h"
 #include "samp/v1/samp.grpc.pb.h"
@@ -16,6 +19,43 @@ namespace samp::server::testing {
 
 // A config for tests: loopback, free port, short grace.
 ServerConfig TestConfig();
+
+// The shipped networks (models/), loaded once per test binary; every test
+// server shares them. Fails the calling test if they cannot be loaded.
+const ServerModels& TestModels();
+
+// Everything one StepFrames call returned.
+struct StreamResult {
+  grpc::Status status;
+  std::vector<samp::v1::StepFramesResponse> messages;
+
+  std::vector<const samp::v1::Frame*> frames() const;
+  // The last message's end; nullptr if the stream did not end with one.
+  const samp::v1::StreamEnd* end() const;
+  // The plan, if one was sent.
+  const samp::v1::TaskPlan* plan() const;
+};
+
+// One StepFrames call run to its end (or `deadline`) on `stub`, every
+// message kept. Thread-safe (stubs are).
+StreamResult RunStepFrames(samp::v1::MotionService::Stub* stub,
+                           const samp::v1::StepFramesRequest& request,
+                           std::chrono::milliseconds deadline = std::chrono::seconds(120));
+// A session at `start` (heading `heading`) with `seed` on `stub`; fails the
+// test (and returns "") if CreateSession does.
+std::string NewSessionOn(samp::v1::MotionService::Stub* stub, const std::string& scene_id,
+                         const samp::v1::Vec3& start, uint64_t seed, float heading = 0.0f);
+
+// "CODE: message", for assertion output.
+std::string Describe(const grpc::Status& status);
+
+// The status has `code` and its message contains `substring`.
+#define EXPECT_CODE(status, code, substring)                                          \
+  do {                                                                                \
+    const grpc::Status& s_ = (status);                                                \
+    EXPECT_EQ(s_.error_code(), (code)) << Describe(s_);                               \
+    EXPECT_THAT(s_.error_message(), ::testing::HasSubstr(substring)) << Describe(s_); \
+  } while (false)
 
 class ServerTest : public ::testing::Test {
  protected:
@@ -32,6 +72,20 @@ class ServerTest : public ::testing::Test {
                         samp::v1::PlanPathResponse* response);
   samp::v1::PlanPathRequest PathRequest(const std::string& scene_id, const samp::v1::Vec3& start,
                                         const samp::v1::Vec3& goal);
+
+  grpc::Status CreateSession(const samp::v1::CreateSessionRequest& request,
+                             samp::v1::CreateSessionResponse* response);
+  // A session at `start` (heading 0) with `seed`; fails the test (and returns
+  // "") if CreateSession does.
+  std::string NewSession(const std::string& scene_id, const samp::v1::Vec3& start,
+                         uint64_t seed = 1);
+  grpc::Status CloseSession(const std::string& session_id);
+  grpc::Status SampleGoals(const samp::v1::SampleGoalsRequest& request,
+                           samp::v1::SampleGoalsResponse* response);
+  // Runs one StepFrames call to its end (or `deadline`) and keeps every
+  // message.
+  StreamResult StepFrames(const samp::v1::StepFramesRequest& request,
+                          std::chrono::milliseconds deadline = std::chrono::seconds(120));
 
   // Uploads BoxRoom() (once per test) and returns its id.
   std::string BoxRoomId();

@@ -1,0 +1,326 @@
+// Issue 7's acceptance tests, through a real in-process server and channel
+// in the demo room: sitting on the sofa and lying on the bed from ten seeds
+// and starts (at least 9 reach the goal within 30 s of motion time, under 5 %
+// of the streamed frames penetrate the furniture, measured with the studio's
+// body capsules), and 50 sessions streaming at once, each frame for frame the
+// same as the same session run alone.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "core/clip/clip.h"
+#include "gmock/gmock.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "gtest/gtest.h"
+#include "studio/penetration.h"
+#include "tests/server/demo_room.h"
+#include "tests/server/server_fixture.h"
+#include "tests/server/test_scenes.h"
+
+namespace samp::server::testing {
+namespace {
+
+constexpr double kTaskSeconds = 30.0;  // the issue's bar
+constexpr int kTaskFrames = 30 * 30;
+constexpr double kMaxPenetratingShare = 0.05;
+
+// One server and the uploaded room for the whole suite: the room takes
+// seconds to build.
+class DemoRoomMotionTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    room_ = LoadDemoRoom();
+    if (room_ == nullptr) return;
+    ServerConfig config = TestConfig();
+    absl::StatusOr<std::unique_ptr<Server>> server = Server::Start(config, TestModels());
+    ASSERT_TRUE(server.ok()) << server.status();
+    server_ = std::move(server).value().release();
+    channel_ = new std::shared_ptr<grpc::Channel>(grpc::CreateChannel(
+        absl::StrCat("127.0.0.1:", server_->port()), grpc::InsecureChannelCredentials()));
+    stub_ = samp::v1::MotionService::NewStub(*channel_).release();
+    grpc::ClientContext context;
+    samp::v1::SetSceneResponse response;
+    const grpc::Status status = stub_->SetScene(&context, room_->request, &response);
+    ASSERT_TRUE(status.ok()) << Describe(status);
+    scene_id_ = new std::string(response.scene_id());
+  }
+  static void TearDownTestSuite() {
+    delete stub_;
+    delete channel_;
+    delete server_;
+    delete scene_id_;
+    stub_ = nullptr;
+    channel_ = nullptr;
+    server_ = nullptr;
+    scene_id_ = nullptr;
+  }
+  void SetUp() override {
+    if (room_ == nullptr) GTEST_SKIP() << "the CC0 furniture library is not installed";
+    ASSERT_NE(stub_, nullptr);
+  }
+
+  static const DemoRoom* room_;
+  static Server* server_;
+  static std::shared_ptr<grpc::Channel>* channel_;
+  static samp::v1::MotionService::Stub* stub_;
+  static std::string* scene_id_;
+};
+
+const DemoRoom* DemoRoomMotionTest::room_ = nullptr;
+Server* DemoRoomMotionTest::server_ = nullptr;
+std::shared_ptr<grpc::Channel>* DemoRoomMotionTest::channel_ = nullptr;
+samp::v1::MotionService::Stub* DemoRoomMotionTest::stub_ = nullptr;
+std::string* DemoRoomMotionTest::scene_id_ = nullptr;
+
+// Horizontal distance from (x, z) to an object's footprint.
+float FootprintDistance(const geometry::Aabb& b, float x, float z) {
+  const float dx = std::max({b.min.x() - x, 0.0f, x - b.max.x()});
+  const float dz = std::max({b.min.z() - z, 0.0f, z - b.max.z()});
+  return std::hypot(dx, dz);
+}
+
+// `count` start points on the free floor, at least `clearance` from every
+// piece of furniture and `away` from `target`'s footprint, spread out
+// (farthest-point order from the one nearest the room's centre).
+std::vector<geometry::Vec3> SpreadStarts(const DemoRoom& room, const std::string& target,
+                                         float away, int count) {
+  const geometry::Aabb target_bounds = WorldBoundsOf(room, target);
+  constexpr float kClearance = 0.45f;  // agent radius 0.25 + a margin
+  std::vector<geometry::Vec3> free;
+  for (float x = -furniture::kDemoRoomWidth / 2 + 0.5f; x <= furniture::kDemoRoomWidth / 2 - 0.5f;
+       x += 0.1f) {
+    for (float z = -furniture::kDemoRoomDepth / 2 + 0.5f; z <= furniture::kDemoRoomDepth / 2 - 0.5f;
+         z += 0.1f) {
+      if (FootprintDistance(target_bounds, x, z) < away) continue;
+      bool clear = true;
+      for (const scene::SceneObject& object : room.scene->objects()) {
+        if (object.category == scene::ObjectCategory::kFloor) continue;
+        clear = clear && FootprintDistance(object.world_bounds, x, z) >= kClearance;
+      }
+      if (clear) free.emplace_back(x, 0.0f, z);
+    }
+  }
+  std::vector<geometry::Vec3> starts;
+  if (free.empty()) return starts;
+  auto nearest_centre = std::min_element(
+      free.begin(), free.end(),
+      [](const auto& a, const auto& b) { return a.squaredNorm() < b.squaredNorm(); });
+  starts.push_back(*nearest_centre);
+  while (static_cast<int>(starts.size()) < count) {
+    const geometry::Vec3* best = nullptr;
+    float best_distance = -1;
+    for (const geometry::Vec3& p : free) {
+      float d = std::numeric_limits<float>::infinity();
+      for (const geometry::Vec3& s : starts) d = std::min(d, (p - s).norm());
+      if (d > best_distance) {
+        best_distance = d;
+        best = &p;
+      }
+    }
+    starts.push_back(*best);
+  }
+  return starts;
+}
+
+clip::Clip ToClip(const StreamResult& result) {
+  clip::Clip clip;
+  for (const samp::v1::Frame* f : result.frames()) {
+    clip::Frame frame;
+    for (int j = 0; j < f->global_positions_size() && j < skeleton::kJointCount; ++j) {
+      const samp::v1::Vec3& p = f->global_positions(j);
+      frame.joints.positions[j] = geometry::Vec3(p.x(), p.y(), p.z());
+    }
+    frame.root = geometry::Rigid::Identity();
+    frame.root.translation() = geometry::Vec3(
+        f->root().translation().x(), f->root().translation().y(), f->root().translation().z());
+    for (int a = 0; a < f->action_weights_size() && a < clip::kActionCount; ++a) {
+      frame.actions[a] = f->action_weights(a);
+    }
+    for (int c = 0; c < f->contacts_size() && c < clip::kContactCount; ++c) {
+      frame.contacts[c] = f->contacts(c);
+    }
+    clip.frames.push_back(frame);
+  }
+  return clip;
+}
+
+struct Outcome {
+  StreamResult result;
+  bool reached = false;
+  double seconds = 0;  // motion time from the command to the end
+  studio::ClipPenetration penetration;
+};
+
+// Ten characters (seeds 1..10, the starts above, headings around the
+// circle) told to `action` on `object`, all at once, as fast as possible.
+std::vector<Outcome> InteractFromTenStarts(samp::v1::MotionService::Stub* stub,
+                                           const std::string& scene_id, const DemoRoom& room,
+                                           const std::string& object, samp::v1::Action action) {
+  const std::vector<geometry::Vec3> starts = SpreadStarts(room, object, 1.5f, 10);
+  EXPECT_EQ(starts.size(), 10u);
+  std::vector<Outcome> outcomes(starts.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < starts.size(); ++i) {
+    threads.emplace_back([&, i] {
+      const float heading = static_cast<float>(2 * M_PI * i / starts.size());
+      const std::string id = NewSessionOn(
+          stub, scene_id, V(starts[i].x(), starts[i].y(), starts[i].z()), i + 1, heading);
+      samp::v1::StepFramesRequest request;
+      request.set_session_id(id);
+      request.set_frame_budget(kTaskFrames + 30);  // the task's budget ends it first
+      request.set_pacing(samp::v1::PACING_AS_FAST_AS_POSSIBLE);
+      request.mutable_command()->mutable_interact()->set_object_id(object);
+      request.mutable_command()->mutable_interact()->set_action(action);
+      request.mutable_command()->set_time_budget(kTaskSeconds);
+      outcomes[i].result = RunStepFrames(stub, request, std::chrono::minutes(10));
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (size_t i = 0; i < outcomes.size(); ++i) {
+    Outcome& o = outcomes[i];
+    EXPECT_TRUE(o.result.status.ok()) << Describe(o.result.status);
+    const samp::v1::StreamEnd* end = o.result.end();
+    const std::vector<const samp::v1::Frame*> frames = o.result.frames();
+    o.reached = end != nullptr && end->reason() == samp::v1::END_REASON_TASK_REACHED &&
+                frames.size() <= static_cast<size_t>(kTaskFrames);
+    o.seconds = frames.empty() ? 0 : frames.back()->time();
+    absl::StatusOr<studio::ClipPenetration> penetration =
+        studio::MeasurePenetration(ToClip(o.result), *room.scene);
+    EXPECT_TRUE(penetration.ok()) << penetration.status();
+    if (penetration.ok()) o.penetration = *penetration;
+    std::printf(
+        "%s %s from (%.2f, %.2f) seed %zu: %s after %.2f s (%s), %zu frames, %.1f %% "
+        "penetrating\n",
+        samp::v1::Action_Name(action).c_str(), object.c_str(), starts[i].x(), starts[i].z(), i + 1,
+        o.reached ? "reached" : "NOT reached", o.seconds,
+        end == nullptr ? "no end" : end->detail().c_str(), frames.size(),
+        100.0 * o.penetration.PenetratingShare());
+  }
+  return outcomes;
+}
+
+void ExpectTheBar(const std::vector<Outcome>& outcomes, const char* what) {
+  int reached = 0;
+  std::vector<studio::ClipPenetration> measured;
+  for (const Outcome& o : outcomes) {
+    reached += o.reached;
+    measured.push_back(o.penetration);
+  }
+  const studio::ClipPenetration pooled = studio::PoolPenetration(measured);
+  std::printf("%s: %d of %zu reached within %.0f s; %.2f %% of %zu frames penetrating\n", what,
+              reached, outcomes.size(), kTaskSeconds, 100.0 * pooled.PenetratingShare(),
+              pooled.frames);
+  EXPECT_GE(reached, 9) << what;
+  EXPECT_LT(pooled.PenetratingShare(), kMaxPenetratingShare) << what;
+}
+
+TEST_F(DemoRoomMotionTest, SitsOnTheSofaFromTenSeedsAndStarts) {
+  ExpectTheBar(InteractFromTenStarts(stub_, *scene_id_, *room_, "sofa", samp::v1::ACTION_SIT),
+               "sit on the sofa");
+}
+
+TEST_F(DemoRoomMotionTest, LiesOnTheBedFromTenSeedsAndStarts) {
+  ExpectTheBar(InteractFromTenStarts(stub_, *scene_id_, *room_, "bed", samp::v1::ACTION_LIE_DOWN),
+               "lie on the bed");
+}
+
+// What session i of the determinism test is told.
+samp::v1::StepFramesRequest MixedRequest(const std::string& id, int i) {
+  samp::v1::StepFramesRequest request;
+  request.set_session_id(id);
+  request.set_frame_budget(60);
+  request.set_pacing(samp::v1::PACING_AS_FAST_AS_POSSIBLE);
+  samp::v1::Command* command = request.mutable_command();
+  switch (i % 4) {
+    case 0:
+      command->mutable_interact()->set_object_id("sofa");
+      command->mutable_interact()->set_action(samp::v1::ACTION_SIT);
+      break;
+    case 1:
+      command->mutable_interact()->set_object_id("bed");
+      command->mutable_interact()->set_action(samp::v1::ACTION_LIE_DOWN);
+      break;
+    case 2:
+      *command->mutable_go_to()->mutable_target() = V(0, 0, 0);
+      break;
+    case 3:
+      *command->mutable_locomote()->mutable_direction() = V(1, 0, 1);
+      command->mutable_locomote()->set_run(i % 8 == 3);
+      break;
+  }
+  return request;
+}
+
+void ExpectSameFrames(const StreamResult& together, const StreamResult& alone, int session) {
+  SCOPED_TRACE(::testing::Message() << "session " << session);
+  ASSERT_TRUE(together.status.ok()) << Describe(together.status);
+  ASSERT_TRUE(alone.status.ok()) << Describe(alone.status);
+  const auto a = together.frames();
+  const auto b = alone.frames();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  constexpr float kTolerance = 1e-5f;
+  for (size_t f = 0; f < a.size(); ++f) {
+    ASSERT_EQ(a[f]->time(), b[f]->time());
+    ASSERT_EQ(a[f]->phase(), b[f]->phase()) << "frame " << f;
+    ASSERT_EQ(a[f]->global_positions_size(), b[f]->global_positions_size());
+    for (int j = 0; j < a[f]->global_positions_size(); ++j) {
+      const samp::v1::Vec3& p = a[f]->global_positions(j);
+      const samp::v1::Vec3& q = b[f]->global_positions(j);
+      ASSERT_NEAR(p.x(), q.x(), kTolerance) << "frame " << f << " joint " << j;
+      ASSERT_NEAR(p.y(), q.y(), kTolerance) << "frame " << f << " joint " << j;
+      ASSERT_NEAR(p.z(), q.z(), kTolerance) << "frame " << f << " joint " << j;
+    }
+    for (int j = 0; j < a[f]->local_rotations_size(); ++j) {
+      const samp::v1::Quaternion& p = a[f]->local_rotations(j);
+      const samp::v1::Quaternion& q = b[f]->local_rotations(j);
+      ASSERT_NEAR(p.w(), q.w(), kTolerance) << "frame " << f << " joint " << j;
+      ASSERT_NEAR(p.x(), q.x(), kTolerance) << "frame " << f << " joint " << j;
+    }
+  }
+  ASSERT_NE(together.end(), nullptr);
+  ASSERT_NE(alone.end(), nullptr);
+  EXPECT_EQ(together.end()->reason(), alone.end()->reason());
+}
+
+TEST_F(DemoRoomMotionTest, FiftySessionsAtOnceEachMoveAsTheyWouldAlone) {
+  constexpr int kSessions = 50;
+  const std::vector<geometry::Vec3> free = SpreadStarts(*room_, "sofa", 1.0f, 25);
+  ASSERT_EQ(free.size(), 25u);
+  auto start = [&](int i) {
+    const geometry::Vec3& p = free[i % free.size()];
+    return V(p.x(), p.y(), p.z());
+  };
+  const StreamStats before = server_->stream_stats();
+  std::vector<StreamResult> together(kSessions);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kSessions; ++i) {
+    threads.emplace_back([&, i] {
+      const std::string id = NewSessionOn(stub_, *scene_id_, start(i), 100 + i, 0.3f * i);
+      together[i] = RunStepFrames(stub_, MixedRequest(id, i), std::chrono::minutes(5));
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  const StreamStats after = server_->stream_stats();
+  const double mean_batch = static_cast<double>(after.frames - before.frames) /
+                            std::max<uint64_t>(1, after.ticks - before.ticks);
+  std::printf("50 sessions at once: %.1f characters per batch on average, largest %zu\n",
+              mean_batch, after.largest_batch);
+  // They really were evaluated together, not one by one.
+  EXPECT_GT(mean_batch, 2.0);
+  for (int i = 0; i < kSessions; ++i) {
+    const std::string id = NewSessionOn(stub_, *scene_id_, start(i), 100 + i, 0.3f * i);
+    const StreamResult alone = RunStepFrames(stub_, MixedRequest(id, i), std::chrono::minutes(5));
+    ExpectSameFrames(together[i], alone, i);
+  }
+}
+
+}  // namespace
+}  // namespace samp::server::testing
