@@ -4,15 +4,22 @@
 // library (both build the demo room from it).
 #include <cairo.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
 
 #include "client/cli/args.h"
 #include "client/cli/demo.h"
+#include "client/cli/motion.h"
+#include "client/cli/motion_bvh.h"
+#include "client/cli/scene_spec.h"
 #include "client/cli/step.h"
 #include "core/bvh/bvh.h"
+#include "core/furniture/catalog.h"
+#include "core/furniture/demo_room.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "samp/client/client.h"
@@ -89,6 +96,49 @@ TEST_F(CliStepTest, StepWritesABvhOfEveryStreamedFrameAndReportsEachCommand) {
   cairo_surface_t* image = cairo_image_surface_create_from_png(png_path.c_str());
   EXPECT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
   cairo_surface_destroy(image);
+}
+
+// The BVH shows what was streamed: its joints, evaluated from the root
+// position and the local rotations, land near the streamed global positions.
+TEST_F(CliStepTest, BvhOfAServerStreamReproducesTheStreamedJointPositions) {
+  absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
+      furniture::Catalog::Open(kDefaultLibrary);
+  ASSERT_TRUE(catalog.ok()) << catalog.status();
+  const client::Result<client::SceneInfo> scene =
+      client_->SetScene(ToSceneSpec(*furniture::BuildDemoRoom(**catalog)));
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  const client::Result<std::string> session =
+      client_->CreateSession(scene.value().scene_id, client::SessionOptions{});
+  ASSERT_TRUE(session.ok()) << session.error().message;
+  Recording recording;
+  ASSERT_TRUE(RunCommand(*client_, session.value(), "sit",
+                         client::Command{client::Interact{"sofa"}}, 240,
+                         client::Pacing::kAsFastAsPossible, &recording)
+                  .ok());
+  ASSERT_TRUE(recording.skeleton.has_value());
+  const absl::StatusOr<bvh::Bvh> motion = MotionToBvh(*recording.skeleton, recording.frames);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  ASSERT_EQ(motion->num_frames, static_cast<int>(recording.frames.size()));
+  float worst = 0;
+  for (int f = 0; f < motion->num_frames; ++f) {
+    const bvh::BvhGlobalPose pose = bvh::EvaluateFrame(*motion, f);
+    const client::Vec3& root = recording.frames[f].global_positions[0];
+    EXPECT_LT((pose.positions[0] - geometry::Vec3(root.x, root.y, root.z)).norm(), 1e-5f);
+    for (size_t j = 0; j < recording.skeleton->joint_names.size(); ++j) {
+      const client::Vec3& want = recording.frames[f].global_positions[j];
+      const geometry::Vec3 got =
+          pose.positions[motion->FindJoint(recording.skeleton->joint_names[j])];
+      worst = std::max(worst, (got - geometry::Vec3(want.x, want.y, want.z)).norm());
+    }
+  }
+  std::cout << "largest BVH vs streamed joint distance: " << worst << " m\n";
+  // The stream's positions and rotations are two outputs of MotionNet (the
+  // positions with the bone lengths imposed), so forward kinematics of the
+  // rotations, which is all a BVH holds, drifts from the positions down each
+  // chain: 4 to 5 cm at the feet on this stream while the controller is
+  // tuned (the root is exact). A wrong convention (joint order, quaternion
+  // layout, channel order) is off by decimetres.
+  EXPECT_LT(worst, 0.1f);
 }
 
 TEST_F(CliStepTest, StepReportsAnRpcErrorAndExitsOne) {
