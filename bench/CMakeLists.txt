@@ -15,3 +15,10 @@ if(Torch_FOUND)
   target_link_libraries(motion_net_bench PRIVATE samp_model_torch_reference)
   target_compile_definitions(motion_net_bench PRIVATE SAMP_WITH_TORCH=1)
 endif()
+
+# Characters sustained at 30 fps and frame latency, over real gRPC streams to
+# an in-process server (docs/performance.md, "Motion runtime (issue 7)").
+add_executable(samp-load-bench load_bench.cc)
+target_link_libraries(samp-load-bench PRIVATE
+  samp::server samp::proto samp::model samp::furniture samp::cli_scene samp::client
+  gRPC::grpc++ absl::flags absl::flags_parse absl::flags_usage absl::strings absl::str_format)
