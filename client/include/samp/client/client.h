@@ -304,12 +304,12 @@ struct ClientOptions {
   // values outside are clamped]. Covers
   // connecting too: an unreachable server fails with kUnavailable (or
   // kDeadlineExceeded) no later than this.
-  double timeout_seconds = 30.0;
-  // Streams (StepFrames) get timeout_seconds plus the time their frame
-  // budget takes in real time (frame_budget / 30 s), whatever the pacing:
-  // a stream of 900 frames with the default 30 s has 60 s. Reading slower
-  // than that (a callback that blocks) makes the stream fail with
+  // A stream (StepFrames, OpenFrameStream) gets this plus the time its frame
+  // budget takes in real time (frame_budget / 30 s), whatever the pacing: a
+  // stream of 900 frames with the default 30 s has 60 s in all. Reading
+  // slower than that (a callback that blocks) ends the stream with
   // kDeadlineExceeded.
+  double timeout_seconds = 30.0;
   // Largest request or response [Units: bytes]; keep it at or below the
   // server's --max_message_bytes. Values over 2 GiB are clamped.
   size_t max_message_bytes = 256u << 20;
