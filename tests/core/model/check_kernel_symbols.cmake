@@ -1,0 +1,27 @@
+# Fails unless each kernel object (core/model/kernel_impl.cc compiled for one
+# x86-64 level) defines exactly one global symbol, its variant's Describe().
+# Any other global or weak definition - an inline function or template the
+# compiler emitted out of line - could be picked by the linker for the whole
+# program, AVX-512 code included (core/model/kernel_variants.h).
+#   cmake -DNM=nm -DOBJECTS="a.o;b.o" -P check_kernel_symbols.cmake
+foreach(object IN LISTS OBJECTS)
+  execute_process(COMMAND "${NM}" --defined-only --extern-only -C "${object}"
+    OUTPUT_VARIABLE symbols RESULT_VARIABLE failed)
+  if(failed)
+    message(FATAL_ERROR "${NM} failed on ${object}")
+  endif()
+  string(REGEX REPLACE "\n$" "" symbols "${symbols}")
+  string(REPLACE "\n" ";" lines "${symbols}")
+  set(describes 0)
+  foreach(line IN LISTS lines)
+    if(line MATCHES " T samp::model::kernel::v[234]::Describe\\(\\)$")
+      math(EXPR describes "${describes} + 1")
+    else()
+      message(FATAL_ERROR "${object} exports more than its Describe(): '${line}'")
+    endif()
+  endforeach()
+  if(NOT describes EQUAL 1)
+    message(FATAL_ERROR "${object} does not define its variant's Describe()")
+  endif()
+  message(STATUS "${object}: only Describe()")
+endforeach()
