@@ -51,9 +51,14 @@ struct Control {
   float release_distance = 0.3f;  // [Units: m]
   // The static goal's per-frame weight at sub-sample i: ((i+1)/61)^2 x this.
   float static_goal = 0.25f;
+  // The goal-relative prediction's weight ((k-6)/7)^(sharpness d^2).
+  float takeover_sharpness = 100.0f;
+  float takeover = 0.0f;
   // The stand-in's actions blended into the future trajectory's labels.
   float user_actions = 0.5f;
   float stand_up_actions = 0.5f;
+  float lie_push = 1.0f;
+  float sit_push = 0.0f;
   float moving_speed = 0.3f;  // [Units: m/s] above: walking labels
   // The stand-in (studio/root_motion.cc: cruise 0.9 .. 1.6 m/s, about
   // 1.3 m/s^2, 2.5 rad/s moving and 1.6 rad/s on the spot).
@@ -66,6 +71,8 @@ struct Control {
   float walk_within = 0.1745f;    // [Units: rad] 10 deg: walk again
   float lookahead = 0.5f;         // [Units: m] pursuit point along the path
   float end_radius = 0.08f;       // [Units: m] at the path's end
+  float settle_radius = 0.3f;     // [Units: m] turn to the final facing within
+  float shuffle_rate = 1.5f;      // [Units: 1/s] settling: share of the rest per second
   float hold_radius = 0.3f;       // [Units: m] idle: walk back beyond this
   float locomote_reach = 20.0f;   // [Units: m] a locomote command's line
   // Path following (method.md: 0.3-0.5 m).
@@ -73,12 +80,13 @@ struct Control {
   // The sit/lie goal and the object's grid come on for the final leg, or
   // when the path's end is closer than this.
   float approach_distance = -1.0f;
-  float arrive_radius = 0.3f;  // [Units: m]
-  float arrive_facing = 1.0f;  // [Units: rad]
+  float arrive_radius = 0.1f;      // [Units: m] sitting
+  float arrive_radius_lie = 0.3f;  // [Units: m]
+  float arrive_facing = 1.0f;      // [Units: rad]
   // How far in front of a sit goal the character walks to (the studio's
   // StandDistance: about a thigh, at least the seat's depth ahead of the
   // pelvis plus 0.15 m).
-  float stand_distance = 0.55f;
+  float stand_distance = 0.5f;
   // A partial path ending further than this from its target fails the task.
   float partial_tolerance = 0.5f;
   // The interaction grid glides onto (and off) the object at this factor.
@@ -97,16 +105,20 @@ void TuneFromEnvironment() {
     std::fprintf(stderr, "tune %s = %g\n", #name, kControl.name); \
   }
   SAMP_TUNE(net_goal_idle)
-  SAMP_TUNE(net_goal_walk) SAMP_TUNE(user_goal) SAMP_TUNE(user_trajectory)
-      SAMP_TUNE(approach_trajectory) SAMP_TUNE(user_direction) SAMP_TUNE(release_distance)
-          SAMP_TUNE(static_goal) SAMP_TUNE(user_actions) SAMP_TUNE(stand_up_actions)
-              SAMP_TUNE(moving_speed) SAMP_TUNE(navigation_speed) SAMP_TUNE(acceleration)
-                  SAMP_TUNE(deceleration) SAMP_TUNE(yaw_rate_moving) SAMP_TUNE(yaw_rate_on_spot)
-                      SAMP_TUNE(turn_above) SAMP_TUNE(walk_within) SAMP_TUNE(lookahead)
-                          SAMP_TUNE(end_radius) SAMP_TUNE(hold_radius) SAMP_TUNE(waypoint_radius)
-                              SAMP_TUNE(approach_distance) SAMP_TUNE(arrive_radius)
-                                  SAMP_TUNE(arrive_facing) SAMP_TUNE(stand_distance)
-                                      SAMP_TUNE(grid_filter) SAMP_TUNE(release_weight)
+  SAMP_TUNE(net_goal_walk)
+  SAMP_TUNE(user_goal) SAMP_TUNE(user_trajectory) SAMP_TUNE(approach_trajectory)
+      SAMP_TUNE(user_direction) SAMP_TUNE(release_distance) SAMP_TUNE(static_goal)
+          SAMP_TUNE(takeover_sharpness) SAMP_TUNE(takeover) SAMP_TUNE(user_actions)
+              SAMP_TUNE(stand_up_actions) SAMP_TUNE(lie_push) SAMP_TUNE(sit_push)
+                  SAMP_TUNE(moving_speed) SAMP_TUNE(navigation_speed) SAMP_TUNE(acceleration)
+                      SAMP_TUNE(deceleration) SAMP_TUNE(yaw_rate_moving) SAMP_TUNE(yaw_rate_on_spot)
+                          SAMP_TUNE(turn_above) SAMP_TUNE(walk_within) SAMP_TUNE(lookahead)
+                              SAMP_TUNE(end_radius) SAMP_TUNE(settle_radius) SAMP_TUNE(shuffle_rate)
+                                  SAMP_TUNE(hold_radius) SAMP_TUNE(waypoint_radius)
+                                      SAMP_TUNE(approach_distance) SAMP_TUNE(arrive_radius)
+                                          SAMP_TUNE(arrive_radius_lie) SAMP_TUNE(arrive_facing)
+                                              SAMP_TUNE(stand_distance) SAMP_TUNE(grid_filter)
+                                                  SAMP_TUNE(release_weight)
 #undef SAMP_TUNE
 }
 
@@ -301,6 +313,7 @@ struct Character::State {
       desired_position[m] = Vec3(p.x(), here.y(), p.z());
       desired_direction[m] = Vec3(std::sin(yaw), 0.0f, std::cos(yaw));
       desired_speed[m] = speed;
+      desired_turning[m] = turning;
       // Progress: the nearest point of the polyline ahead of the last one.
       if (polyline_count > 1) {
         float best = progress;
@@ -318,8 +331,16 @@ struct Character::State {
       const Vec3 target = point_at(progress + kControl.lookahead);
       const Vec3 to_target = target - p;
       float target_yaw = yaw;
-      const bool at_end = (polyline[polyline_count - 1] - p).norm() < kControl.end_radius;
-      if (!at_end && to_target.norm() > 1e-3f) {
+      const Vec3 to_end_point = polyline[polyline_count - 1] - p;
+      const bool at_end = to_end_point.norm() < kControl.end_radius;
+      // Within settle_radius of the end the stand-in no longer walks there
+      // (turning toward a point just behind would spin it round): it turns
+      // to the final facing and shuffles the rest of the way.
+      const bool settling =
+          final_facing != nullptr && polyline_count > 1 && remaining < kControl.settle_radius;
+      if (settling) {
+        target_yaw = std::atan2(final_facing->x(), final_facing->z());
+      } else if (!at_end && to_target.norm() > 1e-3f) {
         target_yaw = std::atan2(to_target.x(), to_target.z());
       } else if (final_facing != nullptr) {
         target_yaw = std::atan2(final_facing->x(), final_facing->z());
@@ -328,7 +349,7 @@ struct Character::State {
       // The authors' demo: forward while within 45 degrees, turning beyond 10.
       if (std::fabs(error) > kControl.turn_above) turning = true;
       if (std::fabs(error) < kControl.walk_within) turning = false;
-      float v_target = (turning || at_end) ? 0.0f : cruise;
+      float v_target = (turning || at_end || settling) ? 0.0f : cruise;
       const float to_end = std::max(0.0f, remaining - 0.5f * kControl.end_radius);
       v_target = std::min(v_target, std::sqrt(2.0f * kControl.deceleration * to_end));
       const float dv = v_target - speed;
@@ -336,6 +357,7 @@ struct Character::State {
       const float rate = speed > 0.3f ? kControl.yaw_rate_moving : kControl.yaw_rate_on_spot;
       yaw += std::clamp(error, -rate * kDtSim, rate * kDtSim);
       p += speed * kDtSim * Vec3(std::sin(yaw), 0.0f, std::cos(yaw));
+      if (settling) p += std::min(1.0f, kControl.shuffle_rate * kDtSim) * to_end_point;
     }
   }
 
@@ -347,6 +369,8 @@ struct Character::State {
   std::array<Vec3, kDense> desired_position;
   std::array<Vec3, kDense> desired_direction;
   std::array<float, kDense> desired_speed;
+  // Turning on the spot: the studio's people step round, labelled walking.
+  std::array<bool, kDense> desired_turning;
 };
 
 const char* PhaseName(Phase phase) {
@@ -757,11 +781,11 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   const bool static_goal = s.mode == Mode::kInteract && s.approaching;
   if (static_goal) {
     const float d = HorizontalDistance(root.translation(), s.static_goal.position);
-    const float exponent = 100.0f * d * d;
+    const float exponent = kControl.takeover_sharpness * d * d;
     const model::Trajectory relative =
         model::DecodeGoalTrajectory(y, model::GoalFrame(s.static_goal, old_root));
     for (int k = FeatureLayout::kCurrentSample + 1; k < FeatureLayout::kWindowSamples; ++k) {
-      const float w = std::pow(static_cast<float>(k - 6) / 7.0f, exponent);
+      const float w = kControl.takeover * std::pow(static_cast<float>(k - 6) / 7.0f, exponent);
       keys[k].position = Lerp(keys[k].position, relative[k].position, w);
       keys[k].direction =
           UnitHorizontal(Lerp(keys[k].direction, relative[k].direction, w), keys[k].direction);
@@ -813,7 +837,9 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     // corner), or, with a negative approach_distance, once standing at the
     // approach point facing the way the body turns there (the studio's
     // people turn in front of the seat before they sit).
-    const bool arrived = last_leg && remaining < kControl.arrive_radius &&
+    const float arrive_radius =
+        s.static_goal.action[kL] > 0.5f ? kControl.arrive_radius_lie : kControl.arrive_radius;
+    const bool arrived = last_leg && remaining < arrive_radius &&
                          facing.dot(s.approach_facing) > std::cos(kControl.arrive_facing);
     if (kControl.approach_distance < 0.0f ? arrived
                                           : (last_leg || remaining < kControl.approach_distance)) {
@@ -910,7 +936,8 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     }
   }
   auto action_at = [&](int m) {
-    return s.desired_speed[m] > kControl.moving_speed ? moving_action : OneHot(kA);
+    return s.desired_speed[m] > kControl.moving_speed || s.desired_turning[m] ? moving_action
+                                                                              : OneHot(kA);
   };
   if (drive == Drive::kApproach) {
     // The static goal, blended over the whole window with ((i+1)/61)^2 x 0.25.
@@ -941,6 +968,15 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     const float d = HorizontalDistance(here, s.approach_point);
     trajectory_weight = d > kControl.release_distance ? kControl.approach_trajectory : 0.0f;
   }
+  // Once on the seat, the labels ahead are drawn toward the goal's action:
+  // the studio's lying begins seated on the bed's edge, and the network
+  // left alone lingers there (its own labels change too slowly).
+  float push = 0.0f;
+  if (drive == Drive::kApproach) {
+    const bool lie = s.static_goal.action[kL] > 0.5f;
+    if (lie && s.ActionWeight(kS) + s.ActionWeight(kL) > 0.5f) push = kControl.lie_push;
+    if (!lie) push = kControl.sit_push;
+  }
   for (int i = kNow + 1; i < kDense; ++i) {
     const int m = i - kNow;
     const float ramp = static_cast<float>(m) / kNow;
@@ -953,6 +989,8 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     }
     if (drive != Drive::kApproach) {
       t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
+    } else if (push > 0.0f) {
+      t.actions = LerpActions(t.actions, s.static_goal.action, push * ramp);
     }
   }
   s.RefreshKeys();
