@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -86,25 +87,47 @@ float FootprintDistance(const geometry::Aabb& b, float x, float z) {
   return std::hypot(dx, dz);
 }
 
-// `count` start points on the free floor, at least `clearance` from every
-// piece of furniture and `away` from `target`'s footprint, spread out
-// (farthest-point order from the one nearest the room's centre).
-std::vector<geometry::Vec3> SpreadStarts(const DemoRoom& room, const std::string& target,
-                                         float away, int count) {
+// True when a character standing at `start` can walk to `target`'s
+// nearest navigable point: PlanPath from the start (which must lie on the
+// navigable floor itself, not snap to it from afar) is not partial.
+bool Reachable(samp::v1::MotionService::Stub* stub, const std::string& scene_id,
+               const geometry::Vec3& start, const geometry::Vec3& target) {
+  samp::v1::PlanPathRequest request;
+  request.set_scene_id(scene_id);
+  *request.mutable_start() = V(start.x(), start.y(), start.z());
+  *request.mutable_goal() = V(target.x(), target.y(), target.z());
+  samp::v1::PlanPathResponse response;
+  grpc::ClientContext context;
+  if (!stub->PlanPath(&context, request, &response).ok() || response.partial()) return false;
+  if (response.waypoints_size() == 0) return false;
+  const samp::v1::Vec3& first = response.waypoints(0);
+  return std::hypot(first.x() - start.x(), first.z() - start.z()) < 0.05f;
+}
+
+// `count` start points on the free floor, at least kClearance from every
+// piece of furniture, `away` from `target`'s footprint and with a path to
+// it, spread out (farthest-point order from the one nearest the room's
+// centre).
+std::vector<geometry::Vec3> SpreadStarts(samp::v1::MotionService::Stub* stub,
+                                         const std::string& scene_id, const DemoRoom& room,
+                                         const std::string& target, float away, int count) {
   const geometry::Aabb target_bounds = WorldBoundsOf(room, target);
-  constexpr float kClearance = 0.45f;  // agent radius 0.25 + a margin
+  const geometry::Vec3 target_centre = 0.5f * (target_bounds.min + target_bounds.max);
+  constexpr float kClearance = 0.5f;  // agent radius 0.25 + a margin
+  constexpr float kStep = 0.25f;
   std::vector<geometry::Vec3> free;
   for (float x = -furniture::kDemoRoomWidth / 2 + 0.5f; x <= furniture::kDemoRoomWidth / 2 - 0.5f;
-       x += 0.1f) {
+       x += kStep) {
     for (float z = -furniture::kDemoRoomDepth / 2 + 0.5f; z <= furniture::kDemoRoomDepth / 2 - 0.5f;
-         z += 0.1f) {
+         z += kStep) {
       if (FootprintDistance(target_bounds, x, z) < away) continue;
       bool clear = true;
       for (const scene::SceneObject& object : room.scene->objects()) {
         if (object.category == scene::ObjectCategory::kFloor) continue;
         clear = clear && FootprintDistance(object.world_bounds, x, z) >= kClearance;
       }
-      if (clear) free.emplace_back(x, 0.0f, z);
+      const geometry::Vec3 p(x, 0.0f, z);
+      if (clear && Reachable(stub, scene_id, p, target_centre)) free.push_back(p);
     }
   }
   std::vector<geometry::Vec3> starts;
@@ -113,7 +136,7 @@ std::vector<geometry::Vec3> SpreadStarts(const DemoRoom& room, const std::string
       free.begin(), free.end(),
       [](const auto& a, const auto& b) { return a.squaredNorm() < b.squaredNorm(); });
   starts.push_back(*nearest_centre);
-  while (static_cast<int>(starts.size()) < count) {
+  while (static_cast<int>(starts.size()) < count && starts.size() < free.size()) {
     const geometry::Vec3* best = nullptr;
     float best_distance = -1;
     for (const geometry::Vec3& p : free) {
@@ -163,7 +186,7 @@ struct Outcome {
 std::vector<Outcome> InteractFromTenStarts(samp::v1::MotionService::Stub* stub,
                                            const std::string& scene_id, const DemoRoom& room,
                                            const std::string& object, samp::v1::Action action) {
-  const std::vector<geometry::Vec3> starts = SpreadStarts(room, object, 1.5f, 10);
+  const std::vector<geometry::Vec3> starts = SpreadStarts(stub, scene_id, room, object, 1.5f, 10);
   EXPECT_EQ(starts.size(), 10u);
   std::vector<Outcome> outcomes(starts.size());
   std::vector<std::thread> threads;
@@ -292,7 +315,8 @@ void ExpectSameFrames(const StreamResult& together, const StreamResult& alone, i
 
 TEST_F(DemoRoomMotionTest, FiftySessionsAtOnceEachMoveAsTheyWouldAlone) {
   constexpr int kSessions = 50;
-  const std::vector<geometry::Vec3> free = SpreadStarts(*room_, "sofa", 1.0f, 25);
+  const std::vector<geometry::Vec3> free =
+      SpreadStarts(stub_, *scene_id_, *room_, "sofa", 1.0f, 25);
   ASSERT_EQ(free.size(), 25u);
   auto start = [&](int i) {
     const geometry::Vec3& p = free[i % free.size()];

@@ -235,5 +235,36 @@ TEST(ServerStartTest, BusyPortIsAnError) {
   EXPECT_FALSE(second.ok());
 }
 
+TEST(ServerStartTest, LoadsTheShippedNetworksByDefault) {
+  absl::StatusOr<std::unique_ptr<Server>> server = Server::Start(TestConfig());
+  ASSERT_TRUE(server.ok()) << server.status();
+}
+
+TEST(ServerStartTest, AMissingWeightFileIsAnErrorNamingIt) {
+  ServerConfig config = TestConfig();
+  config.motionnet_path = "/nonexistent/motionnet.safetensors";
+  absl::StatusOr<std::unique_ptr<Server>> server = Server::Start(config);
+  ASSERT_FALSE(server.ok());
+  EXPECT_THAT(server.status().message(),
+              HasSubstr("motionnet_path '/nonexistent/motionnet.safetensors'"));
+}
+
+TEST(ServerStartTest, AWeightFileOfTheWrongNetworkIsAnErrorNamingIt) {
+  ServerConfig config = TestConfig();
+  config.goalnet_path = config.motionnet_path;  // a MotionNet where GoalNet is wanted
+  absl::StatusOr<std::unique_ptr<Server>> server = Server::Start(config);
+  ASSERT_FALSE(server.ok());
+  EXPECT_THAT(server.status().message(),
+              HasSubstr(absl::StrCat("goalnet_path '", config.motionnet_path, "'")));
+}
+
+TEST(ServerStartTest, NullNetworksAreRejected) {
+  ServerModels models = TestModels();
+  models.goal_net = nullptr;
+  absl::StatusOr<std::unique_ptr<Server>> server = Server::Start(TestConfig(), models);
+  EXPECT_EQ(server.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(server.status().message(), HasSubstr("models.goal_net"));
+}
+
 }  // namespace
 }  // namespace samp::server::testing

@@ -12,7 +12,11 @@
 #include <vector>
 
 #include "gmock/gmock.h"
+#include "grpc/grpc.h"
 #include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
 #include "gtest/gtest.h"
 #include "tests/server/server_fixture.h"
 #include "tests/server/test_scenes.h"
@@ -322,6 +326,55 @@ TEST_F(StreamingTest, RealTimeStreamsDeliverThirtyFramesPerSecond) {
   other.join();
   for (double fps : rates) EXPECT_NEAR(fps, 30.0, 1.0);
   std::printf("real-time pacing: %.2f and %.2f frames/s\n", rates[0], rates[1]);
+}
+
+// How many frames an as-fast-as-possible stream produces for a reader that
+// takes one and then stops reading, on a channel made with `args`.
+uint64_t FramesForAStalledReader(Server* server, const std::string& address,
+                                 const std::string& session_id, grpc::ChannelArguments args,
+                                 size_t* frame_bytes) {
+  auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  auto stub = samp::v1::MotionService::NewStub(channel);
+  const uint64_t before = server->stream_stats().frames;
+  OpenStream stream(stub.get(), Steps(session_id, 18000));  // 10 min of motion
+  samp::v1::Frame frame;
+  EXPECT_TRUE(stream.NextFrame(&frame));
+  *frame_bytes = frame.ByteSizeLong();
+  // Wait until flow control has stopped the writes (and with them the
+  // frames: one write in flight per stream).
+  uint64_t produced = 0;
+  for (int i = 0; i < 20; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    const uint64_t now = server->stream_stats().frames - before;
+    if (now == produced) break;
+    produced = now;
+  }
+  EXPECT_EQ(server->stream_stats().frames - before, produced) << "still producing after 5 s";
+  stream.Cancel();
+  stream.Finish();
+  return produced;
+}
+
+TEST_F(StreamingTest, AReaderThatStopsReadingStopsTheStream) {
+  const std::string id = NewSession(BoxRoomId(), V(-3, 0, 0), 41);
+  size_t frame_bytes = 0;
+  // gRPC's default client grows its receive window with bandwidth-delay
+  // probing, so it takes in megabytes before it pushes back; the server
+  // itself holds one frame per stream and the transport's write buffer.
+  const uint64_t with_probing =
+      FramesForAStalledReader(server_.get(), address(), id, grpc::ChannelArguments(), &frame_bytes);
+  grpc::ChannelArguments fixed_window;
+  fixed_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  // A client that keeps HTTP/2's default window is not flooded.
+  const uint64_t with_fixed_window =
+      FramesForAStalledReader(server_.get(), address(), id, fixed_window, &frame_bytes);
+  std::printf(
+      "a stalled reader took %llu frames (%.0f KiB) with window probing, %llu (%.0f KiB) "
+      "without\n",
+      static_cast<unsigned long long>(with_probing), with_probing * frame_bytes / 1024.0,
+      static_cast<unsigned long long>(with_fixed_window), with_fixed_window * frame_bytes / 1024.0);
+  EXPECT_LT(with_fixed_window * frame_bytes, size_t{1} << 20);
+  EXPECT_LT(with_probing * frame_bytes, size_t{16} << 20);
 }
 
 TEST_F(StreamingTest, AsFastAsPossibleOutrunsRealTime) {
