@@ -54,10 +54,12 @@ struct Control {
   // The goal-relative prediction's weight ((k-6)/7)^(sharpness d^2).
   float takeover_sharpness = 100.0f;
   float takeover = 0.0f;
+  float takeover_lie = 0.0f;
   // The stand-in's actions blended into the future trajectory's labels.
   float user_actions = 0.5f;
   float stand_up_actions = 0.5f;
   float lie_push = 1.0f;
+  float seated_contact = 0.8f;  // pelvis contact label: on the seat
   float sit_push = 0.0f;
   float moving_speed = 0.3f;  // [Units: m/s] above: walking labels
   // The stand-in (studio/root_motion.cc: cruise 0.9 .. 1.6 m/s, about
@@ -87,6 +89,10 @@ struct Control {
   // StandDistance: about a thigh, at least the seat's depth ahead of the
   // pelvis plus 0.15 m).
   float stand_distance = 0.5f;
+  // Lying: the edge seat lies edge_inset inside the bed's edge beside the
+  // goal, the stand point lie_stand_distance out from it (studio/rooms.h).
+  float edge_inset = 0.2f;
+  float lie_stand_distance = 0.6f;
   // A partial path ending further than this from its target fails the task.
   float partial_tolerance = 0.5f;
   // The interaction grid glides onto (and off) the object at this factor.
@@ -106,19 +112,20 @@ void TuneFromEnvironment() {
   }
   SAMP_TUNE(net_goal_idle)
   SAMP_TUNE(net_goal_walk)
-  SAMP_TUNE(user_goal) SAMP_TUNE(user_trajectory) SAMP_TUNE(approach_trajectory)
-      SAMP_TUNE(user_direction) SAMP_TUNE(release_distance) SAMP_TUNE(static_goal)
-          SAMP_TUNE(takeover_sharpness) SAMP_TUNE(takeover) SAMP_TUNE(user_actions)
-              SAMP_TUNE(stand_up_actions) SAMP_TUNE(lie_push) SAMP_TUNE(sit_push)
-                  SAMP_TUNE(moving_speed) SAMP_TUNE(navigation_speed) SAMP_TUNE(acceleration)
-                      SAMP_TUNE(deceleration) SAMP_TUNE(yaw_rate_moving) SAMP_TUNE(yaw_rate_on_spot)
-                          SAMP_TUNE(turn_above) SAMP_TUNE(walk_within) SAMP_TUNE(lookahead)
-                              SAMP_TUNE(end_radius) SAMP_TUNE(settle_radius) SAMP_TUNE(shuffle_rate)
-                                  SAMP_TUNE(hold_radius) SAMP_TUNE(waypoint_radius)
-                                      SAMP_TUNE(approach_distance) SAMP_TUNE(arrive_radius)
-                                          SAMP_TUNE(arrive_radius_lie) SAMP_TUNE(arrive_facing)
-                                              SAMP_TUNE(stand_distance) SAMP_TUNE(grid_filter)
-                                                  SAMP_TUNE(release_weight)
+  SAMP_TUNE(user_goal)
+  SAMP_TUNE(user_trajectory) SAMP_TUNE(approach_trajectory) SAMP_TUNE(user_direction) SAMP_TUNE(
+      release_distance) SAMP_TUNE(static_goal) SAMP_TUNE(takeover_sharpness) SAMP_TUNE(takeover)
+      SAMP_TUNE(takeover_lie) SAMP_TUNE(user_actions) SAMP_TUNE(stand_up_actions)
+          SAMP_TUNE(lie_push) SAMP_TUNE(seated_contact) SAMP_TUNE(sit_push) SAMP_TUNE(moving_speed)
+              SAMP_TUNE(navigation_speed) SAMP_TUNE(acceleration) SAMP_TUNE(deceleration)
+                  SAMP_TUNE(yaw_rate_moving) SAMP_TUNE(yaw_rate_on_spot) SAMP_TUNE(turn_above)
+                      SAMP_TUNE(walk_within) SAMP_TUNE(lookahead) SAMP_TUNE(end_radius)
+                          SAMP_TUNE(settle_radius) SAMP_TUNE(shuffle_rate) SAMP_TUNE(hold_radius)
+                              SAMP_TUNE(waypoint_radius) SAMP_TUNE(approach_distance)
+                                  SAMP_TUNE(arrive_radius) SAMP_TUNE(arrive_radius_lie)
+                                      SAMP_TUNE(arrive_facing) SAMP_TUNE(stand_distance)
+                                          SAMP_TUNE(edge_inset) SAMP_TUNE(lie_stand_distance)
+                                              SAMP_TUNE(grid_filter) SAMP_TUNE(release_weight)
 #undef SAMP_TUNE
 }
 
@@ -662,6 +669,38 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
           }
         }
       }
+      // The studio's edge seat: beside the goal, edge_inset inside the
+      // bed's edge on that side; its stand point a short stand distance
+      // out (studio/rooms.cc). The navmesh keeps the agent radius from the
+      // bed, so the last step is taken off the mesh as for sitting.
+      const geometry::Aabb& b = object->world_bounds;
+      float exit = geometry::kInfinity;
+      for (int axis : {0, 2}) {
+        const float d = approach_facing[axis];
+        if (std::fabs(d) < 1e-6f) continue;
+        exit = std::min(exit, ((d > 0 ? b.max[axis] : b.min[axis]) - goal.position[axis]) / d);
+      }
+      if (std::isfinite(exit) && exit > kControl.edge_inset) {
+        Vec3 stand = goal.position +
+                     (exit - kControl.edge_inset + kControl.lie_stand_distance) * approach_facing;
+        stand.y() = s.world->floor->HeightAt(stand.x(), stand.z());
+        const TaskPlan first = plan;
+        const bool first_fail = fail_at_end;
+        const float first_shortfall = shortfall;
+        plan_path(stand, kControl.partial_tolerance);
+        if (task.state == TaskState::kFailed || plan.partial) {
+          task.state = TaskState::kRunning;
+          task.detail.clear();
+          plan = first;
+          fail_at_end = first_fail;
+          shortfall = first_shortfall;
+        } else if (HorizontalDistance(plan.waypoints.back(), stand) > 0.02f) {
+          plan.waypoints.push_back(stand);
+        }
+        plan.goal = goal;
+        plan.action = c->action;
+        approach_point = plan.waypoints.back();
+      }
     }
   } else {
     mode = Mode::kStandUp;
@@ -785,7 +824,9 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     const model::Trajectory relative =
         model::DecodeGoalTrajectory(y, model::GoalFrame(s.static_goal, old_root));
     for (int k = FeatureLayout::kCurrentSample + 1; k < FeatureLayout::kWindowSamples; ++k) {
-      const float w = kControl.takeover * std::pow(static_cast<float>(k - 6) / 7.0f, exponent);
+      const float w =
+          (s.static_goal.action[kL] > 0.5f ? kControl.takeover_lie : kControl.takeover) *
+          std::pow(static_cast<float>(k - 6) / 7.0f, exponent);
       keys[k].position = Lerp(keys[k].position, relative[k].position, w);
       keys[k].direction =
           UnitHorizontal(Lerp(keys[k].direction, relative[k].direction, w), keys[k].direction);
@@ -974,7 +1015,11 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   float push = 0.0f;
   if (drive == Drive::kApproach) {
     const bool lie = s.static_goal.action[kL] > 0.5f;
-    if (lie && s.ActionWeight(kS) + s.ActionWeight(kL) > 0.5f) push = kControl.lie_push;
+    const bool on_seat =
+        s.state.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] > kControl.seated_contact;
+    if (lie && on_seat && s.ActionWeight(kS) + s.ActionWeight(kL) > 0.5f) {
+      push = kControl.lie_push;
+    }
     if (!lie) push = kControl.sit_push;
   }
   for (int i = kNow + 1; i < kDense; ++i) {
