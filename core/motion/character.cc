@@ -58,6 +58,8 @@ struct Control {
   // The stand-in's actions blended into the future trajectory's labels.
   float user_actions = 0.5f;
   float stand_up_actions = 0.5f;
+  float sit_up_weight = 0.5f;  // lie weight above which getting up sits up first
+  float sit_up_actions = 0.25f;
   float lie_push = 1.0f;
   float seated_contact = 0.8f;  // pelvis contact label: on the seat
   float sit_push = 0.0f;
@@ -89,6 +91,7 @@ struct Control {
   // StandDistance: about a thigh, at least the seat's depth ahead of the
   // pelvis plus 0.15 m).
   float stand_distance = 0.5f;
+  float max_exit_distance = 2.0f;  // [Units: m] standing up: farther, not the seat left
   // Lying: the edge seat lies edge_inset inside the bed's edge beside the
   // goal, the stand point lie_stand_distance out from it (studio/rooms.h).
   float edge_inset = 0.2f;
@@ -100,34 +103,7 @@ struct Control {
   // Standing up: the object stays sensed until sit + lie weight falls below.
   float release_weight = 0.25f;
 };
-Control kControl;  // TUNING-ONLY: mutable, overridden from SAMP_TUNE_* below
-void TuneFromEnvironment() {
-  static bool done = false;
-  if (done) return;
-  done = true;
-#define SAMP_TUNE(name)                                           \
-  if (const char* v = std::getenv("SAMP_TUNE_" #name)) {          \
-    kControl.name = std::strtof(v, nullptr);                      \
-    std::fprintf(stderr, "tune %s = %g\n", #name, kControl.name); \
-  }
-  SAMP_TUNE(net_goal_idle)
-  SAMP_TUNE(net_goal_walk)
-  SAMP_TUNE(user_goal)
-  SAMP_TUNE(user_trajectory) SAMP_TUNE(approach_trajectory) SAMP_TUNE(user_direction) SAMP_TUNE(
-      release_distance) SAMP_TUNE(static_goal) SAMP_TUNE(takeover_sharpness) SAMP_TUNE(takeover)
-      SAMP_TUNE(takeover_lie) SAMP_TUNE(user_actions) SAMP_TUNE(stand_up_actions)
-          SAMP_TUNE(lie_push) SAMP_TUNE(seated_contact) SAMP_TUNE(sit_push) SAMP_TUNE(moving_speed)
-              SAMP_TUNE(navigation_speed) SAMP_TUNE(acceleration) SAMP_TUNE(deceleration)
-                  SAMP_TUNE(yaw_rate_moving) SAMP_TUNE(yaw_rate_on_spot) SAMP_TUNE(turn_above)
-                      SAMP_TUNE(walk_within) SAMP_TUNE(lookahead) SAMP_TUNE(end_radius)
-                          SAMP_TUNE(settle_radius) SAMP_TUNE(shuffle_rate) SAMP_TUNE(hold_radius)
-                              SAMP_TUNE(waypoint_radius) SAMP_TUNE(approach_distance)
-                                  SAMP_TUNE(arrive_radius) SAMP_TUNE(arrive_radius_lie)
-                                      SAMP_TUNE(arrive_facing) SAMP_TUNE(stand_distance)
-                                          SAMP_TUNE(edge_inset) SAMP_TUNE(lie_stand_distance)
-                                              SAMP_TUNE(grid_filter) SAMP_TUNE(release_weight)
-#undef SAMP_TUNE
-}
+constexpr Control kControl;
 
 float Clamp01(float v) { return std::clamp(v, 0.0f, 1.0f); }
 
@@ -233,6 +209,10 @@ struct Character::State {
   bool approaching = false;
   Vec3 approach_point = Vec3::Zero();    // where the approach's walk ends
   Vec3 approach_facing = Vec3::UnitZ();  // and the way the body turns there
+  // Where the last sitting down or lying down began: standing up returns there.
+  bool has_exit = false;
+  Vec3 exit_point = Vec3::Zero();
+  Vec3 exit_facing = Vec3::UnitZ();
   Vec3 idle_spot = Vec3::Zero();
   Vec3 idle_forward = Vec3::UnitZ();
   TaskStatus task;
@@ -454,7 +434,6 @@ absl::StatusOr<std::unique_ptr<Character>> Character::Create(std::shared_ptr<con
     return absl::InvalidArgumentError(absl::StrFormat(
         "reached_action_weight: must be in [0, 1], got %g", options.reached_action_weight));
   }
-  TuneFromEnvironment();
   absl::StatusOr<skeleton::Skeleton> sk = skeleton::Skeleton::Create();
   if (!sk.ok()) return sk.status();
 
@@ -733,9 +712,15 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
     s.idle_spot = here;
     s.idle_forward = ForwardOf(s.root);
     if (mode == Mode::kStandUp && s.SeatedWeight() >= kControl.release_weight) {
-      // Stand in front of the seat: the seated root (the pelvis on the
-      // floor) plus the studio's stand distance along the facing.
-      s.idle_spot = here + kControl.stand_distance * s.idle_forward;
+      // Stand where the sitting down began (the studio's people rise to
+      // their stand point, facing out of the seat or bed); without one, in
+      // front of the seated root.
+      if (s.has_exit && HorizontalDistance(here, s.exit_point) < kControl.max_exit_distance) {
+        s.idle_spot = s.exit_point;
+        s.idle_forward = s.exit_facing;
+      } else {
+        s.idle_spot = here + kControl.stand_distance * s.idle_forward;
+      }
     }
   }
   return plan;
@@ -886,6 +871,9 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
                                           : (last_leg || remaining < kControl.approach_distance)) {
       if (!s.path_failed_at_end) {
         s.approaching = true;
+        s.has_exit = true;
+        s.exit_point = s.approach_point;
+        s.exit_facing = s.approach_facing;
         if (s.lingering_object == s.target_object) s.lingering_object = nullptr;
       } else if (remaining < kControl.waypoint_radius) {
         s.task.state = TaskState::kFailed;
@@ -906,7 +894,8 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     case Mode::kIdle:
       break;
     case Mode::kStandUp:
-      actions_weight = kControl.stand_up_actions;
+      actions_weight = s.ActionWeight(kL) > kControl.sit_up_weight ? kControl.sit_up_actions
+                                                                   : kControl.stand_up_actions;
       break;
     case Mode::kLocomote:
       drive = Drive::kLocomote;
@@ -927,6 +916,13 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   }
   switch (drive) {
     case Drive::kHold:
+      if (s.mode == Mode::kStandUp) {
+        s.polyline_count = 2;
+        s.polyline[0] = Horizontal(here);
+        s.polyline[1] = Horizontal(s.idle_spot);
+        s.Simulate(here, facing, s.speed, &s.idle_forward);
+        break;
+      }
       s.polyline_count = 1;
       s.polyline[0] = HorizontalDistance(here, s.idle_spot) > kControl.hold_radius
                           ? Horizontal(s.idle_spot)
@@ -949,16 +945,6 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       break;
   }
 
-  if (std::getenv("SAMP_DEBUG_SIM") && static_cast<int>(s.time * 30) % 15 == 0) {
-    std::fprintf(stderr,
-                 "sim: poly %d (%.2f %.2f)->(%.2f %.2f) d30 (%.2f %.2f) d60 (%.2f %.2f) v %.2f "
-                 "%.2f traj60 (%.2f %.2f)\n",
-                 s.polyline_count, s.polyline[0].x(), s.polyline[0].z(),
-                 s.polyline[s.polyline_count - 1].x(), s.polyline[s.polyline_count - 1].z(),
-                 s.desired_position[30].x(), s.desired_position[30].z(), s.desired_position[60].x(),
-                 s.desired_position[60].z(), s.desired_speed[0], s.desired_speed[30],
-                 s.trajectory[60].position.x(), s.trajectory[60].position.z());
-  }
   // Network goal corrections (future sub-samples, interpolated keys).
   if (net_goal > 0.0f) {
     for (int i = kNow; i < kDense; ++i) {
@@ -976,9 +962,14 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       }
     }
   }
+  // Getting up from lying goes through sitting (the studio's people sit up
+  // on the edge, then stand): while the lie weight is high the labels ahead
+  // are drawn toward sitting rather than straight to standing.
+  const clip::ActionWeights resting =
+      s.ActionWeight(kL) > kControl.sit_up_weight ? OneHot(kS) : OneHot(kA);
   auto action_at = [&](int m) {
     return s.desired_speed[m] > kControl.moving_speed || s.desired_turning[m] ? moving_action
-                                                                              : OneHot(kA);
+                                                                              : resting;
   };
   if (drive == Drive::kApproach) {
     // The static goal, blended over the whole window with ((i+1)/61)^2 x 0.25.

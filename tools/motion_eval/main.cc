@@ -15,6 +15,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "core/clip/clip.h"
 #include "core/furniture/catalog.h"
@@ -40,6 +41,8 @@ ABSL_FLAG(double, hold, 1.0, "seconds stepped on after reaching (counted for pen
 ABSL_FLAG(std::string, starts, "",
           "semicolon-separated x,z,heading_deg starts; empty: the default ten");
 ABSL_FLAG(float, agent_radius, 0.3f, "navmesh agent radius (m)");
+ABSL_FLAG(bool, stand_up, false,
+          "after each reached task, command StandUp and report how long standing takes");
 ABSL_FLAG(bool, list, false, "print the room's objects and exit");
 ABSL_FLAG(bool, verbose, false, "print every run");
 ABSL_FLAG(int, trace, -1, "print the root and phase every 0.5 s for this run index");
@@ -83,6 +86,7 @@ struct RunResult {
   size_t frames = 0;
   size_t penetrating = 0;
   std::string detail;
+  double stand_seconds = -1.0;  // --stand_up: how long standing took, -1 if it did not
 };
 
 float AngleDeg(const Vec3& a, const Vec3& b) {
@@ -150,6 +154,9 @@ int Main() {
   const double budget = absl::GetFlag(FLAGS_budget);
   const double hold = absl::GetFlag(FLAGS_hold);
   samp::model::MotionNetScratch scratch;
+  const auto& arch = (*world)->motion_net->architecture();
+  samp::nn::Matrix x(arch.state_size, 1), in(arch.interaction_size, 1), z(arch.latent_size, 1), y;
+  double controller_seconds = 0.0, network_seconds = 0.0;
   auto wall_start = std::chrono::steady_clock::now();
   size_t total_frames = 0;
   for (absl::string_view task :
@@ -207,13 +214,41 @@ int Main() {
       samp::clip::Clip clip;
       RunResult result;
       double reached_at = -1.0;
+      double standing_from = -1.0;
       const int trace = absl::GetFlag(FLAGS_trace);
+      // Goal precision of a seated or lying frame: pelvis distance, and the
+      // facing (sitting: the root's forward; lying: pelvis to neck, which
+      // the goal's forward points along).
+      auto measure_goal = [&](const motion::CharacterFrame& f) {
+        result.pelvis_error = (f.global_positions[0] - goal.position).norm();
+        if (lie) {
+          const Vec3 head =
+              f.global_positions[samp::skeleton::Index(samp::skeleton::Joint::kNeck)] -
+              f.global_positions[0];
+          result.facing_error = AngleDeg(head, goal.forward);
+        } else {
+          result.facing_error = AngleDeg(f.root.linear() * Vec3::UnitZ(), goal.forward);
+        }
+      };
       while (true) {
-        auto frame = (*character)->Step(&scratch);
-        if (!frame.ok()) {
-          std::fprintf(stderr, "run %d: %s\n", r, std::string(frame.status().message()).c_str());
+        // The two halves timed apart from the network (the controller's
+        // own cost per character and frame).
+        const auto t0 = std::chrono::steady_clock::now();
+        (*character)
+            ->PrepareFrame(absl::MakeSpan(x.data(), x.size()), absl::MakeSpan(in.data(), in.size()),
+                           absl::MakeSpan(z.data(), z.size()));
+        const auto t1 = std::chrono::steady_clock::now();
+        if (auto st = (*world)->motion_net->Evaluate(x, in, z, &scratch, &y); !st.ok()) {
+          std::fprintf(stderr, "run %d: %s\n", r, std::string(st.message()).c_str());
           return 1;
         }
+        const auto t2 = std::chrono::steady_clock::now();
+        const motion::CharacterFrame frame_value =
+            (*character)->FinishFrame(absl::MakeConstSpan(y.data(), y.size()));
+        const auto t3 = std::chrono::steady_clock::now();
+        controller_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
+        network_seconds += std::chrono::duration<double>(t2 - t1).count();
+        const motion::CharacterFrame* frame = &frame_value;
         samp::clip::Frame f;
         f.joints.positions = frame->global_positions;
         f.joints.rotations =
@@ -237,25 +272,36 @@ int Main() {
               frame->actions[1], frame->actions[2], frame->actions[3], frame->actions[4],
               motion::PhaseName(frame->phase));
         }
+        if (standing_from >= 0) {
+          // Standing up: until it is reached or fails.
+          if (ts.state == motion::TaskState::kReached) {
+            result.stand_seconds = frame->time - standing_from;
+            break;
+          }
+          if (ts.state == motion::TaskState::kFailed) break;
+          continue;
+        }
         if (ts.state == motion::TaskState::kReached && reached_at < 0) reached_at = frame->time;
         if (ts.state == motion::TaskState::kFailed) {
           result.detail = ts.detail;
           break;
         }
-        if (reached_at >= 0 && frame->time >= reached_at + hold) break;
+        if (reached_at >= 0 && frame->time >= reached_at + hold) {
+          measure_goal(*frame);
+          if (!absl::GetFlag(FLAGS_stand_up)) break;
+          motion::Command stand;
+          stand.kind = motion::StandUpCommand{};
+          stand.time_budget_s = budget;
+          if (auto st = (*character)->SetCommand(stand); !st.ok()) {
+            std::fprintf(stderr, "run %d: %s\n", r, std::string(st.status().message()).c_str());
+            return 1;
+          }
+          standing_from = frame->time;
+        }
       }
       result.reached = reached_at >= 0;
       result.time = result.reached ? reached_at : (*character)->time();
-      const auto& last = (*character)->current();
-      result.pelvis_error = (last.global_positions[0] - goal.position).norm();
-      if (lie) {
-        const Vec3 head =
-            last.global_positions[samp::skeleton::Index(samp::skeleton::Joint::kNeck)] -
-            last.global_positions[0];
-        result.facing_error = AngleDeg(head, goal.forward);
-      } else {
-        result.facing_error = AngleDeg(last.root.linear() * Vec3::UnitZ(), goal.forward);
-      }
+      if (!result.reached) measure_goal((*character)->current());
       clip.frame_rate = 30.0f;
       auto pen = samp::studio::MeasurePenetration(clip, *shared_scene);
       if (!pen.ok()) {
@@ -285,6 +331,9 @@ int Main() {
             static_cast<unsigned long long>(options.seed), result.reached ? "reached" : "FAILED",
             result.time, result.pelvis_error, result.facing_error,
             100.0 * static_cast<double>(result.penetrating) / std::max<size_t>(1, result.frames),
+            result.stand_seconds >= 0
+                ? absl::StrFormat(", stood up in %.1f s", result.stand_seconds).c_str()
+                : (standing_from >= 0 ? ", did NOT stand up" : ""),
             result.detail.c_str());
       }
       results.push_back(result);
@@ -302,6 +351,16 @@ int Main() {
       sum_pe += r.pelvis_error;
       sum_fe += r.facing_error;
     }
+    int stood = 0, asked = 0;
+    double sum_stand = 0, max_stand = 0;
+    for (const RunResult& r : results) {
+      if (!r.reached || !absl::GetFlag(FLAGS_stand_up)) continue;
+      ++asked;
+      if (r.stand_seconds < 0) continue;
+      ++stood;
+      sum_stand += r.stand_seconds;
+      max_stand = std::max(max_stand, r.stand_seconds);
+    }
     const double n = std::max(1, reached);
     std::printf(
         "%-12s reached %d/%zu  time mean %.1f s max %.1f s  penetrating %.1f%% of %zu "
@@ -309,11 +368,18 @@ int Main() {
         std::string(task).c_str(), reached, results.size(), sum_time / n, max_time,
         100.0 * static_cast<double>(penetrating) / std::max<size_t>(1, frames), frames,
         100.0 * sum_pe / n, sum_fe / n);
+    if (absl::GetFlag(FLAGS_stand_up)) {
+      std::printf("%-12s stood up %d/%d  time mean %.1f s max %.1f s\n", std::string(task).c_str(),
+                  stood, asked, sum_stand / std::max(1, stood), max_stand);
+    }
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  std::printf("%zu frames in %.1f s wall (%.2f ms per frame)\n", total_frames, wall,
-              1000.0 * wall / std::max<size_t>(1, total_frames));
+  std::printf(
+      "%zu frames in %.1f s wall; per frame: controller (PrepareFrame + FinishFrame) "
+      "%.1f us, network %.1f us\n",
+      total_frames, wall, 1e6 * controller_seconds / std::max<size_t>(1, total_frames),
+      1e6 * network_seconds / std::max<size_t>(1, total_frames));
   return 0;
 }
 
