@@ -13,3 +13,7 @@ samp_add_test(motion_world_test
 samp_add_test(motion_character_test
   SOURCES character_test.cc
   LIBS samp::motion samp_motion_demo_world)
+
+samp_add_test(motion_goals_test
+  SOURCES goals_test.cc
+  LIBS samp::motion samp_motion_demo_world)

@@ -1,11 +1,14 @@
-// Character on the demo room with the shipped models: commands, errors,
-// continuity and the tasks of issue 7.
+// Character on the demo room with the shipped models: creation and command
+// errors, continuity, batching, and the tasks of issue 7 (sit on the sofa,
+// lie on the bed, an unreachable target fails).
 #include "core/motion/character.h"
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "core/motion/batch.h"
+#include "core/scene/mesh.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/core/motion/demo_world.h"
@@ -13,7 +16,10 @@
 namespace samp::motion {
 namespace {
 
+using clip::Action;
 using ::testing::HasSubstr;
+
+constexpr int kFramesPerSecond = 30;
 
 class CharacterTest : public ::testing::Test {
  protected:
@@ -26,14 +32,36 @@ class CharacterTest : public ::testing::Test {
     world_ = *world;
   }
 
-  std::unique_ptr<Character> Make(const Vec3& start, float heading, uint64_t seed) {
+  std::unique_ptr<Character> Make(const Vec3& start, float heading_deg, uint64_t seed) {
     CharacterOptions options;
     options.start_position = start;
-    options.start_heading = heading;
+    options.start_heading = heading_deg * static_cast<float>(M_PI) / 180.0f;
     options.seed = seed;
     auto c = Character::Create(world_, options);
     EXPECT_TRUE(c.ok()) << c.status();
     return c.ok() ? *std::move(c) : nullptr;
+  }
+
+  // Steps until the task leaves kRunning or `seconds` pass; returns the
+  // frames stepped.
+  std::vector<CharacterFrame> Run(Character* c, double seconds) {
+    std::vector<CharacterFrame> frames;
+    const int n = static_cast<int>(seconds * kFramesPerSecond);
+    for (int f = 0; f < n; ++f) {
+      auto frame = c->Step(&scratch_);
+      EXPECT_TRUE(frame.ok()) << frame.status();
+      if (!frame.ok()) break;
+      frames.push_back(*frame);
+      if (c->task().state != TaskState::kRunning && c->task().state != TaskState::kNone) break;
+    }
+    return frames;
+  }
+
+  static Command Interact(const char* object, Action action, double budget = 30.0) {
+    Command c;
+    c.kind = InteractCommand{object, action, std::nullopt};
+    c.time_budget_s = budget;
+    return c;
   }
 
   std::shared_ptr<const World> world_;
@@ -47,20 +75,309 @@ bool Finite(const CharacterFrame& f) {
   return f.root.matrix().allFinite();
 }
 
-TEST_F(CharacterTest, StandsIdleInPlace) {
+float Horizontal(const Vec3& a, const Vec3& b) { return std::hypot(a.x() - b.x(), a.z() - b.z()); }
+
+TEST_F(CharacterTest, StartsStandingIdleAndStaysNearItsStart) {
   auto c = Make(Vec3(0, 0, 0), 0.0f, 1);
   ASSERT_NE(c, nullptr);
   EXPECT_EQ(c->phase(), Phase::kIdle);
+  EXPECT_EQ(c->task().state, TaskState::kNone);
+  EXPECT_EQ(c->time(), 0.0);
   const Vec3 start = c->current().root.translation();
-  for (int f = 0; f < 90; ++f) {
+  EXPECT_NEAR(c->current().global_positions[0].y(), 0.95f, 0.05f);
+  for (int f = 0; f < 3 * kFramesPerSecond; ++f) {
     auto frame = c->Step(&scratch_);
     ASSERT_TRUE(frame.ok()) << frame.status();
     ASSERT_TRUE(Finite(*frame));
     EXPECT_NEAR(frame->time, (f + 1) * kFrameSeconds, 1e-9);
   }
-  EXPECT_LT((c->current().root.translation() - start).norm(), 0.5f);
-  EXPECT_NEAR(c->current().root.translation().y(), 0.0f, 1e-4f);
-  EXPECT_GT(c->current().global_positions[0].y(), 0.75f);
+  EXPECT_LT(Horizontal(c->current().root.translation(), start), 0.5f);
+  EXPECT_NEAR(c->current().root.translation().y(), 0.0f, 1e-4f);  // on the floor
+  EXPECT_GT(c->current().global_positions[0].y(), 0.75f);         // still standing
+}
+
+TEST_F(CharacterTest, CreateRefusesBadOptionsNamingTheField) {
+  struct Case {
+    const char* field;
+    CharacterOptions options;
+  };
+  std::vector<Case> cases(6);
+  cases[0] = {"start_position", {}};
+  cases[0].options.start_position = Vec3(std::nanf(""), 0, 0);
+  cases[1] = {"start_position", {}};
+  cases[1].options.start_position = Vec3(40, 0, 0);  // outside the room
+  cases[2] = {"start_heading", {}};
+  cases[2].options.start_heading = INFINITY;
+  cases[3] = {"latent_sigma", {}};
+  cases[3].options.latent_sigma = -1.0f;
+  cases[4] = {"goal_tolerance_m", {}};
+  cases[4].options.goal_tolerance_m = 0.0f;
+  cases[5] = {"reached_action_weight", {}};
+  cases[5].options.reached_action_weight = 1.5f;
+  for (const Case& c : cases) {
+    auto created = Character::Create(world_, c.options);
+    ASSERT_FALSE(created.ok()) << c.field;
+    EXPECT_EQ(created.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(created.status().message(), HasSubstr(c.field));
+  }
+  auto partial = std::make_shared<World>(*world_);
+  partial->goal_net = nullptr;
+  auto missing = Character::Create(partial, CharacterOptions{});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kFailedPrecondition);
+}
+
+TEST_F(CharacterTest, BadCommandsNameTheirFieldAndLeaveTheRunningCommand) {
+  auto c = Make(Vec3(0, 0, 0), 0.0f, 2);
+  ASSERT_NE(c, nullptr);
+  Command walk;
+  walk.kind = LocomoteCommand{Vec3(1, 0, 0), 0.0f, false};
+  ASSERT_TRUE(c->SetCommand(walk).ok());
+  Run(c.get(), 2.0);  // turns toward +x, then walks
+  ASSERT_EQ(c->phase(), Phase::kLocomoting);
+
+  struct Case {
+    const char* field;
+    absl::StatusCode code;
+    Command command;
+  };
+  std::vector<Case> cases;
+  auto add = [&](const char* field, absl::StatusCode code, Command command) {
+    cases.push_back({field, code, std::move(command)});
+  };
+  Command cmd;
+  cmd.kind = LocomoteCommand{Vec3(0, 1, 0), 0.0f, false};  // straight up
+  add("locomote.direction", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind = LocomoteCommand{Vec3(1, 0, 0), 7.0f, false};
+  add("locomote.speed", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind = GoToCommand{Vec3(std::nanf(""), 0, 0), false};
+  add("go_to.target", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind = GoToCommand{Vec3(50, 0, 0), false};
+  add("go_to.target", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind = InteractCommand{"no_such_sofa", Action::kSit, std::nullopt};
+  add("interact.object_id", absl::StatusCode::kNotFound, cmd);
+  cmd.kind = InteractCommand{"bed", Action::kSit, std::nullopt};
+  add("interact.action", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind = InteractCommand{"sofa", Action::kWalk, std::nullopt};
+  add("interact.action", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind = InteractCommand{"bookcase", Action::kSit, std::nullopt};
+  add("interact.action", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind =
+      InteractCommand{"sofa", Action::kSit, InteractionGoal{Vec3(0, 0.5f, 0), Vec3::UnitZ()}};
+  add("interact.goal.position", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind =
+      InteractCommand{"sofa", Action::kSit, InteractionGoal{Vec3(-2, 0.55f, 2.6f), Vec3(0, 0, 0)}};
+  add("interact.goal.forward", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.kind = IdleCommand{};
+  cmd.time_budget_s = 0.0;
+  add("time_budget", absl::StatusCode::kInvalidArgument, cmd);
+  cmd.time_budget_s = kMaxTaskBudgetSeconds * 2;
+  add("time_budget", absl::StatusCode::kInvalidArgument, cmd);
+
+  const TaskStatus before = c->task();
+  for (const Case& k : cases) {
+    auto plan = c->SetCommand(k.command);
+    ASSERT_FALSE(plan.ok()) << k.field;
+    EXPECT_EQ(plan.status().code(), k.code) << k.field;
+    EXPECT_THAT(plan.status().message(), HasSubstr(k.field));
+    EXPECT_EQ(c->task().state, before.state);
+    EXPECT_EQ(c->task().started_at, before.started_at);
+  }
+  // Still walking toward +x.
+  const Vec3 from = c->current().root.translation();
+  Run(c.get(), 2.0);
+  EXPECT_EQ(c->phase(), Phase::kLocomoting);
+  EXPECT_GT(c->current().root.translation().x() - from.x(), 1.0f);
+}
+
+TEST_F(CharacterTest, ReplacingACommandMidMotionKeepsTheMotionContinuous) {
+  auto c = Make(Vec3(-0.5f, 0, -0.5f), 0.0f, 3);
+  ASSERT_NE(c, nullptr);
+  Command walk;
+  walk.kind = LocomoteCommand{Vec3(1, 0, 1), 0.0f, false};
+  ASSERT_TRUE(c->SetCommand(walk).ok());
+  std::vector<CharacterFrame> frames = Run(c.get(), 2.0);
+  Command go;
+  go.kind = GoToCommand{Vec3(-1.5f, 0, 0.5f), false};
+  ASSERT_TRUE(c->SetCommand(go).ok());
+  for (const CharacterFrame& f : Run(c.get(), 1.5)) frames.push_back(f);
+  Command idle;
+  idle.kind = IdleCommand{};
+  ASSERT_TRUE(c->SetCommand(idle).ok());
+  for (const CharacterFrame& f : Run(c.get(), 1.5)) frames.push_back(f);
+  ASSERT_EQ(frames.size(), 150u);
+  for (size_t f = 1; f < frames.size(); ++f) {
+    SCOPED_TRACE(f);
+    // A walk covers about 4 cm per frame; a jump would be far more.
+    EXPECT_LT((frames[f].root.translation() - frames[f - 1].root.translation()).norm(), 0.08f);
+    for (int j = 0; j < skeleton::kJointCount; ++j) {
+      EXPECT_LT((frames[f].global_positions[j] - frames[f - 1].global_positions[j]).norm(), 0.15f);
+    }
+  }
+}
+
+TEST_F(CharacterTest, AloneEqualsInsideABatchOf200Others) {
+  auto alone = Make(Vec3(0, 0, 0), 0.0f, 42);
+  auto twin = Make(Vec3(0, 0, 0), 0.0f, 42);
+  ASSERT_NE(alone, nullptr);
+  ASSERT_NE(twin, nullptr);
+  ASSERT_TRUE(alone->SetCommand(Interact("sofa", Action::kSit)).ok());
+  ASSERT_TRUE(twin->SetCommand(Interact("sofa", Action::kSit)).ok());
+  std::vector<std::unique_ptr<Character>> others;
+  std::vector<Character*> batch;
+  for (int b = 0; b < 200; ++b) {
+    others.push_back(Make(Vec3(-2.0f + 0.02f * b, 0, -0.5f + 0.005f * b), 1.8f * b, 1000 + b));
+    ASSERT_NE(others.back(), nullptr);
+    Command cmd;
+    if (b % 3 == 0) cmd.kind = LocomoteCommand{Vec3(std::sin(0.1f * b), 0, std::cos(0.1f * b))};
+    if (b % 3 == 1) cmd.kind = InteractCommand{"bed", Action::kLieDown, std::nullopt};
+    ASSERT_TRUE(others.back()->SetCommand(cmd).ok());
+    batch.push_back(others.back().get());
+    if (b == 117) batch.push_back(twin.get());
+  }
+  BatchStepper stepper;
+  model::ThreadTeam team(2);
+  std::vector<CharacterFrame> frames;
+  for (int f = 0; f < 45; ++f) {
+    auto solo = alone->Step(&scratch_);
+    ASSERT_TRUE(solo.ok());
+    ASSERT_TRUE(stepper.Step(batch, f % 2 == 0 ? &team : nullptr, &frames).ok());
+    const CharacterFrame& in_batch = frames[118];
+    for (int j = 0; j < skeleton::kJointCount; ++j) {
+      ASSERT_LT((solo->global_positions[j] - in_batch.global_positions[j]).norm(), 1e-5f)
+          << "frame " << f << " joint " << j;
+    }
+    ASSERT_LT((solo->root.matrix() - in_batch.root.matrix()).norm(), 1e-5f);
+    ASSERT_EQ(solo->phase, in_batch.phase);
+  }
+}
+
+TEST_F(CharacterTest, BatchRefusesCharactersOfAnotherNetwork) {
+  auto a = Make(Vec3(0, 0, 0), 0.0f, 1);
+  auto other_world = std::make_shared<World>(*world_);
+  auto net = model::MotionNet::Random(world_->motion_net->architecture(), 5);
+  ASSERT_TRUE(net.ok());
+  other_world->motion_net = *std::move(net);
+  CharacterOptions options;
+  auto b = Character::Create(other_world, options);
+  ASSERT_TRUE(b.ok());
+  BatchStepper stepper;
+  std::vector<CharacterFrame> frames;
+  std::vector<Character*> both = {a.get(), b->get()};
+  const absl::Status s = stepper.Step(both, nullptr, &frames);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("characters[1]"));
+  // Nothing was stepped: both can still step alone.
+  EXPECT_TRUE(a->Step(&scratch_).ok());
+}
+
+// The issue's acceptance task, on a few of samp-motion-eval's starts.
+TEST_F(CharacterTest, SitsOnTheSofaWithin30Seconds) {
+  struct Start {
+    Vec3 position;
+    float heading;
+    uint64_t seed;
+  };
+  for (const Start& s : {Start{Vec3(0, 0, 0), 0.0f, 1}, Start{Vec3(-2.0f, 0, 0.2f), 45.0f, 5},
+                         Start{Vec3(0.3f, 0, 2.0f), 200.0f, 8}}) {
+    SCOPED_TRACE(s.seed);
+    auto c = Make(s.position, s.heading, s.seed);
+    ASSERT_NE(c, nullptr);
+    auto plan = c->SetCommand(Interact("sofa", Action::kSit));
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    ASSERT_TRUE(plan->goal.has_value());
+    EXPECT_GE(plan->waypoints.size(), 2u);
+    EXPECT_FALSE(plan->partial);
+    bool saw_navigating = false, saw_sitting = false;
+    for (const CharacterFrame& f : Run(c.get(), 30.0)) {
+      saw_navigating |= f.phase == Phase::kNavigating;
+      saw_sitting |= f.phase == Phase::kSittingDown;
+    }
+    ASSERT_EQ(c->task().state, TaskState::kReached) << c->task().detail;
+    EXPECT_EQ(c->phase(), Phase::kSeated);
+    EXPECT_TRUE(saw_navigating);
+    EXPECT_TRUE(saw_sitting);
+    const CharacterFrame& now = c->current();
+    EXPECT_LT((now.global_positions[0] - plan->goal->position).norm(), 0.2f);
+    EXPECT_GT(now.actions[static_cast<int>(Action::kSit)], 0.75f);
+  }
+}
+
+TEST_F(CharacterTest, LiesOnTheBedAndStandsUpFromTheSofa) {
+  auto c = Make(Vec3(0, 0, 0), 0.0f, 1);
+  ASSERT_NE(c, nullptr);
+  auto plan = c->SetCommand(Interact("bed", Action::kLieDown));
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  Run(c.get(), 30.0);
+  ASSERT_EQ(c->task().state, TaskState::kReached) << c->task().detail;
+  EXPECT_EQ(c->phase(), Phase::kLying);
+  EXPECT_GT(c->current().actions[static_cast<int>(Action::kLieDown)], 0.75f);
+
+  auto sitter = Make(Vec3(0.3f, 0, 2.0f), 200.0f, 8);
+  ASSERT_TRUE(sitter->SetCommand(Interact("sofa", Action::kSit)).ok());
+  Run(sitter.get(), 30.0);
+  ASSERT_EQ(sitter->task().state, TaskState::kReached);
+  Command up;
+  up.kind = StandUpCommand{};
+  up.time_budget_s = 10.0;
+  ASSERT_TRUE(sitter->SetCommand(up).ok());
+  EXPECT_EQ(sitter->task().state, TaskState::kRunning);
+  Run(sitter.get(), 10.0);
+  ASSERT_EQ(sitter->task().state, TaskState::kReached) << sitter->task().detail;
+  EXPECT_EQ(sitter->phase(), Phase::kIdle);
+  EXPECT_GT(sitter->current().global_positions[0].y(), 0.8f);
+}
+
+TEST_F(CharacterTest, TimeBudgetFailsWithTheDistanceLeft) {
+  auto c = Make(Vec3(3.0f, 0, 0.3f), 270.0f, 9);
+  ASSERT_TRUE(c->SetCommand(Interact("sofa", Action::kSit, 2.0)).ok());
+  const std::vector<CharacterFrame> frames = Run(c.get(), 5.0);
+  ASSERT_EQ(c->task().state, TaskState::kFailed);
+  EXPECT_THAT(c->task().detail, HasSubstr("time budget of 2 s exhausted"));
+  EXPECT_THAT(c->task().detail, HasSubstr("m from the goal"));
+  EXPECT_NEAR(frames.size(), 2 * kFramesPerSecond + 1, 1);
+}
+
+// A pen of four walls on an open floor: its inside is not reachable from
+// outside, so a go-to into it follows the partial path and fails there.
+TEST(CharacterUnreachableTest, GoToIntoAClosedPenFailsWithAReasonBeforeItsBudget) {
+  std::vector<scene::ObjectInput> objects;
+  auto box = [&](const char* id, scene::ObjectCategory category, Vec3 min, Vec3 max) {
+    scene::ObjectInput o;
+    o.id = id;
+    o.category = category;
+    o.local_mesh = scene::BoxMesh(min, max);
+    objects.push_back(std::move(o));
+  };
+  box("floor", scene::ObjectCategory::kFloor, Vec3(-3, -0.1f, -3), Vec3(3, 0, 3));
+  box("pen_n", scene::ObjectCategory::kWall, Vec3(1, 0, 1), Vec3(2.5f, 1.5f, 1.1f));
+  box("pen_s", scene::ObjectCategory::kWall, Vec3(1, 0, 2.4f), Vec3(2.5f, 1.5f, 2.5f));
+  box("pen_w", scene::ObjectCategory::kWall, Vec3(1, 0, 1), Vec3(1.1f, 1.5f, 2.5f));
+  box("pen_e", scene::ObjectCategory::kWall, Vec3(2.4f, 0, 1), Vec3(2.5f, 1.5f, 2.5f));
+  auto world = testing::WorldOf(std::move(objects));
+  if (!world.ok() && world.status().code() == absl::StatusCode::kNotFound) {
+    GTEST_SKIP() << world.status();
+  }
+  ASSERT_TRUE(world.ok()) << world.status();
+  CharacterOptions options;
+  options.start_position = Vec3(-1, 0, -1);
+  auto c = Character::Create(*world, options);
+  ASSERT_TRUE(c.ok()) << c.status();
+  Command go;
+  go.kind = GoToCommand{Vec3(1.75f, 0, 1.75f), false};
+  go.time_budget_s = 60.0;
+  auto plan = (*c)->SetCommand(go);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  EXPECT_TRUE(plan->partial);
+  model::MotionNetScratch scratch;
+  double failed_at = -1;
+  for (int f = 0; f < 30 * kFramesPerSecond && failed_at < 0; ++f) {
+    ASSERT_TRUE((*c)->Step(&scratch).ok());
+    if ((*c)->task().state == TaskState::kFailed) failed_at = (*c)->time();
+  }
+  ASSERT_GT(failed_at, 0.0) << "still " << static_cast<int>((*c)->task().state);
+  EXPECT_LT(failed_at, 30.0);
+  EXPECT_THAT((*c)->task().detail, HasSubstr("no path"));
 }
 
 }  // namespace

@@ -11,14 +11,34 @@
 namespace samp::motion::testing {
 namespace {
 
+struct Models {
+  absl::Status status;
+  std::shared_ptr<const model::MotionNet> motion_net;
+  std::shared_ptr<const model::GoalNet> goal_net;
+};
+
+const Models& ShippedModels() {
+  static const Models* models = [] {
+    auto* m = new Models;
+    const std::string dir = SAMP_SOURCE_DIR "/models/";
+    absl::StatusOr<std::unique_ptr<const model::MotionNet>> motion_net =
+        model::MotionNet::Load(dir + "motionnet.safetensors");
+    absl::StatusOr<std::unique_ptr<const model::GoalNet>> goal_net =
+        model::GoalNet::Load(dir + "goalnet.safetensors");
+    if (!motion_net.ok()) {
+      m->status = motion_net.status();
+    } else if (!goal_net.ok()) {
+      m->status = goal_net.status();
+    } else {
+      m->motion_net = *std::move(motion_net);
+      m->goal_net = *std::move(goal_net);
+    }
+    return m;
+  }();
+  return *models;
+}
+
 absl::StatusOr<std::shared_ptr<const World>> Build() {
-  const std::string models = SAMP_SOURCE_DIR "/models/";
-  absl::StatusOr<std::unique_ptr<const model::MotionNet>> motion_net =
-      model::MotionNet::Load(models + "motionnet.safetensors");
-  if (!motion_net.ok()) return motion_net.status();
-  absl::StatusOr<std::unique_ptr<const model::GoalNet>> goal_net =
-      model::GoalNet::Load(models + "goalnet.safetensors");
-  if (!goal_net.ok()) return goal_net.status();
   absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
       furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
   if (!catalog.ok()) return catalog.status();
@@ -27,14 +47,27 @@ absl::StatusOr<std::shared_ptr<const World>> Build() {
   absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
       scene::Scene::Build(furniture::ToObjectInputs(*room), scene::SceneBuildOptions{});
   if (!scene.ok()) return scene.status();
+  const Models& models = ShippedModels();
+  if (!models.status.ok()) return models.status;
   nav::AgentParams agent;
   agent.radius = kDemoAgentRadius;
   return BuildWorld(std::shared_ptr<const scene::Scene>(*std::move(scene)), agent,
-                    std::shared_ptr<const model::MotionNet>(*std::move(motion_net)),
-                    std::shared_ptr<const model::GoalNet>(*std::move(goal_net)));
+                    models.motion_net, models.goal_net);
 }
 
 }  // namespace
+
+absl::StatusOr<std::shared_ptr<const World>> WorldOf(std::vector<scene::ObjectInput> objects) {
+  const Models& models = ShippedModels();
+  if (!models.status.ok()) return models.status;
+  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
+      scene::Scene::Build(std::move(objects), scene::SceneBuildOptions{});
+  if (!scene.ok()) return scene.status();
+  nav::AgentParams agent;
+  agent.radius = kDemoAgentRadius;
+  return BuildWorld(std::shared_ptr<const scene::Scene>(*std::move(scene)), agent,
+                    models.motion_net, models.goal_net);
+}
 
 const absl::StatusOr<std::shared_ptr<const World>>& DemoWorld() {
   static const auto* world = new absl::StatusOr<std::shared_ptr<const World>>(Build());

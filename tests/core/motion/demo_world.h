@@ -6,9 +6,11 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "core/motion/world.h"
+#include "core/scene/scene.h"
 
 namespace samp::motion::testing {
 
@@ -18,6 +20,10 @@ inline constexpr float kDemoAgentRadius = 0.3f;
 // The shared world, or the error that prevented it (NotFound when the
 // furniture library is missing). Thread-safe after the first call.
 const absl::StatusOr<std::shared_ptr<const World>>& DemoWorld();
+
+// A world over `objects` with the shipped models (loaded once) and the
+// same agent radius.
+absl::StatusOr<std::shared_ptr<const World>> WorldOf(std::vector<scene::ObjectInput> objects);
 
 }  // namespace samp::motion::testing
 
