@@ -183,8 +183,8 @@ void DrawLegend(cairo_t* cr, const std::string& title, int width) {
   }
   cairo_move_to(cr, kMarginPx, y + 16);
   cairo_show_text(cr,
-                  "dashed: planned paths; circles and arrows: goals and facing (bold: used); "
-                  "top view, +x right, +z down");
+                  "dashed: planned paths; dots: a phase begins; circle/arrow: goal and facing "
+                  "(bold: used); disc: start, square: end; +x right, +z down");
 }
 
 }  // namespace
@@ -316,6 +316,18 @@ absl::Status WriteTopViewPng(const TopView& view, const TopViewOptions& options,
     SetColour(cr, PhaseColour(b.phase));
     cairo_move_to(cr, map.X(a.x), map.Y(a.z));
     cairo_line_to(cr, map.X(b.x), map.Y(b.z));
+    cairo_stroke(cr);
+  }
+  // A phase can last a frame or two (seated is reached, then the next
+  // command starts): a dot where each phase begins keeps it visible.
+  for (size_t i = 1; i < view.trajectory.size(); ++i) {
+    const TrajectoryPoint& p = view.trajectory[i];
+    if (p.phase == view.trajectory[i - 1].phase) continue;
+    cairo_arc(cr, map.X(p.x), map.Y(p.z), 4, 0, 2 * M_PI);
+    SetColour(cr, PhaseColour(p.phase));
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
   }
   if (!view.trajectory.empty()) {
