@@ -77,6 +77,7 @@ struct Control {
   float end_radius = 0.08f;       // [Units: m] at the path's end
   float settle_radius = 0.3f;     // [Units: m] turn to the final facing within
   float shuffle_rate = 1.5f;      // [Units: 1/s] settling: share of the rest per second
+  double settle_timeout = 1.5;    // [Units: s] settled this long: arrived
   float hold_radius = 0.3f;       // [Units: m] idle: walk back beyond this
   float locomote_reach = 20.0f;   // [Units: m] a locomote command's line
   // Path following (method.md: 0.3-0.5 m).
@@ -207,6 +208,7 @@ struct Character::State {
   const scene::SceneObject* target_object = nullptr;
   clip::Goal static_goal;
   bool approaching = false;
+  double settled_seconds = 0.0;          // near the approach point, facing out
   Vec3 approach_point = Vec3::Zero();    // where the approach's walk ends
   Vec3 approach_facing = Vec3::UnitZ();  // and the way the body turns there
   // Where the last sitting down or lying down began: standing up returns there.
@@ -705,6 +707,7 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
   s.target_object = object;
   s.static_goal = static_goal;
   s.approaching = false;
+  s.settled_seconds = 0.0;
   s.approach_point = approach_point;
   s.approach_facing = approach_facing;
   s.task = task;
@@ -865,8 +868,16 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     // people turn in front of the seat before they sit).
     const float arrive_radius =
         s.static_goal.action[kL] > 0.5f ? kControl.arrive_radius_lie : kControl.arrive_radius;
-    const bool arrived = last_leg && remaining < arrive_radius &&
-                         facing.dot(s.approach_facing) > std::cos(kControl.arrive_facing);
+    const bool facing_out = facing.dot(s.approach_facing) > std::cos(kControl.arrive_facing);
+    // Settled close by but short of the point (the network shuffles the
+    // last few centimetres very slowly): after settle_timeout, close enough.
+    if (last_leg && remaining < kControl.settle_radius && facing_out) {
+      s.settled_seconds += kFrameSeconds;
+    } else {
+      s.settled_seconds = 0.0;
+    }
+    const bool arrived = last_leg && facing_out &&
+                         (remaining < arrive_radius || s.settled_seconds > kControl.settle_timeout);
     if (kControl.approach_distance < 0.0f ? arrived
                                           : (last_leg || remaining < kControl.approach_distance)) {
       if (!s.path_failed_at_end) {

@@ -43,6 +43,10 @@ ABSL_FLAG(std::string, starts, "",
 ABSL_FLAG(float, agent_radius, 0.3f, "navmesh agent radius (m)");
 ABSL_FLAG(bool, stand_up, false,
           "after each reached task, command StandUp and report how long standing takes");
+ABSL_FLAG(int, bench, 0,
+          "instead of the tasks: step this many characters (mixed commands) as one batch for "
+          "10 s of motion and print the controller's and the network's time per character "
+          "and frame");
 ABSL_FLAG(bool, list, false, "print the room's objects and exit");
 ABSL_FLAG(bool, verbose, false, "print every run");
 ABSL_FLAG(int, trace, -1, "print the root and phase every 0.5 s for this run index");
@@ -95,6 +99,77 @@ float AngleDeg(const Vec3& a, const Vec3& b) {
   if (ha.norm() < 1e-6f || hb.norm() < 1e-6f) return 180.0f;
   const float c = std::clamp(ha.normalized().dot(hb.normalized()), -1.0f, 1.0f);
   return std::acos(c) * 180.0f / 3.14159265f;
+}
+
+// The batch the server steps: characters' halves one after another around
+// one network evaluation, timed apart.
+int Bench(const std::shared_ptr<const motion::World>& world, int count) {
+  std::vector<std::unique_ptr<motion::Character>> characters;
+  for (int b = 0; b < count; ++b) {
+    const Start& st = kDefaultStarts[static_cast<size_t>(b) % kDefaultStarts.size()];
+    motion::CharacterOptions options;
+    options.start_position = Vec3(st.x + 0.01f * (b / 10), 0.0f, st.z);
+    options.start_heading = st.heading_deg * 3.14159265f / 180.0f;
+    options.seed = static_cast<uint64_t>(b);
+    auto c = motion::Character::Create(world, options);
+    if (!c.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(c.status().message()).c_str());
+      return 1;
+    }
+    motion::Command command;
+    switch (b % 4) {
+      case 0:
+        command.kind = motion::InteractCommand{"sofa", samp::clip::Action::kSit, std::nullopt};
+        break;
+      case 1:
+        command.kind = motion::InteractCommand{"bed", samp::clip::Action::kLieDown, std::nullopt};
+        break;
+      case 2:
+        command.kind = motion::GoToCommand{Vec3(-st.x, 0.0f, -st.z), false};
+        break;
+      default:
+        command.kind = motion::IdleCommand{};
+    }
+    if (auto plan = (*c)->SetCommand(command); !plan.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(plan.status().message()).c_str());
+      return 1;
+    }
+    characters.push_back(*std::move(c));
+  }
+  const auto& arch = world->motion_net->architecture();
+  samp::nn::Matrix x(arch.state_size, count), in(arch.interaction_size, count),
+      z(arch.latent_size, count), y;
+  samp::model::MotionNetScratch scratch;
+  double prepare = 0, evaluate = 0, finish = 0;
+  constexpr int kFrames = 300;
+  for (int f = 0; f < kFrames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int b = 0; b < count; ++b) {
+      characters[b]->PrepareFrame(absl::MakeSpan(x.col(b).data(), x.rows()),
+                                  absl::MakeSpan(in.col(b).data(), in.rows()),
+                                  absl::MakeSpan(z.col(b).data(), z.rows()));
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    if (auto st = world->motion_net->Evaluate(x, in, z, &scratch, &y); !st.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(st.message()).c_str());
+      return 1;
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    for (int b = 0; b < count; ++b) {
+      characters[b]->FinishFrame(absl::MakeConstSpan(y.col(b).data(), y.rows()));
+    }
+    const auto t3 = std::chrono::steady_clock::now();
+    prepare += std::chrono::duration<double>(t1 - t0).count();
+    evaluate += std::chrono::duration<double>(t2 - t1).count();
+    finish += std::chrono::duration<double>(t3 - t2).count();
+  }
+  const double per = 1e6 / (static_cast<double>(count) * kFrames);
+  std::printf(
+      "%d characters x %d frames, one thread: per character and frame PrepareFrame "
+      "%.1f us, FinishFrame %.1f us, network %.1f us; a tick of all %d: %.2f ms\n",
+      count, kFrames, prepare * per, finish * per, evaluate * per, count,
+      1e3 * (prepare + evaluate + finish) / kFrames);
+  return 0;
 }
 
 int Main() {
@@ -150,6 +225,7 @@ int Main() {
     return 1;
   }
 
+  if (absl::GetFlag(FLAGS_bench) > 0) return Bench(*world, absl::GetFlag(FLAGS_bench));
   const int runs = absl::GetFlag(FLAGS_runs);
   const double budget = absl::GetFlag(FLAGS_budget);
   const double hold = absl::GetFlag(FLAGS_hold);
