@@ -9,7 +9,8 @@ COPY . .
 RUN cmake --preset release -DSAMP_BUILD_TESTS=OFF -DSAMP_BUILD_BENCHMARKS=OFF \
  && cmake --build --preset release --target samp-server samp-healthcheck \
  && install -D -m 0755 build/release/server/samp-server /out/samp-server \
- && install -D -m 0755 build/release/server/samp-healthcheck /out/samp-healthcheck
+ && install -D -m 0755 build/release/server/samp-healthcheck /out/samp-healthcheck \
+ && install -D -m 0644 -t /out/models models/motionnet.safetensors models/goalnet.safetensors
 
 FROM debian:bookworm-slim
 LABEL org.opencontainers.image.title="samp-server" \
@@ -23,8 +24,11 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt \
  && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin samp
 COPY --from=build /out/samp-server /out/samp-healthcheck /usr/local/bin/
+# The shipped networks (models/*.md: our own data, shippable); the server
+# loads them once at start.
+COPY --from=build /out/models /opt/samp/models
 USER 10001
 EXPOSE 50051
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
   CMD ["/usr/local/bin/samp-healthcheck", "--address=127.0.0.1:50051", "--service=samp.v1.MotionService"]
-ENTRYPOINT ["/usr/local/bin/samp-server", "--host=0.0.0.0", "--port=50051"]
+ENTRYPOINT ["/usr/local/bin/samp-server", "--host=0.0.0.0", "--port=50051", "--models_dir=/opt/samp/models"]

@@ -3,7 +3,7 @@
 # provide every shared library samp-server links.
 samp_add_test(deploy_manifest_test
   SOURCES deploy_manifest_test.cc
-  LIBS samp::base yaml-cpp)
+  LIBS samp::base samp::server yaml-cpp)
 target_compile_definitions(deploy_manifest_test PRIVATE
   SAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SAMP_PROJECT_VERSION="${PROJECT_VERSION}")

@@ -159,6 +159,28 @@ TEST_F(DeployManifestTest, PodOutlivesTheServersDrain) {
       notice + grace);
 }
 
+// The image must carry the networks where its entry point tells the server to
+// look: the server refuses to start without them.
+TEST_F(DeployManifestTest, ShipsTheModelsWhereTheServerLooks) {
+  const std::string models_dir = FindArg(Final("ENTRYPOINT"), "--models_dir");
+  ASSERT_FALSE(models_dir.empty()) << "the ENTRYPOINT must pass --models_dir";
+  bool copied = false;
+  for (const auto& ins : FinalStage(dockerfile_)) {
+    if (ins.keyword == "COPY" && absl::StartsWith(ins.args, "--from=build") &&
+        absl::EndsWith(ins.args, " " + models_dir)) {
+      copied = true;
+    }
+  }
+  EXPECT_TRUE(copied) << "no COPY --from=build ... " << models_dir;
+  std::string build_runs;
+  for (const auto& ins : dockerfile_) {
+    if (ins.keyword == "RUN") build_runs += ins.args;
+  }
+  for (const char* file : {samp::server::kMotionNetFileName, samp::server::kGoalNetFileName}) {
+    EXPECT_THAT(build_runs, HasSubstr(std::string("models/") + file));
+  }
+}
+
 TEST_F(DeployManifestTest, ProbesAskForTheServiceName) {
   const std::string name = samp::server::kServiceName;
   EXPECT_EQ(container_["readinessProbe"]["grpc"]["service"].as<std::string>(), name);

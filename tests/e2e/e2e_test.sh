@@ -149,7 +149,7 @@ expect_in "$err" "^error: INVALID_ARGUMENT: .*goal" "goal outside the scene"
 
 # --- demo ---------------------------------------------------------------------
 if [[ -f "$library" ]]; then
-  run_samp demo --server "$address" --library "$library" --timeout 120
+  run_samp demo --server "$address" --library "$library" --timeout 120 --out_dir "$work/demo"
   echo "$out"
   expect_rc 0 "demo"
   expect_in "$out" "^same scene_id: true$" "demo: idempotent upload"
@@ -157,6 +157,10 @@ if [[ -f "$library" ]]; then
   expect_in "$out" "^refused as expected: error: INVALID_ARGUMENT: .*goal" "demo: bad request"
   paths=$(grep -c "^waypoints: " <<<"$out" || true)
   (( paths >= 5 )) || fail "demo planned $paths paths, want at least 5"
+  # The character part: the summary line, and both outputs written.
+  expect_in "$out" "^  tasks reached: [0-9]+ of 3" "demo: motion summary"
+  [[ -s "$work/demo/demo.bvh" ]] || fail "demo wrote no $work/demo/demo.bvh"
+  [[ -s "$work/demo/top_view.png" ]] || fail "demo wrote no $work/demo/top_view.png"
 else
   echo "SKIP demo: no furniture library at $library"
 fi
