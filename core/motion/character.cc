@@ -60,7 +60,7 @@ struct Control {
   float stand_up_actions = 0.5f;
   float sit_up_weight = 0.5f;  // lie weight above which getting up sits up first
   float sit_up_actions = 0.25f;
-  float lie_push = 1.0f;
+  float lie_push = 2.0f;
   float seated_contact = 0.8f;  // pelvis contact label: on the seat
   float sit_push = 0.0f;
   float moving_speed = 0.3f;  // [Units: m/s] above: walking labels
@@ -87,7 +87,8 @@ struct Control {
   float approach_distance = -1.0f;
   float arrive_radius = 0.1f;      // [Units: m] sitting
   float arrive_radius_lie = 0.3f;  // [Units: m]
-  float arrive_facing = 1.0f;      // [Units: rad]
+  float arrive_facing = 1.0f;
+  float arrive_facing_lie = 1.0f;  // [Units: rad]
   // How far in front of a sit goal the character walks to (the studio's
   // StandDistance: about a thigh, at least the seat's depth ahead of the
   // pelvis plus 0.15 m).
@@ -868,7 +869,9 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     // people turn in front of the seat before they sit).
     const float arrive_radius =
         s.static_goal.action[kL] > 0.5f ? kControl.arrive_radius_lie : kControl.arrive_radius;
-    const bool facing_out = facing.dot(s.approach_facing) > std::cos(kControl.arrive_facing);
+    const bool lying = s.static_goal.action[kL] > 0.5f;
+    const bool facing_out = facing.dot(s.approach_facing) >
+                            std::cos(lying ? kControl.arrive_facing_lie : kControl.arrive_facing);
     // Settled close by but short of the point (the network shuffles the
     // last few centimetres very slowly): after settle_timeout, close enough.
     if (last_leg && remaining < kControl.settle_radius && facing_out) {
@@ -1037,7 +1040,7 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     if (drive != Drive::kApproach) {
       t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
     } else if (push > 0.0f) {
-      t.actions = LerpActions(t.actions, s.static_goal.action, push * ramp);
+      t.actions = LerpActions(t.actions, s.static_goal.action, std::min(1.0f, push * ramp));
     }
   }
   s.RefreshKeys();
