@@ -35,35 +35,41 @@ constexpr int kStep = FeatureLayout::kFramesPerSample;
 
 // Controller constants. method.md gives the blend weights; the stand-in's
 // speeds and turning rates are the studio's (studio/root_motion.cc); the
-// rest were tuned with samp-motion-eval on the demo room (docs/quality.md).
+// rest were tuned with samp-motion-eval on the demo room, and where a value
+// departs from method.md, docs/quality.md ("The motion controller on the
+// demo room") says what the method's value did with the shipped model.
 struct Control {
-  // Network goal corrections kept per frame (method.md run-time step 5).
+  // Network goal corrections kept per frame (method.md run-time step 5:
+  // 0.1 idle, 0.25 walking, 0 sitting). Walking at 0.25 the network's own
+  // goal drags the goal along its drift and it circles its target, so 0.
   float net_goal_idle = 0.1f;
   float net_goal_walk = 0.0f;
-  // The stand-in's goal path blended into the goal series per frame.
+  // The stand-in's goal path blended into the goal series per frame
+  // (method.md's user-control weight).
   float user_goal = 0.25f;
-  // The stand-in's root path blended into the future trajectory per frame,
-  // scaled by how far ahead the sub-sample lies (0 now, 1 at +1 s); during
-  // the approach, until release_distance from where it ends.
-  float user_trajectory = 0.0f;
-  float approach_trajectory = 0.0f;
+  // The stand-in's facing blended into the future trajectory's directions,
+  // scaled by how far ahead the sub-sample lies (0 now, 1 at +1 s). Its
+  // positions are not blended: that made the network veer.
   float user_direction = 1.0f;
-  float release_distance = 0.3f;  // [Units: m]
   // The static goal's per-frame weight at sub-sample i: ((i+1)/61)^2 x this.
   float static_goal = 0.25f;
-  // The goal-relative prediction's weight ((k-6)/7)^(sharpness d^2).
+  // The goal-relative prediction's weight near the goal, ((k-6)/7)^(100 d^2)
+  // x takeover (method.md step 4). With the shipped model it slides the
+  // seated body into the backrest, so it is off.
   float takeover_sharpness = 100.0f;
   float takeover = 0.0f;
-  float takeover_lie = 0.0f;
-  // The stand-in's actions blended into the future trajectory's labels.
+  // The stand-in's actions blended into the future trajectory's labels
+  // (ramped like the directions), and standing up from a seat or a bed.
   float user_actions = 0.5f;
   float stand_up_actions = 0.5f;
   float sit_up_weight = 0.5f;  // lie weight above which getting up sits up first
   float sit_up_actions = 0.25f;
+  // Once seated on the bed's edge (pelvis contact above seated_contact),
+  // lying: the labels ahead are drawn to lying at this weight (ramped,
+  // clamped to 1).
   float lie_push = 2.0f;
-  float seated_contact = 0.8f;  // pelvis contact label: on the seat
-  float sit_push = 0.0f;
-  float moving_speed = 0.3f;  // [Units: m/s] above: walking labels
+  float seated_contact = 0.8f;
+  float moving_speed = 0.3f;  // [Units: m/s] the stand-in above: walking labels
   // The stand-in (studio/root_motion.cc: cruise 0.9 .. 1.6 m/s, about
   // 1.3 m/s^2, 2.5 rad/s moving and 1.6 rad/s on the spot).
   float navigation_speed = 1.2f;  // [Units: m/s]
@@ -71,24 +77,26 @@ struct Control {
   float deceleration = 1.5f;      // [Units: m/s^2]
   float yaw_rate_moving = 2.5f;   // [Units: rad/s]
   float yaw_rate_on_spot = 1.6f;  // [Units: rad/s]
-  float turn_above = 0.7854f;     // [Units: rad] 45 deg: stop and turn
-  float walk_within = 0.1745f;    // [Units: rad] 10 deg: walk again
-  float lookahead = 0.5f;         // [Units: m] pursuit point along the path
-  float end_radius = 0.08f;       // [Units: m] at the path's end
-  float settle_radius = 0.3f;     // [Units: m] turn to the final facing within
-  float shuffle_rate = 1.5f;      // [Units: 1/s] settling: share of the rest per second
-  double settle_timeout = 1.5;    // [Units: s] settled this long: arrived
-  float hold_radius = 0.3f;       // [Units: m] idle: walk back beyond this
-  float locomote_reach = 20.0f;   // [Units: m] a locomote command's line
+  // The authors' demo: forward while within 45 degrees, turning beyond 10.
+  float turn_above = 0.7854f;    // [Units: rad]
+  float walk_within = 0.1745f;   // [Units: rad]
+  float lookahead = 0.5f;        // [Units: m] pursuit point along the path
+  float end_radius = 0.08f;      // [Units: m] at the path's end
+  float settle_radius = 0.3f;    // [Units: m] turn to the final facing within
+  float shuffle_rate = 1.5f;     // [Units: 1/s] settling: share of the rest per second
+  float hold_radius = 0.3f;      // [Units: m] idle: walk back beyond this
+  float locomote_reach = 20.0f;  // [Units: m] a locomote command's line
   // Path following (method.md: 0.3-0.5 m).
   float waypoint_radius = 0.4f;
-  // The sit/lie goal and the object's grid come on for the final leg, or
-  // when the path's end is closer than this.
-  float approach_distance = -1.0f;
+  // The sit/lie goal and the object's grid come on at the stand point:
+  // within arrive_radius of it, or settled within settle_radius for
+  // settle_timeout, facing out of the seat within arrive_facing. (Switched
+  // on at the last corner, as method.md has it, the network walks straight
+  // at the seat, through its arm.)
   float arrive_radius = 0.1f;      // [Units: m] sitting
   float arrive_radius_lie = 0.3f;  // [Units: m]
-  float arrive_facing = 1.0f;
-  float arrive_facing_lie = 1.0f;  // [Units: rad]
+  float arrive_facing = 1.0f;      // [Units: rad]
+  double settle_timeout = 1.5;     // [Units: s]
   // How far in front of a sit goal the character walks to (the studio's
   // StandDistance: about a thigh, at least the seat's depth ahead of the
   // pelvis plus 0.15 m).
@@ -807,15 +815,13 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   // prediction takes over, the more the nearer (weight ((k-6)/7)^(100 d^2)).
   model::Trajectory keys = next.trajectory;
   const bool static_goal = s.mode == Mode::kInteract && s.approaching;
-  if (static_goal) {
+  if (static_goal && kControl.takeover > 0.0f) {
     const float d = HorizontalDistance(root.translation(), s.static_goal.position);
     const float exponent = kControl.takeover_sharpness * d * d;
     const model::Trajectory relative =
         model::DecodeGoalTrajectory(y, model::GoalFrame(s.static_goal, old_root));
     for (int k = FeatureLayout::kCurrentSample + 1; k < FeatureLayout::kWindowSamples; ++k) {
-      const float w =
-          (s.static_goal.action[kL] > 0.5f ? kControl.takeover_lie : kControl.takeover) *
-          std::pow(static_cast<float>(k - 6) / 7.0f, exponent);
+      const float w = kControl.takeover * std::pow(static_cast<float>(k - 6) / 7.0f, exponent);
       keys[k].position = Lerp(keys[k].position, relative[k].position, w);
       keys[k].direction =
           UnitHorizontal(Lerp(keys[k].direction, relative[k].direction, w), keys[k].direction);
@@ -863,15 +869,10 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   }
   if (s.mode == Mode::kInteract && !s.approaching && s.task.state == TaskState::kRunning) {
     const bool last_leg = s.next_waypoint + 1 >= s.plan.waypoints.size();
-    // Either on the final leg (method.md: the goal comes on at the last
-    // corner), or, with a negative approach_distance, once standing at the
-    // approach point facing the way the body turns there (the studio's
-    // people turn in front of the seat before they sit).
-    const float arrive_radius =
-        s.static_goal.action[kL] > 0.5f ? kControl.arrive_radius_lie : kControl.arrive_radius;
+    // At the stand point facing out of the seat (kControl.arrive_*).
     const bool lying = s.static_goal.action[kL] > 0.5f;
-    const bool facing_out = facing.dot(s.approach_facing) >
-                            std::cos(lying ? kControl.arrive_facing_lie : kControl.arrive_facing);
+    const float arrive_radius = lying ? kControl.arrive_radius_lie : kControl.arrive_radius;
+    const bool facing_out = facing.dot(s.approach_facing) > std::cos(kControl.arrive_facing);
     // Settled close by but short of the point (the network shuffles the
     // last few centimetres very slowly): after settle_timeout, close enough.
     if (last_leg && remaining < kControl.settle_radius && facing_out) {
@@ -879,10 +880,8 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     } else {
       s.settled_seconds = 0.0;
     }
-    const bool arrived = last_leg && facing_out &&
-                         (remaining < arrive_radius || s.settled_seconds > kControl.settle_timeout);
-    if (kControl.approach_distance < 0.0f ? arrived
-                                          : (last_leg || remaining < kControl.approach_distance)) {
+    if (last_leg && facing_out &&
+        (remaining < arrive_radius || s.settled_seconds > kControl.settle_timeout)) {
       if (!s.path_failed_at_end) {
         s.approaching = true;
         s.has_exit = true;
@@ -1006,14 +1005,9 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       g.action = LerpActions(g.action, action_at(i), w);
     }
   }
-  // The future trajectory is pulled toward the stand-in, the more the
-  // further ahead; near a static goal the network (and its goal-relative
-  // prediction) is left alone to sit or lie.
-  float trajectory_weight = kControl.user_trajectory;
-  if (drive == Drive::kApproach) {
-    const float d = HorizontalDistance(here, s.approach_point);
-    trajectory_weight = d > kControl.release_distance ? kControl.approach_trajectory : 0.0f;
-  }
+  // The future trajectory's directions and labels are pulled toward the
+  // stand-in's, the more the further ahead; during the approach the network
+  // is left alone to sit or lie, but for the push toward lying.
   // Once on the seat, the labels ahead are drawn toward the goal's action:
   // the studio's lying begins seated on the bed's edge, and the network
   // left alone lingers there (its own labels change too slowly).
@@ -1025,19 +1019,14 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     if (lie && on_seat && s.ActionWeight(kS) + s.ActionWeight(kL) > 0.5f) {
       push = kControl.lie_push;
     }
-    if (!lie) push = kControl.sit_push;
   }
   for (int i = kNow + 1; i < kDense; ++i) {
     const int m = i - kNow;
     const float ramp = static_cast<float>(m) / kNow;
     TrajectorySample& t = s.trajectory[i];
-    const float wt = trajectory_weight * ramp;
-    if (wt > 0.0f) t.position = Lerp(t.position, s.desired_position[m], wt);
-    const float wd = (drive == Drive::kApproach ? 0.0f : kControl.user_direction) * ramp;
-    if (wd > 0.0f) {
-      t.direction = UnitHorizontal(Lerp(t.direction, s.desired_direction[m], wd), t.direction);
-    }
     if (drive != Drive::kApproach) {
+      const float wd = kControl.user_direction * ramp;
+      t.direction = UnitHorizontal(Lerp(t.direction, s.desired_direction[m], wd), t.direction);
       t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
     } else if (push > 0.0f) {
       t.actions = LerpActions(t.actions, s.static_goal.action, std::min(1.0f, push * ramp));

@@ -17,6 +17,17 @@
 // Frames: world, right-handed, +Y up, metres, characters face +Z
 // (method.md); time in seconds since Create, one frame = 1/30 s.
 //
+// How the commands steer (method.md, measured with samp-motion-eval; see
+// docs/quality.md, "The motion controller on the demo room"): a kinematic
+// stand-in walker with the studio's speeds and turning rates follows the
+// planned path (or the locomote direction) and gives the goal series (the
+// data's walking goal: the root 1 s ahead) and the future trajectory's
+// directions; everything else of the trajectory is the network's. An
+// interaction walks to a stand point (sitting: 0.5 m in front of the goal;
+// lying: the studio's edge seat beside the goal), turns to face out of the
+// seat, and only then switches the sit/lie goal and the object's grid on.
+// Per frame, no heap allocation.
+//
 // Thread safety: a Character is used by one thread at a time; different
 // characters may run concurrently (the World is shared and immutable).
 #ifndef SAMP_CORE_MOTION_CHARACTER_H_
@@ -67,7 +78,9 @@ struct LocomoteCommand {
   bool run = false;
 };
 // Walk (or run) along a planned path to a point on the floor; reached when
-// the root is within CharacterOptions::arrive_tolerance_m of it.
+// the root is within CharacterOptions::arrive_tolerance_m of the path's end
+// (a target on furniture is reached next to it). A path that ends short of
+// the target (nav::Path::partial) is walked to its end and then fails.
 struct GoToCommand {
   Vec3 target = Vec3::Zero();
   bool run = false;
@@ -78,8 +91,9 @@ struct InteractCommand {
   clip::Action action = clip::Action::kSit;  // kSit or kLieDown
   std::optional<InteractionGoal> goal;       // unset: sampled by GoalNet
 };
-// Leave the seat or bed, then stand idle. Reached when standing (sit/lie
-// weight below 0.25 and the pelvis at standing height).
+// Leave the seat or bed, then stand idle where the sitting down began.
+// Reached when standing (sit/lie weight below 0.25 and the pelvis above
+// 85 % of its rest height); on the next frame when already standing.
 struct StandUpCommand {};
 
 struct Command {
@@ -95,8 +109,8 @@ struct Command {
 enum class Phase {
   kIdle,
   kLocomoting,   // a locomote command
-  kNavigating,   // following the path's waypoints
-  kApproaching,  // the final leg: the goal is switched on
+  kNavigating,   // following the path's waypoints (to the stand point, turning there)
+  kApproaching,  // at the stand point: the sit/lie goal and the grid are on
   kSittingDown,
   kSeated,
   kLyingDown,

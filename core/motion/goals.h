@@ -24,20 +24,28 @@ struct InteractionGoal {
   Vec3 forward = Vec3::UnitZ();
 };
 
-// True for the actions an object of `category` affords: kSit on every
-// interactable category (chairs, armchairs, stools, benches, sofas,
-// L-shaped sofas, beds), kLieDown on beds (and sofas, which the data lies
-// on too, if the studio's data has them; see the .cc).
+// True for the actions an object of `category` affords, as the studio's
+// data has them (core/furniture/seats.cc): kSit on chairs, armchairs,
+// stools, benches, sofas and L-shaped sofas; kLieDown on beds, sofas and
+// L-shaped sofas. Beds carry only lie goals (their edge is sat on only on the
+// way to lying), so kSit on a bed is false.
 bool Affords(scene::ObjectCategory category, clip::Action action);
 
 // `count` goals on `object` for `action` (kSit or kLieDown): GoalNet on the
-// object's interaction grid (relative to its centre), z drawn from `random`,
-// each goal then made usable:
+// object's interaction grid (relative to its centre, box_to_world), z drawn
+// from `random`, each goal then made usable:
 // - forward projected to the floor and normalised;
-// - position kept on the object's surface, not inside it: a goal whose
-//   pelvis would lie inside the geometry is raised until it clears it, and
-//   one floating above the surface is lowered onto it (within the object's
-//   bounding box, padded by 0.2 m).
+// - position clamped to the object's bounding box padded by 0.2 m and kept
+//   on the object's surface, not inside it: GoalNet's height (the pelvis
+//   0.1 m above the seat, as the studio's goals) is kept when the seat point
+//   below the pelvis rests on geometry within 0.12 m; a seat point inside a
+//   solid is raised until it clears it, one floating higher is lowered onto
+//   the first surface below.
+// GoalNet is not told the action, and the studio's data gives sofas both
+// sit and lie goals, so on a sofa or L-shaped sofa 4 x count candidates are
+// drawn and those that look most like `action` kept (a sitting pelvis has a
+// backrest behind it and free space ahead for the legs; a lying one has
+// cushion along its forward).
 // Deterministic in (object, action, count, random's state).
 // Errors: InvalidArgument naming "action" when the object does not afford it
 // or the object has no interaction grid, "count" outside [1,
