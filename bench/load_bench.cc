@@ -274,6 +274,9 @@ struct TrialResult {
   double missed_frames = 0;  // per stream, mean: 30 x window - frames received in it
   double client_cpu = 0;     // reading threads, cores
   double process_cpu = 0;    // whole process, cores
+  // Whole process CPU time per frame received in the window (server and
+  // client, in-process). [Units: ms]
+  double cpu_ms_per_frame = 0;
   double epoch_bracket_ms = 0;
 };
 
@@ -506,6 +509,7 @@ class LoadBench {
       }
     }
     result->missed_frames = n > 0 ? missed / n : 0.0;
+    if (fps_sum > 0) result->cpu_ms_per_frame = 1e3 * result->process_cpu / fps_sum;
     result->mean_fps = n > 0 ? fps_sum / n : 0.0;
     std::sort(latencies.begin(), latencies.end());
     result->latency_p50_ms = Percentile(latencies, 50);
@@ -528,19 +532,20 @@ class LoadBench {
 };
 
 void PrintHeader() {
-  std::printf("%-8s %6s %-9s %8s %8s %9s %7s %9s %9s %9s %9s %9s %6s %7s %6s %6s  %s\n", "model",
-              "chars", "sustained", "min_fps", "mean_fps", "srv_fps", "batch", "lat_p50", "lat_p99",
-              "lat_max", "srv_p50", "srv_p99", "missed", "cli_cpu", "cpu", "epoch", "note");
+  std::printf("%-8s %6s %-9s %8s %8s %9s %7s %9s %9s %9s %9s %9s %6s %7s %6s %8s %6s  %s\n",
+              "model", "chars", "sustained", "min_fps", "mean_fps", "srv_fps", "batch", "lat_p50",
+              "lat_p99", "lat_max", "srv_p50", "srv_p99", "missed", "cli_cpu", "cpu", "ms_cpu/f",
+              "epoch", "note");
 }
 
 void PrintRow(const std::string& model, const TrialResult& r) {
   std::printf(
       "%-8s %6d %-9s %8.2f %8.2f %9.0f %7.1f %9.2f %9.2f %9.2f %9.2f %9.2f %6.2f %7.2f %6.2f "
-      "%6.2f  %s\n",
+      "%8.3f %6.2f  %s\n",
       model.c_str(), r.characters, r.sustained ? "yes" : "no", r.min_fps, r.mean_fps, r.server_fps,
       r.mean_batch, r.latency_p50_ms, r.latency_p99_ms, r.latency_max_ms, r.server_p50_ms,
-      r.server_p99_ms, r.missed_frames, r.client_cpu, r.process_cpu, r.epoch_bracket_ms,
-      r.why_not.c_str());
+      r.server_p99_ms, r.missed_frames, r.client_cpu, r.process_cpu, r.cpu_ms_per_frame,
+      r.epoch_bracket_ms, r.why_not.c_str());
   std::fflush(stdout);
 }
 
@@ -679,19 +684,32 @@ int Main(int argc, char** argv) {
       "\nSummary (sustained = every stream >= %.1f frames/s and the server's ticks kept "
       "up; latency = frame due time -> client, ms)\n",
       kSustainedFps);
-  std::printf("%-8s %18s %28s\n", "model", "largest sustained",
-              absl::StrCat("latency p50/p99 at ", latency_characters).c_str());
+  // The machine is shared: where the process got less than every core,
+  // the CPU time a frame cost at the largest sustained count says how many
+  // characters all the cores would carry (an extrapolation, printed as one).
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  std::printf("%-8s %18s %30s %14s %16s\n", "model", "largest sustained",
+              absl::StrCat("latency p50/p99 at ", latency_characters).c_str(), "cpu ms/frame",
+              absl::StrCat("N if ", cores, " cores").c_str());
   for (const ModelReport& r : reports) {
     std::string latency = "-";
+    std::string cost = "-";
+    std::string extrapolated = "-";
     for (const TrialResult& t : r.trials) {
       if (t.characters == latency_characters) {
         latency = absl::StrFormat("%.2f / %.2f%s", t.latency_p50_ms, t.latency_p99_ms,
                                   t.sustained ? "" : " (not sustained)");
       }
+      if (t.characters == r.largest_sustained && t.sustained && t.cpu_ms_per_frame > 0) {
+        cost = absl::StrFormat("%.3f", t.cpu_ms_per_frame);
+        extrapolated =
+            absl::StrFormat("%.0f (%.2f used)",
+                            1e3 * cores / (kFramesPerSecond * t.cpu_ms_per_frame), t.process_cpu);
+      }
     }
-    std::printf("%-8s %18s %28s\n", r.name.c_str(),
+    std::printf("%-8s %18s %30s %14s %16s\n", r.name.c_str(),
                 absl::StrCat(r.largest_sustained, r.capped ? "+ (cap)" : "").c_str(),
-                latency.c_str());
+                latency.c_str(), cost.c_str(), extrapolated.c_str());
   }
   return 0;
 }
