@@ -408,9 +408,10 @@ grpc::ServerUnaryReactor* MotionService::SampleGoals(grpc::CallbackServerContext
                                                        QuoteForError(request->object_id()),
                                                        " in scene ", stored->id)));
   }
-  // One GoalNet evaluation for all goals (a condition encoder pass and a
-  // small decoder per goal): well under a millisecond at the limit's 64
-  // goals, cheaper than a round trip through the pool behind scene builds.
+  // Runs here rather than on the pool, where it would queue behind scene
+  // builds that take seconds: measured round trips on the demo sofa (2
+  // cores) are 1.9 ms for 1 goal, 2.6 ms for 8 and 15 ms for the default
+  // limit's 64 (about 0.2 ms a goal).
   base::SeededRandom random(request->seed());
   absl::StatusOr<std::vector<motion::InteractionGoal>> goals = motion::SampleInteractionGoals(
       *stored->scene, *object, *action, static_cast<int>(request->count()), *models_.goal_net,

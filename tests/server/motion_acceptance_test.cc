@@ -231,15 +231,20 @@ std::vector<Outcome> InteractFromTenStarts(samp::v1::MotionService::Stub* stub,
 
 void ExpectTheBar(const std::vector<Outcome>& outcomes, const char* what) {
   int reached = 0;
-  std::vector<studio::ClipPenetration> measured;
+  std::vector<studio::ClipPenetration> measured, of_reached;
   for (const Outcome& o : outcomes) {
     reached += o.reached;
     measured.push_back(o.penetration);
+    if (o.reached) of_reached.push_back(o.penetration);
   }
+  // The bar counts every streamed frame, the runs that failed included.
   const studio::ClipPenetration pooled = studio::PoolPenetration(measured);
-  std::printf("%s: %d of %zu reached within %.0f s; %.2f %% of %zu frames penetrating\n", what,
-              reached, outcomes.size(), kTaskSeconds, 100.0 * pooled.PenetratingShare(),
-              pooled.frames);
+  const studio::ClipPenetration pooled_reached = studio::PoolPenetration(of_reached);
+  std::printf(
+      "%s: %d of %zu reached within %.0f s; %.2f %% of %zu frames penetrating (%.2f %% of the "
+      "%zu frames of the runs that reached)\n",
+      what, reached, outcomes.size(), kTaskSeconds, 100.0 * pooled.PenetratingShare(),
+      pooled.frames, 100.0 * pooled_reached.PenetratingShare(), pooled_reached.frames);
   EXPECT_GE(reached, 9) << what;
   EXPECT_LT(pooled.PenetratingShare(), kMaxPenetratingShare) << what;
 }

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
 #include <thread>
@@ -278,7 +280,17 @@ class DemoRoomSessionsTest : public ServerTest {
 };
 
 TEST_F(DemoRoomSessionsTest, SampleGoalsIsDeterministicInTheSeed) {
-  samp::v1::SampleGoalsResponse a, b, c;
+  samp::v1::SampleGoalsResponse a, b, c, most;
+  // The server answers on the RPC thread (docs/sessions.md): a round trip at
+  // the limit's 64 goals shows what that costs.
+  for (uint32_t count : {1u, 8u, 64u}) {
+    const auto start = std::chrono::steady_clock::now();
+    ASSERT_TRUE(SampleGoals(GoalsRequest("sofa", samp::v1::ACTION_SIT, count, 1), &most).ok());
+    std::printf("SampleGoals of %u goals: %.2f ms round trip\n", count,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count());
+    EXPECT_EQ(most.goals_size(), static_cast<int>(count));
+  }
   ASSERT_TRUE(SampleGoals(GoalsRequest("sofa", samp::v1::ACTION_SIT, 8, 42), &a).ok());
   ASSERT_TRUE(SampleGoals(GoalsRequest("sofa", samp::v1::ACTION_SIT, 8, 42), &b).ok());
   ASSERT_TRUE(SampleGoals(GoalsRequest("sofa", samp::v1::ACTION_SIT, 8, 43), &c).ok());
