@@ -33,8 +33,8 @@
 // skipped a grid point for that stream). So a latency of a period or more
 // is seen only where it varies within a run, which a sustained trial (every
 // stream at 30 frames/s) makes rare. With --server the epoch is unknown; its
-// phase is estimated from the arrival that lies closest after a grid point,
-// so remote latencies are relative to the fastest frame. The server's own
+// phase is taken as the start of the band the arrivals' phases form, so
+// remote latencies are relative to the fastest frame (which counts as 0). The server's own
 // histogram (tick start to write completion, server/stream_stats.h) is
 // printed beside.
 //
@@ -455,13 +455,30 @@ class LoadBench {
       for (const auto& s : streams) {
         if (!s->arrivals_ns().empty()) reference = std::min(reference, s->arrivals_ns().front());
       }
-      double lowest = kPeriodNs;
+      // The arrivals' phases within a period form one band (the latencies'
+      // spread), which may wrap around the period's end: the band starts
+      // after the widest gap between phases, taken circularly.
+      std::vector<double> phases;
       for (const auto& s : streams) {
         for (int64_t a : s->arrivals_ns()) {
-          lowest = std::min(lowest, std::fmod(static_cast<double>(a - reference), kPeriodNs));
+          phases.push_back(std::fmod(static_cast<double>(a - reference), kPeriodNs));
         }
       }
-      epoch_ns = reference + static_cast<int64_t>(lowest);
+      std::sort(phases.begin(), phases.end());
+      double start = 0;
+      if (!phases.empty()) {
+        double widest = phases.front() + kPeriodNs - phases.back();
+        start = phases.front();
+        for (size_t i = 1; i < phases.size(); ++i) {
+          if (phases[i] - phases[i - 1] > widest) {
+            widest = phases[i] - phases[i - 1];
+            start = phases[i];
+          }
+        }
+      }
+      // 1 us early, so that rounding never puts the earliest frame a whole
+      // period late.
+      epoch_ns = reference + static_cast<int64_t>(start) - 1000;
     }
 
     std::vector<double> latencies;
@@ -700,7 +717,9 @@ int Main(int argc, char** argv) {
         latency = absl::StrFormat("%.2f / %.2f%s", t.latency_p50_ms, t.latency_p99_ms,
                                   t.sustained ? "" : " (not sustained)");
       }
-      if (t.characters == r.largest_sustained && t.sustained && t.cpu_ms_per_frame > 0) {
+      // With --server the process is only the client: no extrapolation.
+      if (config.server.empty() && t.characters == r.largest_sustained && t.sustained &&
+          t.cpu_ms_per_frame > 0) {
         cost = absl::StrFormat("%.3f", t.cpu_ms_per_frame);
         extrapolated =
             absl::StrFormat("%.0f (%.2f used)",
