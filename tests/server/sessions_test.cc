@@ -118,6 +118,7 @@ TEST_F(SessionsTest, SessionsBeyondTheLimitAreResourceExhausted) {
   samp::v1::CreateSessionResponse response;
   EXPECT_CODE(CreateSession(SessionRequest(BoxRoomId()), &response),
               grpc::StatusCode::RESOURCE_EXHAUSTED, "sessions");
+  EXPECT_EQ(server_->open_sessions(), 2u);
   // Closing one makes room for another.
   ASSERT_TRUE(CloseSession(first).ok());
   EXPECT_TRUE(CreateSession(SessionRequest(BoxRoomId()), &response).ok());

@@ -377,6 +377,33 @@ TEST_F(StreamingTest, AReaderThatStopsReadingStopsTheStream) {
   EXPECT_LT(with_probing * frame_bytes, size_t{16} << 20);
 }
 
+TEST_F(StreamingTest, RealTimeStreamsShareTheirBatches) {
+  constexpr int kStreams = 8;
+  std::vector<std::string> ids;
+  for (int i = 0; i < kStreams; ++i) {
+    ids.push_back(NewSession(BoxRoomId(), V(-3, 0, -2 + 0.5f * i), 50 + i));
+  }
+  const StreamStats before = server_->stream_stats();
+  std::vector<std::thread> readers;
+  for (int i = 0; i < kStreams; ++i) {
+    readers.emplace_back([&, i] {
+      // Started a few milliseconds apart, as independent clients would.
+      std::this_thread::sleep_for(std::chrono::milliseconds(4 * i));
+      const StreamResult result =
+          StepFrames(Steps(ids[i], 45, samp::v1::PACING_REAL_TIME), std::chrono::seconds(20));
+      EXPECT_TRUE(result.status.ok()) << Describe(result.status);
+      EXPECT_EQ(result.frames().size(), 45u);
+    });
+  }
+  for (std::thread& t : readers) t.join();
+  const StreamStats after = server_->stream_stats();
+  const double mean_batch = static_cast<double>(after.frames - before.frames) /
+                            std::max<uint64_t>(1, after.ticks - before.ticks);
+  std::printf("%d real-time streams: %.1f characters per batch\n", kStreams, mean_batch);
+  // On the shared 30 Hz grid nearly every tick steps all of them.
+  EXPECT_GT(mean_batch, 0.75 * kStreams);
+}
+
 TEST_F(StreamingTest, AsFastAsPossibleOutrunsRealTime) {
   const std::string id = NewSession(BoxRoomId(), V(-3, 0, 0), 40);
   const Steady::time_point start = Steady::now();
