@@ -51,6 +51,10 @@ struct Control {
   // scaled by how far ahead the sub-sample lies (0 now, 1 at +1 s). Its
   // positions are not blended: that made the network veer.
   float user_direction = 1.0f;
+  // Holding still (idle, standing up) the stand-in's positions are blended
+  // into the future trajectory too: the network left alone slides sideways
+  // at about 3 cm/s while standing and rarely gets up from lying.
+  float idle_hold = 0.25f;
   // The static goal's per-frame weight at sub-sample i: ((i+1)/61)^2 x this.
   float static_goal = 0.25f;
   // The goal-relative prediction's weight near the goal, ((k-6)/7)^(100 d^2)
@@ -232,7 +236,6 @@ struct Character::State {
   double time = 0.0;
   CharacterFrame current;
   bool prepared = false;
-  std::array<float, FeatureLayout::kInteractionSize> grid_buffer;
 
   // Step()'s batch of one.
   nn::Matrix x, i, z, y;
@@ -267,7 +270,8 @@ struct Character::State {
   // recorded (studio/root_motion.cc's rules), simulated over the next 2 s
   // along a polyline so that the trajectory and goal series the network is
   // shown look like the data's: walk forward when the way ahead is within
-  // kWalkWithin of the heading, else stop and turn on the spot; ease into
+  // kControl.turn_above of the heading, else stop and turn on the spot
+  // until within kControl.walk_within; ease into
   // and out of the cruise speed; stop at the polyline's end and turn to
   // `final_facing` there.
   void BuildPolyline(const Vec3& here) {
@@ -1024,6 +1028,9 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     const int m = i - kNow;
     const float ramp = static_cast<float>(m) / kNow;
     TrajectorySample& t = s.trajectory[i];
+    if (drive == Drive::kHold && kControl.idle_hold > 0.0f) {
+      t.position = Lerp(t.position, s.desired_position[m], kControl.idle_hold * ramp);
+    }
     if (drive != Drive::kApproach) {
       const float wd = kControl.user_direction * ramp;
       t.direction = UnitHorizontal(Lerp(t.direction, s.desired_direction[m], wd), t.direction);

@@ -33,7 +33,8 @@ ABSL_FLAG(std::string, models, "models",
 ABSL_FLAG(std::string, furniture, std::string(samp::furniture::kDefaultCc0Library),
           "the CC0 furniture library the demo room is built from");
 ABSL_FLAG(std::string, tasks, "sofa:sit,bed:lie",
-          "comma-separated object:action pairs (action sit or lie), or go:x:z for a go-to");
+          "comma-separated object:action pairs (action sit or lie), go:x:z for a go-to, "
+          "loco:dx:dz for a locomote command, idle (a budget of idling)");
 ABSL_FLAG(int, runs, 10, "runs per task: run r uses start r mod the start count and seed seed+r");
 ABSL_FLAG(uint64_t, seed, 1, "seed of run 0");
 ABSL_FLAG(double, budget, 30.0, "motion seconds a task may take");
@@ -242,12 +243,13 @@ int Main() {
     const bool go = parts.size() == 3 && (parts[0] == "go" || parts[0] == "loco") &&
                     absl::SimpleAtof(parts[1], &go_x) && absl::SimpleAtof(parts[2], &go_z);
     const bool loco = go && parts[0] == "loco";
-    if (!go && (parts.size() != 2 || (parts[1] != "sit" && parts[1] != "lie"))) {
+    const bool idle = parts.size() == 1 && parts[0] == "idle";
+    if (!go && !idle && (parts.size() != 2 || (parts[1] != "sit" && parts[1] != "lie"))) {
       std::fprintf(stderr, "--tasks: expected object:sit or object:lie, got %s\n",
                    std::string(task).c_str());
       return 2;
     }
-    const bool lie = !go && parts[1] == "lie";
+    const bool lie = !go && !idle && parts[1] == "lie";
     std::vector<RunResult> results;
     for (int r = 0; r < runs; ++r) {
       const Start& st = starts[static_cast<size_t>(r) % starts.size()];
@@ -261,7 +263,9 @@ int Main() {
         return 1;
       }
       motion::Command command;
-      if (loco) {
+      if (idle) {
+        command.kind = motion::IdleCommand{};
+      } else if (loco) {
         command.kind = motion::LocomoteCommand{Vec3(go_x, 0.0f, go_z), 0.0f, false};
       } else if (go) {
         command.kind = motion::GoToCommand{Vec3(go_x, 0.0f, go_z), false};
@@ -281,6 +285,11 @@ int Main() {
       } else if (!plan->waypoints.empty()) {
         goal.position = plan->waypoints.back() + Vec3(0.0f, 0.9f, 0.0f);
         goal.forward = Vec3::UnitZ();
+      } else {
+        // Idle or locomote: the start's pelvis (an idle run's pelvis error
+        // is how far it drifted).
+        goal.position = (*character)->current().global_positions[0];
+        goal.forward = (*character)->current().root.linear() * Vec3::UnitZ();
       }
       if (absl::GetFlag(FLAGS_trace) == r) {
         std::printf("  goal (%.2f, %.2f, %.2f) facing (%.2f, %.2f), %zu waypoints%s\n",
@@ -356,6 +365,12 @@ int Main() {
           }
           if (ts.state == motion::TaskState::kFailed) break;
           continue;
+        }
+        if (ts.state == motion::TaskState::kNone && frame->time >= budget) {
+          // Idle and locomote have no end: "reached" when the budget ends.
+          reached_at = frame->time;
+          measure_goal(*frame);
+          break;
         }
         if (ts.state == motion::TaskState::kReached && reached_at < 0) reached_at = frame->time;
         if (ts.state == motion::TaskState::kFailed) {
