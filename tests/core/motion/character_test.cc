@@ -303,7 +303,26 @@ TEST_F(CharacterTest, SitsOnTheSofaWithin30Seconds) {
   }
 }
 
-TEST_F(CharacterTest, LiesOnTheBedAndStandsUpFromTheSofa) {
+// Standing up from `c`'s seat or bed within `seconds`: reached, standing
+// idle, the pelvis at standing height.
+void ExpectStandsUp(Character* c, model::MotionNetScratch* scratch, double seconds) {
+  Command up;
+  up.kind = StandUpCommand{};
+  up.time_budget_s = seconds;
+  ASSERT_TRUE(c->SetCommand(up).ok());
+  EXPECT_EQ(c->task().state, TaskState::kRunning);
+  bool saw_standing_up = false;
+  for (int f = 0; f < seconds * kFramesPerSecond && c->task().state == TaskState::kRunning; ++f) {
+    ASSERT_TRUE(c->Step(scratch).ok());
+    saw_standing_up |= c->phase() == Phase::kStandingUp;
+  }
+  ASSERT_EQ(c->task().state, TaskState::kReached) << c->task().detail;
+  EXPECT_TRUE(saw_standing_up);
+  EXPECT_EQ(c->phase(), Phase::kIdle);
+  EXPECT_GT(c->current().global_positions[0].y(), 0.8f);
+}
+
+TEST_F(CharacterTest, LiesOnTheBedAndGetsUpAgain) {
   auto c = Make(Vec3(0, 0, 0), 0.0f, 1);
   ASSERT_NE(c, nullptr);
   auto plan = c->SetCommand(Interact("bed", Action::kLieDown));
@@ -312,20 +331,16 @@ TEST_F(CharacterTest, LiesOnTheBedAndStandsUpFromTheSofa) {
   ASSERT_EQ(c->task().state, TaskState::kReached) << c->task().detail;
   EXPECT_EQ(c->phase(), Phase::kLying);
   EXPECT_GT(c->current().actions[static_cast<int>(Action::kLieDown)], 0.75f);
+  ExpectStandsUp(c.get(), &scratch_, 10.0);
+}
 
-  auto sitter = Make(Vec3(0.3f, 0, 2.0f), 200.0f, 8);
-  ASSERT_TRUE(sitter->SetCommand(Interact("sofa", Action::kSit)).ok());
-  Run(sitter.get(), 30.0);
-  ASSERT_EQ(sitter->task().state, TaskState::kReached);
-  Command up;
-  up.kind = StandUpCommand{};
-  up.time_budget_s = 10.0;
-  ASSERT_TRUE(sitter->SetCommand(up).ok());
-  EXPECT_EQ(sitter->task().state, TaskState::kRunning);
-  Run(sitter.get(), 10.0);
-  ASSERT_EQ(sitter->task().state, TaskState::kReached) << sitter->task().detail;
-  EXPECT_EQ(sitter->phase(), Phase::kIdle);
-  EXPECT_GT(sitter->current().global_positions[0].y(), 0.8f);
+TEST_F(CharacterTest, StandsUpFromTheSofa) {
+  auto c = Make(Vec3(0.3f, 0, 2.0f), 200.0f, 8);
+  ASSERT_NE(c, nullptr);
+  ASSERT_TRUE(c->SetCommand(Interact("sofa", Action::kSit)).ok());
+  Run(c.get(), 30.0);
+  ASSERT_EQ(c->task().state, TaskState::kReached);
+  ExpectStandsUp(c.get(), &scratch_, 10.0);
 }
 
 TEST_F(CharacterTest, TimeBudgetFailsWithTheDistanceLeft) {
@@ -336,6 +351,33 @@ TEST_F(CharacterTest, TimeBudgetFailsWithTheDistanceLeft) {
   EXPECT_THAT(c->task().detail, HasSubstr("time budget of 2 s exhausted"));
   EXPECT_THAT(c->task().detail, HasSubstr("m from the goal"));
   EXPECT_NEAR(frames.size(), 2 * kFramesPerSecond + 1, 1);
+}
+
+// Grounding: on a raised floor the root stands on it, not at y = 0.
+TEST(CharacterFloorTest, RootStandsOnTheFloorUnderIt) {
+  std::vector<scene::ObjectInput> objects;
+  scene::ObjectInput floor;
+  floor.id = "floor";
+  floor.category = scene::ObjectCategory::kFloor;
+  floor.local_mesh = scene::BoxMesh(Vec3(-3, -0.1f, -3), Vec3(3, 0, 3));
+  objects.push_back(floor);
+  floor.id = "stage";
+  floor.local_mesh = scene::BoxMesh(Vec3(-1.5f, 0, -1.5f), Vec3(1.5f, 0.12f, 1.5f));
+  objects.push_back(floor);
+  auto world = testing::WorldOf(std::move(objects));
+  if (!world.ok() && world.status().code() == absl::StatusCode::kNotFound) {
+    GTEST_SKIP() << world.status();
+  }
+  ASSERT_TRUE(world.ok()) << world.status();
+  CharacterOptions options;
+  options.start_position = Vec3(0, 5, 0);  // y is replaced by the floor's
+  auto c = Character::Create(*world, options);
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_NEAR((*c)->current().root.translation().y(), 0.12f, 1e-4f);
+  model::MotionNetScratch scratch;
+  for (int f = 0; f < kFramesPerSecond; ++f) ASSERT_TRUE((*c)->Step(&scratch).ok());
+  EXPECT_NEAR((*c)->current().root.translation().y(), 0.12f, 1e-4f);
+  EXPECT_GT((*c)->current().global_positions[0].y(), 0.12f + 0.75f);
 }
 
 // A pen of four walls on an open floor: its inside is not reachable from
