@@ -674,17 +674,19 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
         if (std::fabs(d) < 1e-6f) continue;
         exit = std::min(exit, ((d > 0 ? b.max[axis] : b.min[axis]) - goal.position[axis]) / d);
       }
-      if (std::isfinite(exit) && exit > kControl.edge_inset) {
+      if (task.state != TaskState::kFailed && std::isfinite(exit) && exit > kControl.edge_inset) {
         Vec3 stand = goal.position +
                      (exit - kControl.edge_inset + kControl.lie_stand_distance) * approach_facing;
         stand.y() = s.world->floor->HeightAt(stand.x(), stand.z());
         const TaskPlan first = plan;
+        const TaskStatus first_task = task;
         const bool first_fail = fail_at_end;
         const float first_shortfall = shortfall;
         plan_path(stand, kControl.partial_tolerance);
         if (task.state == TaskState::kFailed || plan.partial) {
-          task.state = TaskState::kRunning;
-          task.detail.clear();
+          // The edge seat's stand point is not reachable: keep the walk to
+          // the navigable floor nearest the goal.
+          task = first_task;
           plan = first;
           fail_at_end = first_fail;
           shortfall = first_shortfall;
