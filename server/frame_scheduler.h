@@ -6,10 +6,13 @@
 // stream whose previous write has completed - and steps all of them as one
 // motion::BatchStepper batch on the scheduler's own threads (a
 // model::ThreadTeam: the loop's thread plus motion_threads - 1 helpers),
-// then starts each frame's write. A stream has at most one write in flight:
-// one whose reader has not taken the previous message is skipped, so a slow
-// reader never makes the server buffer more than one frame per stream, and a
-// late real-time stream gets its frame late instead of a burst.
+// then starts each frame's write. A stream has at most one write in flight
+// and one more frame computed: a real-time stream whose previous write is
+// still in flight at its grid point is stepped with the others (its frame
+// waits for the write) rather than later in a batch of its own; one with
+// both slots full is skipped. So a slow reader never makes the server hold
+// more than two frames per stream, and a late real-time stream gets its
+// frames late instead of a burst.
 //
 // Real-time frames are due on one 30 Hz grid shared by all streams (so that
 // they fall into the same batches): a stream's first frame at the first grid
