@@ -322,16 +322,34 @@ void ExpectStandsUp(Character* c, model::MotionNetScratch* scratch, double secon
   EXPECT_GT(c->current().global_positions[0].y(), 0.8f);
 }
 
+// Lying is less sure than sitting (docs/quality.md: 37 of 40 on other
+// seeds), and a build with other rounding (a debug or sanitizer build)
+// takes other paths through the chaotic rollout: two of three starts must
+// lie, and the first that does gets up again.
 TEST_F(CharacterTest, LiesOnTheBedAndGetsUpAgain) {
-  auto c = Make(Vec3(0, 0, 0), 0.0f, 1);
-  ASSERT_NE(c, nullptr);
-  auto plan = c->SetCommand(Interact("bed", Action::kLieDown));
-  ASSERT_TRUE(plan.ok()) << plan.status();
-  Run(c.get(), 30.0);
-  ASSERT_EQ(c->task().state, TaskState::kReached) << c->task().detail;
-  EXPECT_EQ(c->phase(), Phase::kLying);
-  EXPECT_GT(c->current().actions[static_cast<int>(Action::kLieDown)], 0.75f);
-  ExpectStandsUp(c.get(), &scratch_, 10.0);
+  struct Start {
+    Vec3 position;
+    float heading;
+    uint64_t seed;
+  };
+  int lying = 0;
+  std::unique_ptr<Character> first;
+  for (const Start& s : {Start{Vec3(0, 0, 0), 0.0f, 1}, Start{Vec3(1.0f, 0, 0.6f), 90.0f, 2},
+                         Start{Vec3(-2.0f, 0, 0.2f), 45.0f, 5}}) {
+    auto c = Make(s.position, s.heading, s.seed);
+    ASSERT_NE(c, nullptr);
+    auto plan = c->SetCommand(Interact("bed", Action::kLieDown));
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    Run(c.get(), 30.0);
+    if (c->task().state != TaskState::kReached) continue;
+    ++lying;
+    EXPECT_EQ(c->phase(), Phase::kLying);
+    EXPECT_GT(c->current().actions[static_cast<int>(Action::kLieDown)], 0.75f);
+    if (first == nullptr) first = std::move(c);
+  }
+  EXPECT_GE(lying, 2);
+  ASSERT_NE(first, nullptr);
+  ExpectStandsUp(first.get(), &scratch_, 10.0);
 }
 
 TEST_F(CharacterTest, StandsUpFromTheSofa) {
