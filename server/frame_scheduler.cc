@@ -71,6 +71,11 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
     queued_.pop_front();
     Write(/*frame=*/false, Clock::now());
   }
+  void WritePending() {
+    message_.Swap(&pending_);  // both keep their allocations
+    has_pending_ = false;
+    Write(/*frame=*/true, pending_tick_);
+  }
 
   FrameScheduler* const scheduler_;
   const StreamRequest request_;
@@ -97,6 +102,11 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   samp::v1::StepFramesResponse message_;  // the one in flight
   bool frame_write_ = false;
   Clock::time_point tick_;
+  // A frame computed while message_ was in flight, written when it completes.
+  samp::v1::StepFramesResponse pending_;
+  bool has_pending_ = false;
+  Clock::time_point pending_tick_;
+  bool into_pending_ = false;  // this tick's frame goes to pending_
 };
 
 FrameScheduler::FrameScheduler(const Options& options, SessionStore* sessions, LogSink log)
@@ -240,8 +250,24 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
   size_t kept = 0;
   for (Stream* stream : streams_) {
     const bool finished = [&]() -> bool {
-      // Its completion wakes the loop; nothing may touch it before.
-      if (stream->write_in_flight_.load()) return false;
+      if (stream->write_in_flight_.load()) {
+        // Its completion wakes the loop; until then only the second frame
+        // slot may be filled, so that a stream whose reader is a little
+        // behind still joins its grid point's batch instead of being stepped
+        // later in a batch of its own.
+        if (stream->cancelled_.load() || stream->error_ || stopping ||
+            stream->stage_ != Stream::Stage::kRunning || !stream->queued_.empty() || stream->end_ ||
+            stream->has_pending_) {
+          return false;
+        }
+        if (!stream->request_.real_time || now >= stream->next_due_) {
+          stream->into_pending_ = true;
+          batch.push_back(stream);
+        } else {
+          wake_at = std::min(wake_at, stream->next_due_);
+        }
+        return false;
+      }
       if (stream->cancelled_.load()) {
         released |= stream->driving_;
         FinishStream(stream, grpc::Status(grpc::StatusCode::CANCELLED,
@@ -275,6 +301,10 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
         stream->WriteQueued();
         return false;
       }
+      if (stream->has_pending_) {
+        stream->WritePending();
+        return false;
+      }
       if (stream->end_) {
         released = true;
         WriteEnd(stream, stream->end_->reason, std::move(stream->end_->detail));
@@ -292,6 +322,7 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
         return true;
       }
       if (!stream->request_.real_time || now >= stream->next_due_) {
+        stream->into_pending_ = false;
         batch.push_back(stream);
       } else {
         wake_at = std::min(wake_at, stream->next_due_);
@@ -303,6 +334,11 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
   streams_.resize(kept);
   if (!batch.empty()) StepBatch(batch, now);
   if (released) return now;
+  // An as-fast-as-possible stream whose frame was just written can compute
+  // its next one while the write is in flight: tick again at once.
+  for (const Stream* stream : batch) {
+    if (!stream->request_.real_time && !stream->into_pending_ && !stream->end_) return now;
+  }
   return wake_at;
 }
 
@@ -393,7 +429,11 @@ void FrameScheduler::StepBatch(const std::vector<Stream*>& batch, Clock::time_po
   for (size_t b = 0; b < batch.size(); ++b) {
     Stream* stream = batch[b];
     motion::Character& character = stream->session().character();
-    ToProto(frames_[b], stream->message_.mutable_frame());
+    // A stream whose previous write is still in flight keeps the frame for
+    // when it completes (at most two frames per stream: never a queue).
+    samp::v1::StepFramesResponse* out =
+        stream->into_pending_ ? &stream->pending_ : &stream->message_;
+    ToProto(frames_[b], out->mutable_frame());
     ++stream->frames_sent_;
     if (stream->request_.real_time) {
       stream->next_due_ += kFramePeriod;
@@ -414,7 +454,12 @@ void FrameScheduler::StepBatch(const std::vector<Stream*>& batch, Clock::time_po
           samp::v1::END_REASON_BUDGET_EXHAUSTED,
           absl::StrCat("frame budget of ", stream->request_.frame_budget, " frames produced")};
     }
-    stream->Write(/*frame=*/true, now);
+    if (stream->into_pending_) {
+      stream->has_pending_ = true;
+      stream->pending_tick_ = now;
+    } else {
+      stream->Write(/*frame=*/true, now);
+    }
   }
 }
 
