@@ -257,7 +257,7 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
         // later in a batch of its own.
         if (stream->cancelled_.load() || stream->error_ || stopping ||
             stream->stage_ != Stream::Stage::kRunning || !stream->queued_.empty() || stream->end_ ||
-            stream->has_pending_) {
+            stream->has_pending_ || (drain_at && now >= *drain_at) || stream->session().closed()) {
           return false;
         }
         if (!stream->request_.real_time || now >= stream->next_due_) {
