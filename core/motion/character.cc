@@ -72,6 +72,10 @@ struct Control {
   // lying: the labels ahead are drawn to lying at this weight (ramped,
   // clamped to 1).
   float lie_push = 2.0f;
+  // Lying: the approach facing kept in the future directions while the
+  // sit + lie weight is below turn_on_below (see FinishFrame).
+  float approach_turn = 1.0f;
+  float turn_on_below = 0.5f;
   float seated_contact = 0.8f;
   float moving_speed = 0.3f;  // [Units: m/s] the stand-in above: walking labels
   // The stand-in (studio/root_motion.cc: cruise 0.9 .. 1.6 m/s, about
@@ -253,9 +257,15 @@ struct Character::State {
   void FillFrame() {
     current.time = time;
     current.root = root;
-    const skeleton::Pose local = skeleton::ToLocal(state.pose.rotations, state.pose.positions[0]);
+    // Clients play the rotations (BVH, game engines), so the frame's
+    // positions are their forward kinematics: the network's rotations are
+    // aimed at its positions, which stay the state's (they feed the next
+    // frame's input); the pelvis, and so the root, is unchanged.
+    const skeleton::JointRotations fitted =
+        skeleton::FitRotationsToPositions(skeleton, state.pose.positions, state.pose.rotations);
+    const skeleton::Pose local = skeleton::ToLocal(fitted, state.pose.positions[0]);
     current.local_rotations = local.local_rotations;
-    current.global_positions = state.pose.positions;
+    current.global_positions = skeleton::ForwardKinematics(skeleton, local).positions;
     current.contacts = state.contacts;
     current.actions = trajectory[kNow].actions;
     current.phase = phase;
@@ -1026,6 +1036,16 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       push = kControl.lie_push;
     }
   }
+  // Lying, the turn out of the bed is carried on while the body is still
+  // standing: left alone once the goal comes on, the network sits down
+  // however far it has turned, and an edge seat taken turned toward the
+  // bed's foot lies down skewed, short of the goal with the torso in the
+  // mattress.
+  float turn_on = 0.0f;
+  if (drive == Drive::kApproach && s.static_goal.action[kL] > 0.5f &&
+      s.SeatedWeight() < kControl.turn_on_below) {
+    turn_on = kControl.approach_turn;
+  }
   for (int i = kNow + 1; i < kDense; ++i) {
     const int m = i - kNow;
     const float ramp = static_cast<float>(m) / kNow;
@@ -1039,6 +1059,8 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
     } else if (push > 0.0f) {
       t.actions = LerpActions(t.actions, s.static_goal.action, std::min(1.0f, push * ramp));
+    } else if (turn_on > 0.0f) {
+      t.direction = UnitHorizontal(Lerp(t.direction, s.approach_facing, turn_on * ramp), t.direction);
     }
   }
   s.RefreshKeys();

@@ -1,5 +1,6 @@
 #include "core/skeleton/skeleton.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -390,6 +391,89 @@ void ImposeBoneLengths(const Skeleton& skeleton, JointPositions* positions) {
     dir = n > 1e-9f ? Vec3(dir / n) : skeleton.RestOffset(j).normalized();
     out[i] = out[p] + dir * skeleton.BoneLength(j);
   }
+}
+
+namespace {
+
+// The guess's pull in a several-children fit, relative to the children's
+// sum of squared offsets: large enough to decide a twist the children leave
+// free, small enough (a 30 deg disagreement moves the fit by at most about 0.05 deg)
+// not to compete with the children's targets.
+constexpr float kFitGuessWeight = 1e-4f;
+constexpr float kFitMinLength = 1e-6f;  // [Units: m] shorter bones are not aimed
+constexpr int kMaxChildren = 3;         // spine3: both collars and the neck
+
+// The smallest rotation taking unit `from` to unit `to` (about from x to).
+Quat SwingBetween(const Vec3& from, const Vec3& to) {
+  const float c = from.dot(to);
+  // Opposite directions: every axis orthogonal to `from` is equally small.
+  if (c < -1.0f + 1e-6f) return Quat(Eigen::AngleAxisf(kPi, AnyOrthogonal(from)));
+  const Vec3 axis = from.cross(to);
+  // (1 + cos t, sin t * n) is the quaternion of t/2 scaled by 2 cos(t/2).
+  return Quat(1.0f + c, axis.x(), axis.y(), axis.z()).normalized();
+}
+
+}  // namespace
+
+JointRotations FitRotationsToPositions(const Skeleton& skeleton, const JointPositions& targets,
+                                       const JointRotations& guess) {
+  JointRotations out;
+  JointPositions fk;
+  fk[0] = targets[0];
+  for (int p = 0; p < kJointCount; ++p) {
+    const float guess_norm = guess[p].coeffs().allFinite() ? guess[p].norm() : 0.0f;
+    const Quat g = guess_norm > 1e-6f ? Quat(guess[p].coeffs() / guess_norm) : Quat::Identity();
+
+    // The children that can be aimed: a rest offset and a target direction.
+    std::array<int, kMaxChildren> children;
+    std::array<Vec3, kMaxChildren> aims;
+    int count = 0;
+    int all = 0;
+    std::array<int, kMaxChildren> every;
+    for (int c = p + 1; c < kJointCount; ++c) {
+      if (Parent(JointAt(c)) != p) continue;
+      every[all++] = c;
+      // A zero-length target bone says nothing about the direction, even
+      // when the parent's fit left its FK position a little off its target.
+      const Vec3 aim = targets[c] - fk[p];
+      const Vec3 bone = targets[c] - targets[p];
+      if (skeleton.RestOffset(JointAt(c)).norm() < kFitMinLength || !aim.allFinite() ||
+          !bone.allFinite() || aim.norm() < kFitMinLength || bone.norm() < kFitMinLength) {
+        continue;
+      }
+      children[count] = c;
+      aims[count] = aim;
+      ++count;
+    }
+
+    Quat r = g;
+    if (all == 1 && count == 1) {
+      const Vec3 from = (g * skeleton.RestOffset(JointAt(children[0]))).normalized();
+      r = (SwingBetween(from, aims[0].normalized()) * g).normalized();
+    } else if (all > 1 && count > 0) {
+      // max over R of trace(R^T H) minimises sum |R o_c - aim_c|^2 + weight |R - G|^2.
+      float scale = 0.0f;
+      Eigen::Matrix3f h = Eigen::Matrix3f::Zero();
+      for (int k = 0; k < count; ++k) {
+        const Vec3& o = skeleton.RestOffset(JointAt(children[k]));
+        h += aims[k] * o.transpose();
+        scale += o.squaredNorm();
+      }
+      h += kFitGuessWeight * scale * g.toRotationMatrix();
+      const Eigen::JacobiSVD<Eigen::Matrix3f> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3f d = Eigen::Matrix3f::Identity();
+      // A reflection is never a pose: flip the weakest direction instead.
+      if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0f) d(2, 2) = -1.0f;
+      const Eigen::Matrix3f m = svd.matrixU() * d * svd.matrixV().transpose();
+      const Quat fitted(m);
+      r = fitted.coeffs().allFinite() ? fitted.normalized() : g;
+    }
+    out[p] = r;
+    for (int k = 0; k < all; ++k) {
+      fk[every[k]] = fk[p] + r * skeleton.RestOffset(JointAt(every[k]));
+    }
+  }
+  return out;
 }
 
 Eigen::Matrix3f ToMatrix(const Quat& rotation) { return rotation.normalized().toRotationMatrix(); }

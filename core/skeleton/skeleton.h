@@ -187,6 +187,34 @@ float MaxBoneLengthError(const Skeleton& skeleton, const JointPositions& positio
 // takes the rest direction. Allocation-free.
 void ImposeBoneLengths(const Skeleton& skeleton, JointPositions* positions);
 
+// Global rotations whose forward kinematics (from targets[0]) reproduces
+// `targets` as closely as the rigid skeleton allows, staying as close to
+// `guess` as that permits: a pose whose rotations and positions agree, from
+// world joint positions (metres; bone lengths should already be the
+// skeleton's, e.g. after ImposeBoneLengths) and global rotations that came
+// from elsewhere (MotionNet's axes). Parents first, each joint's FK position
+// is the one its parent's fitted rotation gives, and its children are aimed
+// from there at their targets, so a residual never grows down a chain:
+// - one child (most joints): the guess turned by the smallest swing that
+//   points the child's rest offset at the child's target; the guess's twist
+//   about that bone is kept exactly. FK then reaches every joint of a chain
+//   whose targets have the skeleton's bone lengths (up to float rounding).
+// - several children (pelvis: hips and spine1; spine3: collars and neck):
+//   the rotation minimising the sum of squared distances between the rotated
+//   rest offsets and the children's targets (Kabsch), the guess's own axes
+//   added with a small weight so that (nearly) collinear or degenerate
+//   children take the guess's twist. This is inexact when the targets' angles
+//   between the children differ from the rest skeleton's (bone lengths do not
+//   fix those): that residual moves the child joints, and no descendant is
+//   further from its target than the child joint it hangs from.
+// - no child (head, wrists, feet): the guess.
+// Degenerate input never produces NaN: a zero rest offset or a child target
+// on its parent's position keeps the guess for that bone; non-finite targets
+// are treated as on the parent; non-unit guesses are normalised.
+// Allocation-free.
+JointRotations FitRotationsToPositions(const Skeleton& skeleton, const JointPositions& targets,
+                                       const JointRotations& guess);
+
 // ---------------------------------------------------------------------------
 // Rotation conversions
 

@@ -132,13 +132,12 @@ TEST_F(CliStepTest, BvhOfAServerStreamReproducesTheStreamedJointPositions) {
     }
   }
   std::cout << "largest BVH vs streamed joint distance: " << worst << " m\n";
-  // The stream's positions and rotations are two outputs of MotionNet (the
-  // positions with the bone lengths imposed), so forward kinematics of the
-  // rotations, which is all a BVH holds, drifts from the positions down each
-  // chain: 4 to 5 cm at the feet on this stream while the controller is
-  // tuned (the root is exact). A wrong convention (joint order, quaternion
+  // The stream's positions are forward kinematics of its rotations
+  // (skeleton::FitRotationsToPositions in the controller), so the BVH
+  // reproduces them up to float rounding and the BVH's decimals (about
+  // 1e-6 m on this stream). A wrong convention (joint order, quaternion
   // layout, channel order) is off by decimetres.
-  EXPECT_LT(worst, 0.1f);
+  EXPECT_LT(worst, 1e-4f);
 }
 
 TEST_F(CliStepTest, StepReportsAnRpcErrorAndExitsOne) {

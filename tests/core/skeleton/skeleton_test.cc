@@ -1,6 +1,8 @@
 #include "core/skeleton/skeleton.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <set>
 #include <string>
@@ -230,6 +232,187 @@ TEST(KinematicsTest, ImposeBoneLengthsRestoresLengthsAndKeepsDirections) {
   JointPositions exact = g.positions;
   ImposeBoneLengths(*sk, &exact);
   for (int i = 0; i < kJointCount; ++i) EXPECT_LT((exact[i] - g.positions[i]).norm(), 1e-5f);
+}
+
+// Global rotations of `pose` with every joint's rotation turned by up to
+// `max_angle` about a random axis: what MotionNet's axes look like next to
+// its positions.
+JointRotations PerturbedGlobalRotations(const GlobalPose& g, std::mt19937& rng, float max_angle) {
+  JointRotations guess = g.rotations;
+  for (Quat& q : guess) q = (q * RandomRotation(rng, max_angle)).normalized();
+  return guess;
+}
+
+JointPositions FkOfGlobal(const Skeleton& sk, const JointRotations& rotations, const Vec3& pelvis) {
+  return ForwardKinematics(sk, ToLocal(rotations, pelvis)).positions;
+}
+
+bool IsLeaf(int joint) {
+  for (int c = 0; c < kJointCount; ++c) {
+    if (Parent(JointAt(c)) == joint) return false;
+  }
+  return true;
+}
+
+int ChildCount(int joint) {
+  int n = 0;
+  for (int c = 0; c < kJointCount; ++c) n += Parent(JointAt(c)) == joint ? 1 : 0;
+  return n;
+}
+
+TEST(FitRotationsTest, RecoversAForwardKinematicsPoseFromPerturbedGuesses) {
+  absl::StatusOr<Skeleton> sk = Skeleton::Create();
+  ASSERT_TRUE(sk.ok());
+  std::mt19937 rng(21);
+  float worst = 0.0f;
+  for (int trial = 0; trial < 200; ++trial) {
+    const GlobalPose g = ForwardKinematics(*sk, RandomPose(*sk, rng, kPi));
+    const JointRotations guess = PerturbedGlobalRotations(g, rng, 0.5f);
+    const JointRotations fit = FitRotationsToPositions(*sk, g.positions, guess);
+    const JointPositions fk = FkOfGlobal(*sk, fit, g.positions[0]);
+    for (int i = 0; i < kJointCount; ++i) {
+      worst = std::max(worst, (fk[i] - g.positions[i]).norm());
+      // Leaves have nothing to aim: the guess is theirs.
+      if (IsLeaf(i)) {
+        EXPECT_LT(AngleBetween(fit[i], guess[i]), 1e-5f) << JointName(JointAt(i));
+      }
+    }
+    // Consistent targets fix the several-children joints completely.
+    EXPECT_LT(AngleBetween(fit[Index(Joint::kPelvis)], g.rotations[0]), 2e-3f);
+    EXPECT_LT(AngleBetween(fit[Index(Joint::kSpine3)], g.rotations[Index(Joint::kSpine3)]), 2e-3f);
+  }
+  EXPECT_LT(worst, 1e-4f);
+}
+
+TEST(FitRotationsTest, KeepsTheGuessTwistAboutEachSingleChildBone) {
+  absl::StatusOr<Skeleton> sk = Skeleton::Create();
+  ASSERT_TRUE(sk.ok());
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 100; ++trial) {
+    const GlobalPose g = ForwardKinematics(*sk, RandomPose(*sk, rng, kPi));
+    const JointRotations guess = PerturbedGlobalRotations(g, rng, 0.8f);
+    const JointRotations fit = FitRotationsToPositions(*sk, g.positions, guess);
+    for (int c = 1; c < kJointCount; ++c) {
+      const int p = Parent(JointAt(c));
+      if (ChildCount(p) != 1) continue;
+      // The correction fit * guess^-1 is a pure swing: its axis is orthogonal
+      // to the bone it aimed.
+      const Eigen::AngleAxisf correction(fit[p] * guess[p].conjugate());
+      const Vec3 bone = (g.positions[c] - g.positions[p]).normalized();
+      if (correction.angle() > 1e-3f) {
+        EXPECT_LT(std::abs(correction.axis().dot(bone)), 2e-3f) << JointName(JointAt(p));
+      }
+    }
+  }
+  // A guess off only by a twist about the bone is already right: kept.
+  Pose pose = Pose::Rest(*sk);
+  pose.local_rotations[Index(Joint::kLeftKnee)] = Quat(Eigen::AngleAxisf(1.0f, Vec3::UnitX()));
+  const GlobalPose g = ForwardKinematics(*sk, pose);
+  JointRotations guess = g.rotations;
+  const int knee = Index(Joint::kLeftKnee);
+  const Vec3 shin = (g.positions[Index(Joint::kLeftAnkle)] - g.positions[knee]).normalized();
+  guess[knee] = Quat(Eigen::AngleAxisf(0.7f, shin)) * guess[knee];
+  const JointRotations fit = FitRotationsToPositions(*sk, g.positions, guess);
+  EXPECT_LT(AngleBetween(fit[knee], guess[knee]), 1e-5f);
+  EXPECT_GT(AngleBetween(fit[knee], g.rotations[knee]), 0.69f);
+}
+
+// Targets that are not a pose of the skeleton (noisy, then bone lengths
+// imposed, as the controller's are): single-child joints are aimed exactly
+// from where their parent's fit put them, so a chain is never further from
+// its targets than its first joint; several-children joints are the least-
+// squares best and no worse than the pose the targets were made from.
+TEST(FitRotationsTest, SeveralChildrenAreALeastSquaresFitAndResidualsDoNotGrowDownChains) {
+  absl::StatusOr<Skeleton> sk = Skeleton::Create();
+  ASSERT_TRUE(sk.ok());
+  std::mt19937 rng(33);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  float worst = 0.0f;
+  for (int trial = 0; trial < 200; ++trial) {
+    const GlobalPose g = ForwardKinematics(*sk, RandomPose(*sk, rng, 1.0f));
+    JointPositions targets = g.positions;
+    for (int i = 1; i < kJointCount; ++i) targets[i] += Vec3(noise(rng), noise(rng), noise(rng));
+    ImposeBoneLengths(*sk, &targets);
+    const JointRotations guess = PerturbedGlobalRotations(g, rng, 0.3f);
+    const JointRotations fit = FitRotationsToPositions(*sk, targets, guess);
+    const JointPositions fk = FkOfGlobal(*sk, fit, targets[0]);
+    EXPECT_EQ(fk[0], targets[0]);
+    for (int c = 1; c < kJointCount; ++c) {
+      const int p = Parent(JointAt(c));
+      const float error = (fk[c] - targets[c]).norm();
+      worst = std::max(worst, error);
+      if (ChildCount(p) == 1) {
+        EXPECT_LE(error, (fk[p] - targets[p]).norm() + 1e-5f) << JointName(JointAt(c));
+      }
+    }
+    for (Joint parent : {Joint::kPelvis, Joint::kSpine3}) {
+      const int p = Index(parent);
+      auto squared_error = [&](const Quat& r) {
+        float sum = 0.0f;
+        for (int c = 0; c < kJointCount; ++c) {
+          if (Parent(JointAt(c)) != p) continue;
+          sum += (fk[p] + r * sk->RestOffset(JointAt(c)) - targets[c]).squaredNorm();
+        }
+        return sum;
+      };
+      EXPECT_LE(squared_error(fit[p]), squared_error(g.rotations[p]) + 1e-6f) << JointName(parent);
+      EXPECT_LE(squared_error(fit[p]), squared_error(guess[p]) + 1e-6f) << JointName(parent);
+    }
+  }
+  std::cout << "largest fit residual, 1 cm target noise: " << worst << " m\n";
+  EXPECT_LT(worst, 0.05f);
+}
+
+TEST(FitRotationsTest, DegenerateInputKeepsTheGuessAndNeverProducesNaN) {
+  absl::StatusOr<Skeleton> sk = Skeleton::Create();
+  ASSERT_TRUE(sk.ok());
+  std::mt19937 rng(2);
+  const GlobalPose g = ForwardKinematics(*sk, RandomPose(*sk, rng, kPi));
+  const JointRotations guess = PerturbedGlobalRotations(g, rng, 0.5f);
+  auto all_finite = [](const JointRotations& r) {
+    for (const Quat& q : r) {
+      if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0f) > 1e-4f) return false;
+    }
+    return true;
+  };
+
+  // Every joint on one point: no bone has a direction, the guess stays.
+  JointPositions coincident;
+  coincident.fill(Vec3(0.3f, 0.9f, -1.0f));
+  JointRotations fit = FitRotationsToPositions(*sk, coincident, guess);
+  ASSERT_TRUE(all_finite(fit));
+  for (int i = 0; i < kJointCount; ++i) EXPECT_LT(AngleBetween(fit[i], guess[i]), 1e-4f);
+
+  // A zero-length bone (the head on the neck) and a non-finite target.
+  JointPositions targets = g.positions;
+  targets[Index(Joint::kHead)] = targets[Index(Joint::kNeck)];
+  targets[Index(Joint::kLeftWrist)] = Vec3(std::nanf(""), 0.0f, 0.0f);
+  fit = FitRotationsToPositions(*sk, targets, guess);
+  ASSERT_TRUE(all_finite(fit));
+  EXPECT_LT(AngleBetween(fit[Index(Joint::kNeck)], guess[Index(Joint::kNeck)]), 1e-5f);
+  EXPECT_LT(AngleBetween(fit[Index(Joint::kLeftElbow)], guess[Index(Joint::kLeftElbow)]), 1e-5f);
+
+  // A child target straight behind its guessed bone (a half turn to aim).
+  const Pose rest = Pose::Rest(*sk);
+  const GlobalPose r = ForwardKinematics(*sk, rest);
+  targets = r.positions;
+  const int knee = Index(Joint::kLeftKnee);
+  const int ankle = Index(Joint::kLeftAnkle);
+  targets[ankle] = 2.0f * targets[knee] - r.positions[ankle];
+  fit = FitRotationsToPositions(*sk, targets, r.rotations);
+  ASSERT_TRUE(all_finite(fit));
+  const JointPositions fk = FkOfGlobal(*sk, fit, targets[0]);
+  EXPECT_LT((fk[ankle] - targets[ankle]).norm(), 1e-4f);
+
+  // Zero and non-finite guesses are read as the identity.
+  JointRotations bad = guess;
+  bad[Index(Joint::kHead)] = Quat(0.0f, 0.0f, 0.0f, 0.0f);
+  bad[Index(Joint::kPelvis)] = Quat(std::nanf(""), 0.0f, 0.0f, 0.0f);
+  fit = FitRotationsToPositions(*sk, g.positions, bad);
+  ASSERT_TRUE(all_finite(fit));
+  EXPECT_LT(AngleBetween(fit[Index(Joint::kHead)], Quat::Identity()), 1e-6f);
+  const JointPositions again = FkOfGlobal(*sk, fit, g.positions[0]);
+  for (int i = 0; i < kJointCount; ++i) EXPECT_LT((again[i] - g.positions[i]).norm(), 1e-4f);
 }
 
 TEST(RotationTest, MatrixRoundTrip) {
