@@ -72,10 +72,6 @@ struct Control {
   // lying: the labels ahead are drawn to lying at this weight (ramped,
   // clamped to 1).
   float lie_push = 2.0f;
-  // Lying: the approach facing kept in the future directions while the
-  // sit + lie weight is below turn_on_below (see FinishFrame).
-  float approach_turn = 1.0f;
-  float turn_on_below = 0.5f;
   float seated_contact = 0.8f;
   float moving_speed = 0.3f;  // [Units: m/s] the stand-in above: walking labels
   // The stand-in (studio/root_motion.cc: cruise 0.9 .. 1.6 m/s, about
@@ -1036,16 +1032,6 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       push = kControl.lie_push;
     }
   }
-  // Lying, the turn out of the bed is carried on while the body is still
-  // standing: left alone once the goal comes on, the network sits down
-  // however far it has turned, and an edge seat taken turned toward the
-  // bed's foot lies down skewed, short of the goal with the torso in the
-  // mattress.
-  float turn_on = 0.0f;
-  if (drive == Drive::kApproach && s.static_goal.action[kL] > 0.5f &&
-      s.SeatedWeight() < kControl.turn_on_below) {
-    turn_on = kControl.approach_turn;
-  }
   for (int i = kNow + 1; i < kDense; ++i) {
     const int m = i - kNow;
     const float ramp = static_cast<float>(m) / kNow;
@@ -1059,8 +1045,6 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
     } else if (push > 0.0f) {
       t.actions = LerpActions(t.actions, s.static_goal.action, std::min(1.0f, push * ramp));
-    } else if (turn_on > 0.0f) {
-      t.direction = UnitHorizontal(Lerp(t.direction, s.approach_facing, turn_on * ramp), t.direction);
     }
   }
   s.RefreshKeys();
