@@ -65,6 +65,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/numbers.h"
@@ -646,6 +647,8 @@ std::string Describe(const model::MotionNet& net) {
 }
 
 int Main(int argc, char** argv) {
+  // As samp-server does (server/main.cc): no lock-order bookkeeping.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   absl::SetProgramUsageMessage(
       "Characters sustained at 30 fps and frame latency (docs/performance.md, issue 7)");
   absl::ParseCommandLine(argc, argv);

@@ -15,6 +15,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/synchronization/mutex.h"
 #include "server/config.h"
 #include "server/server.h"
 
@@ -120,6 +121,10 @@ samp::server::ServerConfig ConfigFromFlags() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Debian's abseil checks every mutex acquisition for lock-order cycles
+  // (1.4 % of a loaded server's CPU in samp-load-bench's profile); the
+  // tests run with the check on, so a lock-order cycle still shows there.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   absl::SetProgramUsageMessage("The SAMP motion service (gRPC, samp.v1.MotionService).");
   absl::ParseCommandLine(argc, argv);
   const samp::server::ServerConfig config = ConfigFromFlags();

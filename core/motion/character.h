@@ -146,8 +146,13 @@ struct TaskPlan {
 struct CharacterFrame {
   double time = 0.0;                          // [Units: s] since Create; the first frame is 1/30
   Rigid root;                                 // on the floor, +Z its forward (skeleton::RootFrame)
-  skeleton::JointRotations local_rotations;   // per joint, relative to its parent's
-  skeleton::JointPositions global_positions;  // world
+  // Per joint, relative to its parent's: the network's rotations fitted to
+  // its positions (skeleton::FitRotationsToPositions), so that engines
+  // playing rotations see the positions' contacts.
+  skeleton::JointRotations local_rotations;
+  // World; forward kinematics of local_rotations from the rest offsets (the
+  // two agree to float rounding).
+  skeleton::JointPositions global_positions;
   clip::ContactLabels contacts;  // pelvis, right_wrist, left_wrist, right_ankle, left_ankle
   clip::ActionWeights actions;   // idle, walk, run, sit, lie_down
   Phase phase = Phase::kIdle;
