@@ -72,6 +72,21 @@ struct Control {
   // lying: the labels ahead are drawn to lying at this weight (ramped,
   // clamped to 1).
   float lie_push = 2.0f;
+  // Lying: the approach facing kept in the future directions while the
+  // sit + lie weight is below turn_on_below (see FinishFrame).
+  float approach_turn = 1.0f;
+  float turn_on_below = 0.5f;
+  float turn_on_above = 0.45f;  // [Units: rad] facing error
+  // A lie that stalls (lying, the pelvis no nearer the goal by
+  // stall_progress for stall_seconds while further than the tolerance) is
+  // given up: the body gets up to the stand point and approaches again,
+  // at most max_retries times. Left lying there it creeps toward the goal
+  // over many seconds, most of them with an arm or the torso in the
+  // mattress.
+  float stall_lie_weight = 0.9f;
+  float stall_progress = 0.03f;  // [Units: m]
+  double stall_seconds = 1.0;    // [Units: s]
+  int max_retries = 1;
   float seated_contact = 0.8f;
   float moving_speed = 0.3f;  // [Units: m/s] the stand-in above: walking labels
   // The stand-in (studio/root_motion.cc: cruise 0.9 .. 1.6 m/s, about
@@ -109,7 +124,7 @@ struct Control {
   // Lying: the edge seat lies edge_inset inside the bed's edge beside the
   // goal, the stand point lie_stand_distance out from it (studio/rooms.h).
   float edge_inset = 0.2f;
-  float lie_stand_distance = 0.6f;
+  float lie_stand_distance = 0.45f;
   // A partial path ending further than this from its target fails the task.
   float partial_tolerance = 0.5f;
   // The interaction grid glides onto (and off) the object at this factor.
@@ -221,6 +236,12 @@ struct Character::State {
   const scene::SceneObject* target_object = nullptr;
   clip::Goal static_goal;
   bool approaching = false;
+  // A stalled lie being given up (kControl.stall_*): standing up to the
+  // stand point before approaching again.
+  bool retrying = false;
+  int retries = 0;
+  float stall_best = 0.0f;               // [Units: m] nearest pelvis-goal distance since
+  double stall_since = 0.0;              // [Units: s] it last improved
   double settled_seconds = 0.0;          // near the approach point, facing out
   Vec3 approach_point = Vec3::Zero();    // where the approach's walk ends
   Vec3 approach_facing = Vec3::UnitZ();  // and the way the body turns there
@@ -265,6 +286,42 @@ struct Character::State {
     current.contacts = state.contacts;
     current.actions = trajectory[kNow].actions;
     current.phase = phase;
+  }
+
+  // Why a task ran out of time, for people: how far from what it was
+  // heading for, and where it got stuck. A distance that is not finite
+  // (a body that diverged) is said so rather than printed as "inf".
+  std::string BudgetFailure(const Vec3& pelvis, const Vec3& here) const {
+    std::string where;
+    float distance = 0.0f;
+    switch (mode) {
+      case Mode::kInteract:
+        distance = (pelvis - static_goal.position).norm();
+        where = absl::StrCat(" from the goal (", PhaseName(phase));
+        if (!approaching && !retrying) {
+          absl::StrAppend(&where, absl::StrFormat(", %.2f m from the stand point",
+                                                  HorizontalDistance(here, approach_point)));
+        }
+        if (retries > 0) absl::StrAppend(&where, ", after ", retries, " retried approach");
+        where += ")";
+        break;
+      case Mode::kGoTo:
+        distance = plan.waypoints.empty() ? 0.0f : HorizontalDistance(here, plan.waypoints.back());
+        where = " from the goal";
+        break;
+      case Mode::kStandUp:
+        return absl::StrFormat(
+            "time budget of %g s exhausted still seated or lying (sit + lie weight %.2f)",
+            time_budget, SeatedWeight());
+      case Mode::kIdle:
+      case Mode::kLocomote:
+        break;
+    }
+    if (!std::isfinite(distance)) {
+      return absl::StrCat("time budget of ", absl::StrFormat("%g", time_budget),
+                          " s exhausted; the body's position is not finite");
+    }
+    return absl::StrFormat("time budget of %g s exhausted %.2f m%s", time_budget, distance, where);
   }
 
   const scene::SceneObject* DesiredGridObject() const {
@@ -728,6 +785,10 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
   s.target_object = object;
   s.static_goal = static_goal;
   s.approaching = false;
+  s.retrying = false;
+  s.retries = 0;
+  s.stall_best = geometry::kInfinity;
+  s.stall_since = s.time;
   s.settled_seconds = 0.0;
   s.approach_point = approach_point;
   s.approach_facing = approach_facing;
@@ -934,6 +995,13 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       break;
     case Mode::kInteract:
       if (s.task.state == TaskState::kFailed) break;
+      if (s.retrying) {
+        // Getting up as StandUp does (held on the stand point, through
+        // sitting).
+        actions_weight = s.ActionWeight(kL) > kControl.sit_up_weight ? kControl.sit_up_actions
+                                                                     : kControl.stand_up_actions;
+        break;
+      }
       drive = s.approaching ? Drive::kApproach : Drive::kPath;
       net_goal = s.approaching ? 0.0f : kControl.net_goal_walk;
       moving_action = OneHot(kW);
@@ -941,7 +1009,7 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   }
   switch (drive) {
     case Drive::kHold:
-      if (s.mode == Mode::kStandUp) {
+      if (s.mode == Mode::kStandUp || s.retrying) {
         s.polyline_count = 2;
         s.polyline[0] = Horizontal(here);
         s.polyline[1] = Horizontal(s.idle_spot);
@@ -1032,6 +1100,17 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       push = kControl.lie_push;
     }
   }
+  // Lying, the turn out of the bed is carried on while the body is still
+  // standing: left alone once the goal comes on, the network sits down
+  // however far it has turned, and an edge seat taken turned toward the
+  // bed's foot lies down skewed, short of the goal with the torso in the
+  // mattress.
+  float turn_on = 0.0f;
+  if (drive == Drive::kApproach && s.static_goal.action[kL] > 0.5f &&
+      s.SeatedWeight() < kControl.turn_on_below &&
+      facing.dot(s.approach_facing) < std::cos(kControl.turn_on_above)) {
+    turn_on = kControl.approach_turn;
+  }
   for (int i = kNow + 1; i < kDense; ++i) {
     const int m = i - kNow;
     const float ramp = static_cast<float>(m) / kNow;
@@ -1045,6 +1124,9 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
     } else if (push > 0.0f) {
       t.actions = LerpActions(t.actions, s.static_goal.action, std::min(1.0f, push * ramp));
+    } else if (turn_on > 0.0f) {
+      t.direction =
+          UnitHorizontal(Lerp(t.direction, s.approach_facing, turn_on * ramp), t.direction);
     }
   }
   s.RefreshKeys();
@@ -1090,6 +1172,16 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
       const int action = lie ? kL : kS;
       if (s.task.state == TaskState::kFailed) {
         s.phase = Phase::kIdle;
+      } else if (s.retrying) {
+        s.phase = Phase::kStandingUp;
+        const float standing = 0.85f * s.skeleton.RestPosition(Joint::kPelvis).y();
+        if (seated < kControl.release_weight && pelvis.y() - floor > standing) {
+          // Up: walk the last of the way to the stand point and approach
+          // again from there.
+          s.retrying = false;
+          s.settled_seconds = 0.0;
+          s.next_waypoint = std::max<size_t>(1, s.plan.waypoints.size() - 1);
+        }
       } else if (!s.approaching) {
         s.phase = Phase::kNavigating;
       } else if (s.task.state == TaskState::kReached) {
@@ -1107,6 +1199,25 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
         s.task.state = TaskState::kReached;
         s.phase = lie ? Phase::kLying : Phase::kSeated;
       }
+      if (s.task.state == TaskState::kRunning && s.approaching && lie) {
+        const float d = (pelvis - s.static_goal.position).norm();
+        if (s.ActionWeight(kL) < kControl.stall_lie_weight ||
+            d < s.stall_best - kControl.stall_progress) {
+          s.stall_best = d;
+          s.stall_since = s.time;
+        } else if (s.time - s.stall_since > kControl.stall_seconds &&
+                   s.retries < kControl.max_retries && s.has_exit) {
+          ++s.retries;
+          s.approaching = false;
+          s.retrying = true;
+          s.lingering_object = s.target_object;
+          s.idle_spot = s.exit_point;
+          s.idle_forward = s.exit_facing;
+          s.stall_best = geometry::kInfinity;
+          s.stall_since = s.time;
+          s.phase = Phase::kStandingUp;
+        }
+      }
       break;
     }
     case Mode::kStandUp: {
@@ -1119,14 +1230,7 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   }
   if (s.task.state == TaskState::kRunning && s.time - s.task.started_at > s.time_budget) {
     s.task.state = TaskState::kFailed;
-    float distance = 0.0f;
-    if (s.mode == Mode::kInteract) {
-      distance = (pelvis - s.static_goal.position).norm();
-    } else if (s.mode == Mode::kGoTo && !s.plan.waypoints.empty()) {
-      distance = HorizontalDistance(here, s.plan.waypoints.back());
-    }
-    s.task.detail = absl::StrFormat("time budget of %g s exhausted %.2f m from the goal",
-                                    s.time_budget, distance);
+    s.task.detail = s.BudgetFailure(pelvis, here);
     s.idle_spot = here;
     s.idle_forward = facing;
   }

@@ -18,6 +18,7 @@ namespace {
 
 using clip::Action;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr int kFramesPerSecond = 30;
 
@@ -367,7 +368,8 @@ TEST_F(CharacterTest, TimeBudgetFailsWithTheDistanceLeft) {
   const std::vector<CharacterFrame> frames = Run(c.get(), 5.0);
   ASSERT_EQ(c->task().state, TaskState::kFailed);
   EXPECT_THAT(c->task().detail, HasSubstr("time budget of 2 s exhausted"));
-  EXPECT_THAT(c->task().detail, HasSubstr("m from the goal"));
+  EXPECT_THAT(c->task().detail, HasSubstr("m from the goal (navigating"));
+  EXPECT_THAT(c->task().detail, Not(HasSubstr("inf")));
   EXPECT_NEAR(frames.size(), 2 * kFramesPerSecond + 1, 1);
 }
 
