@@ -7,9 +7,13 @@
 //   PrepareFrame: build X and I from the state (shared feature layout,
 //     core/model/motion_state.h) and draw z from the character's own source;
 //   (the caller evaluates MotionNet on the column)
-//   FinishFrame:  apply Y: pose blend, bone lengths, root update, goal-
-//     relative takeover near the goal, the trajectory/goal control of the
-//     running command, grounding on the floor; advance the task.
+//   FinishFrame:  apply Y: pose blend, bone lengths, root update, the
+//     trajectory/goal control of the running command (a simulated walker
+//     along the path feeds the goal series; lying keeps turning the body out
+//     of the bed while it stands and retries a stalled lie once), grounding
+//     on the floor; advance the task. method.md's goal-relative takeover is
+//     off: with the shipped model it slid the seated body into the backrest
+//     (docs/quality.md lists every departure and its measurement).
 // Step() does both around a batch of one. A character's frames depend only on
 // its start, its seed and its commands (with the frame at which each was
 // given), never on the batch it was evaluated in.
