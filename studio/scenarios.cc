@@ -176,13 +176,7 @@ std::vector<Vec2> RouteOf(const nav::Path& path) {
 }
 
 absl::StatusOr<std::unique_ptr<const nav::NavMesh>> BuildRoomNavMesh() {
-  absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
-      furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
-  if (!catalog.ok()) return catalog.status();
-  absl::StatusOr<std::vector<furniture::PlacedObject>> room = furniture::BuildDemoRoom(**catalog);
-  if (!room.ok()) return room.status();
-  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
-      scene::Scene::Build(furniture::ToObjectInputs(*room), scene::SceneBuildOptions{});
+  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene = furniture::BuildDemoScene();
   if (!scene.ok()) return scene.status();
   nav::AgentParams agent;
   agent.radius = kRoomAgentRadius;

@@ -185,4 +185,11 @@ std::vector<scene::ObjectInput> ToObjectInputs(const std::vector<PlacedObject>& 
   return inputs;
 }
 
+absl::StatusOr<std::unique_ptr<const scene::Scene>> BuildDemoScene() {
+  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<Catalog> catalog,
+                        Catalog::Open(std::string(kDefaultCc0Library)));
+  SAMP_ASSIGN_OR_RETURN(std::vector<PlacedObject> room, BuildDemoRoom(*catalog));
+  return scene::Scene::Build(ToObjectInputs(room), scene::SceneBuildOptions{});
+}
+
 }  // namespace samp::furniture

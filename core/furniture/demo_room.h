@@ -3,6 +3,7 @@
 #ifndef SAMP_CORE_FURNITURE_DEMO_ROOM_H_
 #define SAMP_CORE_FURNITURE_DEMO_ROOM_H_
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,13 @@ absl::StatusOr<std::vector<PlacedObject>> BuildDemoRoom(const Catalog& catalog);
 // Converts placed objects to scene inputs (same ids, categories, meshes and
 // poses).
 std::vector<scene::ObjectInput> ToObjectInputs(const std::vector<PlacedObject>& objects);
+
+// The demo room of the default CC0 library (kDefaultCc0Library) built as a
+// scene with default SceneBuildOptions: what the studio's room recordings,
+// the controller's tests and samp-motion-eval run in. Errors: those of
+// Catalog::Open (NotFound without the library), BuildDemoRoom and
+// scene::Scene::Build.
+absl::StatusOr<std::unique_ptr<const scene::Scene>> BuildDemoScene();
 
 }  // namespace samp::furniture
 

@@ -334,10 +334,11 @@ TEST_F(DemoRoomTest, ToObjectInputsKeepsEverything) {
   }
 }
 
+// BuildDemoScene: the room as the studio, the controller's tests and
+// samp-motion-eval build it.
 TEST_F(DemoRoomTest, BuildsASceneWithGridsOnEveryInteractable) {
   const auto start = std::chrono::steady_clock::now();
-  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
-      scene::Scene::Build(ToObjectInputs(*room_), scene::SceneBuildOptions{});
+  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene = BuildDemoScene();
   const double seconds = SecondsSince(start);
   ASSERT_TRUE(scene.ok()) << scene.status();
   std::cout << "[demo room] Scene::Build " << seconds * 1e3 << " ms, " << (*scene)->triangle_count()

@@ -39,13 +39,7 @@ const Models& ShippedModels() {
 }
 
 absl::StatusOr<std::shared_ptr<const World>> Build() {
-  absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
-      furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
-  if (!catalog.ok()) return catalog.status();
-  absl::StatusOr<std::vector<furniture::PlacedObject>> room = furniture::BuildDemoRoom(**catalog);
-  if (!room.ok()) return room.status();
-  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
-      scene::Scene::Build(furniture::ToObjectInputs(*room), scene::SceneBuildOptions{});
+  absl::StatusOr<std::unique_ptr<const scene::Scene>> scene = furniture::BuildDemoScene();
   if (!scene.ok()) return scene.status();
   const Models& models = ShippedModels();
   if (!models.status.ok()) return models.status;
