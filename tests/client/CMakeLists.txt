@@ -23,11 +23,11 @@ if(NOT SAMP_SANITIZE)
 endif()
 
 # Integration: the library over a real channel to an in-process server.
-samp_add_test(samp_client_test SOURCES client_test.cc LIBS samp::client samp::server)
+samp_add_test(samp_client_test SOURCES client_test.cc test_room.cc LIBS samp::client samp::server)
 
 # Sessions and motion streams against an in-process server with the shipped
 # models; the demo-room cases skip without the furniture library.
-samp_add_test(samp_client_motion_test SOURCES client_motion_test.cc
+samp_add_test(samp_client_motion_test SOURCES client_motion_test.cc test_room.cc
   LIBS samp::client samp::server samp::cli_scene)
 
 # `samp step` and `samp demo` against an in-process server: their BVH and

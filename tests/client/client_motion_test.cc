@@ -16,6 +16,7 @@
 #include "samp/client/client.h"
 #include "server/config.h"
 #include "server/server.h"
+#include "tests/client/test_room.h"
 
 namespace samp::client {
 namespace {
@@ -24,38 +25,9 @@ using ::testing::AnyOf;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::Not;
+using testing::RoomWithObstacle;
 
 constexpr double kFrameSeconds = 1.0 / 30.0;
-
-TriangleArrays Box(const Vec3& min, const Vec3& max) {
-  TriangleArrays box;
-  for (int i = 0; i < 8; ++i) {
-    box.positions.push_back(i & 1 ? max.x : min.x);
-    box.positions.push_back(i & 2 ? max.y : min.y);
-    box.positions.push_back(i & 4 ? max.z : min.z);
-  }
-  box.indices = {0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5, 0, 1, 5, 0, 5, 4,
-                 2, 6, 7, 2, 7, 3, 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6};
-  return box;
-}
-
-ObjectSpec Object(std::string id, ObjectCategory category, TriangleArrays mesh) {
-  ObjectSpec object;
-  object.id = std::move(id);
-  object.category = category;
-  object.mesh = std::move(mesh);
-  return object;
-}
-
-// A 6 x 6 m floor (top at y = 0) with a 4 m long obstacle across its middle:
-// going from x = -2 to x = +2 at z = 0 must pass one of its ends.
-SceneSpec RoomWithObstacle() {
-  SceneSpec scene;
-  scene.objects.push_back(Object("floor", ObjectCategory::kFloor, Box({-3, -0.1f, -3}, {3, 0, 3})));
-  scene.objects.push_back(
-      Object("obstacle", ObjectCategory::kObstacle, Box({-0.25f, 0, -2}, {0.25f, 1, 2})));
-  return scene;
-}
 
 // The demo room as `samp demo` uploads it, or nullopt without the library.
 std::optional<SceneSpec> DemoRoom() {
@@ -188,7 +160,9 @@ TEST_F(ClientMotionTest, CallbackGetsTheSkeletonThenEveryFrameThenTheEnd) {
     EXPECT_EQ(frame->action_weights.size(), 5u);
     EXPECT_EQ(frame->phase, Phase::kIdle);
     EXPECT_LT(Horizontal(frame->root_translation, {-2, 0, 0}), 0.5f);
-    if (i > 1) EXPECT_NEAR(frame->time - previous, kFrameSeconds, 1e-6);
+    if (i > 1) {
+      EXPECT_NEAR(frame->time - previous, kFrameSeconds, 1e-6);
+    }
     previous = frame->time;
   }
 }
@@ -317,7 +291,7 @@ TEST_F(ClientMotionTest, BadCommandsAreRefusedWithCodesNamingTheField) {
     return client_->StepFrames(session, command, frames, Pacing::kAsFastAsPossible,
                                [](const StreamEvent&) { return true; });
   };
-  const Result<StreamSummary> unknown = step(Command{Interact{"no_such_object"}}, 10);
+  const Result<StreamSummary> unknown = step(Command{Interact{"no_such_object", Action::kSit, std::nullopt}}, 10);
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().code, ErrorCode::kNotFound);
   EXPECT_THAT(unknown.error().message, HasSubstr("object_id"));

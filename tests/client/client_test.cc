@@ -19,6 +19,7 @@
 #include "gtest/gtest.h"
 #include "server/config.h"
 #include "server/server.h"
+#include "tests/client/test_room.h"
 
 namespace samp::client {
 namespace {
@@ -26,28 +27,16 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::Not;
-
-// An axis-aligned box [min, max] as 8 vertices and 12 outward-facing
-// counter-clockwise triangles. Vertex i has x = max.x iff bit 0, y iff bit 1,
-// z iff bit 2.
-TriangleArrays Box(const Vec3& min, const Vec3& max) {
-  TriangleArrays box;
-  for (int i = 0; i < 8; ++i) {
-    box.positions.push_back(i & 1 ? max.x : min.x);
-    box.positions.push_back(i & 2 ? max.y : min.y);
-    box.positions.push_back(i & 4 ? max.z : min.z);
-  }
-  box.indices = {0, 4, 6, 0, 6, 2,   // -x
-                 1, 3, 7, 1, 7, 5,   // +x
-                 0, 1, 5, 0, 5, 4,   // -y
-                 2, 6, 7, 2, 7, 3,   // +y
-                 0, 2, 3, 0, 3, 1,   // -z
-                 4, 5, 7, 4, 7, 6};  // +z
-  return box;
-}
+using testing::Box;
+using testing::Floor;
+using testing::kHalfRoom;
+using testing::kObstacleMax;
+using testing::kObstacleMin;
+using testing::Object;
+using testing::RoomWithObstacle;
 
 // The same box as Wavefront OBJ text: six quads, fan-triangulated by the
-// server into the 12 triangles above.
+// server into the 12 triangles of testing::Box.
 std::string BoxObj(const Vec3& min, const Vec3& max) {
   std::string obj = "# box\n";
   for (int i = 0; i < 8; ++i) {
@@ -59,35 +48,8 @@ std::string BoxObj(const Vec3& min, const Vec3& max) {
   return obj;
 }
 
-ObjectSpec Object(std::string id, ObjectCategory category, TriangleArrays mesh) {
-  ObjectSpec object;
-  object.id = std::move(id);
-  object.category = category;
-  object.mesh = std::move(mesh);
-  return object;
-}
-
-// A 6 x 6 m floor slab (top at y = 0) and, across its middle, a wall-like
-// obstacle 0.5 m thick and 4 m long: walking from x = -2 to x = +2 at z = 0
-// must go around one of its ends (|z| > 2).
-constexpr float kHalfRoom = 3.0f;
-constexpr Vec3 kObstacleMin{-0.25f, 0.0f, -2.0f};
-constexpr Vec3 kObstacleMax{0.25f, 1.0f, 2.0f};
 constexpr Vec3 kStart{-2.0f, 0.0f, 0.0f};
 constexpr Vec3 kGoal{2.0f, 0.0f, 0.0f};
-
-ObjectSpec Floor() {
-  return Object("floor", ObjectCategory::kFloor,
-                Box({-kHalfRoom, -0.1f, -kHalfRoom}, {kHalfRoom, 0.0f, kHalfRoom}));
-}
-
-SceneSpec RoomWithObstacle() {
-  SceneSpec scene;
-  scene.objects.push_back(Floor());
-  scene.objects.push_back(
-      Object("obstacle", ObjectCategory::kObstacle, Box(kObstacleMin, kObstacleMax)));
-  return scene;
-}
 
 float Distance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.y - b.y, a.z - b.z); }
 
