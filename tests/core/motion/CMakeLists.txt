@@ -3,6 +3,7 @@
 add_library(samp_motion_demo_world STATIC demo_world.cc)
 target_link_libraries(samp_motion_demo_world
   PUBLIC samp::motion
+  PUBLIC GTest::gtest
   PRIVATE samp::furniture)
 target_compile_definitions(samp_motion_demo_world PRIVATE SAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

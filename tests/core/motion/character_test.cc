@@ -22,17 +22,8 @@ using ::testing::Not;
 
 constexpr int kFramesPerSecond = 30;
 
-class CharacterTest : public ::testing::Test {
+class CharacterTest : public testing::DemoWorldTest {
  protected:
-  void SetUp() override {
-    const auto& world = testing::DemoWorld();
-    if (!world.ok() && world.status().code() == absl::StatusCode::kNotFound) {
-      GTEST_SKIP() << world.status();
-    }
-    ASSERT_TRUE(world.ok()) << world.status();
-    world_ = *world;
-  }
-
   std::unique_ptr<Character> Make(const Vec3& start, float heading_deg, uint64_t seed) {
     CharacterOptions options;
     options.start_position = start;
@@ -65,7 +56,6 @@ class CharacterTest : public ::testing::Test {
     return c;
   }
 
-  std::shared_ptr<const World> world_;
   model::MotionNetScratch scratch_;
 };
 

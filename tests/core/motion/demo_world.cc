@@ -68,4 +68,13 @@ const absl::StatusOr<std::shared_ptr<const World>>& DemoWorld() {
   return *world;
 }
 
+void DemoWorldTest::SetUp() {
+  const auto& world = DemoWorld();
+  if (!world.ok() && world.status().code() == absl::StatusCode::kNotFound) {
+    GTEST_SKIP() << world.status();
+  }
+  ASSERT_TRUE(world.ok()) << world.status();
+  world_ = *world;
+}
+
 }  // namespace samp::motion::testing

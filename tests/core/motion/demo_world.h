@@ -11,6 +11,7 @@
 #include "absl/status/statusor.h"
 #include "core/motion/world.h"
 #include "core/scene/scene.h"
+#include "gtest/gtest.h"
 
 namespace samp::motion::testing {
 
@@ -24,6 +25,14 @@ const absl::StatusOr<std::shared_ptr<const World>>& DemoWorld();
 // A world over `objects` with the shipped models (loaded once) and the
 // same agent radius.
 absl::StatusOr<std::shared_ptr<const World>> WorldOf(std::vector<scene::ObjectInput> objects);
+
+// A fixture on DemoWorld(): skipped without the furniture library, failed
+// on any other error; world_ is set otherwise.
+class DemoWorldTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  std::shared_ptr<const World> world_;
+};
 
 }  // namespace samp::motion::testing
 

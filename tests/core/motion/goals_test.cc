@@ -37,19 +37,9 @@ TEST(AffordsTest, MatchesWhatTheStudiosDataHolds) {
   EXPECT_FALSE(Affords(ObjectCategory::kSofa, Action::kWalk));
 }
 
-class GoalsTest : public ::testing::Test {
+class GoalsTest : public testing::DemoWorldTest {
  protected:
-  void SetUp() override {
-    const auto& world = testing::DemoWorld();
-    if (!world.ok() && world.status().code() == absl::StatusCode::kNotFound) {
-      GTEST_SKIP() << world.status();
-    }
-    ASSERT_TRUE(world.ok()) << world.status();
-    world_ = *world;
-  }
   const scene::SceneObject& Object(const char* id) { return *world_->scene->FindObject(id); }
-
-  std::shared_ptr<const World> world_;
 };
 
 // Every goal lies over the object, on its surface (the pelvis a hand above
