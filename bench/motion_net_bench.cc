@@ -7,8 +7,9 @@
 //                             SAMP_KERNEL)
 //   BM_MotionNet_Kernel       the same at batch 1, 8 and 128 on two threads,
 //                             on each kernel variant this CPU runs
-//                             (kernel:2|3|4 = x86-64-v2|v3|v4), compared in
-//                             one run
+//                             (kernel:2|3|4 = x86-64-v2|v3|v4, kernel:5 =
+//                             bf16, v4 with AVX512_BF16's reduced
+//                             precision), compared in one run
 //   BM_MotionNet_CoreNnStacked  the same stacked form through core/nn's Eigen
 //                             products (single-threaded: Eigen without OpenMP)
 //   BM_MotionNet_Blended      per-character weight blending (nn::ApplyBlended,
@@ -24,9 +25,10 @@
 // Counters: frames_per_s (characters advanced one frame per second),
 // GFLOP_per_s (30.2 MFLOP per frame, every expert counted, for every engine
 // alike) and peak_fraction (of the 450 GFLOP/s fp32 peak of our two Zen 5
-// cores, architecture.md). The context and each label give SAMP_ARCH, the
-// kernel variant, the SIMD instruction sets Eigen compiled in and the thread
-// counts.
+// cores, architecture.md; bf16 may pass 1, its dot product doing two
+// multiply-adds per lane and instruction). The context and each label give
+// SAMP_ARCH, the kernel variant, the SIMD instruction sets Eigen compiled in
+// and the thread counts.
 // SAMP_BENCH_THREADS overrides the thread count (default: the hardware's).
 #include <benchmark/benchmark.h>
 
@@ -80,10 +82,10 @@ const MotionNet& Net() {
   return *net;
 }
 
-// Net() packed for `isa` (KernelIsa::kV2 + level - 2), or null where this
+// Net() packed for `isa` (KernelIsa::kV2 + code - 2), or null where this
 // CPU does not run it.
 const MotionNet* NetOn(samp::model::KernelIsa isa) {
-  static const MotionNet* nets[3] = {};
+  static const MotionNet* nets[4] = {};
   const int index = static_cast<int>(isa);
   if (nets[index] == nullptr && samp::model::KernelIsaSupported(isa)) {
     auto made = Net().WithKernel(isa);
@@ -175,7 +177,8 @@ void BM_MotionNet_Stacked(benchmark::State& state) {
   RunStacked(state, Net(), static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
 }
 
-// range(1): the x86-64 level of the kernel variant.
+// range(1): the kernel variant, 2, 3, 4 for the x86-64 level, 5 for bf16
+// (KernelIsa's order).
 void BM_MotionNet_Kernel(benchmark::State& state) {
   const auto isa = static_cast<samp::model::KernelIsa>(
       static_cast<int>(samp::model::KernelIsa::kV2) + state.range(1) - 2);
@@ -283,7 +286,7 @@ BENCHMARK(BM_MotionNet_Stacked)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MotionNet_Kernel)
-    ->ArgsProduct({{1, 8, 128}, {2, 3, 4}, {2}})
+    ->ArgsProduct({{1, 8, 128}, {2, 3, 4, 5}, {2}})
     ->ArgNames({"batch", "kernel", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

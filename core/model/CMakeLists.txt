@@ -32,16 +32,23 @@ target_link_libraries(samp_model
   PRIVATE absl::str_format)
 
 # The packed kernel once per x86-64 level, whatever SAMP_ARCH is (a later
-# -march overrides the directory's); packed_layer.cc picks one per layer at
-# run time (kernel_isa.h). kernel_impl.cc includes no inline library code, so
-# none of its AVX-512 code can stand in for the portable program's
+# -march overrides the directory's), and once more for x86-64-v4 with
+# AVX512_BF16 (the reduced-precision variant, kernel_isa.h); packed_layer.cc
+# picks one per layer at run time. kernel_impl.cc includes no inline library
+# code, so none of its AVX-512 code can stand in for the portable program's
 # (kernel_variants.h). -ffp-contract=off: the only fused multiply-adds are
 # the kernel's own, the same for every column.
-foreach(level IN ITEMS 2 3 4)
-  set(kernel samp_model_kernel_v${level})
+foreach(variant IN ITEMS v2 v3 v4 bf16)
+  if(variant STREQUAL "bf16")
+    set(flags -march=x86-64-v4 -mavx512bf16)
+  else()
+    string(REPLACE "v" "" level "${variant}")
+    set(flags -march=x86-64-v${level})
+  endif()
+  set(kernel samp_model_kernel_${variant})
   add_library(${kernel} OBJECT kernel_impl.cc)
-  target_compile_options(${kernel} PRIVATE -march=x86-64-v${level} -ffp-contract=off)
-  target_compile_definitions(${kernel} PRIVATE SAMP_KERNEL_NAMESPACE=v${level})
+  target_compile_options(${kernel} PRIVATE ${flags} -ffp-contract=off)
+  target_compile_definitions(${kernel} PRIVATE SAMP_KERNEL_NAMESPACE=${variant})
   target_include_directories(${kernel} PRIVATE "${PROJECT_SOURCE_DIR}")
   target_sources(samp_model PRIVATE $<TARGET_OBJECTS:${kernel}>)
 endforeach()

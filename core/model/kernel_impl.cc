@@ -1,7 +1,11 @@
 // The packed kernel, compiled once per KernelIsa (core/model/CMakeLists.txt):
-// with -march=x86-64-v2, -v3 and -v4, SAMP_KERNEL_NAMESPACE set to v2, v3
-// and v4, and -ffp-contract=off so that the compiler fuses no multiply and
-// add by itself (the FMAs below are the only ones, the same in every column).
+// with -march=x86-64-v2, -v3, -v4 and -v4 -mavx512bf16, SAMP_KERNEL_NAMESPACE
+// set to v2, v3, v4 and bf16, and -ffp-contract=off so that the compiler
+// fuses no multiply and add by itself (the FMAs and bf16 dot products below
+// are the only ones, the same in every column). The bf16 compilation differs
+// only in the weights' and inputs' type and the instruction that multiplies
+// them (Kernel and ToBf16Pairs below); the blend, the bias and the
+// activations are this file's fp32 code, as in v4.
 //
 // Nothing here may be an inline function shared with the rest of the
 // program (kernel_variants.h says why): no Eigen, no std::, no library
@@ -17,7 +21,7 @@
 #include "core/model/kernel_variants.h"
 
 #ifndef SAMP_KERNEL_NAMESPACE
-#error "kernel_impl.cc is compiled with -DSAMP_KERNEL_NAMESPACE=v2|v3|v4"
+#error "kernel_impl.cc is compiled with -DSAMP_KERNEL_NAMESPACE=v2|v3|v4|bf16"
 #endif
 
 namespace samp::model::kernel::SAMP_KERNEL_NAMESPACE {
@@ -99,28 +103,51 @@ constexpr int kRows = 2 * kPacket;  // the row block
 static_assert(2 * kColumns + 3 <= (kPacket == 16 ? 32 : 16), "the tile must fit the registers");
 static_assert(kRows <= kMaxRowBlock && kColumns <= kMaxColumnBlock, "scratch bound too small");
 
-// tile (kRows x NR, column stride kRows) = panel (inputs x kRows) applied to
-// NR columns of `in`. Each output is one multiply-add chain over the inputs
-// in order: the same arithmetic for every NR, which is what makes a
-// column's result independent of the batch around it.
+#if defined(__AVX512BF16__)
+// A panel word and a kernel input are a bf16 pair (packed_layer.h's layout):
+// VDPBF16PS multiplies the pairs' halves and adds both products to the fp32
+// lane (rounding to nearest even, denormal inputs and results as zero,
+// whatever MXCSR says), so one instruction covers two inputs of 16 rows.
+using Word = int32_t;
+using WeightPacket = __m512bh;
+constexpr int kInputsPerWord = 2;
+inline WeightPacket LoadWeights(const float* p) { return (__m512bh)_mm512_loadu_si512(p); }
+inline WeightPacket Broadcast(Word pair) { return (__m512bh)_mm512_set1_epi32(pair); }
+inline Packet Accumulate(Packet sum, WeightPacket w, WeightPacket x) {
+  return _mm512_dpbf16_ps(sum, w, x);
+}
+#else
+using Word = float;
+using WeightPacket = Packet;
+constexpr int kInputsPerWord = 1;
+inline WeightPacket LoadWeights(const float* p) { return Load(p); }
+inline WeightPacket Broadcast(Word x) { return Set1(x); }
+inline Packet Accumulate(Packet sum, WeightPacket w, WeightPacket x) { return MulAdd(w, x, sum); }
+#endif
+
+// tile (kRows x NR, column stride kRows) = panel (words x kRows) applied to
+// NR columns of `in` (`words` per column, column stride ld_in). Each output
+// is one multiply-add chain over the inputs in order: the same arithmetic
+// for every NR, which is what makes a column's result independent of the
+// batch around it.
 template <int NR>
-void Kernel(const float* panel, int inputs, const float* in, int64_t ld_in, float* tile) {
+void Kernel(const float* panel, int words, const Word* in, int64_t ld_in, float* tile) {
   Packet low[NR];
   Packet high[NR];
-  const float* column[NR];
+  const Word* column[NR];
   for (int j = 0; j < NR; ++j) {
     low[j] = Set1(0.0f);
     high[j] = low[j];
     column[j] = in + j * ld_in;
   }
-  for (int i = 0; i < inputs; ++i) {
-    const Packet w_low = Load(panel);
-    const Packet w_high = Load(panel + kPacket);
+  for (int i = 0; i < words; ++i) {
+    const WeightPacket w_low = LoadWeights(panel);
+    const WeightPacket w_high = LoadWeights(panel + kPacket);
     panel += kRows;
     for (int j = 0; j < NR; ++j) {
-      const Packet x = Set1(column[j][i]);
-      low[j] = MulAdd(w_low, x, low[j]);
-      high[j] = MulAdd(w_high, x, high[j]);
+      const WeightPacket x = Broadcast(column[j][i]);
+      low[j] = Accumulate(low[j], w_low, x);
+      high[j] = Accumulate(high[j], w_high, x);
     }
   }
   for (int j = 0; j < NR; ++j) {
@@ -129,7 +156,36 @@ void Kernel(const float* panel, int inputs, const float* in, int64_t ld_in, floa
   }
 }
 
-using KernelFunction = void (*)(const float*, int, const float*, int64_t, float*);
+#if defined(__AVX512BF16__)
+// pairs[b * words + p] = (bf16(in[b * ld_in + 2p]), bf16(in[b * ld_in + 2p + 1]))
+// for every column b < batch, the even input in the low half, rounded to
+// nearest even (as PackedLayer rounds the weights); an odd last input is
+// paired with 0. The masked loads stay inside the column, so its words do
+// not depend on the memory after it.
+void ToBf16Pairs(const float* in, int64_t ld_in, int inputs, int batch, Word* pairs) {
+  const int words = (inputs + 1) / 2;
+  for (int b = 0; b < batch; ++b) {
+    const float* column = in + b * ld_in;
+    Word* out = pairs + static_cast<int64_t>(b) * words;
+    for (int i = 0; i < inputs; i += 2 * kPacket) {
+      const int left = inputs - i;
+      const __mmask16 low_mask = left >= kPacket ? 0xffff : (1u << left) - 1;
+      const __mmask16 high_mask = left >= 2 * kPacket ? 0xffff
+                                  : left <= kPacket   ? 0
+                                                      : (1u << (left - kPacket)) - 1;
+      const int left_words = (left + 1) / 2;
+      const __mmask16 word_mask = left_words >= kPacket ? 0xffff : (1u << left_words) - 1;
+      // The second operand becomes the low 16 bf16 values: inputs i..i+15.
+      const __m512bh converted =
+          _mm512_cvtne2ps_pbh(_mm512_maskz_loadu_ps(high_mask, column + i + kPacket),
+                              _mm512_maskz_loadu_ps(low_mask, column + i));
+      _mm512_mask_storeu_epi32(out + i / 2, word_mask, (__m512i)converted);
+    }
+  }
+}
+#endif
+
+using KernelFunction = void (*)(const float*, int, const Word*, int64_t, float*);
 // kKernels[n - 1] handles n columns.
 constexpr KernelFunction kKernels[kColumns] = {
     &Kernel<1>, &Kernel<2>, &Kernel<3>, &Kernel<4>,  &Kernel<5>,  &Kernel<6>,
@@ -195,7 +251,8 @@ void Apply(const LayerView& layer, const float* in, int64_t ld_in, int batch, co
            int activation, float* out, int64_t ld_out, int block_begin, int block_end,
            float* scratch) {
   // The running blend of one row block for every column (kRows x batch,
-  // column stride kRows), then one tile; aligned inside the caller's buffer.
+  // column stride kRows), then one tile, then (bf16) the inputs as pairs;
+  // aligned inside the caller's buffer.
   const uintptr_t address = reinterpret_cast<uintptr_t>(scratch);
   const uintptr_t aligned =
       (address + kScratchAlignment - 1) & ~static_cast<uintptr_t>(kScratchAlignment - 1);
@@ -204,19 +261,31 @@ void Apply(const LayerView& layer, const float* in, int64_t ld_in, int batch, co
   float* tile = mixture ? blend + static_cast<int64_t>(kRows) * batch : blend;
   const int experts = layer.experts;
   const int inputs = layer.inputs;
+  const int words = (inputs + kInputsPerWord - 1) / kInputsPerWord;
+#if defined(__AVX512BF16__)
+  // Converted once per call, not per row block or expert: every panel of
+  // the call reads the same columns.
+  Word* pairs = reinterpret_cast<Word*>(blend + static_cast<int64_t>(kRows) * (batch + kColumns));
+  ToBf16Pairs(in, ld_in, inputs, batch, pairs);
+  const Word* kernel_in = pairs;
+  const int64_t kernel_ld = words;
+#else
+  const Word* kernel_in = in;
+  const int64_t kernel_ld = ld_in;
+#endif
 
   for (int block = block_begin; block < block_end; ++block) {
     const int first = block * kRows;
     const int rows = layer.outputs - first < kRows ? layer.outputs - first : kRows;
     for (int k = 0; k < experts; ++k) {
       const int64_t panel_index = static_cast<int64_t>(block) * experts + k;
-      const float* panel = layer.panels + panel_index * inputs * kRows;
+      const float* panel = layer.panels + panel_index * words * kRows;
       const Packet bias_low = Load(layer.biases + panel_index * kRows);
       const Packet bias_high = Load(layer.biases + panel_index * kRows + kPacket);
       const bool last_expert = k + 1 == experts;
       for (int c0 = 0; c0 < batch; c0 += kColumns) {
         const int columns = batch - c0 < kColumns ? batch - c0 : kColumns;
-        kKernels[columns - 1](panel, inputs, in + c0 * ld_in, ld_in, tile);
+        kKernels[columns - 1](panel, words, kernel_in + c0 * kernel_ld, kernel_ld, tile);
         for (int j = 0; j < columns; ++j) {
           const int b = c0 + j;
           Packet low = Add(LoadAligned(tile + j * kRows), bias_low);
@@ -247,6 +316,6 @@ void Apply(const LayerView& layer, const float* in, int64_t ld_in, int batch, co
 
 }  // namespace
 
-Variant Describe() { return Variant{kRows, kColumns, &Apply}; }
+Variant Describe() { return Variant{kRows, kColumns, kInputsPerWord, &Apply}; }
 
 }  // namespace samp::model::kernel::SAMP_KERNEL_NAMESPACE

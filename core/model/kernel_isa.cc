@@ -1,5 +1,7 @@
 #include "core/model/kernel_isa.h"
 
+#include <cpuid.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -11,10 +13,24 @@
 namespace samp::model {
 namespace {
 
+// The order SupportedKernelIsas promises: exact variants slowest first, then
+// the reduced-precision one.
+constexpr KernelIsa kAllIsas[] = {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4,
+                                  KernelIsa::kV4Bf16};
+
 struct CpuLevels {
   bool v3;
   bool v4;
+  bool v4_bf16;
 };
+
+// CPUID.(EAX=7,ECX=1):EAX bit 5. It uses the AVX-512 registers, whose
+// operating-system support the v4 check has already confirmed.
+bool ReadAvx512Bf16() {
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  if (__get_cpuid_count(7, 1, &eax, &ebx, &ecx, &edx) == 0) return false;
+  return (eax & (1u << 5)) != 0;
+}
 
 // libgcc's (or compiler-rt's) CPUID reading, which also checks (XGETBV)
 // that the operating system saves the AVX and AVX-512 registers. GCC 12
@@ -24,16 +40,16 @@ struct CpuLevels {
 CpuLevels ReadCpu() {
   __builtin_cpu_init();
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
-  return CpuLevels{__builtin_cpu_supports("x86-64-v3") != 0,
-                   __builtin_cpu_supports("x86-64-v4") != 0};
+  const bool v3 = __builtin_cpu_supports("x86-64-v3") != 0;
+  const bool v4 = __builtin_cpu_supports("x86-64-v4") != 0;
 #else
   const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
                   __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
   const bool v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                   __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
                   __builtin_cpu_supports("avx512vl");
-  return CpuLevels{v3, v4};
 #endif
+  return CpuLevels{v3, v4, v4 && ReadAvx512Bf16()};
 }
 
 const CpuLevels& Cpu() {
@@ -73,16 +89,18 @@ absl::string_view KernelIsaName(KernelIsa isa) {
       return "v3";
     case KernelIsa::kV4:
       return "v4";
+    case KernelIsa::kV4Bf16:
+      return "bf16";
   }
   return "unknown";
 }
 
 absl::StatusOr<KernelIsa> ParseKernelIsa(absl::string_view name) {
-  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4}) {
+  for (KernelIsa isa : kAllIsas) {
     if (name == KernelIsaName(isa)) return isa;
   }
   return absl::InvalidArgumentError(
-      absl::StrCat("kernel variant \"", name, "\" is none of v2, v3, v4"));
+      absl::StrCat("kernel variant \"", name, "\" is none of v2, v3, v4, bf16"));
 }
 
 bool KernelIsaSupported(KernelIsa isa) {
@@ -93,19 +111,26 @@ bool KernelIsaSupported(KernelIsa isa) {
       return Cpu().v3;
     case KernelIsa::kV4:
       return Cpu().v4;
+    case KernelIsa::kV4Bf16:
+      return Cpu().v4_bf16;
   }
   return false;
 }
 
 std::vector<KernelIsa> SupportedKernelIsas() {
   std::vector<KernelIsa> isas;
-  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4}) {
+  for (KernelIsa isa : kAllIsas) {
     if (KernelIsaSupported(isa)) isas.push_back(isa);
   }
   return isas;
 }
 
-KernelIsa BestKernelIsa() { return SupportedKernelIsas().back(); }
+KernelIsa BestKernelIsa() {
+  for (KernelIsa isa : {KernelIsa::kV4, KernelIsa::kV3}) {
+    if (KernelIsaSupported(isa)) return isa;
+  }
+  return KernelIsa::kV2;
+}
 
 KernelIsa DefaultKernelIsa() {
   static const KernelIsa isa = ReadDefault();

@@ -1,4 +1,4 @@
-// Private to core/model: the interface between PackedLayer and the three
+// Private to core/model: the interface between PackedLayer and the four
 // compilations of kernel_impl.cc (one per KernelIsa, each with its own
 // -march and its own namespace).
 //
@@ -21,7 +21,7 @@ namespace samp::model::kernel {
 // A packed layer as the kernel reads it (packed_layer.h's layout with
 // kRowBlock = `row_block`). `panels` and `biases` need no alignment.
 struct LayerView {
-  const float* panels;
+  const float* panels;  // 32-bit words: floats, or bf16 pairs (inputs_per_word 2)
   const float* biases;
   int inputs;
   int outputs;
@@ -40,10 +40,15 @@ using ApplyFunction = void (*)(const LayerView& layer, const float* in, int64_t 
 struct Variant {
   int row_block;     // rows per block: two SIMD registers
   int column_block;  // batch columns one kernel call holds in registers
+  // Inputs per 32-bit panel word: 1 (a float) or 2 (a bf16 pair, the even
+  // input in the low half; an odd last input paired with 0).
+  int inputs_per_word;
   ApplyFunction apply;
 };
 
-// The most any variant needs: ScratchFloats is the same for all.
+// The most any variant needs: ScratchFloats is the same for all. A variant
+// with inputs_per_word 2 also keeps the batch's inputs as bf16 pairs there,
+// (inputs + 1) / 2 words per column.
 constexpr int kMaxRowBlock = 32;
 constexpr int kMaxColumnBlock = 12;
 constexpr int kScratchAlignment = 64;  // bytes; the kernels align their scratch themselves
@@ -56,6 +61,9 @@ namespace v3 {
 Variant Describe();
 }
 namespace v4 {
+Variant Describe();
+}
+namespace bf16 {  // -march=x86-64-v4 -mavx512bf16
 Variant Describe();
 }
 

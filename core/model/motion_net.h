@@ -23,14 +23,20 @@
 // latent codes drawn from a per-character source (latent.h) a character
 // evaluated alone and inside a batch of 200 gives the same frames. This
 // holds within one kernel variant (kernel_isa.h): Create and Load pack for
-// DefaultKernelIsa(), the best this CPU runs unless SAMP_KERNEL says
-// otherwise, and WithKernel gives the same network on another variant.
+// DefaultKernelIsa(), the best exact (fp32) variant this CPU runs unless
+// SAMP_KERNEL says otherwise, and WithKernel gives the same network on
+// another variant. KernelIsa::kV4Bf16 (SAMP_KERNEL=bf16) is the opt-in
+// reduced-precision one: its frames differ from the fp32 variants' and
+// from the reference paths by up to about 0.1 % of their largest value
+// (kernel_isa.h), and are still bit-identical per character within it.
 //
 // Ownership and threads: a MotionNet is immutable after Create/Load and
 // shared by every thread (Evaluate is const). Each concurrent Evaluate call
 // passes its own MotionNetScratch; after the first call at a given batch
-// size, Evaluate allocates nothing. Memory: the weights twice, as core/nn layers (for the
-// reference paths and Save) and packed for the kernel; 116 MB at full size.
+// size, Evaluate allocates nothing. Memory: the weights twice, as core/nn
+// layers (for the reference paths and Save) and packed for the kernel;
+// 116 MB at full size (about 90 MB packed for bf16, whose panels are half
+// the size).
 //
 // Errors: InvalidArgument naming the field, tensor or metadata key;
 // FailedPrecondition for a weight file made for another feature layout.
@@ -159,8 +165,8 @@ class MotionNet {
   absl::Status Save(const std::string& path) const;
 
   // The same network packed for another kernel variant (tests and
-  // benchmarks compare them in one process). FailedPrecondition when this
-  // CPU does not run `isa`.
+  // benchmarks compare them in one process; kV4Bf16 to opt in to bf16's
+  // reduced precision). FailedPrecondition when this CPU does not run `isa`.
   absl::StatusOr<std::unique_ptr<const MotionNet>> WithKernel(KernelIsa isa) const;
   // The variant Evaluate runs.
   KernelIsa kernel() const { return kernel_; }
@@ -184,7 +190,8 @@ class MotionNet {
   // kStacked uses nn::ApplyStacked (one Eigen product for all experts, then
   // the blend), kBlended nn::ApplyBlended (per character, blend the expert
   // weights, then one matrix-vector product: what the authors' runtime did).
-  // Equal to Evaluate up to rounding. Single-threaded.
+  // Equal to Evaluate up to rounding (fp32's, or bf16's on kV4Bf16: see
+  // the top of this file). Single-threaded.
   enum class Reference { kStacked, kBlended };
   absl::Status EvaluateReference(Reference form, const Eigen::Ref<const nn::Matrix>& x_raw,
                                  const Eigen::Ref<const nn::Matrix>& i_raw,
@@ -218,6 +225,7 @@ class MotionNet {
   std::vector<PackedLayer> packed_encoder_;
   std::vector<PackedLayer> packed_gating_;
   std::vector<PackedLayer> packed_prediction_;
+  int max_layer_inputs_ = 0;  // over the packed layers: sizes their scratch
 };
 
 }  // namespace samp::model

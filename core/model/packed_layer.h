@@ -17,17 +17,27 @@
 //   activation are applied to each tile while it is in registers, so the K
 //   expert outputs never go to memory.
 //
-// Instruction set: the kernel exists for x86-64-v2, -v3 and -v4
-// (kernel_isa.h) whatever -march the program is built with, and each layer
-// is packed for the variant it is built with. Results are bit-identical per
-// column within one variant, not across variants.
+// Instruction set: the kernel exists for x86-64-v2, -v3 and -v4, and for v4
+// with AVX512_BF16 (kernel_isa.h), whatever -march the program is built
+// with, and each layer is packed for the variant it is built with. Results
+// are bit-identical per column within one variant, not across variants. The
+// bf16 variant rounds W_k and in to bfloat16 (nearest even) and accumulates
+// the products in fp32, two inputs per instruction, in input-pair order;
+// b_k, g and the activation are fp32 as in the others: results differ from
+// the fp32 variants' by bf16's rounding (kernel_isa.h).
 //
 // Layout: rows are grouped in blocks of row_block() rows (two SIMD registers
 // of the variant: 8, 16 or 32; the last block is zero-padded). Block r of
-// expert k is one contiguous panel of inputs x row_block() floats,
-// panel[i * row_block() + j] = W_k[r * row_block() + j][i], and the panels are
-// stored block-major, expert-minor, which is the order a thread walks them.
-// Memory: about the size of the weights.
+// expert k is one contiguous panel of 32-bit words, words x row_block(),
+// and the panels are stored block-major, expert-minor, which is the order a
+// thread walks them. The fp32 variants store one input per word:
+// panel[i * row_block() + j] = W_k[r * row_block() + j][i] (words =
+// inputs). The bf16 variant stores an input pair p per word, words =
+// ceil(inputs / 2): panel[p * row_block() + j] holds bf16(W_k[o][2p]) in its
+// low 16 bits and bf16(W_k[o][2p + 1]) (0 past the last input) in its high
+// 16 bits, o = r * row_block() + j, so that one register holds 16 rows' pairs
+// as VDPBF16PS reads them. Biases are fp32 in every variant. Memory: about
+// the size of the weights (half of it with bf16).
 //
 // Thread safety: immutable after construction; Apply is const and may run
 // concurrently on disjoint row-block ranges of the same output.
@@ -59,22 +69,25 @@ class PackedLayer {
   int experts() const { return experts_; }  // 1 for a dense layer
   int row_blocks() const { return row_blocks_; }
   // Rows per block: two SIMD registers of floats (8 with v2's SSE, 16 with
-  // v3's AVX2, 32 with v4's AVX-512).
+  // v3's AVX2, 32 with v4's AVX-512, bf16 included).
   int row_block() const;
-  // The most batch columns one kernel call holds in registers (6, 6, 12).
+  // The most batch columns one kernel call holds in registers (6, 6, 12, 12).
   int column_block() const;
 
-  // Floats of per-task scratch that Apply needs for `batch` columns, with
-  // any variant.
-  static int64_t ScratchFloats(int batch);
+  // Floats of per-task scratch that Apply needs for `batch` columns of a
+  // layer with at most `inputs` inputs, with any variant (the bf16 variant
+  // keeps the batch's inputs there as bf16 pairs, so it depends on
+  // `inputs`). [Limit: batch >= 0, inputs >= 0]
+  static int64_t ScratchFloats(int batch, int inputs);
 
   // For every column b < batch and every output row o in row blocks
   // [block_begin, block_end): out[b * ld_out + o] =
   //   activation(sum_k g_kb * (sum_i W_k[o][i] * in[b * ld_in + i] + b_k[o])),
   // with g_kb = gating[b * experts() + k] for a layer built from a
   // Mixture (gating required) and K = 1, g = 1 for one built from a Dense
-  // (gating = nullptr). Rows of other blocks are not
-  // touched. `scratch` holds ScratchFloats(batch) floats (any alignment) and
+  // (gating = nullptr); W_k and in rounded to bf16 first with kV4Bf16. Rows
+  // of other blocks are not touched. `scratch` holds
+  // ScratchFloats(batch, inputs()) floats (any alignment) and
   // belongs to the calling thread. Preconditions (not checked):
   // 0 <= block_begin <= block_end <= row_blocks(), ld_in >= inputs(),
   // ld_out >= outputs(), `out` does not overlap `in` or `gating`.
@@ -107,7 +120,7 @@ class PackedLayer {
   int outputs_ = 0;
   int experts_ = 0;
   int row_blocks_ = 0;
-  Floats panels_;  // see the layout above
+  Floats panels_;  // see the layout above; with bf16 each float's bits are a bf16 pair
   Floats biases_;  // [block][expert][row_block()]
 };
 

@@ -53,5 +53,5 @@ target_compile_definitions(model_shipped_models_test PRIVATE SAMP_SOURCE_DIR="${
 # The kernel objects share no inline code with the rest of the program.
 add_test(NAME model_kernel_objects_define_only_describe
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
-    "-DOBJECTS=$<TARGET_OBJECTS:samp_model_kernel_v2>;$<TARGET_OBJECTS:samp_model_kernel_v3>;$<TARGET_OBJECTS:samp_model_kernel_v4>"
+    "-DOBJECTS=$<TARGET_OBJECTS:samp_model_kernel_v2>;$<TARGET_OBJECTS:samp_model_kernel_v3>;$<TARGET_OBJECTS:samp_model_kernel_v4>;$<TARGET_OBJECTS:samp_model_kernel_bf16>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_symbols.cmake)

@@ -80,6 +80,17 @@ float RelativeError(const Matrix& got, const Matrix& want) {
   return (got - want).cwiseAbs().maxCoeff() / std::max(want.cwiseAbs().maxCoeff(), 1e-30f);
 }
 
+// The largest RelativeError a kernel variant may show against the fp32
+// reference paths (EvaluateBlended, EvaluateReference) or another variant.
+// The fp32 variants differ by summation order only. bf16 rounds every
+// weight and every layer's input to 8 significant bits; through the
+// encoder, gating and prediction layers that measured, on these tests'
+// nets and seeds, 7.6e-4 (OddArchitecture), 1.12e-3
+// (LayoutSizedArchitecture) and 6.9e-4 at full size, and 5e-4 to 1.2e-3
+// over six other seeds with 16 characters each: the bound sits a little
+// above the largest.
+float ReferenceTolerance(KernelIsa isa) { return isa == KernelIsa::kV4Bf16 ? 1.5e-3f : 1e-5f; }
+
 std::unique_ptr<const MotionNet> MakeRandom(const MotionNetArchitecture& a, uint64_t seed) {
   auto net = MotionNet::Random(a, seed);
   EXPECT_TRUE(net.ok()) << net.status();
@@ -95,16 +106,6 @@ std::unique_ptr<const MotionNet> OnKernel(const MotionNet& net, KernelIsa isa) {
 std::unique_ptr<const MotionNet> MakeRandom(const MotionNetArchitecture& a, uint64_t seed,
                                             KernelIsa isa) {
   return OnKernel(*MakeRandom(a, seed), isa);
-}
-
-// Every architecture on every kernel variant this CPU runs.
-std::vector<std::pair<MotionNetArchitecture, KernelIsa>> ArchitecturesAndKernels(
-    const std::vector<MotionNetArchitecture>& architectures) {
-  std::vector<std::pair<MotionNetArchitecture, KernelIsa>> all;
-  for (const MotionNetArchitecture& a : architectures) {
-    for (KernelIsa isa : SupportedKernelIsas()) all.emplace_back(a, isa);
-  }
-  return all;
 }
 
 Matrix Evaluate(const MotionNet& net, const Inputs& in, TaskRunner* runner = nullptr) {
@@ -197,22 +198,33 @@ TEST(MotionNetArchitectureTest, CreateRejectsLayersThatDoNotMatch) {
 // ---------------------------------------------------------------------------
 // Evaluation
 
-TEST(MotionNetTest, StackedEngineEqualsPerCharacterBlending) {
-  for (const auto& [a, isa] :
-       ArchitecturesAndKernels({OddArchitecture(), LayoutSizedArchitecture()})) {
-    SCOPED_TRACE(absl::StrCat("kernel ", KernelIsaName(isa)));
-    const auto net = MakeRandom(a, 5, isa);
+// Every test below runs once per kernel variant; a variant this CPU cannot
+// run is skipped (and says so).
+class MotionNetKernelTest : public ::testing::TestWithParam<KernelIsa> {
+ protected:
+  void SetUp() override {
+    if (!KernelIsaSupported(GetParam())) {
+      GTEST_SKIP() << "this CPU does not run kernel " << KernelIsaName(GetParam());
+    }
+  }
+  KernelIsa isa() const { return GetParam(); }
+};
+
+TEST_P(MotionNetKernelTest, StackedEngineEqualsPerCharacterBlending) {
+  for (const MotionNetArchitecture& a : {OddArchitecture(), LayoutSizedArchitecture()}) {
+    SCOPED_TRACE(absl::StrCat("state_size ", a.state_size));
+    const auto net = MakeRandom(a, 5, isa());
     const Inputs in = RandomInputs(a, 19, 100);
     const Matrix y = Evaluate(*net, in);
     MotionNetScratch scratch;
     Matrix blended;
     ASSERT_TRUE(net->EvaluateBlended(in.x, in.i, in.z, &scratch, &blended).ok());
-    EXPECT_LT(RelativeError(y, blended), 1e-5f);
+    EXPECT_LT(RelativeError(y, blended), ReferenceTolerance(isa()));
     Matrix stacked;
     ASSERT_TRUE(
         net->EvaluateReference(MotionNet::Reference::kStacked, in.x, in.i, in.z, &scratch, &stacked)
             .ok());
-    EXPECT_LT(RelativeError(y, stacked), 1e-5f);
+    EXPECT_LT(RelativeError(y, stacked), ReferenceTolerance(isa()));
     // The latent code matters: the same X and I with another z differ.
     Inputs other = in;
     other.z *= 10.0f;
@@ -220,19 +232,21 @@ TEST(MotionNetTest, StackedEngineEqualsPerCharacterBlending) {
   }
 }
 
-TEST(MotionNetTest, FullSizeStackedEngineEqualsPerCharacterBlending) {
+TEST_P(MotionNetKernelTest, FullSizeStackedEngineEqualsPerCharacterBlending) {
   const MotionNetArchitecture a;
   const auto net = MakeRandom(a, 6);
   const Inputs in = RandomInputs(a, 3, 200);
   MotionNetScratch scratch;
   Matrix blended;
   ASSERT_TRUE(net->EvaluateBlended(in.x, in.i, in.z, &scratch, &blended).ok());
-  for (KernelIsa isa : SupportedKernelIsas()) {
-    SCOPED_TRACE(absl::StrCat("kernel ", KernelIsaName(isa)));
-    const Matrix y = Evaluate(*OnKernel(*net, isa), in);
-    EXPECT_LT(RelativeError(y, blended), 1e-5f);
-    EXPECT_TRUE(y.allFinite());
+  const Matrix y = Evaluate(*OnKernel(*net, isa()), in);
+  const float error = RelativeError(y, blended);
+  EXPECT_LT(error, ReferenceTolerance(isa()));
+  // Reduced precision shows: WithKernel really repacked for bf16.
+  if (isa() == KernelIsa::kV4Bf16) {
+    EXPECT_GT(error, 1e-5f);
   }
+  EXPECT_TRUE(y.allFinite());
 }
 
 TEST(MotionNetTest, CreatePacksForTheDefaultKernelAndWithKernelForAnother) {
@@ -244,15 +258,15 @@ TEST(MotionNetTest, CreatePacksForTheDefaultKernelAndWithKernelForAnother) {
   for (KernelIsa isa : SupportedKernelIsas()) {
     const auto other = OnKernel(*net, isa);
     EXPECT_EQ(other->kernel(), isa);
-    // The same weights: the frames differ by rounding at most, and not at
-    // all on the default's own kernel.
+    // The same weights: the frames differ by rounding at most (bf16's
+    // included), and not at all on the default's own kernel.
     const Matrix y_other = Evaluate(*other, in);
-    EXPECT_LT(RelativeError(y_other, y), 1e-5f) << KernelIsaName(isa);
+    EXPECT_LT(RelativeError(y_other, y), ReferenceTolerance(isa)) << KernelIsaName(isa);
     if (isa == net->kernel()) {
       EXPECT_TRUE((y_other.array() == y.array()).all());
     }
   }
-  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4}) {
+  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4, KernelIsa::kV4Bf16}) {
     if (KernelIsaSupported(isa)) continue;
     const auto refused = net->WithKernel(isa);
     EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
@@ -353,13 +367,22 @@ void ExpectBatchInvariance(const MotionNetArchitecture& a, KernelIsa isa) {
   EXPECT_TRUE((window.array() == together.middleCols(37, 13).array()).all());
 }
 
-TEST(MotionNetTest, CharacterAloneEqualsCharacterInsideABatchOf200) {
-  for (KernelIsa isa : SupportedKernelIsas()) ExpectBatchInvariance(OddArchitecture(), isa);
+TEST_P(MotionNetKernelTest, CharacterAloneEqualsCharacterInsideABatchOf200) {
+  ExpectBatchInvariance(OddArchitecture(), isa());
 }
 
-TEST(MotionNetTest, FullSizeCharacterAloneEqualsCharacterInsideABatchOf200) {
-  for (KernelIsa isa : SupportedKernelIsas()) ExpectBatchInvariance(MotionNetArchitecture(), isa);
+TEST_P(MotionNetKernelTest, FullSizeCharacterAloneEqualsCharacterInsideABatchOf200) {
+  ExpectBatchInvariance(MotionNetArchitecture(), isa());
 }
+
+std::string VariantName(const ::testing::TestParamInfo<KernelIsa>& info) {
+  return std::string(KernelIsaName(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, MotionNetKernelTest,
+                         ::testing::Values(KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4,
+                                           KernelIsa::kV4Bf16),
+                         VariantName);
 
 TEST(MotionNetTest, SteadyStateReusesScratchAndGivesTheSameFrames) {
   const MotionNetArchitecture a = OddArchitecture();

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -31,7 +33,8 @@ Matrix RandomMatrix(SeededRandom& random, Eigen::Index rows, Eigen::Index cols) 
 Matrix ApplyAll(const PackedLayer& layer, const Matrix& in, const Matrix* gating,
                 Activation activation) {
   Matrix out = Matrix::Constant(layer.outputs(), in.cols(), -123.0f);
-  std::vector<float> scratch(PackedLayer::ScratchFloats(static_cast<int>(in.cols())));
+  std::vector<float> scratch(
+      PackedLayer::ScratchFloats(static_cast<int>(in.cols()), layer.inputs()));
   layer.Apply(in.data(), in.rows(), static_cast<int>(in.cols()),
               gating == nullptr ? nullptr : gating->data(), activation, out.data(), out.rows(), 0,
               layer.row_blocks(), scratch.data());
@@ -40,6 +43,28 @@ Matrix ApplyAll(const PackedLayer& layer, const Matrix& in, const Matrix* gating
 
 float RelativeError(const Matrix& got, const Matrix& want) {
   return (got - want).cwiseAbs().maxCoeff() / std::max(want.cwiseAbs().maxCoeff(), 1e-30f);
+}
+
+// The largest error RelativeError may show against core/nn's fp32 layers.
+// bf16 keeps 8 significant bits of each weight and input (relative rounding
+// up to 2^-9): on MixtureEqualsCoreNnStackedForOddSizes' three layers it
+// measured 2.55e-3, 1.87e-3 and 1.33e-3; the bound sits a little above.
+float ReferenceTolerance(KernelIsa isa) { return isa == KernelIsa::kV4Bf16 ? 3e-3f : 1e-5f; }
+
+// Round to nearest even to bfloat16, returned as the float it stands for
+// (bf16 is a float's top 16 bits); what the bf16 variant does to weights
+// and inputs. Denormals become zero, as the hardware treats them.
+float RoundToBf16(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  if ((bits & 0x7f800000u) == 0) {
+    bits &= 0x80000000u;
+  } else {
+    bits = (bits + 0x7fffu + ((bits >> 16) & 1u)) & 0xffff0000u;
+  }
+  float rounded;
+  std::memcpy(&rounded, &bits, sizeof(rounded));
+  return rounded;
 }
 
 // Every test below runs once per kernel variant; a variant this CPU cannot
@@ -119,7 +144,8 @@ TEST_P(PackedLayerTest, MixtureEqualsCoreNnStackedForOddSizes) {
     nn::ApplyStacked(mixture, in, gating, &scratch, &want);
     nn::Activate(Activation::kElu, want);
     const Matrix got = ApplyAll(PackedLayer(mixture, isa()), in, &gating, Activation::kElu);
-    EXPECT_LT(RelativeError(got, want), 1e-5f) << experts << " " << outputs << " " << inputs;
+    EXPECT_LT(RelativeError(got, want), ReferenceTolerance(isa()))
+        << experts << " " << outputs << " " << inputs;
   }
 }
 
@@ -139,7 +165,7 @@ TEST_P(PackedLayerTest, BlockRangesWriteOnlyTheirRowsAndLeaveOtherMemoryAlone) {
   const int top = 4;
   const int bottom = 6;
   Matrix buffer = Matrix::Constant(top + outputs + bottom, in.cols(), 42.0f);
-  std::vector<float> scratch(PackedLayer::ScratchFloats(5) + 3);
+  std::vector<float> scratch(PackedLayer::ScratchFloats(5, layer.inputs()) + 3);
   for (int block = 2; block >= 0; --block) {  // any order, any split
     layer.Apply(in.data(), in.rows(), 5, nullptr, Activation::kLinear, buffer.data() + top,
                 buffer.rows(), block, block + 1, scratch.data() + 3 /* unaligned */);
@@ -177,15 +203,18 @@ TEST_P(PackedLayerTest, HasTheVariantsRowAndColumnBlocks) {
   dense.bias = Matrix::Zero(70, 1);
   const PackedLayer layer(dense, isa());
   EXPECT_EQ(layer.isa(), isa());
-  const int simd_floats = isa() == KernelIsa::kV4 ? 16 : isa() == KernelIsa::kV3 ? 8 : 4;
+  const bool avx512 = isa() == KernelIsa::kV4 || isa() == KernelIsa::kV4Bf16;
+  const int simd_floats = avx512 ? 16 : isa() == KernelIsa::kV3 ? 8 : 4;
   EXPECT_EQ(layer.row_block(), 2 * simd_floats);
   EXPECT_EQ(layer.row_blocks(), (70 + layer.row_block() - 1) / layer.row_block());
-  EXPECT_EQ(layer.column_block(), isa() == KernelIsa::kV4 ? 12 : 6);
+  EXPECT_EQ(layer.column_block(), avx512 ? 12 : 6);
 }
 
 // The kernel's own expm1 (no library call may be compiled into the kernel's
 // translation units) against std::expm1 over ELU's whole negative range,
 // tiny inputs included, where expm1(x) ~ x must keep its relative accuracy.
+// The bf16 variant gets inputs that bf16 holds exactly, so that its layer
+// passes x through unchanged too (1 x 1 is exact in any format).
 TEST_P(PackedLayerTest, EluAgreesWithStdExpm1ToOneUlp) {
   std::vector<float> xs;
   for (float x = -30.0f; x < 3.0f; x += 0.00731f) xs.push_back(x);
@@ -194,6 +223,9 @@ TEST_P(PackedLayerTest, EluAgreesWithStdExpm1ToOneUlp) {
   xs.push_back(-std::numeric_limits<float>::denorm_min());
   xs.push_back(-88.0f);
   xs.push_back(-1e30f);
+  if (isa() == KernelIsa::kV4Bf16) {
+    for (float& x : xs) x = RoundToBf16(x);
+  }
   // A 1 x 1 identity layer, every x its own column.
   nn::Dense dense;
   dense.weight = Matrix::Ones(1, 1);
@@ -219,19 +251,97 @@ TEST_P(PackedLayerTest, EluAgreesWithStdExpm1ToOneUlp) {
   EXPECT_LE(worst_ulp, 1.0) << "at x = " << worst_x;
 }
 
+// The bf16 variant's own arithmetic, on values where rounding to nearest
+// even shows: 1 + 2^-8 lies halfway between the bf16 values 1 and 1 + 2^-7
+// and goes to 1 (even); 1 + 3 * 2^-8 lies halfway between 1 + 2^-7 and
+// 1 + 2^-6 and goes to 1 + 2^-6. Three inputs also leave the last pair
+// half empty. The bias, 2^-20, stays fp32 (bf16 has no room for it next to
+// 3). fp32 would give 3 + 5 * 2^-8 + 2^-20.
+TEST(PackedLayerBf16Test, RoundsWeightsAndInputsToNearestEvenButNotTheBias) {
+  if (!KernelIsaSupported(KernelIsa::kV4Bf16)) GTEST_SKIP() << "this CPU does not run bf16";
+  const float half_up = 1.0f + std::ldexp(1.0f, -8);
+  const float three_halves_up = 1.0f + 3.0f * std::ldexp(1.0f, -8);
+  const float bias = std::ldexp(1.0f, -20);
+  const float want = 3.0f + std::ldexp(1.0f, -6) + bias;
+  nn::Dense rounded_weights;
+  rounded_weights.weight.resize(1, 3);
+  rounded_weights.weight << half_up, three_halves_up, half_up;
+  rounded_weights.bias = Matrix::Constant(1, 1, bias);
+  const Matrix ones = Matrix::Ones(3, 1);
+  EXPECT_EQ(ApplyAll(PackedLayer(rounded_weights, KernelIsa::kV4Bf16), ones, nullptr,
+                     Activation::kLinear)(0, 0),
+            want);
+  nn::Dense exact_weights;
+  exact_weights.weight = Matrix::Ones(1, 3);
+  exact_weights.bias = rounded_weights.bias;
+  Matrix in(3, 1);
+  in << half_up, three_halves_up, half_up;
+  EXPECT_EQ(ApplyAll(PackedLayer(exact_weights, KernelIsa::kV4Bf16), in, nullptr,
+                     Activation::kLinear)(0, 0),
+            want);
+  // The fp32 variants keep every bit.
+  EXPECT_EQ(ApplyAll(PackedLayer(rounded_weights, BestKernelIsa()), ones, nullptr,
+                     Activation::kLinear)(0, 0),
+            3.0f + 5.0f * std::ldexp(1.0f, -8) + bias);
+}
+
+// Weights are rounded by PackedLayer's code at pack time, inputs by the
+// kernel's conversion instruction at every call: the two must round alike,
+// or a weight and an input of the same value would not multiply alike. Both
+// are compared with the test's own rounding over values of every exponent,
+// halfway cases, denormals (zero) and the top of the range (infinity).
+TEST(PackedLayerBf16Test, WeightsAndInputsRoundAlike) {
+  if (!KernelIsaSupported(KernelIsa::kV4Bf16)) GTEST_SKIP() << "this CPU does not run bf16";
+  SeededRandom random(17);
+  std::vector<float> xs = {0.0f,
+                           -0.0f,
+                           1.0f + std::ldexp(1.0f, -8),
+                           1.0f + 3.0f * std::ldexp(1.0f, -8),
+                           -(1.0f + std::ldexp(1.0f, -8)),
+                           std::numeric_limits<float>::denorm_min(),
+                           -1e-39f,
+                           std::numeric_limits<float>::min(),
+                           std::numeric_limits<float>::max(),
+                           -std::numeric_limits<float>::max()};
+  for (int n = 0; n < 2000; ++n) {
+    xs.push_back(
+        std::ldexp(random.Uniform(-1.0f, 1.0f), static_cast<int>(random.Uniform(-120, 120))));
+  }
+  const Eigen::Index count = static_cast<Eigen::Index>(xs.size());
+  nn::Dense weights;  // output o = xs[o] * 1
+  weights.weight.resize(count, 1);
+  for (Eigen::Index o = 0; o < count; ++o) weights.weight(o, 0) = xs[o];
+  weights.bias = Matrix::Zero(count, 1);
+  const Matrix from_weights = ApplyAll(PackedLayer(weights, KernelIsa::kV4Bf16), Matrix::Ones(1, 1),
+                                       nullptr, Activation::kLinear);
+  nn::Dense identity;  // column c = 1 * xs[c]
+  identity.weight = Matrix::Ones(1, 1);
+  identity.bias = Matrix::Zero(1, 1);
+  Matrix in(1, count);
+  for (Eigen::Index c = 0; c < count; ++c) in(0, c) = xs[c];
+  const Matrix from_inputs =
+      ApplyAll(PackedLayer(identity, KernelIsa::kV4Bf16), in, nullptr, Activation::kLinear);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const float want = RoundToBf16(xs[i]);
+    ASSERT_EQ(from_weights(i, 0), want) << "weight " << xs[i];
+    ASSERT_EQ(from_inputs(0, i), want) << "input " << xs[i];
+  }
+}
+
 std::string VariantName(const ::testing::TestParamInfo<KernelIsa>& info) {
   return std::string(KernelIsaName(info.param));
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, PackedLayerTest,
-                         ::testing::Values(KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4),
+                         ::testing::Values(KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4,
+                                           KernelIsa::kV4Bf16),
                          VariantName);
 
 // ---------------------------------------------------------------------------
 // Choosing the variant
 
 TEST(KernelIsaTest, NamesRoundTripAndUnknownNamesAreRefusedByName) {
-  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4}) {
+  for (KernelIsa isa : {KernelIsa::kV2, KernelIsa::kV3, KernelIsa::kV4, KernelIsa::kV4Bf16}) {
     const absl::StatusOr<KernelIsa> parsed = ParseKernelIsa(KernelIsaName(isa));
     ASSERT_TRUE(parsed.ok()) << parsed.status();
     EXPECT_EQ(*parsed, isa);
@@ -241,14 +351,26 @@ TEST(KernelIsaTest, NamesRoundTripAndUnknownNamesAreRefusedByName) {
   EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("\"avx512\""));
 }
 
-TEST(KernelIsaTest, SupportedVariantsStartWithV2AndTheBestIsTheLast) {
+// The best is the last exact variant: bf16, when listed, comes after it and
+// is never the best (it changes results).
+TEST(KernelIsaTest, SupportedVariantsStartWithV2AndTheBestIsTheLastExactOne) {
   const std::vector<KernelIsa> supported = SupportedKernelIsas();
   ASSERT_FALSE(supported.empty());
   EXPECT_EQ(supported.front(), KernelIsa::kV2);
-  EXPECT_EQ(BestKernelIsa(), supported.back());
-  // x86-64-v4 includes v3.
+  std::vector<KernelIsa> exact = supported;
+  if (KernelIsaSupported(KernelIsa::kV4Bf16)) {
+    EXPECT_EQ(supported.back(), KernelIsa::kV4Bf16);
+    exact.pop_back();
+  }
+  EXPECT_THAT(exact, ::testing::Not(::testing::Contains(KernelIsa::kV4Bf16)));
+  EXPECT_EQ(BestKernelIsa(), exact.back());
+  EXPECT_NE(BestKernelIsa(), KernelIsa::kV4Bf16);
+  // x86-64-v4 includes v3, and bf16 needs v4.
   if (KernelIsaSupported(KernelIsa::kV4)) {
     EXPECT_TRUE(KernelIsaSupported(KernelIsa::kV3));
+  }
+  if (KernelIsaSupported(KernelIsa::kV4Bf16)) {
+    EXPECT_TRUE(KernelIsaSupported(KernelIsa::kV4));
   }
 }
 
@@ -275,7 +397,7 @@ TEST(KernelIsaDeathTest, AnUnknownSampKernelStopsTheProcessNamingTheVariable) {
         setenv("SAMP_KERNEL", "v9", 1);
         DefaultKernelIsa();
       },
-      "SAMP_KERNEL: kernel variant \"v9\" is none of v2, v3, v4");
+      "SAMP_KERNEL: kernel variant \"v9\" is none of v2, v3, v4, bf16");
 }
 
 }  // namespace
