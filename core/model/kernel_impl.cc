@@ -160,26 +160,29 @@ void Kernel(const float* panel, int words, const Word* in, int64_t ld_in, float*
 // pairs[b * words + p] = (bf16(in[b * ld_in + 2p]), bf16(in[b * ld_in + 2p + 1]))
 // for every column b < batch, the even input in the low half, rounded to
 // nearest even (as PackedLayer rounds the weights); an odd last input is
-// paired with 0. The masked loads stay inside the column, so its words do
-// not depend on the memory after it.
+// paired with 0. The tail's masked loads stay inside the column, so its
+// words do not depend on the memory after it.
 void ToBf16Pairs(const float* in, int64_t ld_in, int inputs, int batch, Word* pairs) {
   const int words = (inputs + 1) / 2;
+  const int whole = inputs - inputs % (2 * kPacket);  // inputs in whole 32-float steps
+  const int left = inputs - whole;
+  const __mmask16 low_mask = left >= kPacket ? 0xffff : (1u << left) - 1;
+  const __mmask16 high_mask = left <= kPacket ? 0 : (1u << (left - kPacket)) - 1;
+  const __mmask16 word_mask = (1u << ((left + 1) / 2)) - 1;
   for (int b = 0; b < batch; ++b) {
     const float* column = in + b * ld_in;
     Word* out = pairs + static_cast<int64_t>(b) * words;
-    for (int i = 0; i < inputs; i += 2 * kPacket) {
-      const int left = inputs - i;
-      const __mmask16 low_mask = left >= kPacket ? 0xffff : (1u << left) - 1;
-      const __mmask16 high_mask = left >= 2 * kPacket ? 0xffff
-                                  : left <= kPacket   ? 0
-                                                      : (1u << (left - kPacket)) - 1;
-      const int left_words = (left + 1) / 2;
-      const __mmask16 word_mask = left_words >= kPacket ? 0xffff : (1u << left_words) - 1;
-      // The second operand becomes the low 16 bf16 values: inputs i..i+15.
+    // The second operand becomes the low 16 bf16 values: inputs i..i+15.
+    for (int i = 0; i < whole; i += 2 * kPacket) {
       const __m512bh converted =
-          _mm512_cvtne2ps_pbh(_mm512_maskz_loadu_ps(high_mask, column + i + kPacket),
-                              _mm512_maskz_loadu_ps(low_mask, column + i));
-      _mm512_mask_storeu_epi32(out + i / 2, word_mask, (__m512i)converted);
+          _mm512_cvtne2ps_pbh(_mm512_loadu_ps(column + i + kPacket), _mm512_loadu_ps(column + i));
+      _mm512_storeu_si512(out + i / 2, (__m512i)converted);
+    }
+    if (left > 0) {
+      const __m512bh converted =
+          _mm512_cvtne2ps_pbh(_mm512_maskz_loadu_ps(high_mask, column + whole + kPacket),
+                              _mm512_maskz_loadu_ps(low_mask, column + whole));
+      _mm512_mask_storeu_epi32(out + whole / 2, word_mask, (__m512i)converted);
     }
   }
 }

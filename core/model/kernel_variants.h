@@ -46,9 +46,10 @@ struct Variant {
   ApplyFunction apply;
 };
 
-// The most any variant needs: ScratchFloats is the same for all. A variant
-// with inputs_per_word 2 also keeps the batch's inputs as bf16 pairs there,
-// (inputs + 1) / 2 words per column.
+// The most any variant needs for its blend and tile (ScratchFloats uses the
+// bound for all). A variant with inputs_per_word 2 also keeps the batch's
+// inputs there as bf16 pairs, after the tile: (inputs + 1) / 2 words per
+// column.
 constexpr int kMaxRowBlock = 32;
 constexpr int kMaxColumnBlock = 12;
 constexpr int kScratchAlignment = 64;  // bytes; the kernels align their scratch themselves

@@ -206,13 +206,6 @@ void MotionNet::Pack(KernelIsa isa) {
   }
   for (const nn::Dense& layer : weights_.gating) packed_gating_.emplace_back(layer, isa);
   for (const nn::Mixture& layer : weights_.prediction) packed_prediction_.emplace_back(layer, isa);
-  max_layer_inputs_ = 0;
-  for (const std::vector<PackedLayer>* layers :
-       {&packed_encoder_, &packed_gating_, &packed_prediction_}) {
-    for (const PackedLayer& layer : *layers) {
-      max_layer_inputs_ = std::max(max_layer_inputs_, layer.inputs());
-    }
-  }
 }
 
 absl::StatusOr<std::unique_ptr<const MotionNet>> MotionNet::WithKernel(KernelIsa isa) const {
@@ -445,10 +438,18 @@ absl::Status MotionNet::Evaluate(const Eigen::Ref<const Matrix>& x_raw,
   const int threads = runner == nullptr ? 1 : std::max(1, runner->parallelism());
   const int tasks = threads == 1 ? 1 : threads * kTasksPerThread;
   if (static_cast<int>(scratch->tasks.size()) < tasks) scratch->tasks.resize(tasks);
-  const size_t task_floats =
-      static_cast<size_t>(PackedLayer::ScratchFloats(batch, max_layer_inputs_));
+  // Enough for any layer: the bf16 variant's scratch grows with the inputs.
+  int64_t task_floats = 0;
+  for (const std::vector<PackedLayer>* layers :
+       {&packed_encoder_, &packed_gating_, &packed_prediction_}) {
+    for (const PackedLayer& layer : *layers) {
+      task_floats = std::max(task_floats, layer.ScratchFloats(batch));
+    }
+  }
   for (int t = 0; t < tasks; ++t) {
-    if (scratch->tasks[t].size() < task_floats) scratch->tasks[t].resize(task_floats);
+    if (static_cast<int64_t>(scratch->tasks[t].size()) < task_floats) {
+      scratch->tasks[t].resize(task_floats);
+    }
   }
   // One parallel region per layer (the next layer needs all of this one's
   // rows), its row blocks split evenly over the tasks.

@@ -225,7 +225,6 @@ class MotionNet {
   std::vector<PackedLayer> packed_encoder_;
   std::vector<PackedLayer> packed_gating_;
   std::vector<PackedLayer> packed_prediction_;
-  int max_layer_inputs_ = 0;  // over the packed layers: sizes their scratch
 };
 
 }  // namespace samp::model

@@ -109,11 +109,11 @@ void PackedLayer::Pack(const Eigen::Ref<const nn::Matrix>& stacked_weight,
   }
 }
 
-int64_t PackedLayer::ScratchFloats(int batch, int inputs) {
-  // A running blend and a tile (every variant), bf16 pairs (kV4Bf16's),
-  // and room to align the start.
-  return int64_t{kernel::kMaxRowBlock} * (batch + kernel::kMaxColumnBlock) +
-         int64_t{batch} * ((inputs + 1) / 2) + kernel::kScratchAlignment / sizeof(float);
+int64_t PackedLayer::ScratchFloats(int batch) const {
+  const int64_t pairs =
+      VariantOf(isa_).inputs_per_word == 2 ? int64_t{batch} * ((inputs_ + 1) / 2) : 0;
+  return int64_t{kernel::kMaxRowBlock} * (batch + kernel::kMaxColumnBlock) + pairs +
+         kernel::kScratchAlignment / sizeof(float);
 }
 
 void PackedLayer::Apply(const float* in, int64_t ld_in, int batch, const float* gating,

@@ -74,11 +74,10 @@ class PackedLayer {
   // The most batch columns one kernel call holds in registers (6, 6, 12, 12).
   int column_block() const;
 
-  // Floats of per-task scratch that Apply needs for `batch` columns of a
-  // layer with at most `inputs` inputs, with any variant (the bf16 variant
-  // keeps the batch's inputs there as bf16 pairs, so it depends on
-  // `inputs`). [Limit: batch >= 0, inputs >= 0]
-  static int64_t ScratchFloats(int batch, int inputs);
+  // Floats of per-task scratch that Apply needs for `batch` columns: a
+  // running blend and a tile, and with kV4Bf16 the batch's inputs as bf16
+  // pairs (ceil(inputs() / 2) per column). [Limit: batch >= 0]
+  int64_t ScratchFloats(int batch) const;
 
   // For every column b < batch and every output row o in row blocks
   // [block_begin, block_end): out[b * ld_out + o] =
@@ -87,7 +86,7 @@ class PackedLayer {
   // Mixture (gating required) and K = 1, g = 1 for one built from a Dense
   // (gating = nullptr); W_k and in rounded to bf16 first with kV4Bf16. Rows
   // of other blocks are not touched. `scratch` holds
-  // ScratchFloats(batch, inputs()) floats (any alignment) and
+  // ScratchFloats(batch) floats (any alignment) and
   // belongs to the calling thread. Preconditions (not checked):
   // 0 <= block_begin <= block_end <= row_blocks(), ld_in >= inputs(),
   // ld_out >= outputs(), `out` does not overlap `in` or `gating`.

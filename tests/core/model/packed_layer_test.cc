@@ -33,8 +33,7 @@ Matrix RandomMatrix(SeededRandom& random, Eigen::Index rows, Eigen::Index cols) 
 Matrix ApplyAll(const PackedLayer& layer, const Matrix& in, const Matrix* gating,
                 Activation activation) {
   Matrix out = Matrix::Constant(layer.outputs(), in.cols(), -123.0f);
-  std::vector<float> scratch(
-      PackedLayer::ScratchFloats(static_cast<int>(in.cols()), layer.inputs()));
+  std::vector<float> scratch(layer.ScratchFloats(static_cast<int>(in.cols())));
   layer.Apply(in.data(), in.rows(), static_cast<int>(in.cols()),
               gating == nullptr ? nullptr : gating->data(), activation, out.data(), out.rows(), 0,
               layer.row_blocks(), scratch.data());
@@ -165,7 +164,7 @@ TEST_P(PackedLayerTest, BlockRangesWriteOnlyTheirRowsAndLeaveOtherMemoryAlone) {
   const int top = 4;
   const int bottom = 6;
   Matrix buffer = Matrix::Constant(top + outputs + bottom, in.cols(), 42.0f);
-  std::vector<float> scratch(PackedLayer::ScratchFloats(5, layer.inputs()) + 3);
+  std::vector<float> scratch(layer.ScratchFloats(5) + 3);
   for (int block = 2; block >= 0; --block) {  // any order, any split
     layer.Apply(in.data(), in.rows(), 5, nullptr, Activation::kLinear, buffer.data() + top,
                 buffer.rows(), block, block + 1, scratch.data() + 3 /* unaligned */);
@@ -173,6 +172,35 @@ TEST_P(PackedLayerTest, BlockRangesWriteOnlyTheirRowsAndLeaveOtherMemoryAlone) {
   EXPECT_TRUE((buffer.topRows(top).array() == 42.0f).all());
   EXPECT_TRUE((buffer.bottomRows(bottom).array() == 42.0f).all());
   EXPECT_TRUE((buffer.middleRows(top, outputs).array() == want.array()).all());
+}
+
+// ScratchFloats covers everything Apply keeps there (the bf16 variant's
+// converted inputs included), whatever the buffer's alignment: the floats
+// after it survive.
+TEST_P(PackedLayerTest, ApplyStaysInsideScratchFloats) {
+  SeededRandom random(5);
+  nn::Mixture mixture;
+  const int experts = 3;
+  const int outputs = 41;
+  const int inputs = 67;
+  mixture.stacked_weight = RandomMatrix(random, Eigen::Index{experts} * outputs, inputs);
+  mixture.biases = RandomMatrix(random, outputs, experts);
+  const PackedLayer layer(mixture, isa());
+  const int batch = 2 * layer.column_block() + 5;
+  const Matrix in = RandomMatrix(random, inputs, batch);
+  Matrix gating = RandomMatrix(random, experts, batch);
+  nn::SoftmaxColumns(gating);
+  const int64_t need = layer.ScratchFloats(batch);
+  constexpr int kGuard = 64;
+  for (int offset = 0; offset < 16; ++offset) {
+    std::vector<float> buffer(offset + need + kGuard, 7.0f);
+    Matrix out(outputs, batch);
+    layer.Apply(in.data(), in.rows(), batch, gating.data(), Activation::kElu, out.data(),
+                out.rows(), 0, layer.row_blocks(), buffer.data() + offset);
+    for (int g = 0; g < kGuard; ++g) {
+      ASSERT_EQ(buffer[offset + need + g], 7.0f) << "offset " << offset << ", guard float " << g;
+    }
+  }
 }
 
 TEST_P(PackedLayerTest, ColumnsAreBitIdenticalAloneAndInsideABatch) {
