@@ -258,10 +258,13 @@ TEST(MotionNetTest, CreatePacksForTheDefaultKernelAndWithKernelForAnother) {
   for (KernelIsa isa : SupportedKernelIsas()) {
     const auto other = OnKernel(*net, isa);
     EXPECT_EQ(other->kernel(), isa);
-    // The same weights: the frames differ by rounding at most (bf16's
-    // included), and not at all on the default's own kernel.
+    // The same weights: the frames differ by rounding at most (bf16's when
+    // either side is bf16, as under SAMP_KERNEL=bf16), and not at all on the
+    // default's own kernel.
     const Matrix y_other = Evaluate(*other, in);
-    EXPECT_LT(RelativeError(y_other, y), ReferenceTolerance(isa)) << KernelIsaName(isa);
+    EXPECT_LT(RelativeError(y_other, y),
+              std::max(ReferenceTolerance(isa), ReferenceTolerance(net->kernel())))
+        << KernelIsaName(isa);
     if (isa == net->kernel()) {
       EXPECT_TRUE((y_other.array() == y.array()).all());
     }
