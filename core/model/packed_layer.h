@@ -9,10 +9,11 @@
 // - Eigen switches between a matrix-vector kernel (1 column) and blocked
 //   matrix products whose summation order depends on the thread count, so a
 //   character's result would depend on its batch. Here every output is
-//   `sum_i w[o][i] * in[i]` accumulated in input order i = 0, 1, ... in one
-//   SIMD lane, with the same instructions whatever the batch size, the
-//   character's column, the thread split or the memory alignment: results are
-//   bit-identical per column (tests/core/model/motion_net_test.cc proves it).
+//   `sum_i w[o][i] * in[i]` accumulated in input order i = 0, 1, ... (by
+//   input pairs with bf16, below) in one SIMD lane, with the same
+//   instructions whatever the batch size, the character's column, the thread
+//   split or the memory alignment: results are bit-identical per column
+//   (tests/core/model/motion_net_test.cc proves it).
 // - The mixture's blend (`sum_k g_k (W_k x + b_k)`, method.md) and the
 //   activation are applied to each tile while it is in registers, so the K
 //   expert outputs never go to memory.
