@@ -65,7 +65,6 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
-#include "absl/synchronization/mutex.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/numbers.h"
@@ -73,6 +72,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
 #include "client/cli/scene_spec.h"
 #include "core/furniture/catalog.h"
 #include "core/furniture/demo_room.h"
@@ -102,6 +102,7 @@ ABSL_FLAG(double, seconds, 4.0, "the measurement window");
 ABSL_FLAG(int, client_threads, 1, "completion-queue threads reading the streams");
 ABSL_FLAG(int, channels, 4, "gRPC channels (connections) the streams are spread over");
 ABSL_FLAG(int, motion_threads, 2, "in-process server: ServerConfig::motion_threads");
+ABSL_FLAG(bool, compute_ahead, true, "in-process server: ServerConfig::compute_ahead");
 
 namespace samp::bench {
 namespace {
@@ -134,6 +135,7 @@ struct LoadConfig {
   int client_threads = 1;
   int channels = 4;
   int motion_threads = 2;
+  bool compute_ahead = true;
 };
 
 // One StepFrames stream, driven by the completion queue it was started on:
@@ -312,6 +314,7 @@ class LoadBench {
       sc.host = "127.0.0.1";
       sc.port = 0;
       sc.motion_threads = config_.motion_threads;
+      sc.compute_ahead = config_.compute_ahead;
       sc.limits.max_sessions = std::max<size_t>(sc.limits.max_sessions, characters + 16);
       sc.limits.max_streams = std::max<size_t>(sc.limits.max_streams, characters + 16);
       const Clock::time_point before = Clock::now();
@@ -659,6 +662,7 @@ int Main(int argc, char** argv) {
   config.client_threads = absl::GetFlag(FLAGS_client_threads);
   config.channels = absl::GetFlag(FLAGS_channels);
   config.motion_threads = absl::GetFlag(FLAGS_motion_threads);
+  config.compute_ahead = absl::GetFlag(FLAGS_compute_ahead);
   const int start = absl::GetFlag(FLAGS_start);
   const int max_characters = absl::GetFlag(FLAGS_max_characters);
   const double resolution = absl::GetFlag(FLAGS_resolution);
@@ -682,10 +686,12 @@ int Main(int argc, char** argv) {
 
   std::printf(
       "samp-load-bench: %u hardware threads shared by server and client; %s server; "
-      "motion_threads=%d client_threads=%d channels=%d warmup=%.1fs window=%.1fs\n",
+      "motion_threads=%d compute_ahead=%s client_threads=%d channels=%d warmup=%.1fs "
+      "window=%.1fs\n",
       std::thread::hardware_concurrency(),
       config.server.empty() ? "in-process" : config.server.c_str(), config.motion_threads,
-      config.client_threads, config.channels, config.warmup_seconds, config.seconds);
+      config.compute_ahead ? "true" : "false", config.client_threads, config.channels,
+      config.warmup_seconds, config.seconds);
   std::vector<ModelReport> reports;
   for (absl::string_view part :
        absl::StrSplit(absl::GetFlag(FLAGS_models), ',', absl::SkipWhitespace())) {

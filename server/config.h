@@ -70,6 +70,12 @@ struct ServerConfig {
   // motion_threads - 1 helpers), separate from the worker pool so that scene
   // builds never delay a frame.
   int motion_threads = 2;  // [Limit: 1 .. 256]
+  // Real-time frames are computed shortly before they are due and written at
+  // their due time (server/frame_scheduler.h); false: computed at their due
+  // time and written when computed, later by the batch's time, but a
+  // cancelled stream's character is then no frame further than its client
+  // saw, apart from a frame whose write was in flight.
+  bool compute_ahead = true;
   // A session nobody streams, creates or closes for this long is closed.
   double session_ttl_seconds = 600.0;  // [Units: s] [Limit: > 0 .. 2592000 (30 days)]
   RequestLimits limits;

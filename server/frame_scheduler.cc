@@ -74,7 +74,11 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   void WritePending() {
     message_.Swap(&pending_);  // both keep their allocations
     has_pending_ = false;
-    Write(/*frame=*/true, pending_tick_);
+    Write(/*frame=*/true, pending_due_);
+  }
+  // A computed frame that may be written now (its due time has come).
+  bool PendingDue(Clock::time_point now) const {
+    return has_pending_ && (!request_.real_time || now >= pending_due_);
   }
 
   FrameScheduler* const scheduler_;
@@ -90,7 +94,7 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   bool driving_ = false;          // holds SessionStore::Drive
   bool watch_task_ = false;       // ends when the task is reached or fails
   uint32_t frames_sent_ = 0;
-  Clock::time_point next_due_;                       // real time: when the next frame is due
+  Clock::time_point next_due_;  // real time: when the next frame to compute is due
   std::deque<samp::v1::StepFramesResponse> queued_;  // skeleton, plan
   struct End {
     samp::v1::EndReason reason;
@@ -102,11 +106,14 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   samp::v1::StepFramesResponse message_;  // the one in flight
   bool frame_write_ = false;
   Clock::time_point tick_;
-  // A frame computed while message_ was in flight, written when it completes.
+  // The frame computed and not yet written: a real-time frame until its due
+  // time (and its previous write's completion), an as-fast-as-possible one
+  // until the write in flight completes.
   samp::v1::StepFramesResponse pending_;
   bool has_pending_ = false;
-  Clock::time_point pending_tick_;
-  bool into_pending_ = false;  // this tick's frame goes to pending_
+  // Real time: the frame's due time; as fast as possible: when it was
+  // computed. Its latency counts from here.
+  Clock::time_point pending_due_;
 };
 
 FrameScheduler::FrameScheduler(const Options& options, SessionStore* sessions, LogSink log)
@@ -245,6 +252,18 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
                                        std::optional<Clock::time_point> drain_at) {
   Clock::time_point wake_at = Clock::time_point::max();
   if (drain_at) wake_at = *drain_at;
+  const Clock::duration lead = ComputeLead();
+  // Whether the stream's next frame is computed in this tick; else when
+  // the loop must look again.
+  auto compute_now = [&](Stream* stream) {
+    if (!stream->request_.real_time) return true;
+    // More than a frame behind (a slow reader, an overloaded tick): rejoin
+    // the grid rather than send frames that are already late.
+    if (stream->next_due_ + kFramePeriod <= now) stream->next_due_ = GridAtOrAfter(now);
+    if (now >= stream->next_due_ - lead) return true;
+    wake_at = std::min(wake_at, stream->next_due_ - lead);
+    return false;
+  };
   std::vector<Stream*> batch;
   bool released = false;  // a session became free: waiting streams may go on
   size_t kept = 0;
@@ -260,12 +279,7 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
             stream->has_pending_ || (drain_at && now >= *drain_at) || stream->session().closed()) {
           return false;
         }
-        if (!stream->request_.real_time || now >= stream->next_due_) {
-          stream->into_pending_ = true;
-          batch.push_back(stream);
-        } else {
-          wake_at = std::min(wake_at, stream->next_due_);
-        }
+        if (compute_now(stream)) batch.push_back(stream);
         return false;
       }
       if (stream->cancelled_.load()) {
@@ -302,7 +316,11 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
         return false;
       }
       if (stream->has_pending_) {
-        stream->WritePending();
+        if (stream->PendingDue(now)) {
+          stream->WritePending();
+        } else {
+          wake_at = std::min(wake_at, stream->pending_due_);
+        }
         return false;
       }
       if (stream->end_) {
@@ -321,25 +339,42 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
         WriteEnd(stream, samp::v1::END_REASON_SESSION_CLOSED, "server is shutting down");
         return true;
       }
-      if (!stream->request_.real_time || now >= stream->next_due_) {
-        stream->into_pending_ = false;
-        batch.push_back(stream);
-      } else {
-        wake_at = std::min(wake_at, stream->next_due_);
-      }
+      if (compute_now(stream)) batch.push_back(stream);
       return false;
     }();
     if (!finished) streams_[kept++] = stream;
   }
   streams_.resize(kept);
-  if (!batch.empty()) StepBatch(batch, now);
-  if (released) return now;
-  // An as-fast-as-possible stream whose frame was just written can compute
-  // its next one while the write is in flight: tick again at once.
-  for (const Stream* stream : batch) {
-    if (!stream->request_.real_time && !stream->into_pending_ && !stream->end_) return now;
+  if (batch.empty()) return released ? now : wake_at;
+  StepBatch(batch, now);
+  // Each frame goes out as soon as it may: at once for an as-fast-as-possible
+  // stream (or a real-time one computed late), at its due time otherwise.
+  const Clock::time_point computed = Clock::now();
+  bool again = released;
+  for (Stream* stream : batch) {
+    if (!stream->has_pending_) continue;  // the batch failed
+    if (!stream->write_in_flight_.load() && stream->PendingDue(computed)) {
+      stream->WritePending();
+      // An as-fast-as-possible stream can compute its next frame while this
+      // write is in flight: tick again at once.
+      again |= !stream->request_.real_time && !stream->end_;
+    } else if (stream->request_.real_time) {
+      wake_at = std::min(wake_at, stream->pending_due_);
+    }
   }
-  return wake_at;
+  return again ? computed : wake_at;
+}
+
+Clock::duration FrameScheduler::ComputeLead() const {
+  // Twice the recent batch time plus a margin, at most a period: a frame is
+  // ready at its due time even if this batch is slower than the last ones,
+  // yet computed late enough not to compete with the previous grid point's
+  // writes on a small machine.
+  if (!options_.compute_ahead) return Clock::duration::zero();
+  // Before the first batch: as early as possible.
+  if (step_time_ == Clock::duration::zero()) return kFramePeriod;
+  const auto lead = 2 * step_time_ + std::chrono::milliseconds(2);
+  return std::min<Clock::duration>(lead, kFramePeriod);
 }
 
 FrameScheduler::Admission FrameScheduler::Admit(Stream* stream, Clock::time_point now) {
@@ -406,6 +441,7 @@ void FrameScheduler::WriteEnd(Stream* stream, samp::v1::EndReason reason, std::s
 }
 
 void FrameScheduler::StepBatch(const std::vector<Stream*>& batch, Clock::time_point now) {
+  const Clock::time_point started = Clock::now();
   characters_.clear();
   for (Stream* stream : batch) characters_.push_back(&stream->session().character());
   const absl::Status stepped = stepper_.Step(characters_, team_.get(), &frames_);
@@ -429,17 +465,16 @@ void FrameScheduler::StepBatch(const std::vector<Stream*>& batch, Clock::time_po
   for (size_t b = 0; b < batch.size(); ++b) {
     Stream* stream = batch[b];
     motion::Character& character = stream->session().character();
-    // A stream whose previous write is still in flight keeps the frame for
-    // when it completes (at most two frames per stream: never a queue).
-    samp::v1::StepFramesResponse* out =
-        stream->into_pending_ ? &stream->pending_ : &stream->message_;
-    ToProto(frames_[b], out->mutable_frame());
+    // The frame waits in the stream's second slot for its due time and for
+    // the write in flight (at most two frames per stream: never a queue).
+    ToProto(frames_[b], stream->pending_.mutable_frame());
+    stream->has_pending_ = true;
     ++stream->frames_sent_;
     if (stream->request_.real_time) {
+      stream->pending_due_ = stream->next_due_;
       stream->next_due_ += kFramePeriod;
-      // More than a frame behind (a slow reader, an overloaded tick): skip
-      // ahead rather than catch up in a burst.
-      if (stream->next_due_ <= now) stream->next_due_ = GridAtOrAfter(now + Clock::duration(1));
+    } else {
+      stream->pending_due_ = now;
     }
     const motion::TaskStatus& task = character.task();
     if (stream->watch_task_ && task.state == motion::TaskState::kReached) {
@@ -454,12 +489,13 @@ void FrameScheduler::StepBatch(const std::vector<Stream*>& batch, Clock::time_po
           samp::v1::END_REASON_BUDGET_EXHAUSTED,
           absl::StrCat("frame budget of ", stream->request_.frame_budget, " frames produced")};
     }
-    if (stream->into_pending_) {
-      stream->has_pending_ = true;
-      stream->pending_tick_ = now;
-    } else {
-      stream->Write(/*frame=*/true, now);
-    }
+  }
+  // The lead follows batches of real-time frames (as-fast-as-possible ones
+  // are not waited for).
+  if (std::any_of(batch.begin(), batch.end(),
+                  [](const Stream* stream) { return stream->request_.real_time; })) {
+    const Clock::duration took = Clock::now() - started;
+    step_time_ = step_time_ == Clock::duration::zero() ? took : (4 * step_time_ + took) / 5;
   }
 }
 

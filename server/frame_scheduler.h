@@ -2,22 +2,29 @@
 // (architecture.md, "Scheduling many characters"; docs/sessions.md).
 //
 // Each tick the loop collects every stream whose character needs a frame
-// now - a real-time stream whose due time has come, an as-fast-as-possible
-// stream whose previous write has completed - and steps all of them as one
-// motion::BatchStepper batch on the scheduler's own threads (a
-// model::ThreadTeam: the loop's thread plus motion_threads - 1 helpers),
-// then starts each frame's write. A stream has at most one write in flight
-// and one more frame computed: a real-time stream whose previous write is
-// still in flight at its grid point is stepped with the others (its frame
-// waits for the write) rather than later in a batch of its own; one with
-// both slots full is skipped. So a slow reader never makes the server hold
-// more than two frames per stream, and a late real-time stream gets its
-// frames late instead of a burst.
+// now - a real-time stream whose next frame is due within the lead (below),
+// an as-fast-as-possible stream whose previous write has completed - and
+// steps all of them as one motion::BatchStepper batch on the scheduler's own
+// threads (a model::ThreadTeam: the loop's thread plus motion_threads - 1
+// helpers). An as-fast-as-possible frame is written at once; a real-time one
+// at its due time. A stream has at most one write in flight and one more
+// frame computed: a real-time stream whose previous write is still in flight
+// is stepped with the others (its frame waits for the write) rather than
+// later in a batch of its own; one with both slots full is skipped. So a slow
+// reader never makes the server hold more than two frames per stream, and a
+// late real-time stream gets its frames late instead of a burst.
 //
 // Real-time frames are due on one 30 Hz grid shared by all streams (so that
 // they fall into the same batches): a stream's first frame at the first grid
 // point after its start, then one every 1/30 s; a stream that fell more than
-// a frame behind skips to the next grid point.
+// a frame behind skips to the next grid point. Each grid point's frames are
+// computed ahead, `lead` before it: twice the recent batch time plus 2 ms, at
+// most a period (a whole period before the first batch). So at a grid point
+// the loop only starts writes, and a frame's latency (due time to the
+// client) is its delivery's, not the batch's; and since the batch runs just
+// before the next grid point rather than right after this one, it leaves the
+// CPU to the writes in between. The price: a character is up to one frame
+// ahead of the last frame its client read when a stream is cancelled.
 //
 // Thread safety: Start, Wake, Drain, stats are thread-safe; the streams'
 // characters are touched only by the loop (and its team) while the stream
@@ -65,6 +72,9 @@ class FrameScheduler {
   struct Options {
     int motion_threads = 2;    // [Limit: 1 .. model::ThreadTeam::kMaxThreads]
     size_t max_streams = 500;  // [Limit: > 0] streams open at once
+    // Real-time frames `lead` before their due time (above); false: at it
+    // (lead 0), each written as soon as computed.
+    bool compute_ahead = true;
     // A stream for a session another stream still drives waits this long for
     // it to end before failing FAILED_PRECONDITION: a client that cancels a
     // stream and at once starts the next one would otherwise race the
@@ -114,7 +124,10 @@ class FrameScheduler {
   Admission Admit(Stream* stream, Clock::time_point now);
   void FinishStream(Stream* stream, const grpc::Status& status);
   void WriteEnd(Stream* stream, samp::v1::EndReason reason, std::string detail);
+  // Steps the batch; each frame goes to its stream's pending slot.
   void StepBatch(const std::vector<Stream*>& batch, Clock::time_point now);
+  // How long before its due time a real-time frame is computed.
+  Clock::duration ComputeLead() const;
   // The first grid point at or after `t`.
   Clock::time_point GridAtOrAfter(Clock::time_point t) const;
 
@@ -142,6 +155,9 @@ class FrameScheduler {
   std::unique_ptr<model::ThreadTeam> team_;
   std::vector<motion::Character*> characters_;
   std::vector<motion::CharacterFrame> frames_;
+  // Recent batches of real-time frames: how long one took (a moving
+  // average; zero before the first).
+  Clock::duration step_time_ = Clock::duration::zero();
 
   // Counters and the latency histogram: bucket b holds latencies in
   // [kBase * kGrowth^(b-1), kBase * kGrowth^b).

@@ -48,6 +48,9 @@ ABSL_FLAG(std::string, goalnet, "",
           "GoalNet weight file; empty: goalnet.safetensors in --models_dir.");
 ABSL_FLAG(int, motion_threads, kDefaults.motion_threads,
           "Threads that compute the characters' frames (separate from --worker_threads).");
+ABSL_FLAG(bool, compute_ahead, kDefaults.compute_ahead,
+          "Compute real-time frames just before they are due and send them on time; false: "
+          "compute them when due (frames arrive later by the batch's time).");
 ABSL_FLAG(double, session_ttl_seconds, kDefaults.session_ttl_seconds,
           "A session not streamed, created or closed for this long is closed.");
 ABSL_FLAG(uint64_t, max_sessions, kDefaults.limits.max_sessions,
@@ -99,6 +102,7 @@ samp::server::ServerConfig ConfigFromFlags() {
                             ? samp::server::ModelPath(models_dir, samp::server::kGoalNetFileName)
                             : absl::GetFlag(FLAGS_goalnet);
   config.motion_threads = absl::GetFlag(FLAGS_motion_threads);
+  config.compute_ahead = absl::GetFlag(FLAGS_compute_ahead);
   config.session_ttl_seconds = absl::GetFlag(FLAGS_session_ttl_seconds);
   samp::server::RequestLimits& limits = config.limits;
   limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) * kMiB;

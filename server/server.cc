@@ -46,6 +46,7 @@ void LogToStderr(const std::string& line) {
 FrameScheduler::Options SchedulerOptions(const ServerConfig& config) {
   FrameScheduler::Options options;
   options.motion_threads = config.motion_threads;
+  options.compute_ahead = config.compute_ahead;
   options.max_streams = config.limits.max_streams;
   return options;
 }

@@ -14,8 +14,9 @@ struct StreamStats {
   uint64_t ticks = 0;            // batches evaluated
   uint64_t frames = 0;           // frames produced (all streams)
   size_t largest_batch = 0;
-  // Per frame: from the start of the tick that computed it to the completion
-  // of its write (gRPC took the message for the transport). [Units: ms]
+  // Per frame: from its due time (real time) or the start of the tick that
+  // computed it (as fast as possible) to the completion of its write (gRPC
+  // took the message for the transport). [Units: ms]
   // Percentiles are the upper edges of log-spaced buckets (about 10 %
   // apart), 0 before the first frame.
   double latency_p50_ms = 0;

@@ -328,6 +328,50 @@ TEST_F(StreamingTest, RealTimeStreamsDeliverThirtyFramesPerSecond) {
   std::printf("real-time pacing: %.2f and %.2f frames/s\n", rates[0], rates[1]);
 }
 
+TEST_F(StreamingTest, RealTimeFramesAreTheSameComputedAheadOrWhenDue) {
+  // ServerConfig::compute_ahead moves when a real-time frame is computed,
+  // never what it is: the same session gives the same frames at 30 frames/s
+  // either way.
+  constexpr int kFrames = 2 * 30 + 1;
+  std::vector<std::vector<samp::v1::Frame>> streamed;
+  for (bool compute_ahead : {true, false}) {
+    SCOPED_TRACE(compute_ahead ? "computed ahead" : "computed when due");
+    ServerConfig config = TestConfig();
+    config.compute_ahead = compute_ahead;
+    StartServer(config);
+    const std::string id = NewSession(BoxRoomId(), V(-3, 0, 0), 62);
+    samp::v1::StepFramesRequest walk = Steps(id, kFrames, samp::v1::PACING_REAL_TIME);
+    *walk.mutable_command()->mutable_locomote()->mutable_direction() = V(1, 0, 0.2f);
+    OpenStream stream(stub_.get(), walk, std::chrono::seconds(30));
+    std::vector<samp::v1::Frame> frames(1);
+    ASSERT_TRUE(stream.NextFrame(&frames[0]));
+    const Steady::time_point first = Steady::now();
+    samp::v1::Frame frame;
+    while (stream.NextFrame(&frame)) frames.push_back(frame);
+    const double seconds = std::chrono::duration<double>(Steady::now() - first).count();
+    EXPECT_TRUE(stream.Finish().ok());
+    ASSERT_EQ(frames.size(), static_cast<size_t>(kFrames));
+    EXPECT_NEAR((kFrames - 1) / seconds, 30.0, 1.0);
+    streamed.push_back(std::move(frames));
+  }
+  for (int f = 0; f < kFrames; ++f) {
+    SCOPED_TRACE(::testing::Message() << "frame " << f);
+    const samp::v1::Frame& ahead = streamed[0][f];
+    const samp::v1::Frame& due = streamed[1][f];
+    EXPECT_EQ(ahead.root().translation().x(), due.root().translation().x());
+    EXPECT_EQ(ahead.root().translation().z(), due.root().translation().z());
+    ASSERT_EQ(ahead.global_positions_size(), due.global_positions_size());
+    for (int j = 0; j < ahead.global_positions_size(); ++j) {
+      EXPECT_EQ(ahead.global_positions(j).y(), due.global_positions(j).y()) << "joint " << j;
+    }
+  }
+  // The character moved (the frames are not all one held pose): it starts
+  // from standing and has walked about 0.16 m after 2 s.
+  const samp::v1::Vec3& from = streamed[0].front().root().translation();
+  const samp::v1::Vec3& to = streamed[0].back().root().translation();
+  EXPECT_GT(std::hypot(to.x() - from.x(), to.z() - from.z()), 0.1f);
+}
+
 // How many frames an as-fast-as-possible stream produces for a reader that
 // takes one and then stops reading, on a channel made with `args`.
 uint64_t FramesForAStalledReader(Server* server, const std::string& address,
