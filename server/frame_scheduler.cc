@@ -48,7 +48,7 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
     if (frame_write_) scheduler_->RecordLatency(Clock::now() - tick_);
     if (!ok) cancelled_.store(true);
     write_in_flight_.store(false);
-    scheduler_->Wake();
+    if (!ok || wake_on_done_.load()) scheduler_->Wake();
   }
   void OnCancel() override {
     cancelled_.store(true);
@@ -63,6 +63,7 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
     frame_write_ = frame;
     tick_ = tick;
     // Before StartWrite: the completion may run on another thread at once.
+    wake_on_done_.store(true);
     write_in_flight_.store(true);
     StartWrite(&message_);
   }
@@ -85,6 +86,9 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   const StreamRequest request_;
 
   std::atomic<bool> write_in_flight_{false};
+  // Whether the write's completion wakes the loop (it always does while the
+  // loop has not said otherwise for this write).
+  std::atomic<bool> wake_on_done_{true};
   std::atomic<bool> cancelled_{false};
 
   // The loop's own.
@@ -345,24 +349,41 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
     if (!finished) streams_[kept++] = stream;
   }
   streams_.resize(kept);
-  if (batch.empty()) return released ? now : wake_at;
-  StepBatch(batch, now);
-  // Each frame goes out as soon as it may: at once for an as-fast-as-possible
-  // stream (or a real-time one computed late), at its due time otherwise.
-  const Clock::time_point computed = Clock::now();
+  if (!batch.empty()) StepBatch(batch, now);
+  const Clock::time_point later = batch.empty() ? now : Clock::now();
   bool again = released;
-  for (Stream* stream : batch) {
-    if (!stream->has_pending_) continue;  // the batch failed
-    if (!stream->write_in_flight_.load() && stream->PendingDue(computed)) {
+  for (Stream* stream : streams_) {
+    if (stream->stage_ != Stream::Stage::kRunning) continue;
+    // A frame goes out as soon as it may: at once for an as-fast-as-possible
+    // stream (or a real-time one computed late), at its due time otherwise.
+    if (!stream->write_in_flight_.load() && stream->PendingDue(later)) {
       stream->WritePending();
       // An as-fast-as-possible stream can compute its next frame while this
       // write is in flight: tick again at once.
       again |= !stream->request_.real_time && !stream->end_;
-    } else if (stream->request_.real_time) {
+    }
+    if (stream->has_pending_ && !stream->PendingDue(later)) {
       wake_at = std::min(wake_at, stream->pending_due_);
     }
+    if (stream->write_in_flight_.load()) {
+      // Wake on the write's completion only if something waits for it (a
+      // real-time stream's next step is timed): a grid point's hundreds of
+      // completions need not each run a tick.
+      const bool waits = !stream->request_.real_time || !stream->queued_.empty() || stream->end_ ||
+                         stream->PendingDue(later) || stopping || drain_at || stream->error_ ||
+                         stream->cancelled_.load() || stream->session().closed();
+      stream->wake_on_done_.store(waits);
+      // The completion may have come before the store and not woken us.
+      if (waits && !stream->write_in_flight_.load()) again = true;
+      // Its next frame may be computed while the write is in flight.
+      if (!waits && !stream->has_pending_) {
+        const Clock::time_point compute_at = stream->next_due_ - lead;
+        if (compute_at <= later) again = true;
+        wake_at = std::min(wake_at, compute_at);
+      }
+    }
   }
-  return again ? computed : wake_at;
+  return again ? later : wake_at;
 }
 
 Clock::duration FrameScheduler::ComputeLead() const {
