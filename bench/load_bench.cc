@@ -43,6 +43,7 @@
 //
 //   samp-load-bench                             # both networks, search
 //   samp-load-bench --models=full --fixed=100,300
+//   samp-load-bench --models=full --kernels=v4,bf16   # fp32 against bf16, one run
 //   samp-load-bench --server=127.0.0.1:50051 --models=remote
 #include <pthread.h>
 #include <sys/resource.h>
@@ -77,6 +78,7 @@
 #include "core/furniture/catalog.h"
 #include "core/furniture/demo_room.h"
 #include "core/model/goal_net.h"
+#include "core/model/kernel_isa.h"
 #include "core/model/motion_net.h"
 #include "grpcpp/grpcpp.h"
 #include "samp/client/client.h"
@@ -103,6 +105,9 @@ ABSL_FLAG(int, client_threads, 1, "completion-queue threads reading the streams"
 ABSL_FLAG(int, channels, 4, "gRPC channels (connections) the streams are spread over");
 ABSL_FLAG(int, motion_threads, 2, "in-process server: ServerConfig::motion_threads");
 ABSL_FLAG(bool, compute_ahead, true, "in-process server: ServerConfig::compute_ahead");
+ABSL_FLAG(std::string, kernels, "",
+          "in-process: comma-separated MotionNet kernel variants to measure each network on "
+          "(v2, v3, v4, bf16; ServerConfig::motion_kernel); empty: the engine's default");
 
 namespace samp::bench {
 namespace {
@@ -553,7 +558,7 @@ class LoadBench {
 };
 
 void PrintHeader() {
-  std::printf("%-8s %6s %-9s %8s %8s %9s %7s %9s %9s %9s %9s %9s %6s %7s %6s %8s %6s  %s\n",
+  std::printf("%-12s %6s %-9s %8s %8s %9s %7s %9s %9s %9s %9s %9s %6s %7s %6s %8s %6s  %s\n",
               "model", "chars", "sustained", "min_fps", "mean_fps", "srv_fps", "batch", "lat_p50",
               "lat_p99", "lat_max", "srv_p50", "srv_p99", "missed", "cli_cpu", "cpu", "ms_cpu/f",
               "epoch", "note");
@@ -561,7 +566,7 @@ void PrintHeader() {
 
 void PrintRow(const std::string& model, const TrialResult& r) {
   std::printf(
-      "%-8s %6d %-9s %8.2f %8.2f %9.0f %7.1f %9.2f %9.2f %9.2f %9.2f %9.2f %6.2f %7.2f %6.2f "
+      "%-12s %6d %-9s %8.2f %8.2f %9.0f %7.1f %9.2f %9.2f %9.2f %9.2f %9.2f %6.2f %7.2f %6.2f "
       "%8.3f %6.2f  %s\n",
       model.c_str(), r.characters, r.sustained ? "yes" : "no", r.min_fps, r.mean_fps, r.server_fps,
       r.mean_batch, r.latency_p50_ms, r.latency_p99_ms, r.latency_max_ms, r.server_p50_ms,
@@ -692,18 +697,35 @@ int Main(int argc, char** argv) {
       config.server.empty() ? "in-process" : config.server.c_str(), config.motion_threads,
       config.compute_ahead ? "true" : "false", config.client_threads, config.channels,
       config.warmup_seconds, config.seconds);
+  std::vector<std::string> kernels =
+      absl::StrSplit(absl::GetFlag(FLAGS_kernels), ',', absl::SkipWhitespace());
+  if (!kernels.empty() && !config.server.empty()) Die("--kernels: only for an in-process server");
+  if (kernels.empty()) kernels.push_back("");  // the engine's default
   std::vector<ModelReport> reports;
   for (absl::string_view part :
        absl::StrSplit(absl::GetFlag(FLAGS_models), ',', absl::SkipWhitespace())) {
     const std::string name(part);
-    server::ServerModels models;
-    if (config.server.empty()) {
-      models = LoadModels(name);
-      std::printf("%s: %s\n", name.c_str(), Describe(*models.motion_net).c_str());
+    server::ServerModels loaded;
+    if (config.server.empty()) loaded = LoadModels(name);
+    for (const std::string& kernel : kernels) {
+      server::ServerModels models = loaded;
+      std::string label = name;
+      if (!kernel.empty()) {
+        absl::StatusOr<model::KernelIsa> isa = model::ParseKernelIsa(kernel);
+        if (!isa.ok()) Die(absl::StrCat("--kernels: ", isa.status().message()));
+        auto repacked = loaded.motion_net->WithKernel(*isa);
+        if (!repacked.ok())
+          Die(absl::StrCat("--kernels=", kernel, ": ", repacked.status().message()));
+        models.motion_net = *std::move(repacked);
+        label = absl::StrCat(name, "/", kernel);
+      }
+      if (config.server.empty()) {
+        std::printf("%s: %s\n", label.c_str(), Describe(*models.motion_net).c_str());
+      }
+      PrintHeader();
+      reports.push_back(Measure(bench, label, models, fixed, start, max_characters, resolution,
+                                latency_characters));
     }
-    PrintHeader();
-    reports.push_back(
-        Measure(bench, name, models, fixed, start, max_characters, resolution, latency_characters));
   }
 
   std::printf(
@@ -714,7 +736,7 @@ int Main(int argc, char** argv) {
   // the CPU time a frame cost at the largest sustained count says how many
   // characters all the cores would carry (an extrapolation, printed as one).
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  std::printf("%-8s %18s %30s %14s %16s\n", "model", "largest sustained",
+  std::printf("%-12s %18s %30s %14s %16s\n", "model", "largest sustained",
               absl::StrCat("latency p50/p99 at ", latency_characters).c_str(), "cpu ms/frame",
               absl::StrCat("N if ", cores, " cores").c_str());
   for (const ModelReport& r : reports) {
@@ -735,7 +757,7 @@ int Main(int argc, char** argv) {
                             1e3 * cores / (kFramesPerSecond * t.cpu_ms_per_frame), t.process_cpu);
       }
     }
-    std::printf("%-8s %18s %30s %14s %16s\n", r.name.c_str(),
+    std::printf("%-12s %18s %30s %14s %16s\n", r.name.c_str(),
                 absl::StrCat(r.largest_sustained, r.capped ? "+ (cap)" : "").c_str(),
                 latency.c_str(), cost.c_str(), extrapolated.c_str());
   }

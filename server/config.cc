@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/model/kernel_isa.h"
 
 namespace samp::server {
 namespace {
@@ -50,6 +51,11 @@ absl::Status ServerConfig::Validate() const {
     return absl::InvalidArgumentError("motionnet_path: must not be empty");
   if (goalnet_path.empty()) return absl::InvalidArgumentError("goalnet_path: must not be empty");
   if (absl::Status s = InRange("motion_threads", motion_threads, 1, 256); !s.ok()) return s;
+  if (!motion_kernel.empty()) {
+    if (absl::StatusOr<model::KernelIsa> isa = model::ParseKernelIsa(motion_kernel); !isa.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("motion_kernel: ", isa.status().message()));
+    }
+  }
   constexpr double kMaxTtl = 30 * 86400.0;
   if (!(session_ttl_seconds > 0 && session_ttl_seconds <= kMaxTtl)) {
     return absl::InvalidArgumentError(absl::StrCat("session_ttl_seconds: must be in (0, ", kMaxTtl,

@@ -76,6 +76,13 @@ struct ServerConfig {
   // cancelled stream's character is then no frame further than its client
   // saw, apart from a frame whose write was in flight.
   bool compute_ahead = true;
+  // MotionNet's kernel variant (core/model/kernel_isa.h): empty for the
+  // engine's default (the best exact fp32 variant this CPU runs, or the
+  // SAMP_KERNEL environment variable's), else "v2", "v3", "v4" or "bf16":
+  // bf16 weights and inputs with fp32 sums, frames within about 0.1 % of
+  // fp32's, about 1.8 times the full-size network's throughput
+  // (docs/performance.md, docs/quality.md). [Limit: empty or one of those]
+  std::string motion_kernel;
   // A session nobody streams, creates or closes for this long is closed.
   double session_ttl_seconds = 600.0;  // [Units: s] [Limit: > 0 .. 2592000 (30 days)]
   RequestLimits limits;

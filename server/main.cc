@@ -51,6 +51,10 @@ ABSL_FLAG(int, motion_threads, kDefaults.motion_threads,
 ABSL_FLAG(bool, compute_ahead, kDefaults.compute_ahead,
           "Compute real-time frames just before they are due and send them on time; false: "
           "compute them when due (frames arrive later by the batch's time).");
+ABSL_FLAG(std::string, motion_kernel, kDefaults.motion_kernel,
+          "MotionNet kernel: empty for the best exact (fp32) one this CPU runs, or v2, v3, v4, "
+          "bf16 (reduced precision, about 1.8x the full-size network's speed where the CPU has "
+          "AVX512_BF16).");
 ABSL_FLAG(double, session_ttl_seconds, kDefaults.session_ttl_seconds,
           "A session not streamed, created or closed for this long is closed.");
 ABSL_FLAG(uint64_t, max_sessions, kDefaults.limits.max_sessions,
@@ -103,6 +107,7 @@ samp::server::ServerConfig ConfigFromFlags() {
                             : absl::GetFlag(FLAGS_goalnet);
   config.motion_threads = absl::GetFlag(FLAGS_motion_threads);
   config.compute_ahead = absl::GetFlag(FLAGS_compute_ahead);
+  config.motion_kernel = absl::GetFlag(FLAGS_motion_kernel);
   config.session_ttl_seconds = absl::GetFlag(FLAGS_session_ttl_seconds);
   samp::server::RequestLimits& limits = config.limits;
   limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) * kMiB;

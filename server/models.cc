@@ -24,6 +24,21 @@ absl::StatusOr<ServerModels> LoadServerModels(const ServerConfig& config) {
   if (!motion_net.ok()) {
     return WithFile("motionnet_path", config.motionnet_path, motion_net.status());
   }
+  if (!config.motion_kernel.empty()) {
+    // Validate() checked the name.
+    absl::StatusOr<model::KernelIsa> isa = model::ParseKernelIsa(config.motion_kernel);
+    if (!isa.ok()) return isa.status();
+    if (*isa != (*motion_net)->kernel()) {
+      absl::StatusOr<std::unique_ptr<const model::MotionNet>> repacked =
+          (*motion_net)->WithKernel(*isa);
+      if (!repacked.ok()) {
+        return absl::Status(repacked.status().code(),
+                            absl::StrCat("motion_kernel '", config.motion_kernel,
+                                         "': ", repacked.status().message()));
+      }
+      motion_net = std::move(repacked);
+    }
+  }
   models.motion_net = *std::move(motion_net);
   absl::StatusOr<std::unique_ptr<const model::GoalNet>> goal_net =
       model::GoalNet::Load(config.goalnet_path);

@@ -21,10 +21,12 @@ struct ServerModels {
   std::shared_ptr<const model::GoalNet> goal_net;      // non-null to start a server
 };
 
-// Loads config.motionnet_path and config.goalnet_path (docs/weights.md).
+// Loads config.motionnet_path and config.goalnet_path (docs/weights.md),
+// MotionNet packed for config.motion_kernel.
 // Errors: those of MotionNet::Load / GoalNet::Load, the message starting with
 // the config field and the path ("motionnet_path '/opt/x': ..."), so that a
-// bad or missing file is a clear startup error.
+// bad or missing file is a clear startup error; FailedPrecondition starting
+// "motion_kernel 'bf16'" when this CPU does not run the variant asked for.
 absl::StatusOr<ServerModels> LoadServerModels(const ServerConfig& config);
 
 }  // namespace samp::server

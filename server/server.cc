@@ -94,6 +94,10 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& config
   if (models.goal_net == nullptr) {
     return absl::InvalidArgumentError("models.goal_net: must not be null");
   }
+  LogToStderr(absl::StrCat("MotionNet: ", models.motion_net->architecture().ParameterCount(),
+                           " parameters, kernel ",
+                           model::KernelIsaName(models.motion_net->kernel()), ", ",
+                           config.motion_threads, " motion threads"));
   auto impl = std::make_unique<Impl>(config, std::move(models));
 
   grpc::EnableDefaultHealthCheckService(true);

@@ -6,8 +6,11 @@
 #include <functional>
 #include <string>
 
+#include "core/model/kernel_isa.h"
+#include "core/model/motion_net.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "server/models.h"
 
 namespace samp::server {
 namespace {
@@ -69,6 +72,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"goalnet_path", [](ServerConfig& c) { c.goalnet_path.clear(); }},
         BadField{"motion_threads", [](ServerConfig& c) { c.motion_threads = 0; }},
         BadField{"motion_threads", [](ServerConfig& c) { c.motion_threads = 257; }},
+        BadField{"motion_kernel", [](ServerConfig& c) { c.motion_kernel = "avx9"; }},
         BadField{"session_ttl_seconds", [](ServerConfig& c) { c.session_ttl_seconds = 0; }},
         BadField{"session_ttl_seconds",
                  [](ServerConfig& c) { c.session_ttl_seconds = std::nan(""); }},
@@ -87,6 +91,27 @@ TEST(ServerConfigTest, DefaultModelsAreTheRepositorysShippedWeights) {
   EXPECT_EQ(config.goalnet_path, DefaultModelsDir() + "/goalnet.safetensors");
   EXPECT_TRUE(std::ifstream(config.motionnet_path).good()) << config.motionnet_path;
   EXPECT_TRUE(std::ifstream(config.goalnet_path).good()) << config.goalnet_path;
+}
+
+TEST(ServerConfigTest, MotionKernelPicksTheVariantTheModelsArePackedFor) {
+  ServerConfig config;
+  config.motion_kernel = "v2";  // every x86-64 CPU this program runs on has it
+  absl::StatusOr<ServerModels> v2 = LoadServerModels(config);
+  ASSERT_TRUE(v2.ok()) << v2.status();
+  EXPECT_EQ(v2->motion_net->kernel(), model::KernelIsa::kV2);
+  config.motion_kernel = "bf16";
+  absl::StatusOr<ServerModels> bf16 = LoadServerModels(config);
+  if (model::KernelIsaSupported(model::KernelIsa::kV4Bf16)) {
+    ASSERT_TRUE(bf16.ok()) << bf16.status();
+    EXPECT_EQ(bf16->motion_net->kernel(), model::KernelIsa::kV4Bf16);
+  } else {
+    EXPECT_EQ(bf16.status().code(), absl::StatusCode::kFailedPrecondition);
+    EXPECT_THAT(bf16.status().message(), ::testing::HasSubstr("motion_kernel 'bf16'"));
+  }
+  config.motion_kernel.clear();
+  absl::StatusOr<ServerModels> fallback = LoadServerModels(config);
+  ASSERT_TRUE(fallback.ok()) << fallback.status();
+  EXPECT_EQ(fallback->motion_net->kernel(), model::DefaultKernelIsa());
 }
 
 TEST(ServerConfigTest, ModelPathJoinsWithOneSlash) {
