@@ -16,6 +16,8 @@
 
 #include "absl/strings/str_format.h"
 #include "core/clip/clip.h"
+#include "core/model/kernel_isa.h"
+#include "core/model/motion_net.h"
 #include "gmock/gmock.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
@@ -33,14 +35,27 @@ constexpr int kTaskFrames = 30 * 30;
 constexpr double kMaxPenetratingShare = 0.05;
 
 // One server and the uploaded room for the whole suite: the room takes
-// seconds to build.
-class DemoRoomMotionTest : public ::testing::Test {
+// seconds to build. The server runs MotionNet on the engine's default
+// kernel, or (kBf16) on the reduced-precision bf16 one
+// (ServerConfig::motion_kernel), which must pass the same bars.
+template <bool kBf16>
+class DemoRoomMotionSuite : public ::testing::Test {
  protected:
+  static bool KernelMissing() {
+    return kBf16 && !model::KernelIsaSupported(model::KernelIsa::kV4Bf16);
+  }
   static void SetUpTestSuite() {
+    if (KernelMissing()) return;
     room_ = LoadDemoRoom();
     if (room_ == nullptr) return;
-    ServerConfig config = TestConfig();
-    absl::StatusOr<std::unique_ptr<Server>> server = Server::Start(config, TestModels());
+    ServerModels models = TestModels();
+    if (kBf16) {
+      absl::StatusOr<std::unique_ptr<const model::MotionNet>> packed =
+          models.motion_net->WithKernel(model::KernelIsa::kV4Bf16);
+      ASSERT_TRUE(packed.ok()) << packed.status();
+      models.motion_net = *std::move(packed);
+    }
+    absl::StatusOr<std::unique_ptr<Server>> server = Server::Start(TestConfig(), models);
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = std::move(server).value().release();
     channel_ = new std::shared_ptr<grpc::Channel>(grpc::CreateChannel(
@@ -63,22 +78,20 @@ class DemoRoomMotionTest : public ::testing::Test {
     scene_id_ = nullptr;
   }
   void SetUp() override {
+    if (KernelMissing()) GTEST_SKIP() << "this CPU does not run the bf16 kernel";
     if (room_ == nullptr) GTEST_SKIP() << "the CC0 furniture library is not installed";
     ASSERT_NE(stub_, nullptr);
   }
 
-  static const DemoRoom* room_;
-  static Server* server_;
-  static std::shared_ptr<grpc::Channel>* channel_;
-  static samp::v1::MotionService::Stub* stub_;
-  static std::string* scene_id_;
+  static inline const DemoRoom* room_ = nullptr;
+  static inline Server* server_ = nullptr;
+  static inline std::shared_ptr<grpc::Channel>* channel_ = nullptr;
+  static inline samp::v1::MotionService::Stub* stub_ = nullptr;
+  static inline std::string* scene_id_ = nullptr;
 };
 
-const DemoRoom* DemoRoomMotionTest::room_ = nullptr;
-Server* DemoRoomMotionTest::server_ = nullptr;
-std::shared_ptr<grpc::Channel>* DemoRoomMotionTest::channel_ = nullptr;
-samp::v1::MotionService::Stub* DemoRoomMotionTest::stub_ = nullptr;
-std::string* DemoRoomMotionTest::scene_id_ = nullptr;
+using DemoRoomMotionTest = DemoRoomMotionSuite<false>;
+using DemoRoomBf16MotionTest = DemoRoomMotionSuite<true>;
 
 // Horizontal distance from (x, z) to an object's footprint.
 float FootprintDistance(const geometry::Aabb& b, float x, float z) {
@@ -257,6 +270,16 @@ TEST_F(DemoRoomMotionTest, SitsOnTheSofaFromTenSeedsAndStarts) {
 TEST_F(DemoRoomMotionTest, LiesOnTheBedFromTenSeedsAndStarts) {
   ExpectTheBar(InteractFromTenStarts(stub_, *scene_id_, *room_, "bed", samp::v1::ACTION_LIE_DOWN),
                "lie on the bed");
+}
+
+TEST_F(DemoRoomBf16MotionTest, SitsOnTheSofaFromTenSeedsAndStarts) {
+  ExpectTheBar(InteractFromTenStarts(stub_, *scene_id_, *room_, "sofa", samp::v1::ACTION_SIT),
+               "sit on the sofa (bf16 kernel)");
+}
+
+TEST_F(DemoRoomBf16MotionTest, LiesOnTheBedFromTenSeedsAndStarts) {
+  ExpectTheBar(InteractFromTenStarts(stub_, *scene_id_, *room_, "bed", samp::v1::ACTION_LIE_DOWN),
+               "lie on the bed (bf16 kernel)");
 }
 
 // What session i of the determinism test is told.
