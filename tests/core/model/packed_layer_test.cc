@@ -29,6 +29,22 @@ Matrix RandomMatrix(SeededRandom& random, Eigen::Index rows, Eigen::Index cols) 
   return m;
 }
 
+// A random mixture layer: expert weights, then biases.
+nn::Mixture RandomMixture(SeededRandom& random, int experts, int outputs, int inputs) {
+  nn::Mixture mixture;
+  mixture.stacked_weight = RandomMatrix(random, Eigen::Index{experts} * outputs, inputs);
+  mixture.biases = RandomMatrix(random, outputs, experts);
+  return mixture;
+}
+
+// Gating weights (experts x batch, each column summing to 1): the softmax
+// of `scale` times random logits.
+Matrix RandomGating(SeededRandom& random, int experts, int batch, float scale = 1.0f) {
+  Matrix gating = scale * RandomMatrix(random, experts, batch);
+  nn::SoftmaxColumns(gating);
+  return gating;
+}
+
 // Runs the whole layer on one thread into a fresh outputs x batch matrix.
 Matrix ApplyAll(const PackedLayer& layer, const Matrix& in, const Matrix* gating,
                 Activation activation) {
@@ -132,12 +148,9 @@ TEST_P(PackedLayerTest, MixtureEqualsCoreNnStackedForOddSizes) {
   // Sizes that leave partial row blocks and partial column groups.
   for (const auto& [experts, outputs, inputs, batch] :
        std::vector<std::array<int, 4>>{{3, 37, 29, 1}, {5, 70, 17, 13}, {1, 9, 40, 27}}) {
-    nn::Mixture mixture;
-    mixture.stacked_weight = RandomMatrix(random, Eigen::Index{experts} * outputs, inputs);
-    mixture.biases = RandomMatrix(random, outputs, experts);
+    const nn::Mixture mixture = RandomMixture(random, experts, outputs, inputs);
     const Matrix in = RandomMatrix(random, inputs, batch);
-    Matrix gating = 3.0f * RandomMatrix(random, experts, batch);
-    nn::SoftmaxColumns(gating);
+    const Matrix gating = RandomGating(random, experts, batch, 3.0f);
     nn::MixtureScratch scratch;
     Matrix want;
     nn::ApplyStacked(mixture, in, gating, &scratch, &want);
@@ -179,17 +192,14 @@ TEST_P(PackedLayerTest, BlockRangesWriteOnlyTheirRowsAndLeaveOtherMemoryAlone) {
 // after it survive.
 TEST_P(PackedLayerTest, ApplyStaysInsideScratchFloats) {
   SeededRandom random(5);
-  nn::Mixture mixture;
   const int experts = 3;
   const int outputs = 41;
   const int inputs = 67;
-  mixture.stacked_weight = RandomMatrix(random, Eigen::Index{experts} * outputs, inputs);
-  mixture.biases = RandomMatrix(random, outputs, experts);
+  const nn::Mixture mixture = RandomMixture(random, experts, outputs, inputs);
   const PackedLayer layer(mixture, isa());
   const int batch = 2 * layer.column_block() + 5;
   const Matrix in = RandomMatrix(random, inputs, batch);
-  Matrix gating = RandomMatrix(random, experts, batch);
-  nn::SoftmaxColumns(gating);
+  const Matrix gating = RandomGating(random, experts, batch);
   const int64_t need = layer.ScratchFloats(batch);
   constexpr int kGuard = 64;
   for (int offset = 0; offset < 16; ++offset) {
@@ -205,16 +215,13 @@ TEST_P(PackedLayerTest, ApplyStaysInsideScratchFloats) {
 
 TEST_P(PackedLayerTest, ColumnsAreBitIdenticalAloneAndInsideABatch) {
   SeededRandom random(3);
-  nn::Mixture mixture;
   const int experts = 4;
   const int outputs = 45;
   const int inputs = 33;
-  mixture.stacked_weight = RandomMatrix(random, Eigen::Index{experts} * outputs, inputs);
-  mixture.biases = RandomMatrix(random, outputs, experts);
+  const nn::Mixture mixture = RandomMixture(random, experts, outputs, inputs);
   const int batch = 2 * PackedLayer(mixture, isa()).column_block() + 5;
   const Matrix in = RandomMatrix(random, inputs, batch);
-  Matrix gating = RandomMatrix(random, experts, batch);
-  nn::SoftmaxColumns(gating);
+  const Matrix gating = RandomGating(random, experts, batch);
   const PackedLayer layer(mixture, isa());
   const Matrix all = ApplyAll(layer, in, &gating, Activation::kElu);
   for (int b = 0; b < batch; ++b) {
