@@ -81,6 +81,12 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   bool PendingDue(Clock::time_point now) const {
     return has_pending_ && (!request_.real_time || now >= pending_due_);
   }
+  // Something the loop can act on only once the write in flight completes:
+  // a message to send after it, or the stream's end.
+  bool BlockedOnWrite(bool stopping, bool draining) {
+    return cancelled_.load() || error_ || stopping || draining || !queued_.empty() || end_ ||
+           session().closed();
+  }
 
   FrameScheduler* const scheduler_;
   const StreamRequest request_;
@@ -278,9 +284,8 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
         // slot may be filled, so that a stream whose reader is a little
         // behind still joins its grid point's batch instead of being stepped
         // later in a batch of its own.
-        if (stream->cancelled_.load() || stream->error_ || stopping ||
-            stream->stage_ != Stream::Stage::kRunning || !stream->queued_.empty() || stream->end_ ||
-            stream->has_pending_ || (drain_at && now >= *drain_at) || stream->session().closed()) {
+        if (stream->stage_ != Stream::Stage::kRunning || stream->has_pending_ ||
+            stream->BlockedOnWrite(stopping, drain_at && now >= *drain_at)) {
           return false;
         }
         if (compute_now(stream)) batch.push_back(stream);
@@ -369,18 +374,13 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
       // Wake on the write's completion only if something waits for it (a
       // real-time stream's next step is timed): a grid point's hundreds of
       // completions need not each run a tick.
-      const bool waits = !stream->request_.real_time || !stream->queued_.empty() || stream->end_ ||
-                         stream->PendingDue(later) || stopping || drain_at || stream->error_ ||
-                         stream->cancelled_.load() || stream->session().closed();
+      const bool waits = !stream->request_.real_time || stream->PendingDue(later) ||
+                         stream->BlockedOnWrite(stopping, drain_at.has_value());
       stream->wake_on_done_.store(waits);
       // The completion may have come before the store and not woken us.
       if (waits && !stream->write_in_flight_.load()) again = true;
       // Its next frame may be computed while the write is in flight.
-      if (!waits && !stream->has_pending_) {
-        const Clock::time_point compute_at = stream->next_due_ - lead;
-        if (compute_at <= later) again = true;
-        wake_at = std::min(wake_at, compute_at);
-      }
+      if (!waits && !stream->has_pending_) again |= compute_now(stream);
     }
   }
   return again ? later : wake_at;
