@@ -461,6 +461,52 @@ absl::StatusOr<Path> NavMesh::FindPath(const Vec3& start, const Vec3& goal,
   return path;
 }
 
+absl::StatusOr<Vec3> NavMesh::NearestNavigable(const Vec3& p, float max_distance) const {
+  SAMP_RETURN_IF_ERROR(CheckQueryPoint("point", p, impl_->bounds, agent_.height));
+  SAMP_RETURN_IF_ERROR(CheckRange("max_distance", max_distance, 0.01f, 10.0f));
+  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<QueryScratch> borrowed,
+                        impl_->pool->Borrow(PathLimits{}.max_search_nodes));
+  QueryLease scratch(impl_->pool.get(), std::move(borrowed));
+  Vec3 snapped;
+  const dtPolyRef ref = SnapToMesh(*scratch->query, impl_->filter, p, agent_.radius,
+                                   agent_.height, max_distance, &snapped);
+  if (ref == 0 || HorizontalDistance(p, snapped) > max_distance) {
+    return absl::NotFoundError(
+        absl::StrFormat("no navigable floor within %g m of %s", max_distance, Format(p)));
+  }
+  return OnFloor(*scratch->query, ref, snapped);
+}
+
+absl::StatusOr<Vec3> NavMesh::MoveAlongSurface(const Vec3& start, const Vec3& end) const {
+  SAMP_RETURN_IF_ERROR(CheckQueryPoint("start", start, impl_->bounds, agent_.height));
+  SAMP_RETURN_IF_ERROR(CheckQueryPoint("end", end, impl_->bounds, agent_.height));
+  SAMP_ASSIGN_OR_RETURN(std::unique_ptr<QueryScratch> borrowed,
+                        impl_->pool->Borrow(PathLimits{}.max_search_nodes));
+  QueryLease scratch(impl_->pool.get(), std::move(borrowed));
+  const dtNavMeshQuery& query = *scratch->query;
+  Vec3 start_point;
+  const dtPolyRef start_ref = SnapToMesh(query, impl_->filter, start, agent_.radius,
+                                         agent_.height, kMaxSnapDistance, &start_point);
+  if (start_ref == 0) {
+    return absl::InvalidArgumentError(absl::StrFormat("start: no navigable floor within %g m of %s",
+                                                      kMaxSnapDistance, Format(start)));
+  }
+  // The walk keeps the start's height so that a step up or down within the
+  // agent's climb still finds the polygons on the way.
+  const float from[3] = {start_point.x(), start_point.y(), start_point.z()};
+  const float to[3] = {end.x(), start_point.y(), end.z()};
+  constexpr int kMaxVisited = 16;
+  dtPolyRef visited[kMaxVisited];
+  int visited_count = 0;
+  float result[3];
+  if (dtStatusFailed(query.moveAlongSurface(start_ref, from, to, &impl_->filter, result, visited,
+                                            &visited_count, kMaxVisited)) ||
+      visited_count == 0) {
+    return OnFloor(query, start_ref, start_point);
+  }
+  return OnFloor(query, visited[visited_count - 1], ToVec(result));
+}
+
 // ---------------------------------------------------------------------------
 
 NavMeshSet::NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants)

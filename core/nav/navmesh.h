@@ -110,6 +110,24 @@ class NavMesh {
   absl::StatusOr<Path> FindPath(const Vec3& start, const Vec3& goal,
                                 const PathLimits& limits = {}) const;
 
+  // The navigable point nearest to `p` horizontally, within `max_distance`
+  // (and an agent height above or below), on the floor. Errors:
+  // InvalidArgument naming "point" (not finite, or outside the volume
+  // FindPath accepts) or "max_distance" (outside [0.01, 10] m); NotFound
+  // when no navigable floor lies within max_distance. Thread-safe.
+  absl::StatusOr<Vec3> NearestNavigable(const Vec3& p, float max_distance = 2.0f) const;
+
+  // Where a body walking from `start` straight toward `end` ends up when it
+  // may not leave the navigable surface: it slides along the mesh's
+  // boundary (Detour's moveAlongSurface), so the result is on the mesh and
+  // at most |end - start| from the start. `start` is first snapped to the
+  // nearest navigable point (within 2 m); the height is the floor's. The
+  // walk is short-range (Detour explores at most a few dozen polygons):
+  // meant for one frame's or one step's movement. Errors: InvalidArgument
+  // naming "start" or "end" as FindPath's, or "start" when it has no
+  // navigable floor within 2 m. Thread-safe.
+  absl::StatusOr<Vec3> MoveAlongSurface(const Vec3& start, const Vec3& end) const;
+
   const AgentParams& agent() const { return agent_; }
   int polygon_count() const;
   // Navmesh tile data plus the pooled query objects.

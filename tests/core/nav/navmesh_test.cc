@@ -610,4 +610,66 @@ TEST(FindPathTest, ConcurrentQueriesMatchSerialResults) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------
+// NearestNavigable and MoveAlongSurface
+
+TEST(NearestNavigableTest, PointOnTheFloorIsItselfAndPointInABoxIsBesideIt) {
+  const RoomBuilder room = BoxRoom();
+  auto mesh = BuildOrDie(room, Agent(0.25f));
+  ASSERT_NE(mesh, nullptr);
+  auto here = mesh->NearestNavigable(Vec3(1, 0, 3));
+  ASSERT_TRUE(here.ok()) << here.status();
+  EXPECT_LT(Horizontal(*here, Vec3(1, 0, 3)), 1e-3f);
+  // The box spans x 3.5 .. 4.5; from its middle the nearest navigable
+  // floor is the agent radius outside one of its faces.
+  auto beside = mesh->NearestNavigable(Vec3(4.0f, 0.0f, 3.0f));
+  ASSERT_TRUE(beside.ok()) << beside.status();
+  EXPECT_NEAR(Horizontal(*beside, Vec3(4.0f, 0.0f, 3.0f)), 0.5f + 0.25f, 0.12f);
+  EXPECT_GE(PointRectDistance(*beside, Rect{3.5f, 2.5f, 4.5f, 3.5f}), 0.2f);
+}
+
+TEST(NearestNavigableTest, NothingWithinTheDistanceIsNotFoundAndBadInputNamesTheField) {
+  const RoomBuilder room = BoxRoom();
+  auto mesh = BuildOrDie(room, Agent(0.25f));
+  ASSERT_NE(mesh, nullptr);
+  auto none = mesh->NearestNavigable(Vec3(4.0f, 0.0f, 3.0f), 0.2f);
+  EXPECT_EQ(none.status().code(), absl::StatusCode::kNotFound) << none.status();
+  auto nan = mesh->NearestNavigable(Vec3(std::nanf(""), 0, 1));
+  EXPECT_EQ(nan.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(nan.status().message()), ::testing::HasSubstr("point"));
+  auto bad = mesh->NearestNavigable(Vec3(1, 0, 1), 0.0f);
+  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("max_distance"));
+}
+
+TEST(MoveAlongSurfaceTest, FreeMoveArrivesAndAMoveIntoAWallSlidesAlongIt) {
+  const RoomBuilder room = BoxRoom();
+  auto mesh = BuildOrDie(room, Agent(0.25f));
+  ASSERT_NE(mesh, nullptr);
+  auto free_move = mesh->MoveAlongSurface(Vec3(1, 0, 1), Vec3(1.2f, 0, 1.1f));
+  ASSERT_TRUE(free_move.ok()) << free_move.status();
+  EXPECT_LT(Horizontal(*free_move, Vec3(1.2f, 0, 1.1f)), 1e-3f);
+  // Walls stand just inside the floor edge (x = 0 .. 0.1): the walk from
+  // x = 0.5 to x = -1 stops at the wall's face plus the radius, and its
+  // sideways part is kept (a slide, not a stop).
+  auto slide = mesh->MoveAlongSurface(Vec3(0.5f, 0, 2), Vec3(-1.0f, 0, 2.5f));
+  ASSERT_TRUE(slide.ok()) << slide.status();
+  EXPECT_NEAR(slide->x(), 0.1f + 0.25f, 0.1f);
+  EXPECT_NEAR(slide->z(), 2.5f, 0.05f);
+  // Into the box in the middle: stopped outside it.
+  auto blocked = mesh->MoveAlongSurface(Vec3(2.5f, 0, 3), Vec3(4.0f, 0, 3));
+  ASSERT_TRUE(blocked.ok()) << blocked.status();
+  EXPECT_GE(PointRectDistance(*blocked, Rect{3.5f, 2.5f, 4.5f, 3.5f}), 0.2f);
+}
+
+TEST(MoveAlongSurfaceTest, RejectsPointsOutsideTheSceneNamingThem) {
+  const RoomBuilder room = BoxRoom();
+  auto mesh = BuildOrDie(room, Agent(0.25f));
+  ASSERT_NE(mesh, nullptr);
+  auto bad_start = mesh->MoveAlongSurface(Vec3(50, 0, 1), Vec3(1, 0, 1));
+  EXPECT_THAT(std::string(bad_start.status().message()), ::testing::HasSubstr("start"));
+  auto bad_end = mesh->MoveAlongSurface(Vec3(1, 0, 1), Vec3(1, 0, std::nanf("")));
+  EXPECT_THAT(std::string(bad_end.status().message()), ::testing::HasSubstr("end"));
+}
+
 }  // namespace samp::nav
