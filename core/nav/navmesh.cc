@@ -479,7 +479,11 @@ absl::StatusOr<Vec3> NavMesh::NearestNavigable(const Vec3& p, float max_distance
 
 absl::StatusOr<Vec3> NavMesh::MoveAlongSurface(const Vec3& start, const Vec3& end) const {
   SAMP_RETURN_IF_ERROR(CheckQueryPoint("start", start, impl_->bounds, agent_.height));
-  SAMP_RETURN_IF_ERROR(CheckQueryPoint("end", end, impl_->bounds, agent_.height));
+  // The end may lie anywhere (a body pushed off the scene is brought back
+  // by the slide); only a non-finite one has no meaning.
+  if (!geometry::IsFinite(end)) {
+    return absl::InvalidArgumentError(absl::StrCat("end: not finite ", Format(end)));
+  }
   SAMP_ASSIGN_OR_RETURN(std::unique_ptr<QueryScratch> borrowed,
                         impl_->pool->Borrow(PathLimits{}.max_search_nodes));
   QueryLease scratch(impl_->pool.get(), std::move(borrowed));

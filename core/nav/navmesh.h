@@ -123,9 +123,10 @@ class NavMesh {
   // at most |end - start| from the start. `start` is first snapped to the
   // nearest navigable point (within 2 m); the height is the floor's. The
   // walk is short-range (Detour explores at most a few dozen polygons):
-  // meant for one frame's or one step's movement. Errors: InvalidArgument
-  // naming "start" or "end" as FindPath's, or "start" when it has no
-  // navigable floor within 2 m. Thread-safe.
+  // meant for one frame's or one step's movement. `end` may lie outside the
+  // scene. Errors: InvalidArgument naming "start" as FindPath's (also when
+  // it has no navigable floor within 2 m) or "end" when not finite.
+  // Thread-safe.
   absl::StatusOr<Vec3> MoveAlongSurface(const Vec3& start, const Vec3& end) const;
 
   const AgentParams& agent() const { return agent_; }

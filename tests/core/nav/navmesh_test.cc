@@ -662,13 +662,14 @@ TEST(MoveAlongSurfaceTest, FreeMoveArrivesAndAMoveIntoAWallSlidesAlongIt) {
   EXPECT_GE(PointRectDistance(*blocked, Rect{3.5f, 2.5f, 4.5f, 3.5f}), 0.2f);
 }
 
-TEST(MoveAlongSurfaceTest, RejectsPointsOutsideTheSceneNamingThem) {
+TEST(MoveAlongSurfaceTest, RejectsAStartOutsideTheSceneAndANonFiniteEndNamingThem) {
   const RoomBuilder room = BoxRoom();
   auto mesh = BuildOrDie(room, Agent(0.25f));
   ASSERT_NE(mesh, nullptr);
   auto bad_start = mesh->MoveAlongSurface(Vec3(50, 0, 1), Vec3(1, 0, 1));
   EXPECT_THAT(std::string(bad_start.status().message()), ::testing::HasSubstr("start"));
   auto bad_end = mesh->MoveAlongSurface(Vec3(1, 0, 1), Vec3(1, 0, std::nanf("")));
+  EXPECT_EQ(bad_end.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(bad_end.status().message()), ::testing::HasSubstr("end"));
 }
 
