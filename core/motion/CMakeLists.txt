@@ -5,6 +5,7 @@
 add_library(samp_motion
   batch.cc
   character.cc
+  foot_contact.cc
   goals.cc
   world.cc
 )
@@ -21,5 +22,6 @@ target_link_libraries(samp_motion
   PUBLIC absl::span
   PUBLIC absl::status
   PUBLIC absl::statusor
+  PUBLIC absl::function_ref
   PRIVATE absl::strings
   PRIVATE absl::str_format)

@@ -4,13 +4,20 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "core/model/feature_layout.h"
 #include "core/model/latent.h"
 #include "core/model/motion_state.h"
+#include "core/motion/foot_contact.h"
 #include "core/nn/layers.h"
 
 namespace samp::motion {
@@ -23,9 +30,9 @@ using skeleton::Joint;
 
 constexpr int kA = static_cast<int>(Action::kIdle);
 constexpr int kW = static_cast<int>(Action::kWalk);
-constexpr int kR = static_cast<int>(Action::kRun);
 constexpr int kS = static_cast<int>(Action::kSit);
 constexpr int kL = static_cast<int>(Action::kLieDown);
+constexpr float kPi = 3.14159265f;
 
 // The window at frame resolution: 61 sub-samples from -1 s to +1 s, the
 // current frame at 30; window key k is sub-sample 5 k.
@@ -131,6 +138,43 @@ struct Control {
   float grid_filter = 0.9f;
   // Standing up: the object stays sensed until sit + lie weight falls below.
   float release_weight = 0.25f;
+
+  // MoveRoot: the root stays on the navigable floor (within nav_slack of
+  // the mesh, which keeps the agent radius from obstacles); a root found
+  // off it (rising from a seat) is brought back at nav_recover_speed. While
+  // the body is on or at its object the root may also stand over the
+  // object's footprint padded by the agent radius (where the mesh ends)
+  // plus engaged_pad, on covered floor and outside walls.
+  float nav_slack = 0.03f;         // [Units: m]
+  float nav_recover_speed = 1.0f;  // [Units: m/s]
+  float engaged_pad = 0.1f;        // [Units: m]
+  float squeeze_speed = 0.3f;      // [Units: m/s] a blocked walk toward its path's line
+  // SettleOnGoal: once the sit/lie weight passes settle_weight within
+  // settle_reach of the goal, the body is warped toward the goal's pelvis
+  // and facing at most settle_speed and settle_turn (the network lands
+  // within 10-20 cm of the goal and stops correcting).
+  float settle_weight = 0.5f;
+  float settle_reach = 0.35f;  // [Units: m]
+  float settle_speed = 0.15f;  // [Units: m/s]
+  float settle_turn = 0.52f;   // [Units: rad/s] 30 deg/s
+  // The progress watchdog: the task's remaining-work measure must fall by
+  // progress_step within kNoProgressSeconds (m of path or distance; facing
+  // error counts facing_metres per radian, a sit/lie weight short of its
+  // end weight_metres per unit).
+  float progress_step = 0.05f;  // [Units: m]
+  float facing_metres = 0.3f;   // [Units: m/rad]
+  float weight_metres = 0.5f;   // [Units: m]
+  // Reading the body: upright while the torso (pelvis to neck) stays within
+  // upright_angle of vertical.
+  float upright_angle = 0.785f;  // [Units: rad] 45 deg
+  // Standing up counts as done with the ankles within feet_on_floor of
+  // their flat-foot height and no joint deeper than body_clear in furniture.
+  float feet_on_floor = 0.03f;  // [Units: m]
+  float body_clear = 0.03f;     // [Units: m]
+  // PlantFeet: a foot joint inside furniture is lifted out by stepping up
+  // to at most surface_search metres.
+  float surface_search = 0.4f;  // [Units: m]
+  float surface_step = 0.02f;   // [Units: m]
 };
 constexpr Control kControl;
 
@@ -148,6 +192,18 @@ Vec3 UnitHorizontal(const Vec3& v, const Vec3& fallback) {
   const Vec3 h = Horizontal(v);
   const float n = h.norm();
   return n > 1e-6f ? Vec3(h / n) : fallback;
+}
+
+// The angle between two directions' horizontal parts, radians in [0, pi].
+float HorizontalAngle(const Vec3& a, const Vec3& b) {
+  const Vec3 ha = UnitHorizontal(a, Vec3::UnitZ());
+  const Vec3 hb = UnitHorizontal(b, Vec3::UnitZ());
+  return std::acos(std::clamp(ha.dot(hb), -1.0f, 1.0f));
+}
+
+// Signed yaw from `from` to `to` (radians, positive turns +Z toward +X).
+float SignedYaw(const Vec3& from, const Vec3& to) {
+  return std::remainder(std::atan2(to.x(), to.z()) - std::atan2(from.x(), from.z()), 2.0f * kPi);
 }
 
 clip::ActionWeights OneHot(int action) {
@@ -195,7 +251,77 @@ skeleton::GlobalPose StandingPose(const skeleton::Skeleton& sk, const Vec3& posi
   return skeleton::ForwardKinematics(sk, pose);
 }
 
-enum class Mode { kIdle, kLocomote, kGoTo, kInteract, kStandUp };
+// ---------------------------------------------------------------------------
+// Tasks: what each command keeps while it runs (one alternative per command,
+// so that a new command has one obvious place).
+
+// A planned path being walked: its waypoints and the next one to reach.
+struct Route {
+  std::vector<Vec3> waypoints;
+  size_t next = 1;
+  bool fails_at_end = false;  // a partial path: the task fails at its end
+  float shortfall = 0.0f;     // [Units: m] its end's distance from the target
+
+  bool OnLastLeg() const { return next + 1 >= waypoints.size(); }
+  // Passes waypoints within the radius (method.md: 0.3-0.5 m).
+  void Advance(const Vec3& here) {
+    while (next + 1 < waypoints.size() &&
+           HorizontalDistance(here, waypoints[next]) < kControl.waypoint_radius) {
+      ++next;
+    }
+  }
+  // Horizontal metres left along the path from `here`.
+  float Remaining(const Vec3& here) const {
+    float remaining = 0.0f;
+    for (size_t w = next; w < waypoints.size(); ++w) {
+      remaining += HorizontalDistance(w == next ? here : waypoints[w - 1], waypoints[w]);
+    }
+    return remaining;
+  }
+};
+
+struct IdleTask {};
+struct LocomoteTask {
+  Vec3 direction = Vec3::UnitZ();  // horizontal unit
+};
+struct GoToTask {
+  Route route;
+};
+struct InteractTask {
+  enum class Stage {
+    kWalking,      // along the route to the stand point, turning there
+    kApproaching,  // the sit/lie goal and the object's grid are on
+    kRetrying,     // a stalled lie given up: getting up to the stand point
+  };
+  Stage stage = Stage::kWalking;
+  Route route;
+  const scene::SceneObject* object = nullptr;
+  clip::Goal goal;  // the static goal: pelvis, forward, one-hot action
+  bool lie = false;
+  ReachTolerances tolerances;
+  Vec3 approach_point = Vec3::Zero();    // where the walk ends
+  Vec3 approach_facing = Vec3::UnitZ();  // and the way the body turns there
+  double settled_seconds = 0.0;          // near the approach point, facing out
+  // A lie that stalls (kControl.stall_*) is retried at most max_retries.
+  int retries = 0;
+  float stall_best = geometry::kInfinity;  // [Units: m] nearest pelvis-goal distance since
+  double stall_since = 0.0;                // [Units: s] it last improved
+};
+struct StandUpTask {};
+using Task = std::variant<IdleTask, LocomoteTask, GoToTask, InteractTask, StandUpTask>;
+
+// What the reach rule (ReachTolerances) finds at a frame.
+struct ReachCheck {
+  float distance = 0.0f;  // [Units: m] pelvis to goal, horizontal
+  float height = 0.0f;    // [Units: m] pelvis above the goal (negative: below)
+  float facing = 0.0f;    // [Units: degrees]
+  float weight = 0.0f;    // the action's weight
+  bool resting = false;   // pelvis contact on and height within kRestingHeight
+  float depth = 0.0f;     // [Units: m] the deepest joint inside furniture
+  Joint deepest = Joint::kPelvis;
+};
+
+std::string JointText(Joint joint) { return std::string(skeleton::JointName(joint)); }
 
 }  // namespace
 
@@ -215,6 +341,7 @@ struct Character::State {
   Rigid root = Rigid::Identity();
   std::array<TrajectorySample, kDense> trajectory;
   std::array<clip::Goal, kDense> goals;
+  bool root_on_floor = true;  // within kControl.nav_slack of the navmesh last frame
 
   // The sensed object and how far its grid has glided in (0 .. 1).
   const scene::SceneObject* grid_object = nullptr;
@@ -224,45 +351,40 @@ struct Character::State {
   const scene::SceneObject* lingering_object = nullptr;
 
   // The running command.
-  Mode mode = Mode::kIdle;
+  Task task;
+  TaskStatus status;
   double time_budget = kDefaultTaskBudgetSeconds;
-  Vec3 locomote_direction = Vec3::UnitZ();
   float speed = kWalkSpeed;
-  clip::Action locomotion_action = Action::kWalk;
-  TaskPlan plan;
-  size_t next_waypoint = 1;
-  bool path_failed_at_end = false;  // a partial path: fails at its end
-  float path_shortfall = 0.0f;      // its end's distance from the target
-  const scene::SceneObject* target_object = nullptr;
-  clip::Goal static_goal;
-  bool approaching = false;
-  // A stalled lie being given up (kControl.stall_*): standing up to the
-  // stand point before approaching again.
-  bool retrying = false;
-  int retries = 0;
-  float stall_best = 0.0f;               // [Units: m] nearest pelvis-goal distance since
-  double stall_since = 0.0;              // [Units: s] it last improved
-  double settled_seconds = 0.0;          // near the approach point, facing out
-  Vec3 approach_point = Vec3::Zero();    // where the approach's walk ends
-  Vec3 approach_facing = Vec3::UnitZ();  // and the way the body turns there
+  clip::Action gait = Action::kWalk;
+  // Where holding still (idle, standing up, a retry) stands and faces.
+  Vec3 hold_spot = Vec3::Zero();
+  Vec3 hold_forward = Vec3::UnitZ();
   // Where the last sitting down or lying down began: standing up returns there.
   bool has_exit = false;
   Vec3 exit_point = Vec3::Zero();
   Vec3 exit_facing = Vec3::UnitZ();
-  Vec3 idle_spot = Vec3::Zero();
-  Vec3 idle_forward = Vec3::UnitZ();
-  TaskStatus task;
+  // The progress watchdog: the least remaining work seen and since when.
+  float progress_best = geometry::kInfinity;
+  double progress_since = 0.0;
   Phase phase = Phase::kIdle;
 
   double time = 0.0;
   CharacterFrame current;
   bool prepared = false;
+  FootContact feet;
 
   // Step()'s batch of one.
   nn::Matrix x, i, z, y;
 
   float ActionWeight(int a) const { return trajectory[kNow].actions[static_cast<size_t>(a)]; }
   float SeatedWeight() const { return ActionWeight(kS) + ActionWeight(kL); }
+  float PelvisContact() const {
+    return state.contacts[static_cast<int>(clip::ContactPoint::kPelvis)];
+  }
+  InteractTask* interact() { return std::get_if<InteractTask>(&task); }
+  const InteractTask* interact() const { return std::get_if<InteractTask>(&task); }
+  float StandingHeight() const { return 0.85f * skeleton.RestPosition(Joint::kPelvis).y(); }
+  float FloorAt(const Vec3& p) const { return world->floor->HeightAt(p.x(), p.z()); }
 
   void RefreshKeys() {
     for (int k = 0; k < FeatureLayout::kWindowSamples; ++k) {
@@ -271,18 +393,95 @@ struct Character::State {
     }
   }
 
-  void FillFrame() {
+  // ---- Reading the body (the streamed pose).
+
+  // The torso's angle from vertical, radians.
+  float TorsoTilt() const { return TorsoTiltOf(current.global_positions); }
+  bool Upright() const { return TorsoTilt() < kControl.upright_angle; }
+  bool PelvisUp() const {
+    const Vec3& pelvis = current.global_positions[0];
+    return pelvis.y() - FloorAt(pelvis) > StandingHeight();
+  }
+  // Which way the body faces for a goal: seated, the root's forward; lying,
+  // along the body from the pelvis to the neck (the lie goal's forward).
+  Vec3 BodyFacing(bool lie) const {
+    if (!lie) return ForwardOf(root);
+    const Vec3 along =
+        current.global_positions[skeleton::Index(Joint::kNeck)] - current.global_positions[0];
+    return UnitHorizontal(along, ForwardOf(root));
+  }
+  // The deepest joint inside furniture.
+  std::pair<float, Joint> DeepestJoint() const {
+    float depth = 0.0f;
+    Joint deepest = Joint::kPelvis;
+    for (int j = 0; j < skeleton::kJointCount; ++j) {
+      const float d = world->scene->PenetrationDepth(current.global_positions[j]);
+      if (d > depth) {
+        depth = d;
+        deepest = skeleton::JointAt(j);
+      }
+    }
+    return {depth, deepest};
+  }
+  // The higher ankle's height above its flat-foot height on the floor.
+  float FeetAboveFloor() const {
+    float worst = 0.0f;
+    for (Joint ankle : {Joint::kLeftAnkle, Joint::kRightAnkle}) {
+      const Vec3& a = current.global_positions[skeleton::Index(ankle)];
+      worst = std::max(worst, a.y() - FloorAt(a) - skeleton.ankle_height());
+    }
+    return worst;
+  }
+  // How far the root is off the navigable floor (0 on it).
+  float RootOffFloor() const {
+    const Vec3 here = root.translation();
+    absl::StatusOr<Vec3> near = world->navmesh->NearestNavigable(here);
+    return near.ok() ? HorizontalDistance(*near, here) : geometry::kInfinity;
+  }
+
+  ReachCheck CheckReach(const InteractTask& t) const {
+    ReachCheck c;
+    const Vec3& pelvis = current.global_positions[0];
+    c.distance = HorizontalDistance(pelvis, t.goal.position);
+    c.height = pelvis.y() - t.goal.position.y();
+    c.facing = HorizontalAngle(BodyFacing(t.lie), t.goal.forward) * 180.0f / kPi;
+    c.weight = ActionWeight(t.lie ? kL : kS);
+    c.resting = PelvisContact() > 0.5f && std::fabs(c.height) <= kRestingHeight;
+    std::tie(c.depth, c.deepest) = DeepestJoint();
+    return c;
+  }
+  bool Reached(const InteractTask& t, const ReachCheck& c) const {
+    return c.distance <= t.tolerances.position_m && c.resting &&
+           c.facing <= t.tolerances.facing_deg && c.weight > options.reached_action_weight &&
+           c.depth <= t.tolerances.penetration_m;
+  }
+  // What keeps a sit or lie from counting as reached, for people.
+  std::string ReachShortfall(const InteractTask& t, const ReachCheck& c) const {
+    std::string out = absl::StrFormat("%.2f m from the goal", c.distance);
+    if (c.facing > t.tolerances.facing_deg)
+      absl::StrAppendFormat(&out, ", facing %.0f deg off", c.facing);
+    if (c.weight <= options.reached_action_weight) {
+      absl::StrAppendFormat(&out, ", %s weight %.2f", t.lie ? "lie" : "sit", c.weight);
+    }
+    if (!c.resting) {
+      absl::StrAppendFormat(&out, ", pelvis %.2f m %s the seat height%s", std::fabs(c.height),
+                            c.height > 0 ? "above" : "below",
+                            PelvisContact() > 0.5f ? "" : " without contact");
+    }
+    if (c.depth > t.tolerances.penetration_m) {
+      absl::StrAppendFormat(&out, ", the %s %.1f cm inside furniture", JointText(c.deepest),
+                            100.0f * c.depth);
+    }
+    return out;
+  }
+
+  // ---- Frames.
+
+  void FillFrame(const skeleton::Pose& local, const skeleton::GlobalPose& global) {
     current.time = time;
     current.root = root;
-    // Clients play the rotations (BVH, game engines), so the frame's
-    // positions are their forward kinematics: the network's rotations are
-    // aimed at its positions, which stay the state's (they feed the next
-    // frame's input); the pelvis, and so the root, is unchanged.
-    const skeleton::JointRotations fitted =
-        skeleton::FitRotationsToPositions(skeleton, state.pose.positions, state.pose.rotations);
-    const skeleton::Pose local = skeleton::ToLocal(fitted, state.pose.positions[0]);
     current.local_rotations = local.local_rotations;
-    current.global_positions = skeleton::ForwardKinematics(skeleton, local).positions;
+    current.global_positions = global.positions;
     current.contacts = state.contacts;
     current.actions = trajectory[kNow].actions;
     current.phase = phase;
@@ -291,31 +490,27 @@ struct Character::State {
   // Why a task ran out of time, for people: how far from what it was
   // heading for, and where it got stuck. A distance that is not finite
   // (a body that diverged) is said so rather than printed as "inf".
-  std::string BudgetFailure(const Vec3& pelvis, const Vec3& here) const {
+  std::string BudgetFailure() const {
+    const Vec3 here = root.translation();
+    const Vec3& pelvis = current.global_positions[0];
     std::string where;
     float distance = 0.0f;
-    switch (mode) {
-      case Mode::kInteract:
-        distance = (pelvis - static_goal.position).norm();
-        where = absl::StrCat(" from the goal (", PhaseName(phase));
-        if (!approaching && !retrying) {
-          absl::StrAppend(&where, absl::StrFormat(", %.2f m from the stand point",
-                                                  HorizontalDistance(here, approach_point)));
-        }
-        if (retries > 0) absl::StrAppend(&where, ", after ", retries, " retried approach");
-        where += ")";
-        break;
-      case Mode::kGoTo:
-        distance = plan.waypoints.empty() ? 0.0f : HorizontalDistance(here, plan.waypoints.back());
-        where = " from the goal";
-        break;
-      case Mode::kStandUp:
-        return absl::StrFormat(
-            "time budget of %g s exhausted still seated or lying (sit + lie weight %.2f)",
-            time_budget, SeatedWeight());
-      case Mode::kIdle:
-      case Mode::kLocomote:
-        break;
+    if (const InteractTask* t = interact()) {
+      distance = (pelvis - t->goal.position).norm();
+      where = absl::StrCat(" from the goal (", PhaseName(phase));
+      if (t->stage == InteractTask::Stage::kWalking) {
+        absl::StrAppend(&where, absl::StrFormat(", %.2f m from the stand point",
+                                                HorizontalDistance(here, t->approach_point)));
+      }
+      if (t->retries > 0) absl::StrAppend(&where, ", after ", t->retries, " retried approach");
+      where += ")";
+    } else if (const GoToTask* g = std::get_if<GoToTask>(&task)) {
+      distance =
+          g->route.waypoints.empty() ? 0.0f : HorizontalDistance(here, g->route.waypoints.back());
+      where = " from the goal";
+    } else if (std::holds_alternative<StandUpTask>(task)) {
+      return absl::StrFormat("time budget of %g s exhausted standing up: %s", time_budget,
+                             StandUpShortfall());
     }
     if (!std::isfinite(distance)) {
       return absl::StrCat("time budget of ", absl::StrFormat("%g", time_budget),
@@ -324,26 +519,325 @@ struct Character::State {
     return absl::StrFormat("time budget of %g s exhausted %.2f m%s", time_budget, distance, where);
   }
 
+  // What keeps standing up from counting as done (StandUpCommand).
+  std::string StandUpShortfall() const {
+    std::vector<std::string> missing;
+    const float seated = SeatedWeight();
+    if (seated >= kControl.release_weight) {
+      missing.push_back(absl::StrFormat("still %s (sit + lie weight %.2f)",
+                                        Upright() ? "seated" : "lying", seated));
+    }
+    if (!PelvisUp()) missing.push_back("the pelvis below standing height");
+    const float feet = FeetAboveFloor();
+    if (feet > kControl.feet_on_floor) {
+      missing.push_back(absl::StrFormat("a foot %.2f m above the floor", feet));
+    }
+    const float off = RootOffFloor();
+    if (off > kControl.nav_slack) {
+      missing.push_back(std::isfinite(off)
+                            ? absl::StrFormat("the root %.2f m off the navigable floor", off)
+                            : std::string("the root far off the navigable floor"));
+    }
+    const auto [depth, joint] = DeepestJoint();
+    if (depth > kControl.body_clear) {
+      missing.push_back(
+          absl::StrFormat("the %s %.1f cm inside furniture", JointText(joint), 100.0f * depth));
+    }
+    return missing.empty() ? std::string("standing") : absl::StrJoin(missing, ", ");
+  }
+
+  bool StoodUp() const {
+    return SeatedWeight() < kControl.release_weight && PelvisUp() &&
+           FeetAboveFloor() <= kControl.feet_on_floor && RootOffFloor() <= kControl.nav_slack &&
+           DeepestJoint().first <= kControl.body_clear;
+  }
+
   const scene::SceneObject* DesiredGridObject() const {
-    if (mode == Mode::kInteract && approaching) return target_object;
+    const InteractTask* t = interact();
+    if (t != nullptr && t->stage == InteractTask::Stage::kApproaching) return t->object;
     return lingering_object;
   }
+
+  // The object the body is on or at, over whose footprint the root may
+  // stand (MoveRoot): the interaction's once it walks its last leg, else
+  // one being left.
+  const scene::SceneObject* EngagedObject() const {
+    const InteractTask* t = interact();
+    if (t != nullptr && status.state != TaskState::kFailed &&
+        (t->stage != InteractTask::Stage::kWalking || t->route.OnLastLeg())) {
+      return t->object;
+    }
+    if (lingering_object != nullptr) return lingering_object;
+    if (grid_object != nullptr && SeatedWeight() >= kControl.release_weight) return grid_object;
+    return nullptr;
+  }
+
+  bool InEngagedRegion(const scene::SceneObject& object, const Vec3& p) const {
+    const geometry::Aabb& b = object.world_bounds;
+    const float pad = world->navmesh->agent().radius + kControl.engaged_pad;
+    if (p.x() < b.min.x() - pad || p.x() > b.max.x() + pad || p.z() < b.min.z() - pad ||
+        p.z() > b.max.z() + pad) {
+      return false;
+    }
+    if (!world->floor->Covers(p.x(), p.z())) return false;
+    for (const scene::SceneObject& o : world->scene->objects()) {
+      if (o.category != scene::ObjectCategory::kWall) continue;
+      const geometry::Aabb& w = o.world_bounds;
+      if (p.x() >= w.min.x() && p.x() <= w.max.x() && p.z() >= w.min.z() && p.z() <= w.max.z()) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // ---- Stages of FinishFrame (in order).
+
+  // Step 3: the predicted positions averaged with the old ones moved by the
+  // predicted velocities, rotations from the predicted axes, the skeleton's
+  // bone lengths re-imposed.
+  void ApplyPose(const model::MotionState& next) {
+    constexpr float kDt = static_cast<float>(kFrameSeconds);
+    for (int j = 0; j < skeleton::kJointCount; ++j) {
+      state.pose.positions[j] = 0.5f * (state.pose.positions[j] + next.velocities[j] * kDt) +
+                                0.5f * next.pose.positions[j];
+      state.pose.rotations[j] = next.pose.rotations[j];
+    }
+    skeleton::ImposeBoneLengths(skeleton, &state.pose.positions);
+    state.velocities = next.velocities;
+    state.future_positions = next.future_positions;
+    for (int c = 0; c < clip::kContactCount; ++c) state.contacts[c] = Clamp01(next.contacts[c]);
+  }
+
+  // Where the root may go from `from` toward `want` (horizontal; y unused):
+  // on the navigable floor it goes; off it, a root that was on the floor
+  // slides along the mesh's edge (Detour's moveAlongSurface), one that was
+  // not is brought back toward the floor at nav_recover_speed. While the
+  // body is at its object the object's padded footprint is allowed too,
+  // and a move out of it onto other off-mesh floor is refused.
+  Vec3 KeepOnFloor(const Vec3& from, const Vec3& want) {
+    const nav::NavMesh& nav = *world->navmesh;
+    const scene::SceneObject* engaged = EngagedObject();
+    if (engaged != nullptr && InEngagedRegion(*engaged, want)) {
+      root_on_floor = false;
+      return want;
+    }
+    const absl::StatusOr<Vec3> near = nav.NearestNavigable(want);
+    if (near.ok() && HorizontalDistance(*near, want) <= kControl.nav_slack) {
+      root_on_floor = true;
+      return want;
+    }
+    if (engaged != nullptr && InEngagedRegion(*engaged, from)) {
+      root_on_floor = false;
+      return from;
+    }
+    if (root_on_floor) {
+      absl::StatusOr<Vec3> slid = nav.MoveAlongSurface(from, want);
+      const Vec3 wanted = Horizontal(want - from);
+      if (slid.ok() && Horizontal(*slid - from).dot(wanted) < 0.5f * wanted.squaredNorm()) {
+        // Blocked (walking into the inside of a corner the path hugs): the
+        // walk squeezes toward the path's line, where the corridor is.
+        const Vec3 pull = PathPull(from);
+        if (pull.squaredNorm() > 0.0f) {
+          absl::StatusOr<Vec3> squeezed = nav.MoveAlongSurface(from, want + pull);
+          if (squeezed.ok()) slid = squeezed;
+        }
+      }
+      if (slid.ok()) return *slid;
+    }
+    root_on_floor = false;
+    if (!near.ok()) return want;
+    const Vec3 back = Horizontal(*near - want);
+    const float gap = back.norm();
+    const float step =
+        std::min(gap, kControl.nav_recover_speed * static_cast<float>(kFrameSeconds));
+    if (gap - step <= kControl.nav_slack) root_on_floor = true;
+    return want + (step / gap) * back;
+  }
+
+  // Toward the line of the route's current leg (zero where there is no
+  // route), at most kControl.squeeze_speed for one frame.
+  Vec3 PathPull(const Vec3& here) const {
+    const GoToTask* g = std::get_if<GoToTask>(&task);
+    const InteractTask* t = interact();
+    const Route* route = g != nullptr                                                  ? &g->route
+                         : (t != nullptr && t->stage == InteractTask::Stage::kWalking) ? &t->route
+                                                                                       : nullptr;
+    if (route == nullptr || route->next == 0 || route->next >= route->waypoints.size()) {
+      return Vec3::Zero();
+    }
+    const Vec3 a = Horizontal(route->waypoints[route->next - 1]);
+    const Vec3 b = Horizontal(route->waypoints[route->next]);
+    const Vec3 p = Horizontal(here);
+    const Vec3 ab = b - a;
+    const float l2 = ab.squaredNorm();
+    const float u = l2 > 1e-8f ? std::clamp((p - a).dot(ab) / l2, 0.0f, 1.0f) : 0.0f;
+    const Vec3 off = Vec3(a + u * ab) - p;
+    const float n = off.norm();
+    const float step = kControl.squeeze_speed * static_cast<float>(kFrameSeconds);
+    return n > step ? Vec3(off * (step / n)) : off;
+  }
+
+  // Step 4: the predicted sample 6 is the new root, on the floor under it
+  // and kept on the navigable floor (KeepOnFloor); the body moves with it.
+  // Returns the predicted future keys (on the floor).
+  model::Trajectory MoveRoot(const model::MotionState& next) {
+    const Rigid old_root = root;
+    Rigid moved = model::TrajectoryFrame(next.trajectory[FeatureLayout::kCurrentSample]);
+    const Vec3 want = moved.translation();
+    const Vec3 kept = KeepOnFloor(old_root.translation(), want);
+    const Vec3 shift(kept.x() - want.x(), 0.0f, kept.z() - want.z());
+    moved.translation().x() = kept.x();
+    moved.translation().z() = kept.z();
+    const float floor = FloorAt(moved.translation());
+    moved.translation().y() = floor;
+    const Vec3 delta = shift + Vec3(0.0f, floor - old_root.translation().y(), 0.0f);
+    if (delta.squaredNorm() > 0.0f) {
+      for (Vec3& p : state.pose.positions) p += delta;
+      for (Vec3& p : state.future_positions) p += delta;
+    }
+    root = moved;
+    model::Trajectory keys = next.trajectory;
+    for (auto& key : keys) {
+      for (float& a : key.actions) a = Clamp01(a);
+      key.position += shift;
+      key.position.y() = floor;
+    }
+    return keys;
+  }
+
+  // Step 6: the past shifts by one frame, the present is the new root, the
+  // future is re-interpolated between the predicted keys.
+  void ShiftWindow(const model::Trajectory& keys) {
+    for (int i = 0; i < kDense - 1; ++i) {
+      if (i < kNow) trajectory[i] = trajectory[i + 1];
+      goals[i] = goals[i + 1];
+    }
+    trajectory[kNow].position = root.translation();
+    trajectory[kNow].direction = ForwardOf(root);
+    trajectory[kNow].actions = keys[FeatureLayout::kCurrentSample].actions;
+    for (int i = kNow + 1; i < kDense; ++i) {
+      const int k0 = i / kStep;
+      const float t = static_cast<float>(i - k0 * kStep) / kStep;
+      const TrajectorySample& a = k0 == FeatureLayout::kCurrentSample ? trajectory[kNow] : keys[k0];
+      const TrajectorySample& b = keys[std::min(k0 + 1, FeatureLayout::kWindowSamples - 1)];
+      TrajectorySample& out = trajectory[i];
+      out.position = Lerp(a.position, b.position, t);
+      out.direction = UnitHorizontal(Lerp(a.direction, b.direction, t), a.direction);
+      out.actions = LerpActions(a.actions, b.actions, t);
+    }
+  }
+
+  void Steer(const model::MotionState& next);
+
+  // Sitting or lying, the body is warped the last centimetres and degrees
+  // onto the goal (kControl.settle_*): rotated about the pelvis and moved,
+  // its present and future with it, so the network sees where it is.
+  void SettleOnGoal() {
+    const InteractTask* t = interact();
+    if (t == nullptr || t->stage != InteractTask::Stage::kApproaching ||
+        status.state != TaskState::kRunning) {
+      return;
+    }
+    if (ActionWeight(t->lie ? kL : kS) < kControl.settle_weight) return;
+    const Vec3 pelvis = state.pose.positions[0];
+    const Vec3 error = Horizontal(t->goal.position - pelvis);
+    const float distance = error.norm();
+    if (distance > kControl.settle_reach) return;
+    constexpr float kDt = static_cast<float>(kFrameSeconds);
+    // A lying body's facing means something once it is down.
+    const float yaw_error =
+        t->lie && TorsoTiltOf(state.pose.positions) < kControl.upright_angle
+            ? 0.0f
+            : SignedYaw(t->lie
+                            ? UnitHorizontal(state.pose.positions[skeleton::Index(Joint::kNeck)] -
+                                                 state.pose.positions[0],
+                                             ForwardOf(root))
+                            : ForwardOf(root),
+                        t->goal.forward);
+    const float turn =
+        std::clamp(yaw_error, -kControl.settle_turn * kDt, kControl.settle_turn * kDt);
+    const Vec3 move =
+        distance > 1e-6f
+            ? Vec3(error * (std::min(distance, kControl.settle_speed * kDt) / distance))
+            : Vec3::Zero();
+    const Quat spin(Eigen::AngleAxisf(turn, Vec3::UnitY()));
+    const Vec3 pivot(pelvis.x(), 0.0f, pelvis.z());
+    auto place = [&](const Vec3& p) { return Vec3(pivot + spin * (p - pivot) + move); };
+    for (Vec3& p : state.pose.positions) p = place(p);
+    for (Quat& q : state.pose.rotations) q = (spin * q).normalized();
+    for (Vec3& v : state.velocities) v = spin * v;
+    for (Vec3& p : state.future_positions) p = place(p);
+    root.translation() = place(root.translation());
+    root.linear() = spin.toRotationMatrix() * root.linear();
+    for (int i = kNow; i < kDense; ++i) {
+      trajectory[i].position = place(trajectory[i].position);
+      trajectory[i].direction = spin * trajectory[i].direction;
+    }
+    RefreshKeys();
+  }
+
+  // The surface a foot joint at `p` must stay above: the floor, or the top
+  // of furniture it is sunk into by at most kControl.surface_search.
+  float SurfaceUnder(const Vec3& p) const {
+    const float floor = FloorAt(p);
+    const scene::Scene& scene = *world->scene;
+    if (p.y() <= floor || scene.PenetrationDepth(p) <= 0.01f) return floor;
+    for (float up = kControl.surface_step; up <= kControl.surface_search;
+         up += kControl.surface_step) {
+      const Vec3 q(p.x(), p.y() + up, p.z());
+      if (scene.PenetrationDepth(q) <= 0.0f) return q.y();
+    }
+    return floor;  // deep inside: not a surface the foot stands on
+  }
+
+  // The contact stage (foot_contact.h) on the rotations fitted to the
+  // positions: the streamed pose, and the state when fed back.
+  void PlantFeet() {
+    const skeleton::JointRotations fitted =
+        skeleton::FitRotationsToPositions(skeleton, state.pose.positions, state.pose.rotations);
+    skeleton::Pose local = skeleton::ToLocal(fitted, state.pose.positions[0]);
+    const bool grounded = SeatedWeight() < 0.5f && PelvisContact() < 0.5f &&
+                          TorsoTiltOf(state.pose.positions) < kControl.upright_angle;
+    feet.Apply(
+        skeleton, state.contacts, grounded, static_cast<float>(kFrameSeconds),
+        [this](const Vec3& p) { return SurfaceUnder(p); }, &local);
+    const skeleton::GlobalPose global = skeleton::ForwardKinematics(skeleton, local);
+    if (options.feed_back_contacts) {
+      state.pose.positions = global.positions;
+      state.pose.rotations = global.rotations;
+    }
+    FillFrame(local, global);
+  }
+
+  static float TorsoTiltOf(const skeleton::JointPositions& p) {
+    const Vec3 up = p[skeleton::Index(Joint::kNeck)] - p[skeleton::Index(Joint::kPelvis)];
+    const float n = up.norm();
+    return n > 1e-6f ? std::acos(std::clamp(up.y() / n, -1.0f, 1.0f)) : 0.0f;
+  }
+
+  void AdvanceTask();
+  // Each stage of a task is a new piece of work for the watchdog (its
+  // measure jumps between stages).
+  void RestartWatchdog() {
+    progress_best = geometry::kInfinity;
+    progress_since = time;
+  }
+  float RemainingWork() const;
+  std::string NoProgressFailure() const;
 
   // ---- The desired motion: a kinematic stand-in for the person the data
   // recorded (studio/root_motion.cc's rules), simulated over the next 2 s
   // along a polyline so that the trajectory and goal series the network is
   // shown look like the data's: walk forward when the way ahead is within
   // kControl.turn_above of the heading, else stop and turn on the spot
-  // until within kControl.walk_within; ease into
-  // and out of the cruise speed; stop at the polyline's end and turn to
-  // `final_facing` there.
-  void BuildPolyline(const Vec3& here) {
+  // until within kControl.walk_within; ease into and out of the cruise
+  // speed; stop at the polyline's end and turn to `final_facing` there.
+  void BuildPolyline(const Vec3& here, const Route& route) {
     polyline_count = 0;
     polyline[polyline_count++] = Horizontal(here);
     float length = 0.0f;
-    for (size_t w = next_waypoint; w < plan.waypoints.size() && polyline_count < kMaxPolyline;
-         ++w) {
-      const Vec3 p = Horizontal(plan.waypoints[w]);
+    for (size_t w = route.next; w < route.waypoints.size() && polyline_count < kMaxPolyline; ++w) {
+      const Vec3 p = Horizontal(route.waypoints[w]);
       length += (p - polyline[polyline_count - 1]).norm();
       polyline[polyline_count++] = p;
       if (length > kPolylineReach) break;
@@ -462,8 +956,395 @@ const char* PhaseName(Phase phase) {
   return "";
 }
 
+// Step 5: the running task's control of the goal series and the future
+// trajectory, through the kinematic stand-in.
+void Character::State::Steer(const model::MotionState& next) {
+  const Vec3 here = root.translation();
+  const Vec3 facing = ForwardOf(root);
+  InteractTask* it = interact();
+  GoToTask* go = std::get_if<GoToTask>(&task);
+  Route* route = go != nullptr ? &go->route : (it != nullptr ? &it->route : nullptr);
+  if (route != nullptr) route->Advance(here);
+  const float remaining = route != nullptr ? route->Remaining(here) : 0.0f;
+
+  if (it != nullptr && it->stage == InteractTask::Stage::kWalking &&
+      status.state == TaskState::kRunning) {
+    const bool last_leg = it->route.OnLastLeg();
+    // At the stand point facing out of the seat (kControl.arrive_*).
+    const float arrive_radius = it->lie ? kControl.arrive_radius_lie : kControl.arrive_radius;
+    const bool facing_out = facing.dot(it->approach_facing) > std::cos(kControl.arrive_facing);
+    // Settled close by but short of the point (the network shuffles the
+    // last few centimetres very slowly): after settle_timeout, close enough.
+    if (last_leg && remaining < kControl.settle_radius && facing_out) {
+      it->settled_seconds += kFrameSeconds;
+    } else {
+      it->settled_seconds = 0.0;
+    }
+    if (last_leg && facing_out &&
+        (remaining < arrive_radius || it->settled_seconds > kControl.settle_timeout)) {
+      if (!it->route.fails_at_end) {
+        it->stage = InteractTask::Stage::kApproaching;
+        RestartWatchdog();
+        has_exit = true;
+        exit_point = it->approach_point;
+        exit_facing = it->approach_facing;
+        if (lingering_object == it->object) lingering_object = nullptr;
+      } else if (remaining < kControl.waypoint_radius) {
+        status.state = TaskState::kFailed;
+        status.detail = absl::StrFormat(
+            "no path: the goal's floor is not reachable from here (the path ends %.2f m from "
+            "where the approach begins)",
+            it->route.shortfall);
+      }
+    }
+  }
+
+  enum class Drive { kHold, kLocomote, kPath, kApproach };
+  Drive drive = Drive::kHold;
+  bool hold_walks = false;  // holding still walks to the hold spot and turns there
+  float net_goal = kControl.net_goal_idle;
+  float actions_weight = kControl.user_actions;
+  clip::ActionWeights moving_action = OneHot(static_cast<int>(gait));
+  const float getting_up_actions = ActionWeight(kL) > kControl.sit_up_weight
+                                       ? kControl.sit_up_actions
+                                       : kControl.stand_up_actions;
+  if (std::holds_alternative<StandUpTask>(task)) {
+    actions_weight = getting_up_actions;
+    hold_walks = true;
+  } else if (std::holds_alternative<LocomoteTask>(task)) {
+    drive = Drive::kLocomote;
+    net_goal = kControl.net_goal_walk;
+  } else if (go != nullptr) {
+    if (status.state == TaskState::kRunning) {
+      drive = Drive::kPath;
+      net_goal = kControl.net_goal_walk;
+    }
+  } else if (it != nullptr && status.state != TaskState::kFailed) {
+    if (it->stage == InteractTask::Stage::kRetrying) {
+      // Getting up as StandUp does (held on the stand point, through sitting).
+      actions_weight = getting_up_actions;
+      hold_walks = true;
+    } else {
+      const bool approaching = it->stage == InteractTask::Stage::kApproaching;
+      drive = approaching ? Drive::kApproach : Drive::kPath;
+      net_goal = approaching ? 0.0f : kControl.net_goal_walk;
+      moving_action = OneHot(kW);
+    }
+  }
+  switch (drive) {
+    case Drive::kHold:
+      if (hold_walks) {
+        polyline_count = 2;
+        polyline[0] = Horizontal(here);
+        polyline[1] = Horizontal(hold_spot);
+        Simulate(here, facing, speed, &hold_forward);
+        break;
+      }
+      polyline_count = 1;
+      polyline[0] = HorizontalDistance(here, hold_spot) > kControl.hold_radius
+                        ? Horizontal(hold_spot)
+                        : Horizontal(here);
+      Simulate(here, facing, speed, nullptr);
+      break;
+    case Drive::kLocomote: {
+      const Vec3& direction = std::get<LocomoteTask>(task).direction;
+      polyline_count = 2;
+      polyline[0] = Horizontal(here);
+      polyline[1] = Horizontal(here) + kControl.locomote_reach * direction;
+      Simulate(here, facing, speed, nullptr);
+      break;
+    }
+    case Drive::kPath:
+      BuildPolyline(here, *route);
+      Simulate(here, facing, speed, it != nullptr ? &it->approach_facing : nullptr);
+      break;
+    case Drive::kApproach:
+      BuildPolyline(here, *route);
+      Simulate(here, facing, speed, &it->approach_facing);
+      break;
+  }
+
+  // Network goal corrections (future sub-samples, interpolated keys).
+  if (net_goal > 0.0f) {
+    for (int i = kNow; i < kDense; ++i) {
+      const int k0 = i / kStep;
+      const float t = static_cast<float>(i - k0 * kStep) / kStep;
+      const clip::Goal& a = next.goals[k0];
+      const clip::Goal& b = next.goals[std::min(k0 + 1, FeatureLayout::kWindowSamples - 1)];
+      clip::Goal& g = goals[i];
+      g.position = Lerp(g.position, Lerp(a.position, b.position, t), net_goal);
+      g.forward =
+          UnitHorizontal(Lerp(g.forward, Lerp(a.forward, b.forward, t), net_goal), g.forward);
+      for (int k = 0; k < clip::kActionCount; ++k) {
+        const float predicted = Clamp01(a.action[k] + t * (b.action[k] - a.action[k]));
+        g.action[k] = Lerp(g.action[k], predicted, net_goal);
+      }
+    }
+  }
+  // Getting up from lying goes through sitting (the studio's people sit up
+  // on the edge, then stand): while the lie weight is high the labels ahead
+  // are drawn toward sitting rather than straight to standing.
+  const clip::ActionWeights resting =
+      ActionWeight(kL) > kControl.sit_up_weight ? OneHot(kS) : OneHot(kA);
+  auto action_at = [&](int m) {
+    return desired_speed[m] > kControl.moving_speed || desired_turning[m] ? moving_action : resting;
+  };
+  if (drive == Drive::kApproach) {
+    // The static goal, blended over the whole window with ((i+1)/61)^2 x 0.25.
+    for (int i = 0; i < kDense; ++i) {
+      const float r = static_cast<float>(i + 1) / kDense;
+      const float w = r * r * kControl.static_goal;
+      clip::Goal& g = goals[i];
+      g.position = Lerp(g.position, it->goal.position, w);
+      g.forward = UnitHorizontal(Lerp(g.forward, it->goal.forward, w), g.forward);
+      g.action = LerpActions(g.action, it->goal.action, w);
+    }
+  } else {
+    // The data's walking goal is the root 1 s ahead: sub-sample i wants the
+    // stand-in at (i - 30) / 30 + 1 s, which is desired index i.
+    for (int i = kNow; i < kDense; ++i) {
+      clip::Goal& g = goals[i];
+      const float w = kControl.user_goal;
+      g.position = Lerp(g.position, desired_position[i], w);
+      g.forward = UnitHorizontal(Lerp(g.forward, desired_direction[i], w), g.forward);
+      g.action = LerpActions(g.action, action_at(i), w);
+    }
+  }
+  // The future trajectory's directions and labels are pulled toward the
+  // stand-in's, the more the further ahead; during the approach the network
+  // is left alone to sit or lie, but for the push toward lying.
+  // Once on the seat, the labels ahead are drawn toward the goal's action:
+  // the studio's lying begins seated on the bed's edge, and the network
+  // left alone lingers there (its own labels change too slowly).
+  float push = 0.0f;
+  if (drive == Drive::kApproach && it->lie && PelvisContact() > kControl.seated_contact &&
+      SeatedWeight() > 0.5f) {
+    push = kControl.lie_push;
+  }
+  // Lying, the turn out of the bed is carried on while the body is still
+  // standing: left alone once the goal comes on, the network sits down
+  // however far it has turned, and an edge seat taken turned toward the
+  // bed's foot lies down skewed, short of the goal with the torso in the
+  // mattress.
+  float turn_on = 0.0f;
+  if (drive == Drive::kApproach && it->lie && SeatedWeight() < kControl.turn_on_below &&
+      facing.dot(it->approach_facing) < std::cos(kControl.turn_on_above)) {
+    turn_on = kControl.approach_turn;
+  }
+  for (int i = kNow + 1; i < kDense; ++i) {
+    const int m = i - kNow;
+    const float ramp = static_cast<float>(m) / kNow;
+    TrajectorySample& t = trajectory[i];
+    if (drive == Drive::kHold && kControl.idle_hold > 0.0f) {
+      t.position = Lerp(t.position, desired_position[m], kControl.idle_hold * ramp);
+    }
+    if (drive != Drive::kApproach) {
+      const float wd = kControl.user_direction * ramp;
+      t.direction = UnitHorizontal(Lerp(t.direction, desired_direction[m], wd), t.direction);
+      t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
+    } else if (push > 0.0f) {
+      t.actions = LerpActions(t.actions, it->goal.action, std::min(1.0f, push * ramp));
+    } else if (turn_on > 0.0f) {
+      t.direction =
+          UnitHorizontal(Lerp(t.direction, it->approach_facing, turn_on * ramp), t.direction);
+    }
+  }
+  RefreshKeys();
+}
+
+// What is left of the running task, in metres (kControl.progress_step).
+float Character::State::RemainingWork() const {
+  const Vec3 here = root.translation();
+  const Vec3& pelvis = current.global_positions[0];
+  const float getting_up = kControl.weight_metres * SeatedWeight() +
+                           std::max(0.0f, StandingHeight() - (pelvis.y() - FloorAt(pelvis))) +
+                           HorizontalDistance(here, hold_spot);
+  if (const GoToTask* g = std::get_if<GoToTask>(&task)) return g->route.Remaining(here);
+  if (std::holds_alternative<StandUpTask>(task)) return getting_up;
+  if (const InteractTask* t = interact()) {
+    switch (t->stage) {
+      case InteractTask::Stage::kWalking:
+        return t->route.Remaining(here) +
+               (t->route.OnLastLeg()
+                    ? kControl.facing_metres * HorizontalAngle(ForwardOf(root), t->approach_facing)
+                    : 0.0f);
+      case InteractTask::Stage::kApproaching:
+        return (pelvis - t->goal.position).norm() +
+               (t->lie && Upright() ? 0.0f
+                                    : kControl.facing_metres *
+                                          HorizontalAngle(BodyFacing(t->lie), t->goal.forward)) +
+               kControl.weight_metres * (1.0f - ActionWeight(t->lie ? kL : kS));
+      case InteractTask::Stage::kRetrying:
+        return getting_up;
+    }
+  }
+  return 0.0f;
+}
+
+std::string Character::State::NoProgressFailure() const {
+  const std::string head = absl::StrFormat("no progress for %g s", kNoProgressSeconds);
+  const Vec3 here = root.translation();
+  if (const GoToTask* g = std::get_if<GoToTask>(&task)) {
+    return absl::StrFormat(
+        "%s navigating: %.2f m of the path left, the root %.2f m off the "
+        "navigable floor",
+        head, g->route.Remaining(here), std::min(RootOffFloor(), 99.0f));
+  }
+  if (std::holds_alternative<StandUpTask>(task)) {
+    return absl::StrCat(head, " standing up: ", StandUpShortfall());
+  }
+  if (const InteractTask* t = interact()) {
+    switch (t->stage) {
+      case InteractTask::Stage::kWalking:
+        return absl::StrFormat(
+            "%s navigating to the %s's stand point: %.2f m of the path left, facing %.0f deg "
+            "off the way into the %s",
+            head, t->lie ? "bed" : "seat", t->route.Remaining(here),
+            HorizontalAngle(ForwardOf(root), t->approach_facing) * 180.0f / kPi,
+            t->lie ? "bed" : "seat");
+      case InteractTask::Stage::kApproaching:
+        return absl::StrCat(head, " ", PhaseName(phase), " on '", t->object->id,
+                            "': ", ReachShortfall(*t, CheckReach(*t)));
+      case InteractTask::Stage::kRetrying:
+        return absl::StrCat(head, " getting up to retry the lie: ", StandUpShortfall());
+    }
+  }
+  return head;
+}
+
+void Character::State::AdvanceTask() {
+  const float seated = SeatedWeight();
+  if (lingering_object != nullptr && seated < kControl.release_weight) {
+    lingering_object = nullptr;
+  }
+  const bool upright = Upright();
+  // What a body that is not doing the task's own thing is doing: lying,
+  // rising from a seat, or `standing`.
+  auto body = [&](Phase standing) {
+    if (!upright) return Phase::kLying;
+    if (seated >= kControl.release_weight) return Phase::kStandingUp;
+    return standing;
+  };
+  const Vec3 here = root.translation();
+  const Vec3 facing = ForwardOf(root);
+  if (std::holds_alternative<IdleTask>(task)) {
+    phase = body(Phase::kIdle);
+  } else if (std::holds_alternative<LocomoteTask>(task)) {
+    phase = body(Phase::kLocomoting);
+  } else if (GoToTask* g = std::get_if<GoToTask>(&task)) {
+    if (status.state == TaskState::kRunning) {
+      const Vec3& end = g->route.waypoints.back();
+      if (g->route.OnLastLeg() && HorizontalDistance(here, end) < options.arrive_tolerance_m) {
+        if (g->route.fails_at_end) {
+          status.state = TaskState::kFailed;
+          status.detail = absl::StrFormat(
+              "no path: the target is not reachable from here (the nearest reachable floor "
+              "is %.2f m from it)",
+              g->route.shortfall);
+        } else {
+          status.state = TaskState::kReached;
+        }
+        hold_spot = here;
+        hold_forward = facing;
+      }
+    }
+    phase = body(status.state == TaskState::kRunning ? Phase::kNavigating : Phase::kIdle);
+  } else if (InteractTask* t = interact()) {
+    const Vec3& pelvis = current.global_positions[0];
+    if (status.state == TaskState::kFailed) {
+      phase = body(Phase::kIdle);
+      if (phase == Phase::kStandingUp && PelvisContact() > 0.5f) phase = Phase::kSeated;
+    } else if (t->stage == InteractTask::Stage::kRetrying) {
+      phase = upright ? Phase::kStandingUp : Phase::kLying;
+      if (seated < kControl.release_weight && PelvisUp()) {
+        // Up: walk the last of the way to the stand point and approach
+        // again from there.
+        t->stage = InteractTask::Stage::kWalking;
+        RestartWatchdog();
+        t->settled_seconds = 0.0;
+        t->route.next = std::max<size_t>(1, t->route.waypoints.size() - 1);
+        phase = Phase::kNavigating;
+      }
+    } else if (t->stage == InteractTask::Stage::kWalking) {
+      phase = body(Phase::kNavigating);
+    } else if (status.state == TaskState::kReached) {
+      phase = t->lie ? Phase::kLying : Phase::kSeated;
+    } else {
+      if (t->lie && (ActionWeight(kL) > 0.25f || !upright)) {
+        phase = Phase::kLyingDown;
+      } else if (seated > 0.25f) {
+        phase = t->lie ? Phase::kLyingDown : Phase::kSittingDown;
+      } else {
+        phase = Phase::kApproaching;
+      }
+      if (ActionWeight(t->lie ? kL : kS) > options.reached_action_weight &&
+          Reached(*t, CheckReach(*t))) {
+        status.state = TaskState::kReached;
+        phase = t->lie ? Phase::kLying : Phase::kSeated;
+      }
+    }
+    if (status.state == TaskState::kRunning && t->stage == InteractTask::Stage::kApproaching &&
+        t->lie) {
+      const float d = (pelvis - t->goal.position).norm();
+      if (ActionWeight(kL) < kControl.stall_lie_weight ||
+          d < t->stall_best - kControl.stall_progress) {
+        t->stall_best = d;
+        t->stall_since = time;
+      } else if (time - t->stall_since > kControl.stall_seconds &&
+                 t->retries < kControl.max_retries && has_exit) {
+        ++t->retries;
+        t->stage = InteractTask::Stage::kRetrying;
+        lingering_object = t->object;
+        hold_spot = exit_point;
+        hold_forward = exit_facing;
+        t->stall_best = geometry::kInfinity;
+        t->stall_since = time;
+        RestartWatchdog();
+        phase = upright ? Phase::kStandingUp : Phase::kLying;
+      }
+    }
+  } else if (std::holds_alternative<StandUpTask>(task)) {
+    if (status.state == TaskState::kRunning && StoodUp()) status.state = TaskState::kReached;
+    phase = status.state == TaskState::kReached ? Phase::kIdle
+                                                : (upright ? Phase::kStandingUp : Phase::kLying);
+  }
+
+  if (status.state == TaskState::kRunning) {
+    const float work = RemainingWork();
+    if (!(work >= progress_best - kControl.progress_step)) {  // NaN counts as progress once
+      progress_best = std::isfinite(work) ? work : progress_best;
+      progress_since = time;
+    } else if (time - progress_since > kNoProgressSeconds) {
+      status.state = TaskState::kFailed;
+      status.detail = NoProgressFailure();
+      hold_spot = here;
+      hold_forward = facing;
+    }
+  }
+  if (status.state == TaskState::kRunning && time - status.started_at > time_budget) {
+    status.state = TaskState::kFailed;
+    status.detail = BudgetFailure();
+    hold_spot = here;
+    hold_forward = facing;
+  }
+  current.phase = phase;
+}
+
 Character::Character(std::unique_ptr<State> state) : state_(std::move(state)) {}
 Character::~Character() = default;
+
+absl::Status ValidateReachTolerances(const ReachTolerances& t, std::string_view prefix) {
+  auto check = [&](const char* field, float value, float lo, float hi, const char* unit) {
+    if (std::isfinite(value) && value >= lo && value <= hi) return absl::OkStatus();
+    return absl::InvalidArgumentError(absl::StrFormat("%s.%s: must be in [%g, %g] %s, got %g",
+                                                      prefix, field, lo, hi, unit, value));
+  };
+  if (absl::Status s = check("position_m", t.position_m, 0.01f, 1.0f, "m"); !s.ok()) return s;
+  if (absl::Status s = check("facing_deg", t.facing_deg, 1.0f, 180.0f, "degrees"); !s.ok()) {
+    return s;
+  }
+  return check("penetration_m", t.penetration_m, 0.005f, 0.5f, "m");
+}
 
 absl::StatusOr<std::unique_ptr<Character>> Character::Create(std::shared_ptr<const World> world,
                                                              const CharacterOptions& options) {
@@ -502,15 +1383,26 @@ absl::StatusOr<std::unique_ptr<Character>> Character::Create(std::shared_ptr<con
     return absl::InvalidArgumentError(absl::StrFormat(
         "arrive_tolerance_m: must be in (0, 5] m, got %g", options.arrive_tolerance_m));
   }
-  if (!std::isfinite(options.goal_tolerance_m) || options.goal_tolerance_m <= 0.0f ||
-      options.goal_tolerance_m > 5.0f) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("goal_tolerance_m: must be in (0, 5] m, got %g", options.goal_tolerance_m));
-  }
   if (!std::isfinite(options.reached_action_weight) || options.reached_action_weight < 0.0f ||
       options.reached_action_weight > 1.0f) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "reached_action_weight: must be in [0, 1], got %g", options.reached_action_weight));
+  }
+  // A start inside furniture or against a wall stands on the nearest
+  // navigable floor instead (the body would otherwise begin inside it).
+  Vec3 start = options.start_position;
+  start.y() = world->floor->HeightAt(start.x(), start.z());
+  absl::StatusOr<Vec3> navigable = world->navmesh->NearestNavigable(start, kMaxStartSnap);
+  if (!navigable.ok()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "start_position: (%g, %g) has no navigable floor within %g m (inside furniture, a wall "
+        "or outside the rooms)",
+        options.start_position.x(), options.start_position.z(), kMaxStartSnap));
+  }
+  if (HorizontalDistance(*navigable, start) > kControl.nav_slack) {
+    start.x() = navigable->x();
+    start.z() = navigable->z();
+    start.y() = world->floor->HeightAt(start.x(), start.z());
   }
   absl::StatusOr<skeleton::Skeleton> sk = skeleton::Skeleton::Create();
   if (!sk.ok()) return sk.status();
@@ -530,8 +1422,6 @@ absl::StatusOr<std::unique_ptr<Character>> Character::Create(std::shared_ptr<con
   // is the root 1 s ahead, which is the root itself), and labels idle: a
   // frame of that distribution, so the network starts in known territory
   // rather than from the T-pose, which no clip contains.
-  Vec3 start = options.start_position;
-  start.y() = s->world->floor->HeightAt(start.x(), start.z());
   const skeleton::GlobalPose pose = StandingPose(s->skeleton, start, options.start_heading);
   s->state.pose = pose;
   s->state.velocities.fill(Vec3::Zero());
@@ -548,10 +1438,10 @@ absl::StatusOr<std::unique_ptr<Character>> Character::Create(std::shared_ptr<con
   goal.forward = sample.direction;
   goal.action = OneHot(kA);
   s->goals.fill(goal);
-  s->idle_spot = sample.position;
-  s->idle_forward = sample.direction;
+  s->hold_spot = sample.position;
+  s->hold_forward = sample.direction;
   s->RefreshKeys();
-  s->FillFrame();
+  s->FillFrame(skeleton::ToLocal(pose), pose);
 
   s->x.resize(FeatureLayout::kMotionSize, 1);
   s->i.resize(FeatureLayout::kInteractionSize, 1);
@@ -575,39 +1465,34 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
   const Vec3 here = s.root.translation();
 
   // Everything is validated and planned into these before the state changes.
-  Mode mode = Mode::kIdle;
+  Task task;
   TaskPlan plan;
-  Vec3 direction = Vec3::UnitZ();
   float speed = kWalkSpeed;
   Action gait = Action::kWalk;
-  const scene::SceneObject* object = nullptr;
-  clip::Goal static_goal;
-  TaskStatus task;
-  task.started_at = s.time;
-  task.state = TaskState::kRunning;
-  bool fail_at_end = false;
-  float shortfall = 0.0f;
-  Vec3 approach_point = here;
-  Vec3 approach_facing = ForwardOf(s.root);
+  TaskStatus status;
+  status.started_at = s.time;
+  status.state = TaskState::kRunning;
 
-  auto plan_path = [&](const Vec3& target, float tolerance) {
+  auto plan_path = [&](const Vec3& target, float tolerance, Route* route) {
     absl::StatusOr<nav::Path> path = navmesh.FindPath(here, target);
     if (!path.ok()) {
-      task.state = TaskState::kFailed;
-      task.detail = absl::StrCat("no path: ", path.status().message());
+      status.state = TaskState::kFailed;
+      status.detail = absl::StrCat("no path: ", path.status().message());
       plan.waypoints = {here};
       plan.partial = true;
+      route->waypoints = plan.waypoints;
       return;
     }
     plan.waypoints = path->waypoints;
     plan.partial = path->partial && path->goal_distance > tolerance;
-    fail_at_end = plan.partial;
-    shortfall = path->goal_distance;
+    route->waypoints = plan.waypoints;
+    route->fails_at_end = plan.partial;
+    route->shortfall = path->goal_distance;
   };
 
   if (std::holds_alternative<IdleCommand>(command.kind)) {
-    mode = Mode::kIdle;
-    task.state = TaskState::kNone;
+    task = IdleTask{};
+    status.state = TaskState::kNone;
     plan.action = Action::kIdle;
   } else if (const auto* c = std::get_if<LocomoteCommand>(&command.kind)) {
     if (!FiniteVec(c->direction) || Horizontal(c->direction).norm() < 1e-6f) {
@@ -618,12 +1503,11 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
       return absl::InvalidArgumentError(
           absl::StrFormat("locomote.speed: must be in [0, 5] m/s, got %g", c->speed));
     }
-    mode = Mode::kLocomote;
-    direction = Horizontal(c->direction).normalized();
+    task = LocomoteTask{Horizontal(c->direction).normalized()};
     gait = c->run ? Action::kRun : Action::kWalk;
     speed = c->speed > 0.0f ? c->speed : (c->run ? kRunSpeed : kWalkSpeed);
     if (c->speed > 0.0f && !c->run && c->speed > 2.0f) gait = Action::kRun;
-    task.state = TaskState::kNone;
+    status.state = TaskState::kNone;
     plan.action = gait;
   } else if (const auto* c = std::get_if<GoToCommand>(&command.kind)) {
     const geometry::Aabb& b = scene.bounds();
@@ -633,15 +1517,16 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
       return absl::InvalidArgumentError(
           "go_to.target: must be finite and inside the scene's horizontal bounds");
     }
-    mode = Mode::kGoTo;
     gait = c->run ? Action::kRun : Action::kWalk;
     speed = c->run ? kRunSpeed : kControl.navigation_speed;
     Vec3 target = c->target;
     target.y() = s.world->floor->HeightAt(target.x(), target.z());
-    plan_path(target, s.options.arrive_tolerance_m);
+    GoToTask go;
+    plan_path(target, s.options.arrive_tolerance_m, &go.route);
+    task = std::move(go);
     plan.action = gait;
   } else if (const auto* c = std::get_if<InteractCommand>(&command.kind)) {
-    object = scene.FindObject(c->object_id);
+    const scene::SceneObject* object = scene.FindObject(c->object_id);
     if (object == nullptr) {
       return absl::NotFoundError(
           absl::StrCat("interact.object_id: no object '", c->object_id, "' in the scene"));
@@ -652,6 +1537,9 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
           absl::StrCat("interact.action: object '", c->object_id, "' (",
                        std::string(scene::CategoryName(object->category)), ") cannot be ",
                        c->action == Action::kLieDown ? "lain on" : "sat on with this action"));
+    }
+    if (absl::Status st = ValidateReachTolerances(c->tolerances, "interact.tolerances"); !st.ok()) {
+      return st;
     }
     InteractionGoal goal;
     if (c->goal.has_value()) {
@@ -676,53 +1564,54 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
       }
       goal = sampled->front();
     }
-    mode = Mode::kInteract;
-    static_goal.position = goal.position;
-    static_goal.forward = goal.forward;
-    static_goal.action = OneHot(c->action == Action::kSit ? kS : kL);
+    InteractTask it;
+    it.object = object;
+    it.lie = c->action == Action::kLieDown;
+    it.tolerances = c->tolerances;
+    it.goal.position = goal.position;
+    it.goal.forward = goal.forward;
+    it.goal.action = OneHot(it.lie ? kL : kS);
     // Sitting, walk to the front of the seat; lying, to the navigable floor
     // nearest the goal (beside the bed), where the data's edge seats are.
     Vec3 approach = goal.position;
-    if (c->action == Action::kSit) approach += kControl.stand_distance * goal.forward;
+    if (!it.lie) approach += kControl.stand_distance * goal.forward;
     approach.y() = s.world->floor->HeightAt(approach.x(), approach.z());
-    plan_path(approach, kControl.partial_tolerance);
-    if (task.state != TaskState::kFailed && plan.partial && c->action == Action::kSit) {
+    plan_path(approach, kControl.partial_tolerance, &it.route);
+    if (status.state != TaskState::kFailed && plan.partial && !it.lie) {
       // In front of the seat is blocked (a chair pushed under a table): the
       // nearest navigable floor beside it instead.
       Vec3 beside = goal.position;
       beside.y() = approach.y();
-      plan_path(beside, kControl.partial_tolerance + 0.6f);
+      plan_path(beside, kControl.partial_tolerance + 0.6f, &it.route);
     }
-    if (task.state != TaskState::kFailed && !plan.partial && c->action == Action::kSit &&
+    if (status.state != TaskState::kFailed && !plan.partial && !it.lie &&
         HorizontalDistance(plan.waypoints.back(), approach) > 0.02f &&
         HorizontalDistance(plan.waypoints.back(), approach) < kControl.partial_tolerance) {
       // The navmesh keeps the agent's radius from the seat, but the studio's
       // people stand closer, with their calves near the seat's front: the
       // last step is taken off the mesh.
       plan.waypoints.push_back(approach);
+      it.route.waypoints = plan.waypoints;
     }
-    plan.goal = goal;
-    plan.action = c->action;
-    gait = Action::kWalk;
-    speed = kControl.navigation_speed;
-    approach_point = plan.waypoints.back();
-    if (c->action == Action::kSit) {
-      approach_facing = goal.forward;
+    it.approach_point = plan.waypoints.back();
+    it.approach_facing = ForwardOf(s.root);
+    if (!it.lie) {
+      it.approach_facing = goal.forward;
     } else {
       // Lying starts seated on the bed's edge facing out of it (the studio's
       // edge seats): out along the object's axis nearest the way from the
       // goal to where the walk ends.
-      const Vec3 out = Horizontal(approach_point - goal.position);
-      const Eigen::Matrix3f axes = object->pose.linear();
+      const Vec3 out = Horizontal(it.approach_point - goal.position);
+      const Eigen::Matrix3f axes = object->grid->box_to_world().linear();
       float best = -2.0f;
-      approach_facing = UnitHorizontal(out, goal.forward);
+      it.approach_facing = UnitHorizontal(out, goal.forward);
       for (int axis : {0, 2}) {
         for (float sign : {-1.0f, 1.0f}) {
           const Vec3 a = UnitHorizontal(sign * axes.col(axis), Vec3::UnitZ());
-          const float c = a.dot(UnitHorizontal(out, a));
-          if (c > best) {
-            best = c;
-            approach_facing = a;
+          const float cosine = a.dot(UnitHorizontal(out, a));
+          if (cosine > best) {
+            best = cosine;
+            it.approach_facing = a;
           }
         }
       }
@@ -733,79 +1622,70 @@ absl::StatusOr<TaskPlan> Character::SetCommand(const Command& command) {
       const geometry::Aabb& b = object->world_bounds;
       float exit = geometry::kInfinity;
       for (int axis : {0, 2}) {
-        const float d = approach_facing[axis];
+        const float d = it.approach_facing[axis];
         if (std::fabs(d) < 1e-6f) continue;
         exit = std::min(exit, ((d > 0 ? b.max[axis] : b.min[axis]) - goal.position[axis]) / d);
       }
-      if (task.state != TaskState::kFailed && std::isfinite(exit) && exit > kControl.edge_inset) {
-        Vec3 stand = goal.position +
-                     (exit - kControl.edge_inset + kControl.lie_stand_distance) * approach_facing;
+      if (status.state != TaskState::kFailed && std::isfinite(exit) && exit > kControl.edge_inset) {
+        Vec3 stand = goal.position + (exit - kControl.edge_inset + kControl.lie_stand_distance) *
+                                         it.approach_facing;
         stand.y() = s.world->floor->HeightAt(stand.x(), stand.z());
-        const TaskPlan first = plan;
-        const TaskStatus first_task = task;
-        const bool first_fail = fail_at_end;
-        const float first_shortfall = shortfall;
-        plan_path(stand, kControl.partial_tolerance);
-        if (task.state == TaskState::kFailed || plan.partial) {
+        const TaskPlan first_plan = plan;
+        const TaskStatus first_status = status;
+        const Route first_route = it.route;
+        plan_path(stand, kControl.partial_tolerance, &it.route);
+        if (status.state == TaskState::kFailed || plan.partial) {
           // The edge seat's stand point is not reachable: keep the walk to
           // the navigable floor nearest the goal.
-          task = first_task;
-          plan = first;
-          fail_at_end = first_fail;
-          shortfall = first_shortfall;
+          status = first_status;
+          plan = first_plan;
+          it.route = first_route;
         } else if (HorizontalDistance(plan.waypoints.back(), stand) > 0.02f) {
           plan.waypoints.push_back(stand);
+          it.route.waypoints = plan.waypoints;
         }
-        plan.goal = goal;
-        plan.action = c->action;
-        approach_point = plan.waypoints.back();
+        it.approach_point = plan.waypoints.back();
       }
     }
+    plan.goal = goal;
+    plan.action = c->action;
+    gait = Action::kWalk;
+    speed = kControl.navigation_speed;
+    task = std::move(it);
   } else {
-    mode = Mode::kStandUp;
+    task = StandUpTask{};
     plan.action = Action::kIdle;
   }
 
   // Commit. The sensed object lingers while the body is still on it
   // (method.md: standing up keeps sensing it until the sit/lie weight falls
   // below 0.25).
+  const InteractTask* next_interact = std::get_if<InteractTask>(&task);
   if (s.grid_object != nullptr && s.SeatedWeight() >= kControl.release_weight &&
-      !(mode == Mode::kInteract && object == s.grid_object)) {
+      !(next_interact != nullptr && next_interact->object == s.grid_object)) {
     s.lingering_object = s.grid_object;
   }
-  s.mode = mode;
+  const bool standing_up = std::holds_alternative<StandUpTask>(task);
+  const bool holding = standing_up || std::holds_alternative<IdleTask>(task);
+  s.task = std::move(task);
+  s.status = status;
   s.time_budget = command.time_budget_s;
-  s.locomote_direction = direction;
   s.speed = speed;
-  s.locomotion_action = gait;
-  s.plan = plan;
-  s.next_waypoint = 1;
-  s.path_failed_at_end = fail_at_end;
-  s.path_shortfall = shortfall;
-  s.target_object = object;
-  s.static_goal = static_goal;
-  s.approaching = false;
-  s.retrying = false;
-  s.retries = 0;
-  s.stall_best = geometry::kInfinity;
-  s.stall_since = s.time;
-  s.settled_seconds = 0.0;
-  s.approach_point = approach_point;
-  s.approach_facing = approach_facing;
-  s.task = task;
-  if (mode == Mode::kIdle || mode == Mode::kStandUp) {
-    s.idle_spot = here;
-    s.idle_forward = ForwardOf(s.root);
-    if (mode == Mode::kStandUp && s.SeatedWeight() >= kControl.release_weight) {
+  s.gait = gait;
+  s.RestartWatchdog();
+  if (holding) {
+    s.hold_spot = here;
+    s.hold_forward = ForwardOf(s.root);
+    if (standing_up && s.SeatedWeight() >= kControl.release_weight) {
       // Stand where the sitting down began (the studio's people rise to
-      // their stand point, facing out of the seat or bed); without one, in
-      // front of the seated root.
-      if (s.has_exit && HorizontalDistance(here, s.exit_point) < kControl.max_exit_distance) {
-        s.idle_spot = s.exit_point;
-        s.idle_forward = s.exit_facing;
-      } else {
-        s.idle_spot = here + kControl.stand_distance * s.idle_forward;
-      }
+      // their stand point, facing out of the seat or bed), on the navigable
+      // floor nearest it; without one, in front of the seated root.
+      Vec3 spot = s.has_exit && HorizontalDistance(here, s.exit_point) < kControl.max_exit_distance
+                      ? s.exit_point
+                      : Vec3(here + kControl.stand_distance * s.hold_forward);
+      if (s.has_exit && spot == s.exit_point) s.hold_forward = s.exit_facing;
+      if (absl::StatusOr<Vec3> floor = navmesh.NearestNavigable(spot); floor.ok()) spot = *floor;
+      s.hold_spot = spot;
     }
   }
   return plan;
@@ -856,385 +1736,15 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
     std::abort();
   }
   s.prepared = false;
-  const Rigid old_root = s.root;
-  const model::MotionState next = model::DecodeState(y, old_root);
-
-  // ---- Pose (method.md step 3): the predicted positions averaged with the
-  // old ones moved by the predicted velocities, rotations from the predicted
-  // axes, the skeleton's bone lengths re-imposed.
-  constexpr float kDt = static_cast<float>(kFrameSeconds);
-  for (int j = 0; j < skeleton::kJointCount; ++j) {
-    s.state.pose.positions[j] = 0.5f * (s.state.pose.positions[j] + next.velocities[j] * kDt) +
-                                0.5f * next.pose.positions[j];
-    s.state.pose.rotations[j] = next.pose.rotations[j];
-  }
-  skeleton::ImposeBoneLengths(s.skeleton, &s.state.pose.positions);
-  s.state.velocities = next.velocities;
-  s.state.future_positions = next.future_positions;
-  for (int c = 0; c < clip::kContactCount; ++c) s.state.contacts[c] = Clamp01(next.contacts[c]);
-
-  // ---- Root (step 4): predicted sample 6 is the new root, on the floor.
-  Rigid root = model::TrajectoryFrame(next.trajectory[FeatureLayout::kCurrentSample]);
-  const float floor = s.world->floor->HeightAt(root.translation().x(), root.translation().z());
-  const float lift = floor - old_root.translation().y();
-  root.translation().y() = floor;
-  if (lift != 0.0f) {
-    for (Vec3& p : s.state.pose.positions) p.y() += lift;
-    for (Vec3& p : s.state.future_positions) p.y() += lift;
-  }
-  s.root = root;
-
-  // Future keys from the prediction; near a static goal the goal-relative
-  // prediction takes over, the more the nearer (weight ((k-6)/7)^(100 d^2)).
-  model::Trajectory keys = next.trajectory;
-  const bool static_goal = s.mode == Mode::kInteract && s.approaching;
-  if (static_goal && kControl.takeover > 0.0f) {
-    const float d = HorizontalDistance(root.translation(), s.static_goal.position);
-    const float exponent = kControl.takeover_sharpness * d * d;
-    const model::Trajectory relative =
-        model::DecodeGoalTrajectory(y, model::GoalFrame(s.static_goal, old_root));
-    for (int k = FeatureLayout::kCurrentSample + 1; k < FeatureLayout::kWindowSamples; ++k) {
-      const float w = kControl.takeover * std::pow(static_cast<float>(k - 6) / 7.0f, exponent);
-      keys[k].position = Lerp(keys[k].position, relative[k].position, w);
-      keys[k].direction =
-          UnitHorizontal(Lerp(keys[k].direction, relative[k].direction, w), keys[k].direction);
-    }
-  }
-  for (auto& key : keys) {
-    for (float& a : key.actions) a = Clamp01(a);
-    key.position.y() = floor;
-  }
-
-  // ---- The window (step 6): the past shifts by one frame, the present is
-  // the new root, the future is re-interpolated between the predicted keys.
-  for (int i = 0; i < kDense - 1; ++i) {
-    if (i < kNow) s.trajectory[i] = s.trajectory[i + 1];
-    s.goals[i] = s.goals[i + 1];
-  }
-  s.trajectory[kNow].position = root.translation();
-  s.trajectory[kNow].direction = ForwardOf(root);
-  s.trajectory[kNow].actions = keys[FeatureLayout::kCurrentSample].actions;
-  for (int i = kNow + 1; i < kDense; ++i) {
-    const int k0 = i / kStep;
-    const float t = static_cast<float>(i - k0 * kStep) / kStep;
-    const TrajectorySample& a = k0 == FeatureLayout::kCurrentSample ? s.trajectory[kNow] : keys[k0];
-    const TrajectorySample& b = keys[std::min(k0 + 1, FeatureLayout::kWindowSamples - 1)];
-    TrajectorySample& out = s.trajectory[i];
-    out.position = Lerp(a.position, b.position, t);
-    out.direction = UnitHorizontal(Lerp(a.direction, b.direction, t), a.direction);
-    out.actions = LerpActions(a.actions, b.actions, t);
-  }
-
-  // ---- Control (step 5).
-  const Vec3 here = root.translation();
-  const Vec3 facing = ForwardOf(root);
-  // Path following: advance the waypoint within the radius.
-  if (s.mode == Mode::kGoTo || s.mode == Mode::kInteract) {
-    while (s.next_waypoint + 1 < s.plan.waypoints.size() &&
-           HorizontalDistance(here, s.plan.waypoints[s.next_waypoint]) < kControl.waypoint_radius) {
-      ++s.next_waypoint;
-    }
-  }
-  float remaining = 0.0f;
-  for (size_t w = s.next_waypoint; w < s.plan.waypoints.size(); ++w) {
-    remaining += HorizontalDistance(w == s.next_waypoint ? here : s.plan.waypoints[w - 1],
-                                    s.plan.waypoints[w]);
-  }
-  if (s.mode == Mode::kInteract && !s.approaching && s.task.state == TaskState::kRunning) {
-    const bool last_leg = s.next_waypoint + 1 >= s.plan.waypoints.size();
-    // At the stand point facing out of the seat (kControl.arrive_*).
-    const bool lying = s.static_goal.action[kL] > 0.5f;
-    const float arrive_radius = lying ? kControl.arrive_radius_lie : kControl.arrive_radius;
-    const bool facing_out = facing.dot(s.approach_facing) > std::cos(kControl.arrive_facing);
-    // Settled close by but short of the point (the network shuffles the
-    // last few centimetres very slowly): after settle_timeout, close enough.
-    if (last_leg && remaining < kControl.settle_radius && facing_out) {
-      s.settled_seconds += kFrameSeconds;
-    } else {
-      s.settled_seconds = 0.0;
-    }
-    if (last_leg && facing_out &&
-        (remaining < arrive_radius || s.settled_seconds > kControl.settle_timeout)) {
-      if (!s.path_failed_at_end) {
-        s.approaching = true;
-        s.has_exit = true;
-        s.exit_point = s.approach_point;
-        s.exit_facing = s.approach_facing;
-        if (s.lingering_object == s.target_object) s.lingering_object = nullptr;
-      } else if (remaining < kControl.waypoint_radius) {
-        s.task.state = TaskState::kFailed;
-        s.task.detail = absl::StrFormat(
-            "no path: the goal's floor is not reachable from here (the path ends %.2f m from "
-            "where the approach begins)",
-            s.path_shortfall);
-      }
-    }
-  }
-
-  enum class Drive { kHold, kLocomote, kPath, kApproach };
-  Drive drive = Drive::kHold;
-  float net_goal = kControl.net_goal_idle;
-  float actions_weight = kControl.user_actions;
-  clip::ActionWeights moving_action = OneHot(static_cast<int>(s.locomotion_action));
-  switch (s.mode) {
-    case Mode::kIdle:
-      break;
-    case Mode::kStandUp:
-      actions_weight = s.ActionWeight(kL) > kControl.sit_up_weight ? kControl.sit_up_actions
-                                                                   : kControl.stand_up_actions;
-      break;
-    case Mode::kLocomote:
-      drive = Drive::kLocomote;
-      net_goal = kControl.net_goal_walk;
-      break;
-    case Mode::kGoTo:
-      if (s.task.state == TaskState::kRunning) {
-        drive = Drive::kPath;
-        net_goal = kControl.net_goal_walk;
-      }
-      break;
-    case Mode::kInteract:
-      if (s.task.state == TaskState::kFailed) break;
-      if (s.retrying) {
-        // Getting up as StandUp does (held on the stand point, through
-        // sitting).
-        actions_weight = s.ActionWeight(kL) > kControl.sit_up_weight ? kControl.sit_up_actions
-                                                                     : kControl.stand_up_actions;
-        break;
-      }
-      drive = s.approaching ? Drive::kApproach : Drive::kPath;
-      net_goal = s.approaching ? 0.0f : kControl.net_goal_walk;
-      moving_action = OneHot(kW);
-      break;
-  }
-  switch (drive) {
-    case Drive::kHold:
-      if (s.mode == Mode::kStandUp || s.retrying) {
-        s.polyline_count = 2;
-        s.polyline[0] = Horizontal(here);
-        s.polyline[1] = Horizontal(s.idle_spot);
-        s.Simulate(here, facing, s.speed, &s.idle_forward);
-        break;
-      }
-      s.polyline_count = 1;
-      s.polyline[0] = HorizontalDistance(here, s.idle_spot) > kControl.hold_radius
-                          ? Horizontal(s.idle_spot)
-                          : Horizontal(here);
-      s.Simulate(here, facing, s.speed, nullptr);
-      break;
-    case Drive::kLocomote:
-      s.polyline_count = 2;
-      s.polyline[0] = Horizontal(here);
-      s.polyline[1] = Horizontal(here) + kControl.locomote_reach * s.locomote_direction;
-      s.Simulate(here, facing, s.speed, nullptr);
-      break;
-    case Drive::kPath:
-      s.BuildPolyline(here);
-      s.Simulate(here, facing, s.speed, s.mode == Mode::kInteract ? &s.approach_facing : nullptr);
-      break;
-    case Drive::kApproach:
-      s.BuildPolyline(here);
-      s.Simulate(here, facing, s.speed, &s.approach_facing);
-      break;
-  }
-
-  // Network goal corrections (future sub-samples, interpolated keys).
-  if (net_goal > 0.0f) {
-    for (int i = kNow; i < kDense; ++i) {
-      const int k0 = i / kStep;
-      const float t = static_cast<float>(i - k0 * kStep) / kStep;
-      const clip::Goal& a = next.goals[k0];
-      const clip::Goal& b = next.goals[std::min(k0 + 1, FeatureLayout::kWindowSamples - 1)];
-      clip::Goal& g = s.goals[i];
-      g.position = Lerp(g.position, Lerp(a.position, b.position, t), net_goal);
-      g.forward =
-          UnitHorizontal(Lerp(g.forward, Lerp(a.forward, b.forward, t), net_goal), g.forward);
-      for (int k = 0; k < clip::kActionCount; ++k) {
-        const float predicted = Clamp01(a.action[k] + t * (b.action[k] - a.action[k]));
-        g.action[k] = Lerp(g.action[k], predicted, net_goal);
-      }
-    }
-  }
-  // Getting up from lying goes through sitting (the studio's people sit up
-  // on the edge, then stand): while the lie weight is high the labels ahead
-  // are drawn toward sitting rather than straight to standing.
-  const clip::ActionWeights resting =
-      s.ActionWeight(kL) > kControl.sit_up_weight ? OneHot(kS) : OneHot(kA);
-  auto action_at = [&](int m) {
-    return s.desired_speed[m] > kControl.moving_speed || s.desired_turning[m] ? moving_action
-                                                                              : resting;
-  };
-  if (drive == Drive::kApproach) {
-    // The static goal, blended over the whole window with ((i+1)/61)^2 x 0.25.
-    for (int i = 0; i < kDense; ++i) {
-      const float r = static_cast<float>(i + 1) / kDense;
-      const float w = r * r * kControl.static_goal;
-      clip::Goal& g = s.goals[i];
-      g.position = Lerp(g.position, s.static_goal.position, w);
-      g.forward = UnitHorizontal(Lerp(g.forward, s.static_goal.forward, w), g.forward);
-      g.action = LerpActions(g.action, s.static_goal.action, w);
-    }
-  } else {
-    // The data's walking goal is the root 1 s ahead: sub-sample i wants the
-    // stand-in at (i - 30) / 30 + 1 s, which is desired index i.
-    for (int i = kNow; i < kDense; ++i) {
-      clip::Goal& g = s.goals[i];
-      const float w = kControl.user_goal;
-      g.position = Lerp(g.position, s.desired_position[i], w);
-      g.forward = UnitHorizontal(Lerp(g.forward, s.desired_direction[i], w), g.forward);
-      g.action = LerpActions(g.action, action_at(i), w);
-    }
-  }
-  // The future trajectory's directions and labels are pulled toward the
-  // stand-in's, the more the further ahead; during the approach the network
-  // is left alone to sit or lie, but for the push toward lying.
-  // Once on the seat, the labels ahead are drawn toward the goal's action:
-  // the studio's lying begins seated on the bed's edge, and the network
-  // left alone lingers there (its own labels change too slowly).
-  float push = 0.0f;
-  if (drive == Drive::kApproach) {
-    const bool lie = s.static_goal.action[kL] > 0.5f;
-    const bool on_seat =
-        s.state.contacts[static_cast<int>(clip::ContactPoint::kPelvis)] > kControl.seated_contact;
-    if (lie && on_seat && s.ActionWeight(kS) + s.ActionWeight(kL) > 0.5f) {
-      push = kControl.lie_push;
-    }
-  }
-  // Lying, the turn out of the bed is carried on while the body is still
-  // standing: left alone once the goal comes on, the network sits down
-  // however far it has turned, and an edge seat taken turned toward the
-  // bed's foot lies down skewed, short of the goal with the torso in the
-  // mattress.
-  float turn_on = 0.0f;
-  if (drive == Drive::kApproach && s.static_goal.action[kL] > 0.5f &&
-      s.SeatedWeight() < kControl.turn_on_below &&
-      facing.dot(s.approach_facing) < std::cos(kControl.turn_on_above)) {
-    turn_on = kControl.approach_turn;
-  }
-  for (int i = kNow + 1; i < kDense; ++i) {
-    const int m = i - kNow;
-    const float ramp = static_cast<float>(m) / kNow;
-    TrajectorySample& t = s.trajectory[i];
-    if (drive == Drive::kHold && kControl.idle_hold > 0.0f) {
-      t.position = Lerp(t.position, s.desired_position[m], kControl.idle_hold * ramp);
-    }
-    if (drive != Drive::kApproach) {
-      const float wd = kControl.user_direction * ramp;
-      t.direction = UnitHorizontal(Lerp(t.direction, s.desired_direction[m], wd), t.direction);
-      t.actions = LerpActions(t.actions, action_at(m), actions_weight * ramp);
-    } else if (push > 0.0f) {
-      t.actions = LerpActions(t.actions, s.static_goal.action, std::min(1.0f, push * ramp));
-    } else if (turn_on > 0.0f) {
-      t.direction =
-          UnitHorizontal(Lerp(t.direction, s.approach_facing, turn_on * ramp), t.direction);
-    }
-  }
-  s.RefreshKeys();
-
-  // ---- The task.
   s.time += kFrameSeconds;
-  const float seated = s.SeatedWeight();
-  if (s.lingering_object != nullptr && seated < kControl.release_weight) {
-    s.lingering_object = nullptr;
-  }
-  const Vec3 pelvis = s.state.pose.positions[0];
-  switch (s.mode) {
-    case Mode::kIdle:
-      s.phase = seated >= kControl.release_weight ? Phase::kStandingUp : Phase::kIdle;
-      break;
-    case Mode::kLocomote:
-      s.phase = seated >= kControl.release_weight ? Phase::kStandingUp : Phase::kLocomoting;
-      break;
-    case Mode::kGoTo: {
-      s.phase = Phase::kNavigating;
-      if (s.task.state == TaskState::kRunning) {
-        const Vec3& end = s.plan.waypoints.back();
-        if (s.next_waypoint + 1 >= s.plan.waypoints.size() &&
-            HorizontalDistance(here, end) < s.options.arrive_tolerance_m) {
-          if (s.path_failed_at_end) {
-            s.task.state = TaskState::kFailed;
-            s.task.detail = absl::StrFormat(
-                "no path: the target is not reachable from here (the nearest reachable floor "
-                "is %.2f m from it)",
-                s.path_shortfall);
-          } else {
-            s.task.state = TaskState::kReached;
-          }
-          s.idle_spot = here;
-          s.idle_forward = facing;
-        }
-      }
-      if (s.task.state != TaskState::kRunning) s.phase = Phase::kIdle;
-      break;
-    }
-    case Mode::kInteract: {
-      const bool lie = s.static_goal.action[kL] > 0.5f;
-      const int action = lie ? kL : kS;
-      if (s.task.state == TaskState::kFailed) {
-        s.phase = Phase::kIdle;
-      } else if (s.retrying) {
-        s.phase = Phase::kStandingUp;
-        const float standing = 0.85f * s.skeleton.RestPosition(Joint::kPelvis).y();
-        if (seated < kControl.release_weight && pelvis.y() - floor > standing) {
-          // Up: walk the last of the way to the stand point and approach
-          // again from there.
-          s.retrying = false;
-          s.settled_seconds = 0.0;
-          s.next_waypoint = std::max<size_t>(1, s.plan.waypoints.size() - 1);
-        }
-      } else if (!s.approaching) {
-        s.phase = Phase::kNavigating;
-      } else if (s.task.state == TaskState::kReached) {
-        s.phase = lie ? Phase::kLying : Phase::kSeated;
-      } else if (lie && s.ActionWeight(kL) > 0.25f) {
-        s.phase = Phase::kLyingDown;
-      } else if (s.ActionWeight(kS) > 0.25f || s.ActionWeight(kL) > 0.25f) {
-        s.phase = Phase::kSittingDown;
-      } else {
-        s.phase = Phase::kApproaching;
-      }
-      if (s.task.state == TaskState::kRunning && s.approaching &&
-          (pelvis - s.static_goal.position).norm() < s.options.goal_tolerance_m &&
-          s.ActionWeight(action) > s.options.reached_action_weight) {
-        s.task.state = TaskState::kReached;
-        s.phase = lie ? Phase::kLying : Phase::kSeated;
-      }
-      if (s.task.state == TaskState::kRunning && s.approaching && lie) {
-        const float d = (pelvis - s.static_goal.position).norm();
-        if (s.ActionWeight(kL) < kControl.stall_lie_weight ||
-            d < s.stall_best - kControl.stall_progress) {
-          s.stall_best = d;
-          s.stall_since = s.time;
-        } else if (s.time - s.stall_since > kControl.stall_seconds &&
-                   s.retries < kControl.max_retries && s.has_exit) {
-          ++s.retries;
-          s.approaching = false;
-          s.retrying = true;
-          s.lingering_object = s.target_object;
-          s.idle_spot = s.exit_point;
-          s.idle_forward = s.exit_facing;
-          s.stall_best = geometry::kInfinity;
-          s.stall_since = s.time;
-          s.phase = Phase::kStandingUp;
-        }
-      }
-      break;
-    }
-    case Mode::kStandUp: {
-      const float standing = 0.85f * s.skeleton.RestPosition(Joint::kPelvis).y();
-      const bool up = seated < kControl.release_weight && pelvis.y() - floor > standing;
-      if (s.task.state == TaskState::kRunning && up) s.task.state = TaskState::kReached;
-      s.phase = s.task.state == TaskState::kReached ? Phase::kIdle : Phase::kStandingUp;
-      break;
-    }
-  }
-  if (s.task.state == TaskState::kRunning && s.time - s.task.started_at > s.time_budget) {
-    s.task.state = TaskState::kFailed;
-    s.task.detail = s.BudgetFailure(pelvis, here);
-    s.idle_spot = here;
-    s.idle_forward = facing;
-  }
-  s.FillFrame();
+  const model::MotionState next = model::DecodeState(y, s.root);
+  s.ApplyPose(next);
+  const model::Trajectory keys = s.MoveRoot(next);
+  s.ShiftWindow(keys);
+  s.Steer(next);
+  s.SettleOnGoal();
+  s.PlantFeet();
+  s.AdvanceTask();
   return s.current;
 }
 
@@ -1255,7 +1765,7 @@ absl::StatusOr<CharacterFrame> Character::Step(model::MotionNetScratch* scratch,
 void Character::AbandonFrame() { state_->prepared = false; }
 
 const World& Character::world() const { return *state_->world; }
-const TaskStatus& Character::task() const { return state_->task; }
+const TaskStatus& Character::task() const { return state_->status; }
 Phase Character::phase() const { return state_->phase; }
 double Character::time() const { return state_->time; }
 const skeleton::Skeleton& Character::skeleton() const { return state_->skeleton; }

@@ -7,13 +7,32 @@
 //   PrepareFrame: build X and I from the state (shared feature layout,
 //     core/model/motion_state.h) and draw z from the character's own source;
 //   (the caller evaluates MotionNet on the column)
-//   FinishFrame:  apply Y: pose blend, bone lengths, root update, the
-//     trajectory/goal control of the running command (a simulated walker
-//     along the path feeds the goal series; lying keeps turning the body out
-//     of the bed while it stands and retries a stalled lie once), grounding
-//     on the floor; advance the task. method.md's goal-relative takeover is
-//     off: with the shipped model it slid the seated body into the backrest
-//     (docs/quality.md lists every departure and its measurement).
+//   FinishFrame:  apply Y in named stages (method.md's run-time loop;
+//     character.cc has one function per stage):
+//       ApplyPose     pose blend and bone lengths (step 3);
+//       MoveRoot      the predicted root on the floor, kept on the navigable
+//                     floor (slid along obstacles as Detour's
+//                     moveAlongSurface) or, while sitting or lying, beside
+//                     the object (step 4);
+//       ShiftWindow   the past shifts, the future is re-interpolated (6);
+//       Steer         the running task's control of the goal series and the
+//                     future trajectory (a simulated walker along the path;
+//                     lying keeps turning the body out of the bed while it
+//                     stands) (step 5);
+//       SettleOnGoal  sitting or lying, the last centimetres and degrees to
+//                     the goal are warped in (at most 0.15 m/s, 30 deg/s);
+//       PlantFeet     the contact stage (foot_contact.h): leg IK keeps a
+//                     foot labelled in contact where it landed and no foot
+//                     joint under the surface below it; the corrected pose
+//                     is streamed, the network's own fed back
+//                     (CharacterOptions::feed_back_contacts; docs/quality.md
+//                     measures both choices);
+//       AdvanceTask   reached / failed (the strict reach rule, a
+//                     no-progress watchdog, the time budget) and the phase,
+//                     read from the body as well as the command.
+//     method.md's goal-relative takeover is off: with the shipped model it
+//     slid the seated body into the backrest (docs/quality.md lists every
+//     departure and its measurement).
 // Step() does both around a batch of one. A character's frames depend only on
 // its start, its seed and its commands (with the frame at which each was
 // given), never on the batch it was evaluated in.
@@ -42,6 +61,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -64,10 +84,13 @@ using geometry::Rigid;
 using geometry::Vec3;
 
 inline constexpr double kFrameSeconds = 1.0 / 30.0;
-inline constexpr float kWalkSpeed = 1.0f;                   // [Units: m/s] method.md
-inline constexpr float kRunSpeed = 3.0f;                    // [Units: m/s]
-inline constexpr double kDefaultTaskBudgetSeconds = 180.0;  // the paper's
+inline constexpr float kWalkSpeed = 1.0f;  // [Units: m/s] method.md
+inline constexpr float kRunSpeed = 3.0f;   // [Units: m/s]
+inline constexpr double kDefaultTaskBudgetSeconds = 60.0;
 inline constexpr double kMaxTaskBudgetSeconds = 3600.0;
+// A task whose body makes no progress toward its end (path left, distance
+// and facing to the goal, getting up) for this long fails with the reason.
+inline constexpr double kNoProgressSeconds = 5.0;  // [Units: s] of motion time
 
 // ---------------------------------------------------------------------------
 // Commands. Field names in errors are given relative to the command, e.g.
@@ -89,15 +112,35 @@ struct GoToCommand {
   Vec3 target = Vec3::Zero();
   bool run = false;
 };
+// When a sit or lie counts as reached (docs/sessions.md, "Reached"): the
+// pelvis within position_m of the goal horizontally and resting on the
+// surface (within kRestingHeight of the goal's height, pelvis contact on),
+// the body facing within facing_deg of the goal's forward, the action's
+// weight above CharacterOptions::reached_action_weight, and no joint deeper
+// than penetration_m inside any furniture. Clients may loosen them.
+struct ReachTolerances {
+  float position_m = 0.08f;     // [Units: m] [Limit: 0.01 .. 1]
+  float facing_deg = 15.0f;     // [Units: degrees] [Limit: 1 .. 180]
+  float penetration_m = 0.03f;  // [Units: m] [Limit: 0.005 .. 0.5]
+};
+inline constexpr float kRestingHeight = 0.06f;  // [Units: m]
+// Errors: InvalidArgument naming "<prefix>.position_m" etc.
+absl::Status ValidateReachTolerances(const ReachTolerances& tolerances, std::string_view prefix);
+
 // Walk to an object along a planned path and sit or lie on it.
 struct InteractCommand {
   std::string object_id;
   clip::Action action = clip::Action::kSit;  // kSit or kLieDown
   std::optional<InteractionGoal> goal;       // unset: sampled by GoalNet
+  ReachTolerances tolerances;
 };
 // Leave the seat or bed, then stand idle where the sitting down began.
-// Reached when standing (sit/lie weight below 0.25 and the pelvis above
-// 85 % of its rest height); on the next frame when already standing.
+// Reached when standing beside the object: sit/lie weight below 0.25, the
+// pelvis above 85 % of its rest height, both feet on the floor (ankles
+// within 3 cm of their flat-foot height), the root on the navigable floor
+// and no joint deeper than 3 cm in any furniture; the body steps away to
+// the stand point first where it must. On the next frame when already
+// standing there.
 struct StandUpCommand {};
 
 struct Command {
@@ -110,16 +153,21 @@ struct Command {
 // Phases, tasks, frames
 // ---------------------------------------------------------------------------
 
+// What the body is doing, read from the pose as well as the command: a
+// phase never says standing or walking while the torso is horizontal, nor
+// standing up while the body lies (tests/core/motion checks the pose
+// against the phase). Upright: the torso (pelvis to neck) within 45 degrees
+// of vertical; lying: beyond it.
 enum class Phase {
-  kIdle,
-  kLocomoting,   // a locomote command
-  kNavigating,   // following the path's waypoints (to the stand point, turning there)
-  kApproaching,  // at the stand point: the sit/lie goal and the grid are on
-  kSittingDown,
-  kSeated,
-  kLyingDown,
-  kLying,
-  kStandingUp,
+  kIdle,         // upright, standing
+  kLocomoting,   // upright, a locomote command
+  kNavigating,   // upright, following the path's waypoints (to the stand point, turning there)
+  kApproaching,  // upright at the stand point: the sit/lie goal and the grid are on
+  kSittingDown,  // upright, lowering onto the seat (sit weight above 0.25)
+  kSeated,       // a sit reached
+  kLyingDown,    // lowering or lying on the way to the lie goal
+  kLying,        // a lie reached, or a lying body on its way up (a retry, stand up)
+  kStandingUp,   // upright or sitting up, rising from a seat or bed
 };
 const char* PhaseName(Phase phase);  // "idle", "navigating", ...
 
@@ -132,8 +180,9 @@ enum class TaskState {
 
 struct TaskStatus {
   TaskState state = TaskState::kNone;
-  // kFailed: why, for people ("time budget of 30 s exhausted 0.84 m from the
-  // goal", "no path: the goal's floor is not reachable from here", ...).
+  // kFailed: why, for people ("no progress for 5 s seated 0.12 m from the
+  // goal, facing 20 deg off", "no path: the goal's floor is not reachable
+  // from here", "time budget of 30 s exhausted 0.84 m from the goal", ...).
   std::string detail;
   double started_at = 0.0;  // [Units: s] character time of the command
 };
@@ -148,8 +197,8 @@ struct TaskPlan {
 
 // One output frame.
 struct CharacterFrame {
-  double time = 0.0;                          // [Units: s] since Create; the first frame is 1/30
-  Rigid root;                                 // on the floor, +Z its forward (skeleton::RootFrame)
+  double time = 0.0;  // [Units: s] since Create; the first frame is 1/30
+  Rigid root;         // on the floor, +Z its forward (skeleton::RootFrame)
   // Per joint, relative to its parent's: the network's rotations fitted to
   // its positions (skeleton::FitRotationsToPositions), so that engines
   // playing rotations see the positions' contacts.
@@ -167,23 +216,32 @@ struct CharacterFrame {
 // ---------------------------------------------------------------------------
 
 struct CharacterOptions {
-  Vec3 start_position = Vec3::Zero();  // world; y is replaced by the floor height
-  float start_heading = 0.0f;          // [Units: rad] about +Y; 0 faces +Z
+  // World; y is replaced by the floor height. Off the navigable floor (in
+  // furniture, against a wall) it is moved to the nearest navigable point
+  // within kMaxStartSnap; current().root says where the character stands.
+  Vec3 start_position = Vec3::Zero();
+  float start_heading = 0.0f;  // [Units: rad] about +Y; 0 faces +Z
   uint64_t seed = 0;
   // MotionNet's latent code z ~ N(0, sigma^2) every frame (latent.h).
   float latent_sigma = model::kMotionNetLatentSigma;  // [Limit: 0 .. kMaxLatentSigma]
   float arrive_tolerance_m = 0.3f;                    // [Units: m] go-to target, horizontal
-  // An interaction is reached when the pelvis lies within goal_tolerance_m of
-  // the goal and the action's weight exceeds reached_action_weight.
-  float goal_tolerance_m = 0.2f;        // [Units: m]
+  // An interaction is reached (with its ReachTolerances) once the action's
+  // weight exceeds this.
   float reached_action_weight = 0.75f;  // [Limit: 0 .. 1]
+  // The contact stage's corrected pose is only what is streamed (false: the
+  // network's own pose is fed back), or also what the next frame's input
+  // sees (true). Fed back, the planted feet hold the network's walk back and
+  // it stalls short of its stand points (docs/quality.md measures both).
+  bool feed_back_contacts = false;
 };
+inline constexpr float kMaxStartSnap = 1.0f;  // [Units: m]
 
 class Character {
  public:
   // A character standing idle at the start. Errors: InvalidArgument naming
-  // "start_position" (not finite, or outside the scene bounds),
-  // "start_heading", "latent_sigma" and the tolerances; FailedPrecondition
+  // "start_position" (not finite, outside the scene bounds, or no navigable
+  // floor within kMaxStartSnap), "start_heading", "latent_sigma" and the
+  // tolerances; FailedPrecondition
   // when the world lacks a member or its MotionNet's state and interaction
   // sizes are not the feature layout's.
   static absl::StatusOr<std::unique_ptr<Character>> Create(std::shared_ptr<const World> world,
@@ -199,7 +257,8 @@ class Character {
   // Errors (the running command is then unchanged): InvalidArgument naming
   // the field ("locomote.direction" not finite or without horizontal extent,
   // "locomote.speed", "go_to.target", "interact.action" for an action the
-  // object does not afford, "interact.goal.position", "time_budget");
+  // object does not afford, "interact.goal.position",
+  // "interact.tolerances.*", "time_budget");
   // NotFound naming "interact.object_id" for an unknown object. An
   // unreachable target is not an error: the task runs and fails with a
   // reason (a partial path is followed to its end first).

@@ -113,6 +113,8 @@ absl::StatusOr<std::unique_ptr<const FloorMap>> FloorMap::Build(const scene::Sce
   for (size_t i = 0; i < cells; ++i) {
     if (heights[i] != kUnset) frontier.push_back(i);
   }
+  map->covered_.assign(cells, false);
+  for (size_t i : frontier) map->covered_[i] = true;
   if (frontier.empty()) {
     std::fill(heights.begin(), heights.end(), lowest);
   }
@@ -140,6 +142,15 @@ float FloorMap::HeightAt(float x, float z) const {
       std::clamp(static_cast<int>(std::floor((x - min_x_) / cell_size_)), 0, columns_ - 1);
   const int row = std::clamp(static_cast<int>(std::floor((z - min_z_) / cell_size_)), 0, rows_ - 1);
   return heights_[static_cast<size_t>(row) * columns_ + col];
+}
+
+bool FloorMap::Covers(float x, float z) const {
+  if (covered_.empty()) return true;
+  if (!std::isfinite(x) || !std::isfinite(z)) return false;
+  const int col = static_cast<int>(std::floor((x - min_x_) / cell_size_));
+  const int row = static_cast<int>(std::floor((z - min_z_) / cell_size_));
+  if (col < 0 || col >= columns_ || row < 0 || row >= rows_) return false;
+  return covered_[static_cast<size_t>(row) * columns_ + col];
 }
 
 absl::StatusOr<std::shared_ptr<const World>> BuildWorld(

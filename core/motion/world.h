@@ -37,12 +37,16 @@ class FloorMap {
   // the nearest cell. Cells no floor triangle covers take the nearest
   // covered cell's height.
   float HeightAt(float x, float z) const;
+  // Whether a floor triangle covers the cell of (x, z); true everywhere for
+  // a scene without FLOOR objects (a level floor without edges).
+  bool Covers(float x, float z) const;
 
  private:
   FloorMap() = default;
   float min_x_ = 0, min_z_ = 0, cell_size_ = kDefaultCellSize;
   int columns_ = 1, rows_ = 1;
   std::vector<float> heights_;  // rows_ x columns_, row-major (z slowest)
+  std::vector<bool> covered_;   // the same cells; empty: all covered
 };
 
 // Everything a Character reads besides its own state. All members non-null.

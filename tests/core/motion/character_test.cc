@@ -51,7 +51,7 @@ class CharacterTest : public testing::DemoWorldTest {
 
   static Command Interact(const char* object, Action action, double budget = 30.0) {
     Command c;
-    c.kind = InteractCommand{object, action, std::nullopt};
+    c.kind = InteractCommand{object, action, std::nullopt, {}};
     c.time_budget_s = budget;
     return c;
   }
@@ -101,8 +101,8 @@ TEST_F(CharacterTest, CreateRefusesBadOptionsNamingTheField) {
   cases[2].options.start_heading = INFINITY;
   cases[3] = {"latent_sigma", {}};
   cases[3].options.latent_sigma = -1.0f;
-  cases[4] = {"goal_tolerance_m", {}};
-  cases[4].options.goal_tolerance_m = 0.0f;
+  cases[4] = {"arrive_tolerance_m", {}};
+  cases[4].options.arrive_tolerance_m = 0.0f;
   cases[5] = {"reached_action_weight", {}};
   cases[5].options.reached_action_weight = 1.5f;
   for (const Case& c : cases) {
@@ -145,19 +145,19 @@ TEST_F(CharacterTest, BadCommandsNameTheirFieldAndLeaveTheRunningCommand) {
   add("go_to.target", absl::StatusCode::kInvalidArgument, cmd);
   cmd.kind = GoToCommand{Vec3(50, 0, 0), false};
   add("go_to.target", absl::StatusCode::kInvalidArgument, cmd);
-  cmd.kind = InteractCommand{"no_such_sofa", Action::kSit, std::nullopt};
+  cmd.kind = InteractCommand{"no_such_sofa", Action::kSit, std::nullopt, {}};
   add("interact.object_id", absl::StatusCode::kNotFound, cmd);
-  cmd.kind = InteractCommand{"bed", Action::kSit, std::nullopt};
+  cmd.kind = InteractCommand{"bed", Action::kSit, std::nullopt, {}};
   add("interact.action", absl::StatusCode::kInvalidArgument, cmd);
-  cmd.kind = InteractCommand{"sofa", Action::kWalk, std::nullopt};
+  cmd.kind = InteractCommand{"sofa", Action::kWalk, std::nullopt, {}};
   add("interact.action", absl::StatusCode::kInvalidArgument, cmd);
-  cmd.kind = InteractCommand{"bookcase", Action::kSit, std::nullopt};
+  cmd.kind = InteractCommand{"bookcase", Action::kSit, std::nullopt, {}};
   add("interact.action", absl::StatusCode::kInvalidArgument, cmd);
   cmd.kind =
-      InteractCommand{"sofa", Action::kSit, InteractionGoal{Vec3(0, 0.5f, 0), Vec3::UnitZ()}};
+      InteractCommand{"sofa", Action::kSit, InteractionGoal{Vec3(0, 0.5f, 0), Vec3::UnitZ()}, {}};
   add("interact.goal.position", absl::StatusCode::kInvalidArgument, cmd);
-  cmd.kind =
-      InteractCommand{"sofa", Action::kSit, InteractionGoal{Vec3(-2, 0.55f, 2.6f), Vec3(0, 0, 0)}};
+  cmd.kind = InteractCommand{
+      "sofa", Action::kSit, InteractionGoal{Vec3(-2, 0.55f, 2.6f), Vec3(0, 0, 0)}, {}};
   add("interact.goal.forward", absl::StatusCode::kInvalidArgument, cmd);
   cmd.kind = IdleCommand{};
   cmd.time_budget_s = 0.0;
@@ -221,7 +221,7 @@ TEST_F(CharacterTest, AloneEqualsInsideABatchOf200Others) {
     ASSERT_NE(others.back(), nullptr);
     Command cmd;
     if (b % 3 == 0) cmd.kind = LocomoteCommand{Vec3(std::sin(0.1f * b), 0, std::cos(0.1f * b))};
-    if (b % 3 == 1) cmd.kind = InteractCommand{"bed", Action::kLieDown, std::nullopt};
+    if (b % 3 == 1) cmd.kind = InteractCommand{"bed", Action::kLieDown, std::nullopt, {}};
     ASSERT_TRUE(others.back()->SetCommand(cmd).ok());
     batch.push_back(others.back().get());
     if (b == 117) batch.push_back(twin.get());
