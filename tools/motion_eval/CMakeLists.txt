@@ -1,5 +1,6 @@
-# samp-motion-eval: the motion controller's acceptance figures on the demo
-# room (docs/quality.md, "The motion controller on the demo room").
+# samp-motion-eval: the motion controller's figures on the demo room or any
+# room file (docs/quality.md, "The motion controller on the demo room" and
+# "Measuring on any room").
 
 # samp::motion_eval: the measures of one episode and the random starts, on
 # their own so that tests/tools/motion_eval can feed them hand-made frames.
@@ -10,7 +11,10 @@ target_link_libraries(samp_motion_eval
   PRIVATE samp::studio_rooms samp::skeleton samp::base
   PRIVATE absl::strings)
 
-add_executable(samp-motion-eval main.cc)
+add_executable(samp-motion-eval main.cc top_view.cc)
 target_link_libraries(samp-motion-eval
-  PRIVATE samp::motion samp::furniture samp::studio_rooms samp::scene samp::skeleton samp::clip
+  PRIVATE samp::motion_eval samp::motion samp::furniture samp::studio_rooms samp::scene
+  PRIVATE samp::skeleton samp::clip
+  # The room picture (--top_view) is the `samp` tool's top view.
+  PRIVATE samp_cli_output
   PRIVATE absl::flags absl::flags_parse absl::flags_usage absl::strings)
