@@ -261,17 +261,19 @@ int Bench(const std::shared_ptr<const motion::World>& world, int count) {
 // its room file is the same scene, bit for bit).
 float YawOf(const samp::geometry::Rigid& pose) {
   const Eigen::Matrix3f r = pose.linear();
-  const float yaw =
-      static_cast<float>(std::atan2(static_cast<double>(r(0, 2)), static_cast<double>(r(0, 0))));
-  // atan2 may land an ulp or two beside the float the pose was made from.
-  float up = yaw, down = yaw;
-  for (int step = 0; step < 4; ++step) {
-    if (samp::geometry::YawTranslation(up, Vec3::Zero()).linear() == r) return up;
-    if (samp::geometry::YawTranslation(down, Vec3::Zero()).linear() == r) return down;
-    up = std::nextafter(up, 10.0f);
-    down = std::nextafter(down, -10.0f);
+  const double yaw = std::atan2(static_cast<double>(r(0, 2)), static_cast<double>(r(0, 0)));
+  // atan2 may land an ulp or two beside the float the pose was made from,
+  // or a turn away from it (a half turn made as +pi reads back as -pi).
+  for (double turn : {0.0, 2.0 * M_PI, -2.0 * M_PI}) {
+    float up = static_cast<float>(yaw + turn), down = up;
+    for (int step = 0; step < 4; ++step) {
+      if (samp::geometry::YawTranslation(up, Vec3::Zero()).linear() == r) return up;
+      if (samp::geometry::YawTranslation(down, Vec3::Zero()).linear() == r) return down;
+      up = std::nextafter(up, 10.0f);
+      down = std::nextafter(down, -10.0f);
+    }
   }
-  return yaw;
+  return static_cast<float>(yaw);
 }
 
 // The demo room as a room file: floor and walls as boxes, the catalog pieces
