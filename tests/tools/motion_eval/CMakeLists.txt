@@ -3,3 +3,9 @@
 samp_add_test(motion_eval_metrics_test
   SOURCES metrics_test.cc
   LIBS samp::motion_eval samp::motion samp::nav samp::scene samp::skeleton samp::clip)
+
+# The room files of rooms/ (skipped without Debian's CC0 furniture library).
+samp_add_test(motion_eval_rooms_test
+  SOURCES rooms_test.cc
+  LIBS samp::motion_eval samp::studio_rooms samp::furniture samp::motion samp::nav samp::scene)
+target_compile_definitions(motion_eval_rooms_test PRIVATE SAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
