@@ -108,8 +108,8 @@ void AddStanceSpeeds(const clip::Clip& clip, absl::Span<const motion::Phase> pha
     }
     size_t end = t;  // one past the run's last frame
     while (end < n && clip.frames[end].contacts[c] > options.stance_contact) ++end;
-    // The run's middle: a speed needs the frame before, which the trim
-    // (at least one frame) or the run's own first frame provides.
+    // The run's middle. A speed needs the frame before: inside the run
+    // whenever the trim is at least one frame; frame 0 has none.
     const size_t first = std::max<size_t>(t + trim, 1);
     for (size_t f = first; f + trim < end; ++f) {
       if (StageOf(phases[f]) != Stage::kWalking) continue;

@@ -162,7 +162,8 @@ struct EpisodeCounts {
   // furniture than the agent radius, and the turn there).
   size_t off_navmesh_at_target = 0;
   // Frames with a joint outside every FLOOR object's horizontal bounds or
-  // inside a WALL object's box (its local bounds placed by its pose).
+  // inside a WALL object's box (its local bounds placed by its pose); a
+  // scene without FLOOR objects has only the wall test.
   size_t outside_walls = 0;
 
   double MeanStanceSpeed() const {
