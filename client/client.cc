@@ -140,7 +140,7 @@ Result<Path> Client::PlanPath(const std::string& scene_id, const Vec3& start, co
   return internal::FromProto(response);
 }
 
-Result<std::string> Client::CreateSession(const std::string& scene_id,
+Result<SessionInfo> Client::CreateSession(const std::string& scene_id,
                                           const SessionOptions& options) {
   v1::CreateSessionRequest request;
   internal::ToProto(scene_id, options, &request);
@@ -149,7 +149,7 @@ Result<std::string> Client::CreateSession(const std::string& scene_id,
   impl_->SetDeadline(&context);
   const grpc::Status status = impl_->stub->CreateSession(&context, request, &response);
   if (!status.ok()) return internal::FromStatus(status);
-  return response.session_id();
+  return internal::FromProto(response);
 }
 
 Result<std::monostate> Client::CloseSession(const std::string& session_id) {

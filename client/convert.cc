@@ -242,6 +242,10 @@ void ToProto(const std::string& session_id, const Command& command, uint32_t fra
           interact->set_object_id(kind.object_id);
           interact->set_action(ToProto(kind.action));
           if (kind.goal) ToProto(*kind.goal, interact->mutable_goal());
+          v1::Command::ReachTolerance* tolerance = interact->mutable_tolerance();
+          tolerance->set_position(kind.tolerance.position);
+          tolerance->set_facing_degrees(kind.tolerance.facing_degrees);
+          tolerance->set_penetration(kind.tolerance.penetration);
         } else if constexpr (std::is_same_v<T, StandUp>) {
           out->mutable_stand_up();
         }
@@ -271,6 +275,10 @@ SceneInfo FromProto(const v1::SetSceneResponse& response) {
   info.interactable_objects = response.interactable_objects();
   info.build_seconds = response.build_seconds();
   return info;
+}
+
+SessionInfo FromProto(const v1::CreateSessionResponse& response) {
+  return {response.session_id(), FromProto(response.start_position())};
 }
 
 Path FromProto(const v1::PlanPathResponse& response) {

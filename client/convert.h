@@ -28,6 +28,7 @@ void ToProto(const std::string& session_id, const Command& command, uint32_t fra
              Pacing pacing, v1::StepFramesRequest* request);
 
 SceneInfo FromProto(const v1::SetSceneResponse& response);
+SessionInfo FromProto(const v1::CreateSessionResponse& response);
 Path FromProto(const v1::PlanPathResponse& response);
 std::vector<Goal> FromProto(const v1::SampleGoalsResponse& response);
 Skeleton FromProto(const v1::Skeleton& skeleton);

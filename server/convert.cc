@@ -443,6 +443,16 @@ absl::StatusOr<motion::Command> ToMotionCommand(const samp::v1::Command& command
                               ToPoint(interact.goal().forward(), "command.interact.goal.forward"));
         converted.goal = goal;
       }
+      const samp::v1::Command::ReachTolerance& tolerance = interact.tolerance();
+      if (tolerance.position() != 0.0f) converted.tolerances.position = tolerance.position();
+      if (tolerance.facing_degrees() != 0.0f) {
+        converted.tolerances.facing_degrees = tolerance.facing_degrees();
+      }
+      if (tolerance.penetration() != 0.0f) {
+        converted.tolerances.penetration = tolerance.penetration();
+      }
+      SAMP_RETURN_IF_ERROR(
+          motion::ValidateReachTolerances(converted.tolerances, "command.interact.tolerance"));
       out.kind = std::move(converted);
       break;
     }

@@ -311,16 +311,20 @@ absl::StatusOr<std::shared_ptr<const motion::World>> MotionService::WorldFor(
   return stored->worlds.Add(agent, std::move(world));
 }
 
-absl::StatusOr<std::string> MotionService::NewSession(
-    const std::shared_ptr<const StoredScene>& stored, std::shared_ptr<const motion::World> world,
-    const motion::CharacterOptions& options) {
+absl::Status MotionService::NewSession(const std::shared_ptr<const StoredScene>& stored,
+                                       std::shared_ptr<const motion::World> world,
+                                       const motion::CharacterOptions& options,
+                                       samp::v1::CreateSessionResponse* response) {
   absl::StatusOr<std::unique_ptr<motion::Character>> character =
       motion::Character::Create(world, options);
   if (!character.ok()) return character.status();
+  const geometry::Vec3 start = (*character)->current().root.translation();
   absl::StatusOr<std::shared_ptr<Session>> session =
       sessions_->Create(stored, std::move(world), *std::move(character));
   if (!session.ok()) return session.status();
-  return (*session)->id();
+  response->set_session_id((*session)->id());
+  ToProto(start, response->mutable_start_position());
+  return absl::OkStatus();
 }
 
 grpc::ServerUnaryReactor* MotionService::CreateSession(
@@ -337,10 +341,8 @@ grpc::ServerUnaryReactor* MotionService::CreateSession(
   if (stored->worlds.Find(start->agent) != nullptr || stored->built_agents.Contains(start->agent)) {
     absl::StatusOr<std::shared_ptr<const motion::World>> world = WorldFor(stored, start->agent);
     if (!world.ok()) return Finished(context, ToGrpcStatus(world.status()));
-    absl::StatusOr<std::string> id = NewSession(stored, *std::move(world), start->options);
-    if (!id.ok()) return Finished(context, ToGrpcStatus(id.status()));
-    response->set_session_id(*id);
-    return Finished(context, grpc::Status::OK);
+    absl::Status created = NewSession(stored, *std::move(world), start->options, response);
+    return Finished(context, ToGrpcStatus(created));
   }
   auto [reactor, deferred] = DeferredCall::Create(response);
   std::shared_ptr<DeferredCall> call = std::move(deferred);  // a lambda captures it
@@ -351,13 +353,9 @@ grpc::ServerUnaryReactor* MotionService::CreateSession(
       call->Finish(ToGrpcStatus(world.status()));
       return;
     }
-    absl::StatusOr<std::string> id = NewSession(stored, *std::move(world), s.options);
-    if (!id.ok()) {
-      call->Finish(ToGrpcStatus(id.status()));
-      return;
-    }
-    static_cast<samp::v1::CreateSessionResponse*>(call->response())->set_session_id(*id);
-    call->Finish(grpc::Status::OK);
+    call->Finish(
+        ToGrpcStatus(NewSession(stored, *std::move(world), s.options,
+                                static_cast<samp::v1::CreateSessionResponse*>(call->response()))));
   });
   if (!queued.ok()) call->Finish(ToGrpcStatus(queued));
   return reactor;

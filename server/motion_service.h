@@ -61,10 +61,12 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   // takes milliseconds to seconds, so only the pool calls it then.
   absl::StatusOr<std::shared_ptr<const motion::World>> WorldFor(
       const std::shared_ptr<const StoredScene>& stored, const nav::AgentParams& agent);
-  // A character at `options` in `world`, stored as a new session.
-  absl::StatusOr<std::string> NewSession(const std::shared_ptr<const StoredScene>& stored,
-                                         std::shared_ptr<const motion::World> world,
-                                         const motion::CharacterOptions& options);
+  // A character at `options` in `world`, stored as a new session; fills
+  // the response (its id and where the character stands).
+  absl::Status NewSession(const std::shared_ptr<const StoredScene>& stored,
+                          std::shared_ptr<const motion::World> world,
+                          const motion::CharacterOptions& options,
+                          samp::v1::CreateSessionResponse* response);
 
   // Runs on the pool: import, repair, voxelise, build the default navmesh,
   // store, then answer the builder and every call waiting for the same id.

@@ -332,12 +332,12 @@ class Demo {
     session.start_heading =
         std::atan2(next.x - session.start_position.x, next.z - session.start_position.z);
     session.seed = args.seed;
-    const client::Result<std::string> created = client_.CreateSession(scene_id_, session);
+    const client::Result<client::SessionInfo> created = client_.CreateSession(scene_id_, session);
     if (!created.ok()) {
       PrintError(created.error(), err_);
       return false;
     }
-    const std::string& session_id = created.value();
+    const std::string& session_id = created.value().session_id;
     out_ << "session_id: " << session_id << "\n"
          << "start: " << FormatVec3(session.start_position)
          << absl::StrFormat(", heading %.1f deg, seed %u", session.start_heading * 180 / M_PI,

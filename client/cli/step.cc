@@ -34,14 +34,14 @@ int RunStep(client::Client& client, const StepArgs& args, std::ostream& out, std
     return 1;
   }
   out << "scene_id: " << info.value().scene_id << "\n";
-  const client::Result<std::string> session =
+  const client::Result<client::SessionInfo> session =
       client.CreateSession(info.value().scene_id, args.session);
   if (!session.ok()) {
     PrintError(session.error(), err);
     return 1;
   }
-  out << "session_id: " << session.value() << "\n"
-      << "start: " << FormatVec3(args.session.start_position)
+  out << "session_id: " << session.value().session_id << "\n"
+      << "start: " << FormatVec3(session.value().start_position)
       << absl::StrFormat(", heading %.1f deg, seed %u\n", args.session.start_heading * 180.0 / M_PI,
                          args.session.seed);
 
@@ -51,8 +51,9 @@ int RunStep(client::Client& client, const StepArgs& args, std::ostream& out, std
     const StepCommandArg& command = args.commands[i];
     const uint32_t frames = command.frames.value_or(args.frames);
     out << absl::StrFormat("\n== command %d: %s (up to %u frames)\n", i + 1, command.text, frames);
-    const client::Result<std::monostate> ran = RunCommand(
-        client, session.value(), command.text, command.command, frames, args.pacing, &recording);
+    const client::Result<std::monostate> ran =
+        RunCommand(client, session.value().session_id, command.text, command.command, frames,
+                   args.pacing, &recording);
     const CommandRun& run = recording.runs.back();
     if (run.plan) PrintPlan(*run.plan, "  ", out);
     if (!ran.ok()) {
@@ -64,7 +65,7 @@ int RunStep(client::Client& client, const StepArgs& args, std::ostream& out, std
     PrintRun(run, "  ", out);
   }
   // Best effort: an expired session is closed already.
-  const client::Result<std::monostate> closed = client.CloseSession(session.value());
+  const client::Result<std::monostate> closed = client.CloseSession(session.value().session_id);
   if (!closed.ok() && status == 0) {
     PrintError(closed.error(), err);
     status = 1;

@@ -451,14 +451,14 @@ struct Character::State {
     return c;
   }
   bool Reached(const InteractTask& t, const ReachCheck& c) const {
-    return c.distance <= t.tolerances.position_m && c.resting &&
-           c.facing <= t.tolerances.facing_deg && c.weight > options.reached_action_weight &&
-           c.depth <= t.tolerances.penetration_m;
+    return c.distance <= t.tolerances.position && c.resting &&
+           c.facing <= t.tolerances.facing_degrees && c.weight > options.reached_action_weight &&
+           c.depth <= t.tolerances.penetration;
   }
   // What keeps a sit or lie from counting as reached, for people.
   std::string ReachShortfall(const InteractTask& t, const ReachCheck& c) const {
     std::string out = absl::StrFormat("%.2f m from the goal", c.distance);
-    if (c.facing > t.tolerances.facing_deg)
+    if (c.facing > t.tolerances.facing_degrees)
       absl::StrAppendFormat(&out, ", facing %.0f deg off", c.facing);
     if (c.weight <= options.reached_action_weight) {
       absl::StrAppendFormat(&out, ", %s weight %.2f", t.lie ? "lie" : "sit", c.weight);
@@ -468,7 +468,7 @@ struct Character::State {
                             c.height > 0 ? "above" : "below",
                             PelvisContact() > 0.5f ? "" : " without contact");
     }
-    if (c.depth > t.tolerances.penetration_m) {
+    if (c.depth > t.tolerances.penetration) {
       absl::StrAppendFormat(&out, ", the %s %.1f cm inside furniture", JointText(c.deepest),
                             100.0f * c.depth);
     }
@@ -1339,11 +1339,11 @@ absl::Status ValidateReachTolerances(const ReachTolerances& t, std::string_view 
     return absl::InvalidArgumentError(absl::StrFormat("%s.%s: must be in [%g, %g] %s, got %g",
                                                       prefix, field, lo, hi, unit, value));
   };
-  if (absl::Status s = check("position_m", t.position_m, 0.01f, 1.0f, "m"); !s.ok()) return s;
-  if (absl::Status s = check("facing_deg", t.facing_deg, 1.0f, 180.0f, "degrees"); !s.ok()) {
+  if (absl::Status s = check("position", t.position, 0.01f, 1.0f, "m"); !s.ok()) return s;
+  if (absl::Status s = check("facing_degrees", t.facing_degrees, 1.0f, 180.0f, "degrees"); !s.ok()) {
     return s;
   }
-  return check("penetration_m", t.penetration_m, 0.005f, 0.5f, "m");
+  return check("penetration", t.penetration, 0.005f, 0.5f, "m");
 }
 
 absl::StatusOr<std::unique_ptr<Character>> Character::Create(std::shared_ptr<const World> world,

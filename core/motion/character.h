@@ -113,18 +113,20 @@ struct GoToCommand {
   bool run = false;
 };
 // When a sit or lie counts as reached (docs/sessions.md, "Reached"): the
-// pelvis within position_m of the goal horizontally and resting on the
+// pelvis within `position` of the goal horizontally and resting on the
 // surface (within kRestingHeight of the goal's height, pelvis contact on),
-// the body facing within facing_deg of the goal's forward, the action's
-// weight above CharacterOptions::reached_action_weight, and no joint deeper
-// than penetration_m inside any furniture. Clients may loosen them.
+// the body facing within `facing_degrees` of the goal's forward (lying:
+// along the body, pelvis to neck), the action's weight above
+// CharacterOptions::reached_action_weight, and no joint deeper than
+// `penetration` inside any furniture (scene::Scene::PenetrationDepth).
+// Clients may loosen them.
 struct ReachTolerances {
-  float position_m = 0.08f;     // [Units: m] [Limit: 0.01 .. 1]
-  float facing_deg = 15.0f;     // [Units: degrees] [Limit: 1 .. 180]
-  float penetration_m = 0.03f;  // [Units: m] [Limit: 0.005 .. 0.5]
+  float position = 0.08f;        // [Units: m] [Limit: 0.01 .. 1]
+  float facing_degrees = 15.0f;  // [Units: degrees] [Limit: 1 .. 180]
+  float penetration = 0.03f;     // [Units: m] [Limit: 0.005 .. 0.5]
 };
 inline constexpr float kRestingHeight = 0.06f;  // [Units: m]
-// Errors: InvalidArgument naming "<prefix>.position_m" etc.
+// Errors: InvalidArgument naming "<prefix>.position" etc.
 absl::Status ValidateReachTolerances(const ReachTolerances& tolerances, std::string_view prefix);
 
 // Walk to an object along a planned path and sit or lie on it.

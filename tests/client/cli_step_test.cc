@@ -107,14 +107,15 @@ TEST_F(CliStepTest, BvhOfAServerStreamReproducesTheStreamedJointPositions) {
   const client::Result<client::SceneInfo> scene =
       client_->SetScene(ToSceneSpec(*furniture::BuildDemoRoom(**catalog)));
   ASSERT_TRUE(scene.ok()) << scene.error().message;
-  const client::Result<std::string> session =
+  const client::Result<client::SessionInfo> session =
       client_->CreateSession(scene.value().scene_id, client::SessionOptions{});
   ASSERT_TRUE(session.ok()) << session.error().message;
   Recording recording;
-  ASSERT_TRUE(RunCommand(*client_, session.value(), "sit",
-                         client::Command{client::Interact{"sofa"}}, 240,
-                         client::Pacing::kAsFastAsPossible, &recording)
-                  .ok());
+  ASSERT_TRUE(
+      RunCommand(*client_, session.value().session_id, "sit",
+                 client::Command{client::Interact{"sofa", client::Action::kSit, std::nullopt, {}}},
+                 240, client::Pacing::kAsFastAsPossible, &recording)
+          .ok());
   ASSERT_TRUE(recording.skeleton.has_value());
   const absl::StatusOr<bvh::Bvh> motion = MotionToBvh(*recording.skeleton, recording.frames);
   ASSERT_TRUE(motion.ok()) << motion.status();

@@ -72,9 +72,9 @@ class ClientMotionTest : public ::testing::Test {
     SessionOptions options;
     options.start_position = {-2, 0, 0};
     options.seed = 3;
-    const Result<std::string> session = client_->CreateSession(scene_id_, options);
+    const Result<SessionInfo> session = client_->CreateSession(scene_id_, options);
     EXPECT_TRUE(session.ok()) << session.error().message;
-    return session.ok() ? session.value() : "";
+    return session.ok() ? session.value().session_id : "";
   }
 
   // StepFrames until it is not refused for a stream still running on the
@@ -112,20 +112,20 @@ TEST_F(ClientMotionTest, SessionIsCreatedAndClosedOnce) {
 
 TEST_F(ClientMotionTest, CreateSessionErrorsCarryCodesAndNameTheField) {
   SessionOptions options;
-  const Result<std::string> unknown = client_->CreateSession("no-such-scene", options);
+  const Result<SessionInfo> unknown = client_->CreateSession("no-such-scene", options);
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().code, ErrorCode::kNotFound);
 
   const std::string scene_id = Upload(RoomWithObstacle());
   options.start_position = {40, 0, 0};
-  const Result<std::string> outside = client_->CreateSession(scene_id, options);
+  const Result<SessionInfo> outside = client_->CreateSession(scene_id, options);
   ASSERT_FALSE(outside.ok());
   EXPECT_EQ(outside.error().code, ErrorCode::kInvalidArgument);
   EXPECT_THAT(outside.error().message, HasSubstr("start_position"));
 
   options.start_position = {-2, 0, 0};
   options.latent_sigma = 11;
-  const Result<std::string> sigma = client_->CreateSession(scene_id, options);
+  const Result<SessionInfo> sigma = client_->CreateSession(scene_id, options);
   ASSERT_FALSE(sigma.ok());
   EXPECT_EQ(sigma.error().code, ErrorCode::kInvalidArgument);
   EXPECT_THAT(sigma.error().message, HasSubstr("latent_sigma"));
@@ -291,7 +291,8 @@ TEST_F(ClientMotionTest, BadCommandsAreRefusedWithCodesNamingTheField) {
     return client_->StepFrames(session, command, frames, Pacing::kAsFastAsPossible,
                                [](const StreamEvent&) { return true; });
   };
-  const Result<StreamSummary> unknown = step(Command{Interact{"no_such_object", Action::kSit, std::nullopt}}, 10);
+  const Result<StreamSummary> unknown =
+      step(Command{Interact{"no_such_object", Action::kSit, std::nullopt, {}}}, 10);
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().code, ErrorCode::kNotFound);
   EXPECT_THAT(unknown.error().message, HasSubstr("object_id"));
@@ -367,15 +368,15 @@ TEST_F(ClientDemoRoomTest, InteractWithAGivenGoalPlansToItAndEndsTheTask) {
       client_->SampleGoals(scene_id_, "sofa", Action::kSit, 1, 2);
   ASSERT_TRUE(goals.ok()) << goals.error().message;
   SessionOptions options;  // the room's centre
-  const Result<std::string> session = client_->CreateSession(scene_id_, options);
+  const Result<SessionInfo> session = client_->CreateSession(scene_id_, options);
   ASSERT_TRUE(session.ok()) << session.error().message;
-  Interact sit{"sofa", Action::kSit, goals.value()[0]};
+  Interact sit{"sofa", Action::kSit, goals.value()[0], {}};
   Command command{sit};
   command.time_budget_seconds = 40;
   std::optional<TaskPlan> plan;
   const Result<StreamSummary> summary =
-      client_->StepFrames(session.value(), command, 40 * 30 + 60, Pacing::kAsFastAsPossible,
-                          [&](const StreamEvent& event) {
+      client_->StepFrames(session.value().session_id, command, 40 * 30 + 60,
+                          Pacing::kAsFastAsPossible, [&](const StreamEvent& event) {
                             if (const auto* p = std::get_if<TaskPlan>(&event)) plan = *p;
                             return true;
                           });

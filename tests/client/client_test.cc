@@ -24,14 +24,14 @@
 namespace samp::client {
 namespace {
 
-using ::testing::HasSubstr;
-using ::testing::IsEmpty;
-using ::testing::Not;
 using testing::Box;
 using testing::Floor;
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
 using testing::kHalfRoom;
 using testing::kObstacleMax;
 using testing::kObstacleMin;
+using ::testing::Not;
 using testing::Object;
 using testing::RoomWithObstacle;
 

@@ -203,10 +203,11 @@ int Bench(const std::shared_ptr<const motion::World>& world, int count) {
     motion::Command command;
     switch (b % 4) {
       case 0:
-        command.kind = motion::InteractCommand{"sofa", samp::clip::Action::kSit, std::nullopt};
+        command.kind = motion::InteractCommand{"sofa", samp::clip::Action::kSit, std::nullopt, {}};
         break;
       case 1:
-        command.kind = motion::InteractCommand{"bed", samp::clip::Action::kLieDown, std::nullopt};
+        command.kind =
+            motion::InteractCommand{"bed", samp::clip::Action::kLieDown, std::nullopt, {}};
         break;
       case 2:
         command.kind = motion::GoToCommand{Vec3(-st.x, 0.0f, -st.z), false};
@@ -363,7 +364,7 @@ bool RunEpisode(const EpisodeSetup& setup, const Task& task, int r, const Start&
       command.kind = motion::GoToCommand{Vec3(task.x, 0.0f, task.z), false};
       break;
     case TaskKind::kInteract:
-      command.kind = motion::InteractCommand{task.object, task.action, std::nullopt};
+      command.kind = motion::InteractCommand{task.object, task.action, std::nullopt, {}};
       break;
   }
   command.time_budget_s = budget;

@@ -175,13 +175,22 @@ struct Goal {
 
 // A character's start (see samp.v1.CreateSessionRequest).
 struct SessionOptions {
-  Vec3 start_position;      // on the navigable floor; its y is the floor's
+  // Its y is the floor's; off the navigable floor (in furniture, against a
+  // wall) the server moves it to the nearest navigable point within 1 m.
+  Vec3 start_position;
   float start_heading = 0;  // [Units: rad] about +Y; 0 faces +Z
   uint64_t seed = 0;        // the character's random source
   // Standard deviation of MotionNet's latent code [Limit: 0 .. 10]; unset:
   // the server's default (0.1).
   std::optional<float> latent_sigma;
   Agent agent;  // the body the paths are planned for
+};
+
+// A session the server created and where its character stands (the start,
+// moved onto the navigable floor when it lay off it).
+struct SessionInfo {
+  std::string session_id;
+  Vec3 start_position;
 };
 
 // Commands, one per samp.v1.Command kind. Continue (the default) sends no
@@ -202,17 +211,26 @@ struct GoTo {
   bool run = false;
 };
 // Walk to an object along a planned path and sit or lie on it.
+// When an interaction counts as reached (samp.v1.Command.ReachTolerance);
+// 0 keeps the server's default (0.08 m, 15 degrees, 0.03 m).
+struct ReachTolerance {
+  float position = 0;        // [Units: m] pelvis to goal, horizontal
+  float facing_degrees = 0;  // [Units: degrees]
+  float penetration = 0;     // [Units: m] deepest joint inside furniture
+};
 struct Interact {
   std::string object_id;
   Action action = Action::kSit;  // kSit or kLieDown
   std::optional<Goal> goal;      // unset: sampled by the server's GoalNet
+  ReachTolerance tolerance;
 };
 struct StandUp {};
 
 struct Command {
   std::variant<Continue, Idle, Locomote, GoTo, Interact, StandUp> kind;
   // Motion time after which a task (GoTo, Interact, StandUp) fails
-  // [Units: s] [Limit: 0 .. 3600]; 0: the server's default (180 s).
+  // [Units: s] [Limit: 0 .. 3600]; 0: the server's default (60 s). A task
+  // that makes no progress for 5 s of motion fails earlier.
   float time_budget_seconds = 0;
 };
 
@@ -341,10 +359,11 @@ class SAMP_CLIENT_EXPORT Client {
                         const Agent& agent = {});
 
   // A character standing idle at options.start_position in a scene returned
-  // by SetScene; returns its session id. Sessions expire after the server's
-  // idle time. Errors: kNotFound for an unknown scene, kInvalidArgument
-  // naming the field (a start outside the scene, a bad sigma).
-  Result<std::string> CreateSession(const std::string& scene_id, const SessionOptions& options);
+  // by SetScene; returns its session id and where it stands. Sessions
+  // expire after the server's idle time. Errors: kNotFound for an unknown
+  // scene, kInvalidArgument naming the field (a start outside the scene or
+  // with no navigable floor within 1 m, a bad sigma).
+  Result<SessionInfo> CreateSession(const std::string& scene_id, const SessionOptions& options);
 
   // Ends a session; a stream running on it ends with kSessionClosed.
   // Errors: kNotFound for an unknown (or expired, or closed) session.
