@@ -10,6 +10,7 @@ add_library(samp_scene
   mesh_repair.cc
   obj_reader.cc
   object_category.cc
+  object_frame.cc
   occupancy.cc
   off_reader.cc
   ply_reader.cc

@@ -24,3 +24,6 @@ samp_add_test(furniture_demo_room_test
 samp_add_test(furniture_seats_test
   SOURCES seats_test.cc
   LIBS samp::furniture)
+samp_add_test(furniture_object_frame_test
+  SOURCES object_frame_test.cc
+  LIBS samp::furniture samp::scene)

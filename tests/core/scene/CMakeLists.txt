@@ -22,3 +22,6 @@ samp_add_test(scene_interaction_grid_test
 samp_add_test(scene_test
   SOURCES scene_test.cc
   LIBS samp::scene)
+samp_add_test(scene_object_frame_test
+  SOURCES object_frame_test.cc
+  LIBS samp::scene)
