@@ -32,7 +32,7 @@ struct InteractionGoal {
 bool Affords(scene::ObjectCategory category, clip::Action action);
 
 // `count` goals on `object` for `action` (kSit or kLieDown): GoalNet on the
-// object's interaction grid (relative to its centre, box_to_world), z drawn
+// object's interaction grid (relative to its frame, box_to_world), z drawn
 // from `random`, each goal then made usable:
 // - forward projected to the floor and normalised;
 // - position clamped to the object's bounding box padded by 0.2 m and kept
@@ -41,6 +41,8 @@ bool Affords(scene::ObjectCategory category, clip::Action action);
 //   below the pelvis rests on geometry within 0.12 m; a seat point inside a
 //   solid is raised until it clears it, one floating higher is lowered onto
 //   the first surface below.
+// The fallback forward, where GoalNet's is not horizontal, is the grid
+// frame's +Z (the object's front, scene::FindObjectFrame).
 // GoalNet is not told the action, and the studio's data gives sofas both
 // sit and lie goals, so on a sofa or L-shaped sofa 4 x count candidates are
 // drawn and those that look most like `action` kept (a sitting pelvis has a

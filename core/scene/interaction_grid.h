@@ -23,7 +23,8 @@ class InteractionGrid {
   static constexpr int kFeaturesPerCell = 4;
   static constexpr int kSize = kCells * kFeaturesPerCell;  // 2048
 
-  // `box_to_world` places the box's centre and axes (the object's pose);
+  // `box_to_world` places the box's centre and axes (Scene::Build: the
+  // object's frame from FindObjectFrame, front +Z);
   // `half_extents` are the box half sizes along its own axes (metres, >= 0).
   // `occupancy` is per cell in the order of Query (i slowest, k fastest),
   // each in [0, 1]. Scene::Build computes it as OccupancyValue(distance from

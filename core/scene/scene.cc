@@ -6,6 +6,7 @@
 
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_format.h"
+#include "core/scene/object_frame.h"
 #include "core/scene/scene_index.h"
 
 namespace samp::scene {
@@ -153,14 +154,30 @@ absl::StatusOr<std::unique_ptr<const Scene>> Scene::Build(std::vector<ObjectInpu
   scene->occupancy_ = std::make_unique<OccupancyField>(*std::move(field));
   scene->surface_index_ = std::make_unique<SurfaceIndex>(solid);
 
+  // Grids are placed by the frame found from the world geometry, not by the
+  // pose: a rotation sent in the vertices or in the transform, or a Z-up or
+  // mirrored file, must give GoalNet and MotionNet the same grid.
+  std::vector<NearbyMesh> solids;
+  for (const SceneObject& object : scene->objects_) {
+    if (object.category != ObjectCategory::kFloor) {
+      solids.push_back({&object.world_mesh, object.world_bounds});
+    }
+  }
   for (SceneObject& object : scene->objects_) {
     if (!IsInteractable(object.category)) continue;
-    geometry::Rigid box_to_world = object.pose;
-    box_to_world.translate(object.local_bounds.Centre());
-    const Vec3 half = 0.5f * object.local_bounds.Size();
-    object.grid.emplace(
-        box_to_world, half,
-        GridOccupancy(box_to_world, half, *scene->surface_index_, *scene->occupancy_));
+    std::vector<NearbyMesh> nearby;
+    for (const NearbyMesh& other : solids) {
+      if (other.mesh != &object.world_mesh) nearby.push_back(other);
+    }
+    ObjectFrameInput frame_input;
+    frame_input.world_mesh = &object.world_mesh;
+    frame_input.category = object.category;
+    frame_input.pose = object.pose;
+    frame_input.nearby = nearby;
+    const ObjectFrame frame = FindObjectFrame(frame_input);
+    object.grid.emplace(frame.box_to_world, frame.half_extents,
+                        GridOccupancy(frame.box_to_world, frame.half_extents,
+                                      *scene->surface_index_, *scene->occupancy_));
   }
   return std::unique_ptr<const Scene>(std::move(scene));
 }

@@ -40,12 +40,14 @@ struct SceneBuildOptions {
 struct SceneObject {
   std::string id;
   ObjectCategory category;
-  geometry::Rigid pose;         // local -> world
+  geometry::Rigid pose;         // local -> world, as the client sent it
   geometry::Aabb local_bounds;  // of the repaired mesh, object-local
   geometry::Aabb world_bounds;
   TriangleMesh world_mesh;  // repaired
   RepairReport repair;
-  std::optional<InteractionGrid> grid;  // set iff IsInteractable(category)
+  // Set iff IsInteractable(category). Its box_to_world is the object's
+  // frame (front +Z, FindObjectFrame), which need not be `pose`.
+  std::optional<InteractionGrid> grid;
 };
 
 class SurfaceIndex;  // CGAL distance structure; defined in scene_index.h
@@ -60,7 +62,9 @@ class Scene {
   // how inside is decided, and why one closed mesh around the whole room
   // would make the room solid), indexes the non-floor triangles for
   // distance queries and precomputes the interaction grid of each
-  // interactable object: its object-local bounding box placed by its pose.
+  // interactable object over the box FindObjectFrame finds from its placed
+  // geometry and the walls and objects around it (object_frame.h): front
+  // +Z, whatever rotation, up axis or mirror its upload carried.
   // Ids must be non-empty, unique, at most 128 characters of
   // [A-Za-z0-9_.-]; poses finite rigid transforms.
   // Errors: InvalidArgument naming the object ("objects[3] 'sofa': ...") for

@@ -350,6 +350,20 @@ TEST_F(DemoRoomTest, BuildsASceneWithGridsOnEveryInteractable) {
     interactable += scene::IsInteractable(object.category);
   }
   EXPECT_EQ(interactable, 6);  // sofa, corner sofa, three chairs, bed
+  // Every grid is over the piece's catalog frame turned by its pose (front
+  // +Z), the frame the shipped models were trained in, though it is found
+  // from the geometry (scene::FindObjectFrame).
+  for (const scene::SceneObject& object : (*scene)->objects()) {
+    if (!object.grid.has_value()) continue;
+    SCOPED_TRACE(object.id);
+    const geometry::Rigid& box = object.grid->box_to_world();
+    const Vec3 forward = box.linear().col(2), catalog_forward = object.pose.linear().col(2);
+    EXPECT_GT(forward.dot(catalog_forward), std::cos(3.0f * static_cast<float>(M_PI) / 180));
+    EXPECT_LT((box.translation() - object.pose * object.local_bounds.Centre()).norm(), 0.015f);
+    EXPECT_LT(
+        (object.grid->half_extents() - 0.5f * object.local_bounds.Size()).cwiseAbs().maxCoeff(),
+        0.01f);
+  }
   // The pieces are where their poses put them; the middle of the room is free.
   const scene::SceneObject* bed = (*scene)->FindObject("bed");
   ASSERT_NE(bed, nullptr);

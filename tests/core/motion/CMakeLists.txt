@@ -17,4 +17,4 @@ samp_add_test(motion_character_test
 
 samp_add_test(motion_goals_test
   SOURCES goals_test.cc
-  LIBS samp::motion samp_motion_demo_world)
+  LIBS samp::motion samp::furniture samp_motion_demo_world)

@@ -3,12 +3,21 @@
 // way the furniture is used, and errors name their field.
 #include "core/motion/goals.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "core/furniture/catalog.h"
+#include "core/furniture/demo_room.h"
+#include "core/scene/mesh_import.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/core/motion/demo_world.h"
+#include "tests/core/scene/test_meshes.h"
 
 namespace samp::motion {
 namespace {
@@ -41,6 +50,40 @@ class GoalsTest : public testing::DemoWorldTest {
  protected:
   const scene::SceneObject& Object(const char* id) { return *world_->scene->FindObject(id); }
 };
+
+scene::ObjectInput Input(std::string id, scene::ObjectCategory category, scene::TriangleMesh mesh,
+                         const geometry::Rigid& pose = geometry::Rigid::Identity()) {
+  scene::ObjectInput in;
+  in.id = std::move(id);
+  in.category = category;
+  in.local_mesh = std::move(mesh);
+  in.pose = pose;
+  return in;
+}
+
+// A 6 x 5 m room of hand-built box furniture (tests/core/scene/test_meshes.h),
+// turned off the axes: a sofa with its back to the north wall, a bed with
+// its headboard to the east wall, a chair and a backless stool in the open.
+std::vector<scene::ObjectInput> BoxRoom() {
+  using scene::BoxMesh;
+  using scene::ObjectCategory;
+  std::vector<scene::ObjectInput> room;
+  room.push_back(
+      Input("floor", ObjectCategory::kFloor, BoxMesh(Vec3(-3, -0.1f, -2.5f), Vec3(3, 0, 2.5f))));
+  room.push_back(Input("wall_north", ObjectCategory::kWall,
+                       BoxMesh(Vec3(-3, 0, -2.6f), Vec3(3, 2.6f, -2.5f))));
+  room.push_back(Input("wall_east", ObjectCategory::kWall,
+                       BoxMesh(Vec3(3, 0, -2.5f), Vec3(3.1f, 2.6f, 2.5f))));
+  room.push_back(Input("sofa", ObjectCategory::kSofa, scene::testing::BoxSofa(),
+                       geometry::YawTranslation(0.2f, Vec3(-1.2f, 0, -1.9f))));
+  room.push_back(Input("bed", ObjectCategory::kBed, scene::testing::BoxBed(),
+                       geometry::YawTranslation(-1.45f, Vec3(1.8f, 0, 0.6f))));
+  room.push_back(Input("chair", ObjectCategory::kChair, scene::testing::BoxChair(),
+                       geometry::YawTranslation(2.5f, Vec3(-1.5f, 0, 1.2f))));
+  room.push_back(Input("stool", ObjectCategory::kStool, scene::testing::BoxStool(),
+                       geometry::YawTranslation(0.6f, Vec3(0.0f, 0, 1.5f))));
+  return room;
+}
 
 // Every goal lies over the object, on its surface (the pelvis a hand above
 // it, not inside it), with a horizontal unit forward.
@@ -101,6 +144,153 @@ TEST_F(GoalsTest, SameSeedGivesTheSameGoalsAndOthersDiffer) {
     difference += ((*ga)[g].position - (*gc)[g].position).norm();
   }
   EXPECT_GT(difference, 1e-3f);
+}
+
+// How a client may send one piece of world geometry (as SetScene turns
+// each into a scene::ObjectInput).
+enum class Upload {
+  kRotationInTransform,  // the mesh and its placement as the pose
+  kRotationInVertices,   // the placed vertices, an identity pose
+  kZUpFile,              // a Z-up file with up_axis Z
+  kMirrored,             // mirrored in its local z, placed turned 180 degrees (the same
+                         // world geometry for a piece symmetric in x)
+};
+
+void Reupload(Upload upload, scene::ObjectInput* object) {
+  Eigen::Affine3f placement = Eigen::Affine3f::Identity();
+  placement.matrix() = object->pose.matrix();
+  switch (upload) {
+    case Upload::kRotationInTransform:
+      return;
+    case Upload::kRotationInVertices:
+      object->local_mesh = scene::Transformed(object->local_mesh, placement);
+      object->pose = geometry::Rigid::Identity();
+      return;
+    case Upload::kZUpFile: {
+      scene::MeshPlacement z_up;
+      z_up.up_axis = geometry::UpAxis::kZ;
+      const scene::TriangleMesh file =
+          scene::Transformed(object->local_mesh, scene::LocalFromFile(z_up).inverse());
+      object->local_mesh = scene::Transformed(file, scene::LocalFromFile(z_up));
+      return;
+    }
+    case Upload::kMirrored: {
+      Eigen::Affine3f mirror = Eigen::Affine3f::Identity();
+      mirror.linear() = Vec3(1, 1, -1).asDiagonal();
+      object->local_mesh = scene::Transformed(object->local_mesh, mirror);
+      object->pose.rotate(Eigen::AngleAxisf(static_cast<float>(M_PI), Vec3::UnitY()));
+      return;
+    }
+  }
+}
+
+float AngleBetween(const Vec3& a, const Vec3& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0f, 1.0f));
+}
+
+struct Task {
+  const char* id;
+  Action action;
+  uint64_t seed;
+};
+
+// The goals of `tasks` in a scene of `objects`, each of `reuploaded` sent
+// the `upload` way.
+std::vector<std::vector<InteractionGoal>> GoalsOf(std::vector<scene::ObjectInput> objects,
+                                                  const std::vector<std::string>& reuploaded,
+                                                  Upload upload, const std::vector<Task>& tasks,
+                                                  const model::GoalNet& goal_net) {
+  for (scene::ObjectInput& object : objects) {
+    if (std::find(reuploaded.begin(), reuploaded.end(), object.id) != reuploaded.end()) {
+      Reupload(upload, &object);
+    }
+  }
+  auto scene = scene::Scene::Build(std::move(objects), {});
+  EXPECT_TRUE(scene.ok()) << scene.status();
+  std::vector<std::vector<InteractionGoal>> goals;
+  if (!scene.ok()) return goals;
+  for (const Task& task : tasks) {
+    base::SeededRandom random(task.seed);
+    auto sampled = SampleInteractionGoals(**scene, *(*scene)->FindObject(task.id), task.action, 8,
+                                          goal_net, &random);
+    EXPECT_TRUE(sampled.ok()) << task.id << ": " << sampled.status();
+    goals.push_back(sampled.ok() ? *sampled : std::vector<InteractionGoal>{});
+  }
+  return goals;
+}
+
+// The largest position (m) and facing (rad) differences between two goal
+// lists of `tasks`, which must be as long.
+std::pair<float, float> Difference(const std::vector<std::vector<InteractionGoal>>& a,
+                                   const std::vector<std::vector<InteractionGoal>>& b) {
+  float position = 0.0f, facing = 0.0f;
+  EXPECT_EQ(a.size(), b.size());
+  for (size_t t = 0; t < a.size() && t < b.size(); ++t) {
+    EXPECT_EQ(a[t].size(), b[t].size());
+    for (size_t g = 0; g < a[t].size() && g < b[t].size(); ++g) {
+      position = std::max(position, (a[t][g].position - b[t][g].position).norm());
+      facing = std::max(facing, AngleBetween(a[t][g].forward, b[t][g].forward));
+    }
+  }
+  return {position, facing};
+}
+
+constexpr float kDegree = static_cast<float>(M_PI / 180.0);
+
+TEST_F(GoalsTest, TheDemoRoomsSeatsAndBedGetTheSameGoalsHoweverTheyAreUploaded) {
+  absl::StatusOr<std::unique_ptr<furniture::Catalog>> catalog =
+      furniture::Catalog::Open(std::string(furniture::kDefaultCc0Library));
+  ASSERT_TRUE(catalog.ok()) << catalog.status();
+  absl::StatusOr<std::vector<furniture::PlacedObject>> room = furniture::BuildDemoRoom(**catalog);
+  ASSERT_TRUE(room.ok()) << room.status();
+  const std::vector<scene::ObjectInput> objects = furniture::ToObjectInputs(*room);
+  const std::vector<std::string> pieces = {"sofa", "bed", "chair_1", "corner_sofa"};
+  const std::vector<Task> tasks = {{"sofa", Action::kSit, 7},
+                                   {"bed", Action::kLieDown, 3},
+                                   {"chair_1", Action::kSit, 5},
+                                   {"corner_sofa", Action::kSit, 9}};
+  const auto reference =
+      GoalsOf(objects, pieces, Upload::kRotationInTransform, tasks, *world_->goal_net);
+  // Identical to the goals on the shared demo world (built the same way).
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    base::SeededRandom random(tasks[t].seed);
+    auto shared = SampleInteractionGoals(*world_->scene, Object(tasks[t].id), tasks[t].action, 8,
+                                         *world_->goal_net, &random);
+    ASSERT_TRUE(shared.ok());
+    EXPECT_LT(Difference({*shared}, {reference[t]}).first, 1e-5f) << tasks[t].id;
+  }
+  // The catalog's pieces are not exactly symmetric, so no mirrored upload.
+  for (Upload upload : {Upload::kRotationInVertices, Upload::kZUpFile}) {
+    SCOPED_TRACE(static_cast<int>(upload));
+    const auto [position, facing] =
+        Difference(reference, GoalsOf(objects, pieces, upload, tasks, *world_->goal_net));
+    EXPECT_LT(position, 0.01f);
+    EXPECT_LT(facing, 2.0f * kDegree);
+    std::printf("upload %d: goals differ by at most %.2g m and %.2g deg\n",
+                static_cast<int>(upload), position, facing / kDegree);
+  }
+}
+
+TEST_F(GoalsTest, BoxFurnitureGetsTheSameGoalsHoweverItIsUploaded) {
+  const std::vector<scene::ObjectInput> objects = BoxRoom();
+  // Not the backless stool: its four sides are alike, and the pose breaks
+  // the tie (scene::FindObjectFrame), so a mirrored upload turns it.
+  const std::vector<std::string> pieces = {"sofa", "bed", "chair"};
+  const std::vector<Task> tasks = {{"sofa", Action::kSit, 7},
+                                   {"sofa", Action::kLieDown, 8},
+                                   {"bed", Action::kLieDown, 3},
+                                   {"chair", Action::kSit, 5}};
+  const auto reference =
+      GoalsOf(objects, pieces, Upload::kRotationInTransform, tasks, *world_->goal_net);
+  for (Upload upload : {Upload::kRotationInVertices, Upload::kZUpFile, Upload::kMirrored}) {
+    SCOPED_TRACE(static_cast<int>(upload));
+    const auto [position, facing] =
+        Difference(reference, GoalsOf(objects, pieces, upload, tasks, *world_->goal_net));
+    EXPECT_LT(position, 0.01f);
+    EXPECT_LT(facing, 2.0f * kDegree);
+    std::printf("upload %d: goals differ by at most %.2g m and %.2g deg\n",
+                static_cast<int>(upload), position, facing / kDegree);
+  }
 }
 
 TEST_F(GoalsTest, ErrorsNameTheirField) {

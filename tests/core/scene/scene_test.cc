@@ -1,9 +1,13 @@
 #include "core/scene/scene.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "core/scene/mesh_import.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/core/scene/test_meshes.h"
@@ -67,7 +71,7 @@ TEST(SceneTest, FloorTakesNoPartInOccupancyDistanceOrPenetration) {
   EXPECT_TRUE(room->bounds().Contains(Vec3(-4.9f, -0.1f, 4.9f)));
 }
 
-TEST(SceneTest, InteractableObjectsGetAGridOverTheirPlacedLocalBounds) {
+TEST(SceneTest, InteractableObjectsGetAGridOverTheirOrientedBounds) {
   const geometry::Rigid pose = geometry::YawTranslation(M_PI / 2, Vec3(1, 0, 2));
   const auto scene =
       BuildOrDie({Object("chair", ObjectCategory::kChair, Cube(), pose),
@@ -107,11 +111,94 @@ TEST(SceneTest, GridCellsOutsideTheObjectSeeOtherObjectsAndEmptySpace) {
                   Object("box", ObjectCategory::kObstacle, Box(Vec3(1.5f, 0, 0), Vec3(2, 1, 1)))});
   ASSERT_NE(scene, nullptr);
   const InteractionGrid& grid = *scene->FindObject("sofa")->grid;
-  // Cell (4, 7, 0): above the seat, in front of the back: free air more
-  // than one grid cell from any surface.
-  const Vec3 c = grid.world_centres()[(4 * 8 + 7) * 8 + 0];
+  // The back is at +z, so the grid's frame faces -z (its k runs from the
+  // back to the front). Cell (4, 7, 7): above the seat at its front edge:
+  // free air more than one grid cell from any surface.
+  EXPECT_TRUE(grid.box_to_world().linear().col(2).isApprox(-Vec3::UnitZ(), 1e-5f));
+  const Vec3 c = grid.world_centres()[(4 * 8 + 7) * 8 + 7];
   ASSERT_GT(scene->SurfaceDistance(c), grid.cell_size().maxCoeff());
-  EXPECT_EQ(grid.occupancy()[(4 * 8 + 7) * 8 + 0], 0.0f);
+  EXPECT_EQ(grid.occupancy()[(4 * 8 + 7) * 8 + 7], 0.0f);
+}
+
+// How a client may send one piece of world geometry.
+enum class Upload {
+  kRotationInTransform,  // the catalog mesh and its placement as the pose
+  kRotationInVertices,   // the placed vertices, an identity pose
+  kZUpFile,              // a Z-up file with up_axis Z, converted as SetScene does
+  kMirrored,             // mirrored in its local z, placed turned 180 degrees (the same
+                         // world geometry for a piece symmetric in x)
+};
+
+ObjectInput Uploaded(std::string id, ObjectCategory category, const TriangleMesh& local,
+                     const geometry::Rigid& where, Upload upload) {
+  Eigen::Affine3f placement = Eigen::Affine3f::Identity();
+  placement.matrix() = where.matrix();
+  switch (upload) {
+    case Upload::kRotationInTransform:
+      return Object(std::move(id), category, local, where);
+    case Upload::kRotationInVertices:
+      return Object(std::move(id), category, Transformed(local, placement));
+    case Upload::kZUpFile: {
+      MeshPlacement z_up;
+      z_up.up_axis = geometry::UpAxis::kZ;
+      const TriangleMesh file = Transformed(local, LocalFromFile(z_up).inverse());
+      return Object(std::move(id), category, Transformed(file, LocalFromFile(z_up)), where);
+    }
+    case Upload::kMirrored: {
+      Eigen::Affine3f mirror = Eigen::Affine3f::Identity();
+      mirror.linear() = Vec3(1, 1, -1).asDiagonal();
+      geometry::Rigid turned = where;
+      turned.rotate(Eigen::AngleAxisf(static_cast<float>(M_PI), Vec3::UnitY()));
+      return Object(std::move(id), category, Transformed(local, mirror), turned);
+    }
+  }
+  return Object(std::move(id), category, local, where);
+}
+
+TEST(SceneTest, GridsAreTheSameHoweverTheSameGeometryIsUploaded) {
+  // A sofa (back to the north wall) and a bed (headboard to the east wall),
+  // both turned off the axes.
+  const geometry::Rigid sofa_at = geometry::YawTranslation(0.3f, Vec3(-1.0f, 0, -1.1f));
+  const geometry::Rigid bed_at = geometry::YawTranslation(-1.4f, Vec3(1.4f, 0, 0.5f));
+  auto build = [&](Upload upload) {
+    std::vector<ObjectInput> objects;
+    objects.push_back(
+        Object("floor", ObjectCategory::kFloor, Box(Vec3(-4, -0.1f, -3), Vec3(4, 0, 3))));
+    objects.push_back(
+        Object("wall_north", ObjectCategory::kWall, Box(Vec3(-4, 0, -2.1f), Vec3(4, 2.6f, -2.0f))));
+    objects.push_back(
+        Object("wall_east", ObjectCategory::kWall, Box(Vec3(2.6f, 0, -3), Vec3(2.7f, 2.6f, 3))));
+    objects.push_back(Uploaded("sofa", ObjectCategory::kSofa, testing::BoxSofa(), sofa_at, upload));
+    objects.push_back(Uploaded("bed", ObjectCategory::kBed, testing::BoxBed(), bed_at, upload));
+    return BuildOrDie(std::move(objects));
+  };
+  const auto reference = build(Upload::kRotationInTransform);
+  ASSERT_NE(reference, nullptr);
+  for (const auto& [id, at] : {std::pair{"sofa", sofa_at}, std::pair{"bed", bed_at}}) {
+    const InteractionGrid& grid = *reference->FindObject(id)->grid;
+    // The catalog frame turned by the placement: front +Z, the back -Z.
+    EXPECT_TRUE(grid.box_to_world().linear().isApprox(at.linear(), 1e-5f)) << id;
+  }
+  for (Upload upload : {Upload::kRotationInVertices, Upload::kZUpFile, Upload::kMirrored}) {
+    SCOPED_TRACE(static_cast<int>(upload));
+    const auto scene = build(upload);
+    ASSERT_NE(scene, nullptr);
+    for (const char* id : {"sofa", "bed"}) {
+      SCOPED_TRACE(id);
+      const InteractionGrid& want = *reference->FindObject(id)->grid;
+      const InteractionGrid& got = *scene->FindObject(id)->grid;
+      float centre_error = 0.0f, occupancy_error = 0.0f;
+      for (int c = 0; c < InteractionGrid::kCells; ++c) {
+        centre_error =
+            std::max(centre_error, (got.world_centres()[c] - want.world_centres()[c]).norm());
+        occupancy_error =
+            std::max(occupancy_error, std::fabs(got.occupancy()[c] - want.occupancy()[c]));
+      }
+      EXPECT_LT(centre_error, 1e-4f);
+      EXPECT_LT(occupancy_error, 1e-3f);
+      EXPECT_TRUE(got.half_extents().isApprox(want.half_extents(), 1e-5f));
+    }
+  }
 }
 
 TEST(SceneTest, KeepsRepairReportsAndBounds) {
