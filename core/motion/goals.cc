@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -29,6 +30,20 @@ constexpr float kContact = 0.012f;
 constexpr float kFloatTolerance = 0.12f;
 // Candidates drawn per requested goal before the best ones are kept anyway.
 constexpr int kCandidatesPerGoal = 4;
+// The free radius a pelvis needs: the data's pelvis is 0.10 m above the seat
+// and 0.12 m or more in front of the back (docs/furniture.md, "How goals
+// are found"; the 46 goals of the CC0 library are 0.089-0.102 m from their
+// piece's nearest surface), so this leaves GoalNet 2-3 cm of spread before
+// the pelvis is in the cushions. [Units: m]
+constexpr float kPelvisClearance = 0.07f;
+// A goal short of it moves in steps of kClearanceStep, at most
+// kMaxClearanceMove (ClearanceMoves). [Units: m]
+constexpr float kClearanceStep = 0.01f;
+constexpr float kMaxClearanceMove = 0.20f;
+// The moves tried per call, over all its candidates: a bound on the work
+// where GoalNet's goals lie deep in geometry (each move costs up to two
+// distance queries; a goal 7 cm short of clear takes a few hundred).
+constexpr int kMaxClearanceChecks = 1 << 18;
 
 // Whether `p` is inside or on geometry (within kContact of a surface).
 bool Solid(const scene::Scene& scene, const Vec3& p) {
@@ -63,6 +78,71 @@ float OntoSurface(const scene::Scene& scene, const Vec3& pelvis, const geometry:
   const std::optional<float> below = SurfaceBelow(scene, x, z, seat, reach.min.y());
   if (!below.has_value() || seat - *below <= kFloatTolerance) return pelvis.y();
   return *below + kPelvisAboveSurface;
+}
+
+// Whether a pelvis at `p` is clear of the geometry: outside every solid and
+// kPelvisClearance from every surface.
+bool Clear(const scene::Scene& scene, const Vec3& p) {
+  return scene.PenetrationDepth(p) == 0.0f && scene.SurfaceDistance(p) >= kPelvisClearance;
+}
+
+// The moves a goal may make to clear the geometry, shortest first: `up`
+// metres up and `out` metres horizontally toward heading `heading` x 45
+// degrees from the goal's `away` direction (forward for sitting, away from
+// the back; toward the feet for lying), in kClearanceStep steps and at most
+// kMaxClearanceMove long. Equal lengths prefer up, then `away`: a pelvis
+// in the seat rises, one in the backrest moves forward, one lying against a
+// sofa's back moves sideways.
+struct ClearanceMove {
+  float up;
+  float out;
+  int heading;  // 0 .. 7
+};
+const std::vector<ClearanceMove>& ClearanceMoves() {
+  static const std::vector<ClearanceMove>* moves = [] {
+    auto* m = new std::vector<ClearanceMove>;
+    const int steps = static_cast<int>(std::lround(kMaxClearanceMove / kClearanceStep));
+    for (int u = 0; u <= steps; ++u) {
+      for (int o = 0; o <= steps; ++o) {
+        if ((u == 0 && o == 0) || u * u + o * o > steps * steps) continue;
+        for (int heading = 0; heading < (o == 0 ? 1 : 8); ++heading) {
+          m->push_back({u * kClearanceStep, o * kClearanceStep, heading});
+        }
+      }
+    }
+    std::stable_sort(m->begin(), m->end(), [](const ClearanceMove& x, const ClearanceMove& y) {
+      const float lx = std::hypot(x.up, x.out), ly = std::hypot(y.up, y.out);
+      if (lx != ly) return lx < ly;
+      return x.out < y.out;
+    });
+    return m;
+  }();
+  return *moves;
+}
+
+// `goal` moved the least to clear the geometry (ClearanceMoves), each move
+// tried costing one of `*checks_left`; false when no move does (or the
+// checks run out), leaving it where it was.
+bool MoveClear(const scene::Scene& scene, Action action, InteractionGoal* goal, int* checks_left) {
+  if (Clear(scene, goal->position)) return true;
+  const Vec3 away = action == Action::kLieDown ? Vec3(-goal->forward) : goal->forward;
+  const Vec3 left = Vec3::UnitY().cross(away);
+  std::array<Vec3, 8> headings;
+  for (int k = 0; k < 8; ++k) {
+    const float angle = static_cast<float>(k) * static_cast<float>(M_PI / 4);
+    headings[static_cast<size_t>(k)] = std::cos(angle) * away + std::sin(angle) * left;
+  }
+  for (const ClearanceMove& move : ClearanceMoves()) {
+    if (*checks_left <= 0) return false;
+    --*checks_left;
+    const Vec3 p = goal->position + move.up * Vec3::UnitY() +
+                   move.out * headings[static_cast<size_t>(move.heading)];
+    if (Clear(scene, p)) {
+      goal->position = p;
+      return true;
+    }
+  }
+  return false;
 }
 
 // How much a goal looks like sitting (positive) rather than lying
@@ -140,11 +220,13 @@ absl::StatusOr<std::vector<InteractionGoal>> SampleInteractionGoals(
   const geometry::Aabb reach = object.world_bounds.Padded(0.2f);
   struct Scored {
     InteractionGoal goal;
+    bool clear;
     float score;
     int index;
   };
   std::vector<Scored> scored;
   scored.reserve(static_cast<size_t>(candidates));
+  int checks_left = kMaxClearanceChecks;
   for (int g = 0; g < candidates; ++g) {
     const model::GoalPose pose = model::DecodeGoalNetGoal(
         absl::MakeConstSpan(raw.col(g).data(), static_cast<size_t>(raw.rows())), box);
@@ -160,16 +242,20 @@ absl::StatusOr<std::vector<InteractionGoal>> SampleInteractionGoals(
     goal.position.z() = std::clamp(goal.position.z(), reach.min.z(), reach.max.z());
     goal.position.y() = std::clamp(goal.position.y(), reach.min.y(), reach.max.y());
     goal.position.y() = OntoSurface(scene, goal.position, reach);
+    const bool clear = MoveClear(scene, action, &goal, &checks_left);
     float score = 0.0f;
     if (sort_by_action) {
       score = SitLikeness(scene, goal);
       if (action == Action::kLieDown) score = -score;
     }
-    scored.push_back({goal, score, g});
+    scored.push_back({goal, clear, score, g});
   }
-  // Best score first, draw order among equals: deterministic.
-  std::stable_sort(scored.begin(), scored.end(),
-                   [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  // Clear goals first, then the best score, draw order among equals:
+  // deterministic.
+  std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) {
+    if (a.clear != b.clear) return a.clear;
+    return a.score > b.score;
+  });
   std::vector<InteractionGoal> goals;
   goals.reserve(static_cast<size_t>(count));
   for (int g = 0; g < count; ++g) goals.push_back(scored[static_cast<size_t>(g)].goal);

@@ -40,7 +40,14 @@ bool Affords(scene::ObjectCategory category, clip::Action action);
 //   0.1 m above the seat, as the studio's goals) is kept when the seat point
 //   below the pelvis rests on geometry within 0.12 m; a seat point inside a
 //   solid is raised until it clears it, one floating higher is lowered onto
-//   the first surface below.
+//   the first surface below;
+// - then clear of the geometry: a pelvis inside a solid or closer than
+//   0.07 m to any surface (in the cushions, in the backrest) is moved the
+//   least that clears it: up to 0.2 m in 1 cm steps, up and along one of
+//   eight headings from its forward (equal moves prefer up, then forward,
+//   away from the back; for lying, toward the feet). At most 2^18 moves
+//   are tried per call. A goal that none clears is kept where it was and
+//   returned after all those that are clear.
 // The fallback forward, where GoalNet's is not horizontal, is the grid
 // frame's +Z (the object's front, scene::FindObjectFrame).
 // GoalNet is not told the action, and the studio's data gives sofas both

@@ -293,6 +293,57 @@ TEST_F(GoalsTest, BoxFurnitureGetsTheSameGoalsHoweverItIsUploaded) {
   }
 }
 
+// Every goal clears the geometry: outside every solid and 7 cm from every
+// surface (the pelvis of a body resting on the seat, not in its cushions).
+void ExpectClear(const scene::Scene& scene, const std::vector<InteractionGoal>& goals,
+                 float* nearest) {
+  for (const InteractionGoal& goal : goals) {
+    EXPECT_EQ(scene.PenetrationDepth(goal.position), 0.0f) << goal.position.transpose();
+    const float distance = scene.SurfaceDistance(goal.position);
+    EXPECT_GE(distance, 0.07f - 1e-4f) << goal.position.transpose();
+    *nearest = std::min(*nearest, distance);
+  }
+}
+
+TEST_F(GoalsTest, EveryGoalOnTheDemoRoomClearsTheGeometry) {
+  float nearest = geometry::kInfinity;
+  int checked = 0;
+  for (const scene::SceneObject& object : world_->scene->objects()) {
+    for (Action action : {Action::kSit, Action::kLieDown}) {
+      if (!Affords(object.category, action)) continue;
+      for (uint64_t seed = 1; seed <= 4; ++seed) {
+        SCOPED_TRACE(object.id + " seed " + std::to_string(seed));
+        base::SeededRandom random(seed);
+        auto goals =
+            SampleInteractionGoals(*world_->scene, object, action, 8, *world_->goal_net, &random);
+        ASSERT_TRUE(goals.ok()) << goals.status();
+        ExpectClear(*world_->scene, *goals, &nearest);
+        checked += static_cast<int>(goals->size());
+      }
+    }
+  }
+  std::printf("%d goals, nearest surface %.3f m\n", checked, nearest);
+}
+
+TEST_F(GoalsTest, EveryGoalOnBoxFurnitureClearsTheGeometry) {
+  auto scene = scene::Scene::Build(BoxRoom(), {});
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  float nearest = geometry::kInfinity;
+  for (const scene::SceneObject& object : (*scene)->objects()) {
+    for (Action action : {Action::kSit, Action::kLieDown}) {
+      if (!Affords(object.category, action)) continue;
+      for (uint64_t seed = 1; seed <= 4; ++seed) {
+        SCOPED_TRACE(object.id + " seed " + std::to_string(seed));
+        base::SeededRandom random(seed);
+        auto goals = SampleInteractionGoals(**scene, object, action, 8, *world_->goal_net, &random);
+        ASSERT_TRUE(goals.ok()) << goals.status();
+        ExpectClear(**scene, *goals, &nearest);
+      }
+    }
+  }
+  std::printf("nearest surface %.3f m\n", nearest);
+}
+
 TEST_F(GoalsTest, ErrorsNameTheirField) {
   base::SeededRandom random(1);
   auto bed_sit = SampleInteractionGoals(*world_->scene, Object("bed"), Action::kSit, 1,
