@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -104,14 +105,15 @@ struct Control {
   float yaw_rate_moving = 2.5f;   // [Units: rad/s]
   float yaw_rate_on_spot = 1.6f;  // [Units: rad/s]
   // The authors' demo: forward while within 45 degrees, turning beyond 10.
-  float turn_above = 0.7854f;    // [Units: rad]
-  float walk_within = 0.1745f;   // [Units: rad]
-  float lookahead = 0.5f;        // [Units: m] pursuit point along the path
-  float end_radius = 0.08f;      // [Units: m] at the path's end
-  float settle_radius = 0.3f;    // [Units: m] turn to the final facing within
-  float shuffle_rate = 1.5f;     // [Units: 1/s] settling: share of the rest per second
-  float hold_radius = 0.3f;      // [Units: m] idle: walk back beyond this
-  float locomote_reach = 20.0f;  // [Units: m] a locomote command's line
+  float turn_above = 0.7854f;       // [Units: rad]
+  float walk_within = 0.1745f;      // [Units: rad]
+  float lookahead = 0.5f;           // [Units: m] pursuit point along the path
+  float end_radius = 0.08f;         // [Units: m] at the path's end
+  float settle_radius = 0.3f;       // [Units: m] turn to the final facing within
+  float shuffle_rate = 1.5f;        // [Units: 1/s] settling: share of the rest per second
+  float hold_radius = 0.3f;         // [Units: m] idle: walk back beyond this
+  float locomote_reach = 20.0f;     // [Units: m] a locomote command's line
+  float locomote_lookahead = 2.5f;  // [Units: m] how far ahead it is checked for obstacles
   // Path following (method.md: 0.3-0.5 m).
   float waypoint_radius = 0.4f;
   // The sit/lie goal and the object's grid come on at the stand point:
@@ -154,9 +156,10 @@ struct Control {
   // and facing at most settle_speed and settle_turn (the network lands
   // within 10-20 cm of the goal and stops correcting).
   float settle_weight = 0.5f;
-  float settle_reach = 0.35f;  // [Units: m]
-  float settle_speed = 0.15f;  // [Units: m/s]
-  float settle_turn = 0.52f;   // [Units: rad/s] 30 deg/s
+  float settle_reach = 0.35f;       // [Units: m]
+  float settle_speed = 0.15f;       // [Units: m/s]
+  float settle_turn = 0.52f;        // [Units: rad/s] 30 deg/s
+  float settle_max_facing = 0.79f;  // [Units: rad] 45 deg
   // The progress watchdog: the task's remaining-work measure must fall by
   // progress_step within kNoProgressSeconds (m of path or distance; facing
   // error counts facing_metres per radian, a sit/lie weight short of its
@@ -177,6 +180,8 @@ struct Control {
   float surface_step = 0.02f;   // [Units: m]
 };
 constexpr Control kControl;
+// A point this close to the navmesh is on it (Detour's float rounding).
+constexpr float kOnMesh = 1e-3f;  // [Units: m]
 
 float Clamp01(float v) { return std::clamp(v, 0.0f, 1.0f); }
 
@@ -313,10 +318,10 @@ using Task = std::variant<IdleTask, LocomoteTask, GoToTask, InteractTask, StandU
 // What the reach rule (ReachTolerances) finds at a frame.
 struct ReachCheck {
   float distance = 0.0f;  // [Units: m] pelvis to goal, horizontal
-  float height = 0.0f;    // [Units: m] pelvis above the goal (negative: below)
+  float height = 0.0f;    // [Units: m] pelvis above the surface under it, less kPelvisAboveSeat
   float facing = 0.0f;    // [Units: degrees]
   float weight = 0.0f;    // the action's weight
-  bool resting = false;   // pelvis contact on and height within kRestingHeight
+  bool resting = false;   // pelvis contact on and |height| within kRestingHeight
   float depth = 0.0f;     // [Units: m] the deepest joint inside furniture
   Joint deepest = Joint::kPelvis;
 };
@@ -439,13 +444,38 @@ struct Character::State {
     return near.ok() ? HorizontalDistance(*near, here) : geometry::kInfinity;
   }
 
-  ReachCheck CheckReach(const InteractTask& t) const {
+  // The highest surface under the pelvis within kSeatSearch below it, or
+  // NaN: stepped down in centimetres to the first point on or in geometry.
+  // The first point within 1.2 cm of a surface on the way down is refined
+  // by its exact distance (the nearest surface there is the one below).
+  float SeatUnder(const Vec3& pelvis) const {
+    constexpr float kSeatSearch = 0.3f;  // [Units: m]
+    constexpr float kStep = 0.01f;
+    constexpr float kOnSurface = 0.012f;
+    const scene::Scene& scene = *world->scene;
+    for (float down = 0.0f; down <= kSeatSearch; down += kStep) {
+      const Vec3 p(pelvis.x(), pelvis.y() - down, pelvis.z());
+      if (scene.PenetrationDepth(p) > 0.0f) return p.y();
+      const float d = scene.SurfaceDistance(p);
+      if (d < kOnSurface) return p.y() - d;
+    }
+    return std::numeric_limits<float>::quiet_NaN();
+  }
+
+  // The reach rule's measures; the costly ones (the seat under the pelvis,
+  // every joint's depth) only when `full` or the cheap ones pass.
+  ReachCheck CheckReach(const InteractTask& t, bool full = false) const {
     ReachCheck c;
     const Vec3& pelvis = current.global_positions[0];
     c.distance = HorizontalDistance(pelvis, t.goal.position);
-    c.height = pelvis.y() - t.goal.position.y();
     c.facing = HorizontalAngle(BodyFacing(t.lie), t.goal.forward) * 180.0f / kPi;
     c.weight = ActionWeight(t.lie ? kL : kS);
+    if (!full && (c.distance > t.tolerances.position || c.facing > t.tolerances.facing_degrees ||
+                  c.weight <= options.reached_action_weight || PelvisContact() <= 0.5f)) {
+      c.height = pelvis.y() - t.goal.position.y();
+      return c;
+    }
+    c.height = pelvis.y() - kPelvisAboveSeat - SeatUnder(pelvis);  // NaN: no seat below
     c.resting = PelvisContact() > 0.5f && std::fabs(c.height) <= kRestingHeight;
     std::tie(c.depth, c.deepest) = DeepestJoint();
     return c;
@@ -464,9 +494,13 @@ struct Character::State {
       absl::StrAppendFormat(&out, ", %s weight %.2f", t.lie ? "lie" : "sit", c.weight);
     }
     if (!c.resting) {
-      absl::StrAppendFormat(&out, ", pelvis %.2f m %s the seat height%s", std::fabs(c.height),
-                            c.height > 0 ? "above" : "below",
-                            PelvisContact() > 0.5f ? "" : " without contact");
+      if (!std::isfinite(c.height)) {
+        out += ", no seat under the pelvis";
+      } else {
+        absl::StrAppendFormat(&out, ", pelvis %.2f m %s its resting height%s", std::fabs(c.height),
+                              c.height > 0 ? "above" : "below",
+                              PelvisContact() > 0.5f ? "" : " without seat contact");
+      }
     }
     if (c.depth > t.tolerances.penetration) {
       absl::StrAppendFormat(&out, ", the %s %.1f cm inside furniture", JointText(c.deepest),
@@ -621,8 +655,11 @@ struct Character::State {
       root_on_floor = false;
       return want;
     }
+    // On the mesh (to Detour's rounding) the move stands; anything further
+    // out is slid back, so that a walk pressing into an obstacle never
+    // settles in the slack band, where the squeeze below would not act.
     const absl::StatusOr<Vec3> near = nav.NearestNavigable(want);
-    if (near.ok() && HorizontalDistance(*near, want) <= kControl.nav_slack) {
+    if (near.ok() && HorizontalDistance(*near, want) <= kOnMesh) {
       root_on_floor = true;
       return want;
     }
@@ -642,7 +679,10 @@ struct Character::State {
           if (squeezed.ok()) slid = squeezed;
         }
       }
-      if (slid.ok()) return *slid;
+      if (slid.ok()) {
+        root_on_floor = true;
+        return *slid;
+      }
     }
     root_on_floor = false;
     if (!near.ok()) return want;
@@ -743,7 +783,6 @@ struct Character::State {
     const Vec3 error = Horizontal(t->goal.position - pelvis);
     const float distance = error.norm();
     if (distance > kControl.settle_reach) return;
-    constexpr float kDt = static_cast<float>(kFrameSeconds);
     // A lying body's facing means something once it is down.
     const float yaw_error =
         t->lie && TorsoTiltOf(state.pose.positions) < kControl.upright_angle
@@ -754,23 +793,36 @@ struct Character::State {
                                              ForwardOf(root))
                             : ForwardOf(root),
                         t->goal.forward);
+    // A body facing far from the goal stays as it is: spinning it round on
+    // the seat would be no sitting anyone does.
+    if (std::fabs(yaw_error) > kControl.settle_max_facing) return;
+    constexpr float kDt = static_cast<float>(kFrameSeconds);
     const float turn =
         std::clamp(yaw_error, -kControl.settle_turn * kDt, kControl.settle_turn * kDt);
-    const Vec3 move =
-        distance > 1e-6f
-            ? Vec3(error * (std::min(distance, kControl.settle_speed * kDt) / distance))
-            : Vec3::Zero();
+    Vec3 move = distance > 1e-6f
+                    ? Vec3(error * (std::min(distance, kControl.settle_speed * kDt) / distance))
+                    : Vec3::Zero();
+    // And down onto the seat: a pelvis in contact but higher than the data's
+    // resting height above the surface under it sinks to it.
+    if (PelvisContact() > 0.5f) {
+      const float above = pelvis.y() - kPelvisAboveSeat - SeatUnder(pelvis);
+      if (above > 0.0f) move.y() = -std::min(above, kControl.settle_speed * kDt);
+    }
     const Quat spin(Eigen::AngleAxisf(turn, Vec3::UnitY()));
     const Vec3 pivot(pelvis.x(), 0.0f, pelvis.z());
+    // The body moves in 3D; the root and the trajectory stay on the floor.
     auto place = [&](const Vec3& p) { return Vec3(pivot + spin * (p - pivot) + move); };
+    auto place_on_floor = [&](const Vec3& p) {
+      return Vec3(pivot + spin * (p - pivot) + Horizontal(move));
+    };
     for (Vec3& p : state.pose.positions) p = place(p);
     for (Quat& q : state.pose.rotations) q = (spin * q).normalized();
     for (Vec3& v : state.velocities) v = spin * v;
     for (Vec3& p : state.future_positions) p = place(p);
-    root.translation() = place(root.translation());
+    root.translation() = place_on_floor(root.translation());
     root.linear() = spin.toRotationMatrix() * root.linear();
     for (int i = kNow; i < kDense; ++i) {
-      trajectory[i].position = place(trajectory[i].position);
+      trajectory[i].position = place_on_floor(trajectory[i].position);
       trajectory[i].direction = spin * trajectory[i].direction;
     }
     RefreshKeys();
@@ -1047,10 +1099,18 @@ void Character::State::Steer(const model::MotionState& next) {
       Simulate(here, facing, speed, nullptr);
       break;
     case Drive::kLocomote: {
+      // The line ahead as far as the floor goes: slid along what is in the
+      // way (a walk into a wall stops at it, one at an angle follows it).
       const Vec3& direction = std::get<LocomoteTask>(task).direction;
+      Vec3 end = here + kControl.locomote_reach * direction;
+      if (absl::StatusOr<Vec3> slid = world->navmesh->MoveAlongSurface(
+              here, here + kControl.locomote_lookahead * direction);
+          slid.ok() && HorizontalDistance(*slid, here) < kControl.locomote_lookahead - 0.05f) {
+        end = *slid;
+      }
       polyline_count = 2;
       polyline[0] = Horizontal(here);
-      polyline[1] = Horizontal(here) + kControl.locomote_reach * direction;
+      polyline[1] = Horizontal(end);
       Simulate(here, facing, speed, nullptr);
       break;
     }
@@ -1204,7 +1264,7 @@ std::string Character::State::NoProgressFailure() const {
             t->lie ? "bed" : "seat");
       case InteractTask::Stage::kApproaching:
         return absl::StrCat(head, " ", PhaseName(phase), " on '", t->object->id,
-                            "': ", ReachShortfall(*t, CheckReach(*t)));
+                            "': ", ReachShortfall(*t, CheckReach(*t, /*full=*/true)));
       case InteractTask::Stage::kRetrying:
         return absl::StrCat(head, " getting up to retry the lie: ", StandUpShortfall());
     }
@@ -1272,7 +1332,7 @@ void Character::State::AdvanceTask() {
     } else {
       if (t->lie && (ActionWeight(kL) > 0.25f || !upright)) {
         phase = Phase::kLyingDown;
-      } else if (seated > 0.25f) {
+      } else if (seated > 0.25f || !upright) {
         phase = t->lie ? Phase::kLyingDown : Phase::kSittingDown;
       } else {
         phase = Phase::kApproaching;
@@ -1340,7 +1400,8 @@ absl::Status ValidateReachTolerances(const ReachTolerances& t, std::string_view 
                                                       prefix, field, lo, hi, unit, value));
   };
   if (absl::Status s = check("position", t.position, 0.01f, 1.0f, "m"); !s.ok()) return s;
-  if (absl::Status s = check("facing_degrees", t.facing_degrees, 1.0f, 180.0f, "degrees"); !s.ok()) {
+  if (absl::Status s = check("facing_degrees", t.facing_degrees, 1.0f, 180.0f, "degrees");
+      !s.ok()) {
     return s;
   }
   return check("penetration", t.penetration, 0.005f, 0.5f, "m");

@@ -114,7 +114,8 @@ struct GoToCommand {
 };
 // When a sit or lie counts as reached (docs/sessions.md, "Reached"): the
 // pelvis within `position` of the goal horizontally and resting on the
-// surface (within kRestingHeight of the goal's height, pelvis contact on),
+// surface (pelvis contact on, the pelvis kPelvisAboveSeat above the surface
+// under it within kRestingHeight, as the training data's goals have it),
 // the body facing within `facing_degrees` of the goal's forward (lying:
 // along the body, pelvis to neck), the action's weight above
 // CharacterOptions::reached_action_weight, and no joint deeper than
@@ -125,7 +126,8 @@ struct ReachTolerances {
   float facing_degrees = 15.0f;  // [Units: degrees] [Limit: 1 .. 180]
   float penetration = 0.03f;     // [Units: m] [Limit: 0.005 .. 0.5]
 };
-inline constexpr float kRestingHeight = 0.06f;  // [Units: m]
+inline constexpr float kPelvisAboveSeat = 0.10f;  // [Units: m]
+inline constexpr float kRestingHeight = 0.05f;    // [Units: m]
 // Errors: InvalidArgument naming "<prefix>.position" etc.
 absl::Status ValidateReachTolerances(const ReachTolerances& tolerances, std::string_view prefix);
 

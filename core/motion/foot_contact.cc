@@ -82,6 +82,7 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
     const Leg& leg = kLegs[side];
     Foot& foot = feet_[side];
     const Vec3 ankle = g.positions[I(leg.ankle)];
+    const Vec3 ball = g.positions[I(leg.ball)];
     const float label = contacts[static_cast<size_t>(leg.contact)];
     const float speed =
         foot.has_last && dt > 0.0f ? HorizontalDistance(ankle, foot.last_ankle) / dt : 0.0f;
@@ -91,6 +92,8 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
       foot.locked = true;
       // A foot still blending out of its last lock lands where it is shown.
       foot.lock = foot.weight > 0.0f ? Vec3(ankle + foot.weight * (foot.lock - ankle)) : ankle;
+      foot.lock_ball =
+          foot.weight > 0.0f ? Vec3(ball + foot.weight * (foot.lock_ball - ball)) : ball;
     } else if (foot.locked && (label < options_.lock_off ||
                                HorizontalDistance(ankle, foot.lock) > options_.max_drift)) {
       foot.locked = false;
@@ -108,6 +111,24 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
     if ((target - ankle).squaredNorm() > 1e-8f) {
       skeleton::SolveTwoBoneIk(sk, leg.limb, target, KneePole(g, leg), pose);
       skeleton::ForwardKinematics(sk, *pose, &g);
+    }
+
+    // A locked foot keeps its heading: the ankle turns about the vertical
+    // so that the ball's horizontal direction is the lock's (blended).
+    if (foot.weight > 0.0f) {
+      const Vec3 a = g.positions[I(leg.ankle)];
+      const Vec3 now(g.positions[I(leg.ball)].x() - a.x(), 0.0f,
+                     g.positions[I(leg.ball)].z() - a.z());
+      const Vec3 locked(foot.lock_ball.x() - foot.lock.x(), 0.0f,
+                        foot.lock_ball.z() - foot.lock.z());
+      if (now.norm() > 1e-3f && locked.norm() > 1e-3f) {
+        const float yaw = std::atan2(now.cross(locked).y(), now.dot(locked));
+        const geometry::Quat turn(Eigen::AngleAxisf(foot.weight * yaw, Vec3::UnitY()));
+        const geometry::Quat global = (turn * g.rotations[I(leg.ankle)]).normalized();
+        pose->local_rotations[I(leg.ankle)] =
+            (g.rotations[I(leg.knee)].conjugate() * global).normalized();
+        skeleton::ForwardKinematics(sk, *pose, &g);
+      }
     }
 
     // The ball clears the surface: pitch the ankle about the axis that

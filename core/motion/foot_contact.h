@@ -17,8 +17,10 @@
 //   3. Surface: the ankle is kept at least min_ankle_share of its flat-foot
 //      height above the surface under it, the ball (foot joint) half its own.
 //   4. Two-bone IK (skeleton::SolveTwoBoneIk) moves each ankle to its target
-//      with the knee in the plane it already bends in; the ankle then pitches
-//      so that the ball clears the surface.
+//      with the knee in the plane it already bends in; a locked foot's ankle
+//      then turns so that the ball points where it was at the lock (the
+//      whole foot stays put, not only the ankle), and the ankle pitches so
+//      that the ball clears the surface.
 //
 // Thread safety: one FootContact belongs to one character (one thread at a
 // time). No allocation.
@@ -39,7 +41,7 @@ using geometry::Vec3;
 struct FootContactOptions {
   float lock_on = 0.6f;           // contact label that locks a foot [Limit: 0 .. 1]
   float lock_off = 0.4f;          // and that lets it go (< lock_on)
-  float max_lock_speed = 0.6f;    // [Units: m/s] a faster foot is swinging, not landing
+  float max_lock_speed = 1.0f;    // [Units: m/s] a faster foot is swinging, not landing
   float max_drift = 0.15f;        // [Units: m] the network's ankle this far from its lock frees it
   int blend_in_frames = 3;        // [Limit: >= 1]
   int blend_out_frames = 6;       // [Limit: >= 1]
@@ -77,8 +79,9 @@ class FootContact {
  private:
   struct Foot {
     bool locked = false;
-    Vec3 lock = Vec3::Zero();  // the ankle's locked horizontal place (y unused)
-    float weight = 0.0f;       // how far the target has blended into the lock
+    Vec3 lock = Vec3::Zero();       // the ankle's locked horizontal place (y unused)
+    Vec3 lock_ball = Vec3::Zero();  // the ball's, at the same moment
+    float weight = 0.0f;            // how far the target has blended into the lock
     Vec3 last_ankle = Vec3::Zero();
     bool has_last = false;
   };

@@ -18,3 +18,7 @@ samp_add_test(motion_character_test
 samp_add_test(motion_goals_test
   SOURCES goals_test.cc
   LIBS samp::motion samp::furniture samp_motion_demo_world)
+
+samp_add_test(motion_foot_contact_test
+  SOURCES foot_contact_test.cc
+  LIBS samp::motion)

@@ -3,6 +3,7 @@
 // lie on the bed, an unreachable target fails).
 #include "core/motion/character.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -361,6 +362,202 @@ TEST_F(CharacterTest, TimeBudgetFailsWithTheDistanceLeft) {
   EXPECT_THAT(c->task().detail, HasSubstr("m from the goal (navigating"));
   EXPECT_THAT(c->task().detail, Not(HasSubstr("inf")));
   EXPECT_NEAR(frames.size(), 2 * kFramesPerSecond + 1, 1);
+}
+
+// ---------------------------------------------------------------------------
+// Motion that respects the world (issue 15).
+
+float TorsoTiltDeg(const CharacterFrame& f) {
+  const Vec3 up =
+      f.global_positions[skeleton::Index(skeleton::Joint::kNeck)] - f.global_positions[0];
+  return std::acos(std::clamp(up.y() / up.norm(), -1.0f, 1.0f)) * 180.0f / static_cast<float>(M_PI);
+}
+
+float RootOffFloor(const World& world, const CharacterFrame& f) {
+  auto near = world.navmesh->NearestNavigable(f.root.translation());
+  return near.ok() ? Horizontal(*near, f.root.translation()) : 99.0f;
+}
+
+// Every streamed frame: the foot joints no more than 1 cm under the floor,
+// and the phase consistent with the pose (character.h, Phase).
+void ExpectFramesRespectTheWorld(const World& world, const std::vector<CharacterFrame>& frames) {
+  using skeleton::Joint;
+  int below = 0, inconsistent = 0;
+  for (const CharacterFrame& f : frames) {
+    for (Joint j : {Joint::kLeftAnkle, Joint::kLeftFoot, Joint::kRightAnkle, Joint::kRightFoot}) {
+      const Vec3& p = f.global_positions[skeleton::Index(j)];
+      if (p.y() < world.floor->HeightAt(p.x(), p.z()) - 0.01f) ++below;
+    }
+    const float tilt = TorsoTiltDeg(f);
+    switch (f.phase) {
+      case Phase::kIdle:
+      case Phase::kLocomoting:
+      case Phase::kNavigating:
+      case Phase::kApproaching:
+      case Phase::kStandingUp:
+        if (tilt >= 45.0f) ++inconsistent;
+        break;
+      case Phase::kSeated:
+        if (tilt >= 45.0f || f.global_positions[0].y() > 0.8f) ++inconsistent;
+        break;
+      default:
+        break;
+    }
+  }
+  EXPECT_EQ(below, 0) << "foot joints more than 1 cm under the floor";
+  EXPECT_EQ(inconsistent, 0) << "frames whose phase says upright or seated while the torso lies";
+}
+
+TEST_F(CharacterTest, LocomotingIntoAWallSlidesAlongItOnTheFloor) {
+  auto c = Make(Vec3(0, 0, 0), 90.0f, 3);  // facing +X, the east wall at x = 4
+  ASSERT_NE(c, nullptr);
+  Command east;
+  east.kind = LocomoteCommand{Vec3::UnitX(), 0.0f, false};
+  ASSERT_TRUE(c->SetCommand(east).ok());
+  float worst = 0.0f, east_most = -10.0f;
+  std::vector<CharacterFrame> frames;
+  for (int f = 0; f < 10 * kFramesPerSecond; ++f) {
+    auto frame = c->Step(&scratch_);
+    ASSERT_TRUE(frame.ok());
+    frames.push_back(*frame);
+    worst = std::max(worst, RootOffFloor(*world_, *frame));
+    for (const Vec3& p : frame->global_positions) east_most = std::max(east_most, p.x());
+  }
+  EXPECT_LT(worst, 0.05f) << "the root left the navigable floor";
+  EXPECT_LT(east_most, 4.0f) << "a joint went through the east wall";
+  EXPECT_GT(c->current().root.translation().x(), 2.5f) << "it should still walk east";
+  ExpectFramesRespectTheWorld(*world_, frames);
+}
+
+TEST_F(CharacterTest, AStartInsideTheBedStandsOnTheNearestFloor) {
+  const scene::SceneObject* bed = world_->scene->FindObject("bed");
+  ASSERT_NE(bed, nullptr);
+  const Vec3 centre = bed->world_bounds.Centre();
+  // Just inside the bed's edge, so that the floor beside it is within 1 m.
+  const Vec3 inside(centre.x(), 0.0f, bed->world_bounds.max.z() - 0.2f);
+  auto c = Make(inside, 0.0f, 1);
+  ASSERT_NE(c, nullptr);
+  EXPECT_LT(RootOffFloor(*world_, c->current()), 0.03f);
+  EXPECT_LT(Horizontal(c->current().root.translation(), inside), kMaxStartSnap);
+  EXPECT_EQ(world_->scene->PenetrationDepth(c->current().global_positions[0]), 0.0f);
+  // Deep inside (more than 1 m from any navigable floor): refused.
+  const geometry::Aabb& b = bed->world_bounds;
+  if (b.Size().x() > 2.3f && b.Size().z() > 2.3f) {
+    CharacterOptions deep;
+    deep.start_position = centre;
+    auto refused = Character::Create(world_, deep);
+    EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  }
+}
+
+TEST(CharacterStartTest, AStartFarFromAnyNavigableFloorIsRefusedNamingIt) {
+  std::vector<scene::ObjectInput> objects;
+  scene::ObjectInput floor;
+  floor.id = "floor";
+  floor.category = scene::ObjectCategory::kFloor;
+  floor.local_mesh = scene::BoxMesh(Vec3(-4, -0.1f, -4), Vec3(4, 0, 4));
+  objects.push_back(floor);
+  scene::ObjectInput block;
+  block.id = "block";
+  block.category = scene::ObjectCategory::kObstacle;
+  block.local_mesh = scene::BoxMesh(Vec3(-1.5f, 0, -1.5f), Vec3(1.5f, 1.0f, 1.5f));
+  objects.push_back(block);
+  auto world = testing::WorldOf(std::move(objects));
+  if (!world.ok() && world.status().code() == absl::StatusCode::kNotFound) {
+    GTEST_SKIP() << world.status();
+  }
+  ASSERT_TRUE(world.ok()) << world.status();
+  CharacterOptions options;
+  options.start_position = Vec3(0, 0, 0);
+  auto refused = Character::Create(*world, options);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.status().message(), HasSubstr("start_position"));
+  options.start_position = Vec3(1.2f, 0, 0);  // 0.6 m from the floor beside the block
+  auto snapped = Character::Create(*world, options);
+  ASSERT_TRUE(snapped.ok()) << snapped.status();
+  EXPECT_GE((*snapped)->current().root.translation().x(), 1.5f);
+}
+
+// Sitting: reached means on the goal (ReachTolerances' defaults), and
+// standing up ends beside the sofa, both feet down, on the navigable floor.
+TEST_F(CharacterTest, ASitIsReachedOnTheGoalAndStandingUpEndsBesideTheSofa) {
+  auto c = Make(Vec3(0.3f, 0, 2.0f), 200.0f, 8);
+  ASSERT_NE(c, nullptr);
+  auto plan = c->SetCommand(Interact("sofa", Action::kSit));
+  ASSERT_TRUE(plan.ok() && plan->goal.has_value());
+  std::vector<CharacterFrame> frames = Run(c.get(), 30.0);
+  ASSERT_EQ(c->task().state, TaskState::kReached) << c->task().detail;
+  const CharacterFrame& seated = c->current();
+  EXPECT_LE(Horizontal(seated.global_positions[0], plan->goal->position), 0.08f);
+  const Vec3 facing = seated.root.linear() * Vec3::UnitZ();
+  EXPECT_GT(facing.dot(plan->goal->forward), std::cos(15.0f * static_cast<float>(M_PI) / 180.0f));
+  EXPECT_GT(seated.contacts[static_cast<int>(clip::ContactPoint::kPelvis)], 0.5f);
+  ExpectStandsUp(c.get(), &scratch_, 10.0);
+  const CharacterFrame& up = c->current();
+  EXPECT_LT(RootOffFloor(*world_, up), 0.03f);
+  for (const Vec3& p : up.global_positions) {
+    EXPECT_LE(world_->scene->PenetrationDepth(p), 0.03f);
+  }
+  for (skeleton::Joint ankle : {skeleton::Joint::kLeftAnkle, skeleton::Joint::kRightAnkle}) {
+    EXPECT_LT(up.global_positions[skeleton::Index(ankle)].y(),
+              c->skeleton().ankle_height() + 0.03f);
+  }
+  ExpectFramesRespectTheWorld(*world_, frames);
+}
+
+TEST_F(CharacterTest, LyingAndGettingUpKeepThePhaseTrueToTheBody) {
+  auto c = Make(Vec3(1.0f, 0, 0.6f), 90.0f, 2);
+  ASSERT_NE(c, nullptr);
+  ASSERT_TRUE(c->SetCommand(Interact("bed", Action::kLieDown)).ok());
+  std::vector<CharacterFrame> frames = Run(c.get(), 30.0);
+  Command up;
+  up.kind = StandUpCommand{};
+  up.time_budget_s = 15.0;
+  ASSERT_TRUE(c->SetCommand(up).ok());
+  for (const CharacterFrame& f : Run(c.get(), 15.0)) frames.push_back(f);
+  ExpectFramesRespectTheWorld(*world_, frames);
+  for (const CharacterFrame& f : frames) {
+    const Vec3& pelvis = f.global_positions[0];
+    // The bed is against the walls: no joint leaves the room.
+    ASSERT_LT(std::fabs(pelvis.x()), 4.0f);
+    ASSERT_LT(RootOffFloor(*world_, f), 2.0f);
+  }
+}
+
+// A goal the body cannot take (facing into the backrest): the sit makes no
+// progress once seated and fails with what blocks it, long before its
+// budget.
+TEST_F(CharacterTest, ATaskThatMakesNoProgressFailsWithTheReason) {
+  auto c = Make(Vec3(0.3f, 0, 2.0f), 200.0f, 8);
+  ASSERT_NE(c, nullptr);
+  auto sampled = c->SetCommand(Interact("sofa", Action::kSit));
+  ASSERT_TRUE(sampled.ok() && sampled->goal.has_value());
+  Command backwards = Interact("sofa", Action::kSit, 60.0);
+  InteractionGoal goal = *sampled->goal;
+  goal.forward = -goal.forward;
+  std::get<InteractCommand>(backwards.kind).goal = goal;
+  ASSERT_TRUE(c->SetCommand(backwards).ok());
+  Run(c.get(), 60.0);
+  ASSERT_EQ(c->task().state, TaskState::kFailed);
+  EXPECT_THAT(c->task().detail, HasSubstr("no progress for 5 s"));
+  EXPECT_THAT(c->task().detail, HasSubstr("deg off"));
+  EXPECT_LT(c->time(), 45.0);
+}
+
+TEST_F(CharacterTest, ReachTolerancesOutOfRangeNameTheField) {
+  auto c = Make(Vec3(0, 0, 0), 0.0f, 1);
+  ASSERT_NE(c, nullptr);
+  Command cmd = Interact("sofa", Action::kSit);
+  std::get<InteractCommand>(cmd.kind).tolerances.position = 0.0f;
+  auto bad = c->SetCommand(cmd);
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(bad.status().message(), HasSubstr("interact.tolerances.position"));
+  std::get<InteractCommand>(cmd.kind).tolerances = {};
+  std::get<InteractCommand>(cmd.kind).tolerances.facing_degrees = 500.0f;
+  EXPECT_THAT(c->SetCommand(cmd).status().message(),
+              HasSubstr("interact.tolerances.facing_degrees"));
+  EXPECT_LE(kDefaultTaskBudgetSeconds, 60.0);
 }
 
 // Grounding: on a raised floor the root stands on it, not at y = 0.
