@@ -446,20 +446,11 @@ struct Character::State {
 
   // The highest surface under the pelvis within kSeatSearch below it, or
   // NaN: stepped down in centimetres to the first point on or in geometry.
-  // The first point within 1.2 cm of a surface on the way down is refined
-  // by its exact distance (the nearest surface there is the one below).
-  float SeatUnder(const Vec3& pelvis) const {
-    constexpr float kSeatSearch = 0.3f;  // [Units: m]
-    constexpr float kStep = 0.01f;
-    constexpr float kOnSurface = 0.012f;
-    const scene::Scene& scene = *world->scene;
-    for (float down = 0.0f; down <= kSeatSearch; down += kStep) {
-      const Vec3 p(pelvis.x(), pelvis.y() - down, pelvis.z());
-      if (scene.PenetrationDepth(p) > 0.0f) return p.y();
-      const float d = scene.SurfaceDistance(p);
-      if (d < kOnSurface) return p.y() - d;
-    }
-    return std::numeric_limits<float>::quiet_NaN();
+  // The seat under the pelvis: the highest point of the object's own mesh
+  // below it (NaN off the object).
+  static float SeatUnder(const scene::SceneObject& object, const Vec3& pelvis) {
+    return scene::HighestSurfaceBelow(object.world_mesh, object.world_bounds, pelvis.x(),
+                                      pelvis.z(), pelvis.y());
   }
 
   // The reach rule's measures; the costly ones (the seat under the pelvis,
@@ -475,7 +466,7 @@ struct Character::State {
       c.height = pelvis.y() - t.goal.position.y();
       return c;
     }
-    c.height = pelvis.y() - kPelvisAboveSeat - SeatUnder(pelvis);  // NaN: no seat below
+    c.height = pelvis.y() - kPelvisAboveSeat - SeatUnder(*t.object, pelvis);  // NaN: none
     c.resting = PelvisContact() > 0.5f && std::fabs(c.height) <= kRestingHeight;
     std::tie(c.depth, c.deepest) = DeepestJoint();
     return c;
@@ -805,7 +796,7 @@ struct Character::State {
     // And down onto the seat: a pelvis in contact but higher than the data's
     // resting height above the surface under it sinks to it.
     if (PelvisContact() > 0.5f) {
-      const float above = pelvis.y() - kPelvisAboveSeat - SeatUnder(pelvis);
+      const float above = pelvis.y() - kPelvisAboveSeat - SeatUnder(*t->object, pelvis);
       if (above > 0.0f) move.y() = -std::min(above, kControl.settle_speed * kDt);
     }
     const Quat spin(Eigen::AngleAxisf(turn, Vec3::UnitY()));

@@ -1,6 +1,8 @@
 #include "core/scene/mesh.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <utility>
 
 #include "absl/strings/str_format.h"
@@ -67,6 +69,33 @@ TriangleMesh BoxMesh(const Vec3& min, const Vec3& max) {
                    {0, 2, 3}, {0, 3, 1},   // -z
                    {4, 5, 7}, {4, 7, 6}};  // +z
   return box;
+}
+
+float HighestSurfaceBelow(const TriangleMesh& mesh, const geometry::Aabb& bounds, float x, float z,
+                          float at_or_below) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  if (x < bounds.min.x() || x > bounds.max.x() || z < bounds.min.z() || z > bounds.max.z()) {
+    return kNaN;
+  }
+  float best = -geometry::kInfinity;
+  for (const auto& tri : mesh.triangles) {
+    const Vec3& a = mesh.vertices[tri[0]];
+    const Vec3& b = mesh.vertices[tri[1]];
+    const Vec3& c = mesh.vertices[tri[2]];
+    // Barycentric coordinates of (x, z) in the triangle's projection.
+    const double dx = b.x() - a.x(), dz = b.z() - a.z();
+    const double ex = c.x() - a.x(), ez = c.z() - a.z();
+    const double qx = x - a.x(), qz = z - a.z();
+    const double det = dx * ez - dz * ex;
+    if (std::abs(det) < 1e-12) continue;  // a vertical face: no single height
+    const double u = (qx * ez - qz * ex) / det;
+    const double v = (dx * qz - dz * qx) / det;
+    constexpr double kEdge = -1e-9;  // a line through an edge meets both faces
+    if (u < kEdge || v < kEdge || u + v > 1.0 - kEdge) continue;
+    const float y = static_cast<float>(a.y() + u * (b.y() - a.y()) + v * (c.y() - a.y()));
+    if (y <= at_or_below) best = std::max(best, y);
+  }
+  return best > -geometry::kInfinity ? best : kNaN;
 }
 
 }  // namespace samp::scene

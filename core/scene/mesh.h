@@ -42,6 +42,13 @@ TriangleMesh Transformed(const TriangleMesh& mesh, const Eigen::Affine3f& transf
 // -y, +y, -z, +z.
 TriangleMesh BoxMesh(const Vec3& min, const Vec3& max);
 
+// The highest point of `mesh` on the vertical line through (x, z) at or below
+// height `at_or_below` (what a body resting there sits on); NaN when the line
+// meets none of its triangles there. `bounds` are the mesh's (a line outside
+// them returns at once). O(triangles); no allocation.
+float HighestSurfaceBelow(const TriangleMesh& mesh, const geometry::Aabb& bounds, float x, float z,
+                          float at_or_below);
+
 }  // namespace samp::scene
 
 #endif  // SAMP_CORE_SCENE_MESH_H_

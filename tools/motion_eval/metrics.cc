@@ -188,30 +188,7 @@ float FootprintDistance(const scene::SceneObject& object, const Vec3& p) {
 }
 
 float SurfaceBelow(const scene::SceneObject& object, float x, float z, float at_or_below) {
-  const geometry::Aabb& bounds = object.world_bounds;
-  if (x < bounds.min.x() || x > bounds.max.x() || z < bounds.min.z() || z > bounds.max.z()) {
-    return kNaN;
-  }
-  const scene::TriangleMesh& mesh = object.world_mesh;
-  float best = -geometry::kInfinity;
-  for (const auto& tri : mesh.triangles) {
-    const Vec3& a = mesh.vertices[tri[0]];
-    const Vec3& b = mesh.vertices[tri[1]];
-    const Vec3& c = mesh.vertices[tri[2]];
-    // Barycentric coordinates of (x, z) in the triangle's projection.
-    const double dx = b.x() - a.x(), dz = b.z() - a.z();
-    const double ex = c.x() - a.x(), ez = c.z() - a.z();
-    const double qx = x - a.x(), qz = z - a.z();
-    const double det = dx * ez - dz * ex;
-    if (std::abs(det) < 1e-12) continue;  // a vertical face: no single height
-    const double u = (qx * ez - qz * ex) / det;
-    const double v = (dx * qz - dz * qx) / det;
-    constexpr double kEdge = -1e-9;  // a line through an edge meets both faces
-    if (u < kEdge || v < kEdge || u + v > 1.0 - kEdge) continue;
-    const float y = static_cast<float>(a.y() + u * (b.y() - a.y()) + v * (c.y() - a.y()));
-    if (y <= at_or_below) best = std::max(best, y);
-  }
-  return best > -geometry::kInfinity ? best : kNaN;
+  return scene::HighestSurfaceBelow(object.world_mesh, object.world_bounds, x, z, at_or_below);
 }
 
 absl::StatusOr<StrictReach> JudgeReach(const clip::Frame& frame,
