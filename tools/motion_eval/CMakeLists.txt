@@ -7,8 +7,9 @@
 add_library(samp_motion_eval metrics.cc starts.cc)
 add_library(samp::motion_eval ALIAS samp_motion_eval)
 target_link_libraries(samp_motion_eval
-  PUBLIC samp::motion samp::nav samp::scene samp::clip samp::geometry
-  PRIVATE samp::studio_rooms samp::skeleton samp::base
+  PUBLIC samp::motion samp::nav samp::scene samp::clip samp::geometry samp::skeleton
+  PUBLIC absl::function_ref
+  PRIVATE samp::studio_rooms samp::base
   PRIVATE absl::strings)
 
 add_executable(samp-motion-eval main.cc top_view.cc)

@@ -161,6 +161,122 @@ bool IsInteractionPhase(motion::Phase phase) {
   return phase == motion::Phase::kApproaching || StageOf(phase) != Stage::kWalking;
 }
 
+bool IsUprightWalkingPhase(motion::Phase phase) {
+  return phase == motion::Phase::kIdle || phase == motion::Phase::kLocomoting ||
+         phase == motion::Phase::kNavigating;
+}
+
+int SpeedBin(float speed_mps) {
+  int bin = 0;
+  while (bin < kSpeedBinCount - 1 && speed_mps >= kSpeedBinEdges[bin]) ++bin;
+  return bin;
+}
+
+std::string SpeedBinName(int bin) {
+  if (bin == kSpeedBinCount - 1) return absl::StrCat(kSpeedBinEdges[bin - 1], "+");
+  return absl::StrCat(bin == 0 ? 0.0f : kSpeedBinEdges[bin - 1], "-", kSpeedBinEdges[bin]);
+}
+
+std::vector<float> RootSpeeds(const clip::Clip& clip, int half_window) {
+  const size_t n = clip.frames.size();
+  const size_t h = static_cast<size_t>(std::max(1, half_window));
+  std::vector<float> speeds(n, 0.0f);
+  for (size_t f = 0; f < n; ++f) {
+    const size_t lo = f >= h ? f - h : 0;
+    const size_t hi = std::min(n - 1, f + h);
+    if (hi == lo) continue;
+    const float seconds = static_cast<float>(hi - lo) / clip.frame_rate;
+    speeds[f] =
+        HorizontalDistance(clip.frames[hi].root.translation(), clip.frames[lo].root.translation()) /
+        seconds;
+  }
+  return speeds;
+}
+
+absl::StatusOr<float> RestPelvisHeight(const skeleton::Proportions& proportions) {
+  absl::StatusOr<skeleton::Skeleton> body = skeleton::Skeleton::Create(proportions);
+  if (!body.ok()) return body.status();
+  return body->RestPosition(Joint::kPelvis).y();
+}
+
+float DefaultRestPelvisHeight() {
+  // The default proportions are valid by construction.
+  return skeleton::Skeleton::Create()->RestPosition(Joint::kPelvis).y();
+}
+
+size_t PelvisHeights::TotalFrames() const {
+  size_t total = 0;
+  for (size_t n : frames) total += n;
+  return total;
+}
+
+double PelvisHeights::MeanShare(int bin) const {
+  if (frames[bin] == 0) return std::numeric_limits<double>::quiet_NaN();
+  return share_sum[bin] / static_cast<double>(frames[bin]);
+}
+
+double PelvisHeights::MeanHeight(int bin) const {
+  return MeanShare(bin) * DefaultRestPelvisHeight();
+}
+
+void PelvisHeights::Add(const PelvisHeights& other) {
+  for (int b = 0; b < kSpeedBinCount; ++b) {
+    frames[b] += other.frames[b];
+    share_sum[b] += other.share_sum[b];
+  }
+}
+
+absl::Status AddPelvisHeights(const clip::Clip& clip, absl::FunctionRef<bool(size_t)> counted,
+                              absl::FunctionRef<float(float, float)> floor_height,
+                              const MetricOptions& options, PelvisHeights* heights) {
+  if (options.speed_half_window < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.speed_half_window: must be >= 1, got ", options.speed_half_window));
+  }
+  if (!(clip.frame_rate > 0.0f)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("clip.frame_rate: must be > 0, got ", clip.frame_rate));
+  }
+  absl::StatusOr<float> rest = RestPelvisHeight(clip.proportions);
+  if (!rest.ok()) return rest.status();
+  const std::vector<float> speeds = RootSpeeds(clip, options.speed_half_window);
+  for (size_t f = 0; f < clip.frames.size(); ++f) {
+    if (!counted(f)) continue;
+    const Vec3& pelvis = clip.frames[f].joints.positions[skeleton::Index(Joint::kPelvis)];
+    const float height = pelvis.y() - floor_height(pelvis.x(), pelvis.z());
+    if (!std::isfinite(height) || !std::isfinite(speeds[f])) continue;
+    const int bin = SpeedBin(speeds[f]);
+    ++heights->frames[bin];
+    heights->share_sum[bin] += static_cast<double>(height) / static_cast<double>(*rest);
+  }
+  return absl::OkStatus();
+}
+
+PelvisComparison ComparePelvisHeights(const PelvisHeights& measured, const PelvisHeights& reference,
+                                      const MetricOptions& options) {
+  PelvisComparison c;
+  c.largest_abs_m = 0.0;
+  for (int b = 0; b < kSpeedBinCount; ++b) {
+    c.difference_m[b] = std::numeric_limits<double>::quiet_NaN();
+    if (measured.frames[b] < options.pelvis_min_frames ||
+        reference.frames[b] < options.pelvis_min_frames) {
+      continue;
+    }
+    c.difference_m[b] = measured.MeanHeight(b) - reference.MeanHeight(b);
+    ++c.compared_bins;
+    if (std::abs(c.difference_m[b]) >= c.largest_abs_m) {
+      c.largest_abs_m = std::abs(c.difference_m[b]);
+      c.largest_bin = b;
+    }
+  }
+  if (c.compared_bins == 0) {
+    c.largest_abs_m = std::numeric_limits<double>::quiet_NaN();
+    return c;
+  }
+  c.within_bar = c.largest_abs_m <= options.pelvis_bar_m;
+  return c;
+}
+
 float HorizontalAngleDeg(const Vec3& a, const Vec3& b) {
   const Vec3 ha(a.x(), 0, a.z());
   const Vec3 hb(b.x(), 0, b.z());
@@ -249,6 +365,7 @@ void EpisodeCounts::Add(const EpisodeCounts& other) {
   off_navmesh += other.off_navmesh;
   off_navmesh_at_target += other.off_navmesh_at_target;
   outside_walls += other.outside_walls;
+  walking_pelvis.Add(other.walking_pelvis);
 }
 
 absl::StatusOr<EpisodeCounts> MeasureEpisode(const clip::Clip& clip,
@@ -292,6 +409,13 @@ absl::StatusOr<EpisodeCounts> MeasureEpisode(const clip::Clip& clip,
   AddStanceSpeeds(clip, phases, clip::ContactPoint::kLeftAnkle, Joint::kLeftFoot, options, &counts);
   AddStanceSpeeds(clip, phases, clip::ContactPoint::kRightAnkle, Joint::kRightFoot, options,
                   &counts);
+  const motion::FloorMap& floor = *scene.floor;
+  if (absl::Status st = AddPelvisHeights(
+          clip, [&](size_t f) { return IsUprightWalkingPhase(phases[f]); },
+          [&](float x, float z) { return floor.HeightAt(x, z); }, options, &counts.walking_pelvis);
+      !st.ok()) {
+    return st;
+  }
   return counts;
 }
 

@@ -11,7 +11,12 @@
 //   the task reached;
 // - MeasureEpisode: per-frame counts over the whole episode (penetration by
 //   stage, feet below the surface, mid-stance foot speed, the root off the
-//   navigable floor, joints outside the walls);
+//   navigable floor, joints outside the walls, the walking pelvis height by
+//   speed);
+// - AddPelvisHeights / ComparePelvisHeights: the pelvis height above the
+//   floor by horizontal root speed, of any clip (the runtime's episodes,
+//   the studio's training clips: tools/motion_eval/pelvis_reference.h), and
+//   how far one set of bins lies from another;
 // - FailureReason: the leading words of a TaskStatus detail, to group
 //   failures by.
 //
@@ -23,9 +28,12 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "core/clip/clip.h"
@@ -35,6 +43,7 @@
 #include "core/motion/world.h"
 #include "core/nav/navmesh.h"
 #include "core/scene/scene.h"
+#include "core/skeleton/skeleton.h"
 
 namespace samp::motion_eval {
 
@@ -55,6 +64,12 @@ const char* StageName(Stage stage);  // "walking", "getting down", "resting", "s
 // floor for the target's footprint: approaching, sitting down, seated,
 // lying down, lying, standing up.
 bool IsInteractionPhase(motion::Phase phase);
+
+// The phases whose pelvis height is compared with the data's walking:
+// idle, locomoting and navigating (to the stand point and the turn there).
+// Approaching is left out: its sit or lie goal is on and the body may
+// begin to lower before the sit weight marks it as sitting down.
+bool IsUprightWalkingPhase(motion::Phase phase);
 
 // Thresholds of the measures. Defaults are the ones docs/quality.md reports.
 struct MetricOptions {
@@ -80,6 +95,13 @@ struct MetricOptions {
   // footprint_pad_m from the target's footprint.
   float off_navmesh_m = 0.05f;   // [Units: m] horizontal
   float footprint_pad_m = 0.5f;  // [Units: m]
+  // Walking pelvis height (RootSpeeds, AddPelvisHeights,
+  // ComparePelvisHeights): the root speed's half window, the frames a bin
+  // needs on both sides to be compared, and issue 15's bar on the largest
+  // difference.
+  int speed_half_window = 3;      // [Units: frames] [Limit: >= 1]
+  size_t pelvis_min_frames = 30;  // [Limit: >= 1]
+  float pelvis_bar_m = 0.03f;     // [Units: m]
 };
 
 // What an episode is measured against. scene, navmesh and floor are
@@ -135,6 +157,82 @@ absl::StatusOr<StrictReach> JudgeReach(const clip::Frame& frame,
                                        const EpisodeScene& scene,
                                        const MetricOptions& options = {});
 
+// ---------------------------------------------------------------------------
+// The walking pelvis height by speed (issue 15: the walking pelvis within
+// 3 cm of the training data's height at that speed).
+//
+// Speed bins, by horizontal root speed: bin i holds [edge i-1, edge i) of
+// kSpeedBinEdges (bin 0 from 0: standing, stepping round, the first and last
+// steps), the last one everything from 2.5 m/s (running). [Units: m/s]
+inline constexpr int kSpeedBinCount = 7;
+inline constexpr std::array<float, kSpeedBinCount - 1> kSpeedBinEdges = {0.3f, 0.7f, 1.0f,
+                                                                         1.3f, 1.7f, 2.5f};
+// The bin of a speed in m/s (below 0, and NaN: bin 0).
+int SpeedBin(float speed_mps);
+// "0-0.3", "0.3-0.7", ..., "1.7-2.5", "2.5+" (m/s). Precondition: 0 <= bin
+// < kSpeedBinCount.
+std::string SpeedBinName(int bin);
+
+// The horizontal speed of each frame's root (the x-z of Frame::root's
+// translation): the distance between the roots half_window frames before
+// and after the frame over the time between them, the window cut to the
+// clip near its ends (0 for a clip of one frame). Centred over a few
+// frames, it reads the body's travel rather than the root's sway within a
+// step or frame-to-frame jitter. [Units: m/s]; one per frame.
+// Precondition: half_window >= 1, clip.frame_rate > 0.
+std::vector<float> RootSpeeds(const clip::Clip& clip, int half_window);
+
+// The pelvis height of the body that performed a clip, at rest
+// (skeleton::Skeleton::Create(proportions)): what heights are shares of.
+// [Units: m] Errors: those of skeleton::ValidateProportions.
+absl::StatusOr<float> RestPelvisHeight(const skeleton::Proportions& proportions);
+// RestPelvisHeight of the default body (skeleton::Proportions{}), the
+// runtime character's: about 0.95 m. Heights are reported in its metres.
+float DefaultRestPelvisHeight();
+
+// Pelvis heights above the floor, pooled per speed bin. A frame adds its
+// pelvis height (the pelvis joint's y minus the floor's under it) as a
+// share of its body's RestPelvisHeight, so that bodies of other heights and
+// leg lengths compare; means are read back in metres of the default body.
+struct PelvisHeights {
+  std::array<size_t, kSpeedBinCount> frames = {};
+  std::array<double, kSpeedBinCount> share_sum = {};  // sum of height / rest height
+
+  size_t TotalFrames() const;
+  // The bin's mean share, NaN without frames.
+  double MeanShare(int bin) const;
+  // MeanShare x DefaultRestPelvisHeight(): [Units: m] NaN without frames.
+  double MeanHeight(int bin) const;
+  void Add(const PelvisHeights& other);
+};
+
+// Adds to `heights` every frame f of `clip` with counted(f), in the bin of
+// its RootSpeeds (options.speed_half_window); floor_height(x, z) gives the
+// floor's world y under the pelvis. Frames with a non-finite pelvis, floor
+// or speed are skipped. Errors: InvalidArgument naming
+// "options.speed_half_window" below 1 or "clip.frame_rate" not above 0;
+// those of RestPelvisHeight for the clip's proportions.
+absl::Status AddPelvisHeights(const clip::Clip& clip, absl::FunctionRef<bool(size_t)> counted,
+                              absl::FunctionRef<float(float, float)> floor_height,
+                              const MetricOptions& options, PelvisHeights* heights);
+
+// How far measured pelvis heights lie from a reference, bin by bin.
+struct PelvisComparison {
+  // measured MeanHeight - reference MeanHeight, [Units: m] of the default
+  // body; NaN where either side has fewer than options.pelvis_min_frames.
+  std::array<double, kSpeedBinCount> difference_m = {};
+  int compared_bins = 0;
+  // The largest |difference_m| over the compared bins and its bin; NaN and
+  // -1 when no bin is compared.
+  double largest_abs_m = std::numeric_limits<double>::quiet_NaN();
+  int largest_bin = -1;
+  // Within options.pelvis_bar_m over every compared bin (false when none is
+  // compared: nothing was shown).
+  bool within_bar = false;
+};
+PelvisComparison ComparePelvisHeights(const PelvisHeights& measured, const PelvisHeights& reference,
+                                      const MetricOptions& options = {});
+
 // Per-frame counts over an episode. Pooled over episodes with Add.
 struct EpisodeCounts {
   size_t frames = 0;
@@ -165,6 +263,9 @@ struct EpisodeCounts {
   // inside a WALL object's box (its local bounds placed by its pose); a
   // scene without FLOOR objects has only the wall test.
   size_t outside_walls = 0;
+  // The pelvis height above FloorMap::HeightAt by root speed
+  // (AddPelvisHeights), over the frames of IsUprightWalkingPhase.
+  PelvisHeights walking_pelvis;
 
   double MeanStanceSpeed() const {
     return stance_samples == 0 ? 0.0 : stance_speed_sum / static_cast<double>(stance_samples);
@@ -175,7 +276,7 @@ struct EpisodeCounts {
 // Measures `clip` (one frame per entry of `phases`) against `scene`.
 // Errors: InvalidArgument when phases and frames differ in count, or naming
 // "scene.scene" / "scene.navmesh" / "scene.floor" when null; those of
-// studio::MeasurePenetration.
+// studio::MeasurePenetration and AddPelvisHeights.
 absl::StatusOr<EpisodeCounts> MeasureEpisode(const clip::Clip& clip,
                                              absl::Span<const motion::Phase> phases,
                                              const EpisodeScene& scene,

@@ -399,6 +399,183 @@ TEST(EpisodeCountsTest, AddPoolsEveryCount) {
   EXPECT_NEAR(a.MeanStanceSpeed(), 0.2, 1e-9);
 }
 
+TEST(SpeedBinTest, EdgesOpenEachBin) {
+  EXPECT_EQ(SpeedBin(0.0f), 0);
+  EXPECT_EQ(SpeedBin(0.29f), 0);
+  EXPECT_EQ(SpeedBin(0.3f), 1);
+  EXPECT_EQ(SpeedBin(0.69f), 1);
+  EXPECT_EQ(SpeedBin(1.0f), 3);
+  EXPECT_EQ(SpeedBin(1.69f), 4);
+  EXPECT_EQ(SpeedBin(2.49f), 5);
+  EXPECT_EQ(SpeedBin(2.5f), 6);
+  EXPECT_EQ(SpeedBin(9.0f), 6);
+  EXPECT_EQ(SpeedBin(-1.0f), 0);
+  EXPECT_EQ(SpeedBin(std::nanf("")), 0);
+  EXPECT_EQ(SpeedBinName(0), "0-0.3");
+  EXPECT_EQ(SpeedBinName(3), "1-1.3");
+  EXPECT_EQ(SpeedBinName(kSpeedBinCount - 1), "2.5+");
+}
+
+// `count` frames of the default body whose root moves along +X at `speed`
+// m/s from x = -1 (z = 2), the pelvis `height` m above the floor.
+std::vector<clip::Frame> Walking(int count, float speed, float height) {
+  std::vector<clip::Frame> frames;
+  for (int f = 0; f < count; ++f) {
+    const float x = -1.0f + speed * static_cast<float>(f) / 30.0f;
+    clip::Frame frame = Standing(x, 2.0f);
+    JointOf(frame, Joint::kPelvis).y() = height;
+    frame.root = geometry::YawTranslation(kPi / 2, Vec3(x, 0, 2.0f));
+    frames.push_back(frame);
+  }
+  return frames;
+}
+
+TEST(RootSpeedsTest, CentredOverTheWindowAndCutAtTheEnds) {
+  // 0.5 m/s for 20 frames, then 1.5 m/s.
+  std::vector<clip::Frame> frames = Walking(40, 0.5f, 0.9f);
+  for (int f = 20; f < 40; ++f) {
+    const float x = -1.0f + (0.5f * 20 + 1.5f * static_cast<float>(f - 20)) / 30.0f;
+    frames[f].root.translation().x() = x;
+  }
+  const std::vector<float> v = RootSpeeds(ClipOf(frames), 3);
+  ASSERT_EQ(v.size(), 40u);
+  EXPECT_NEAR(v[0], 0.5f, 1e-4f);  // the window cut to frames 0..3
+  EXPECT_NEAR(v[10], 0.5f, 1e-4f);
+  EXPECT_NEAR(v[17], 0.5f, 1e-4f);  // frames 14..20: still all slow
+  // Frame 20's window holds 3 slow and 3 fast frames.
+  EXPECT_NEAR(v[20], 1.0f, 1e-4f);
+  EXPECT_NEAR(v[23], 1.5f, 1e-4f);
+  EXPECT_NEAR(v[39], 1.5f, 1e-4f);
+  // Sideways sway of the root within the window does not add speed: only
+  // the window's two ends count.
+  frames[9].root.translation().z() += 0.05f;
+  EXPECT_NEAR(RootSpeeds(ClipOf(frames), 3)[10], 0.5f, 1e-4f);
+  EXPECT_EQ(RootSpeeds(ClipOf({frames[0]}), 3), std::vector<float>{0.0f});
+}
+
+TEST(PelvisHeightsTest, BinsSharesOfEachBodysRestPelvisHeight) {
+  const float rest = DefaultRestPelvisHeight();
+  EXPECT_NEAR(rest, 0.95f, 0.03f);
+  constexpr float kFloor = 0.2f;
+  auto floor = [](float, float) { return kFloor; };
+  auto all = [](size_t) { return true; };
+  PelvisHeights h;
+  // The default body at 0.5 m/s, its pelvis at 0.9 of its rest height.
+  ASSERT_TRUE(AddPelvisHeights(ClipOf(Walking(40, 0.5f, kFloor + 0.9f * rest)), all, floor,
+                               MetricOptions{}, &h)
+                  .ok());
+  // A taller body at 1.5 m/s, at 0.8 of its own rest height: reported at
+  // 0.8 of the default body's.
+  skeleton::Proportions tall;
+  tall.height = 1.9f;
+  tall.leg_ratio = 1.1f;
+  const absl::StatusOr<float> tall_rest = RestPelvisHeight(tall);
+  ASSERT_TRUE(tall_rest.ok());
+  EXPECT_GT(*tall_rest, rest + 0.1f);
+  clip::Clip tall_clip = ClipOf(Walking(40, 1.5f, kFloor + 0.8f * *tall_rest));
+  tall_clip.proportions = tall;
+  // Only the even frames count.
+  ASSERT_TRUE(AddPelvisHeights(
+                  tall_clip, [](size_t f) { return f % 2 == 0; }, floor, MetricOptions{}, &h)
+                  .ok());
+  EXPECT_EQ(h.frames, (std::array<size_t, kSpeedBinCount>{0, 40, 0, 0, 20, 0, 0}));
+  EXPECT_EQ(h.TotalFrames(), 60u);
+  EXPECT_NEAR(h.MeanShare(1), 0.9, 1e-5);
+  EXPECT_NEAR(h.MeanHeight(1), 0.9 * rest, 1e-5);
+  EXPECT_NEAR(h.MeanShare(4), 0.8, 1e-5);
+  EXPECT_NEAR(h.MeanHeight(4), 0.8 * rest, 1e-5);
+  EXPECT_TRUE(std::isnan(h.MeanHeight(0)));
+  // Pooling adds frames and sums.
+  PelvisHeights twice = h;
+  twice.Add(h);
+  EXPECT_EQ(twice.frames[4], 40u);
+  EXPECT_NEAR(twice.MeanShare(4), 0.8, 1e-5);
+}
+
+TEST(PelvisHeightsTest, RejectsBadInput) {
+  PelvisHeights h;
+  auto floor = [](float, float) { return 0.0f; };
+  auto all = [](size_t) { return true; };
+  MetricOptions no_window;
+  no_window.speed_half_window = 0;
+  EXPECT_TRUE(absl::IsInvalidArgument(
+      AddPelvisHeights(ClipOf(Walking(5, 1, 0.9f)), all, floor, no_window, &h)));
+  clip::Clip bad = ClipOf(Walking(5, 1, 0.9f));
+  bad.proportions.leg_ratio = 2.0f;
+  EXPECT_TRUE(absl::IsInvalidArgument(AddPelvisHeights(bad, all, floor, MetricOptions{}, &h)));
+  bad = ClipOf(Walking(5, 1, 0.9f));
+  bad.frame_rate = 0.0f;
+  EXPECT_TRUE(absl::IsInvalidArgument(AddPelvisHeights(bad, all, floor, MetricOptions{}, &h)));
+  EXPECT_EQ(h.TotalFrames(), 0u);
+}
+
+TEST(MeasureEpisodeTest, WalkingPelvisCountsUprightPhasesOverTheFloor) {
+  // Standing in the rest pose: the pelvis at its rest height over the
+  // floor's top (y = 0), share 1.
+  std::vector<clip::Frame> frames(12, Standing(-1.0f, 2.0f));
+  std::vector<Phase> phases = {Phase::kIdle,       Phase::kLocomoting,  Phase::kNavigating,
+                               Phase::kNavigating, Phase::kApproaching, Phase::kSittingDown,
+                               Phase::kSeated,     Phase::kLyingDown,   Phase::kLying,
+                               Phase::kStandingUp, Phase::kIdle,        Phase::kApproaching};
+  const EpisodeCounts c = Measure(frames, phases, TestRoom().Where());
+  EXPECT_EQ(c.walking_pelvis.frames[0], 5u);
+  EXPECT_EQ(c.walking_pelvis.TotalFrames(), 5u);
+  EXPECT_NEAR(c.walking_pelvis.MeanShare(0), 1.0, 1e-5);
+  EpisodeCounts pooled = c;
+  pooled.Add(c);
+  EXPECT_EQ(pooled.walking_pelvis.frames[0], 10u);
+}
+
+// Bins of `frames` frames each at these mean heights (metres of the
+// default body).
+PelvisHeights Bins(const std::array<double, kSpeedBinCount>& heights,
+                   const std::array<size_t, kSpeedBinCount>& frames) {
+  PelvisHeights h;
+  h.frames = frames;
+  for (int b = 0; b < kSpeedBinCount; ++b) {
+    h.share_sum[b] = heights[b] / DefaultRestPelvisHeight() * static_cast<double>(frames[b]);
+  }
+  return h;
+}
+
+TEST(ComparePelvisHeightsTest, LargestDifferenceOverBinsWithEnoughFrames) {
+  const PelvisHeights data =
+      Bins({0.93, 0.89, 0.87, 0.83, 0.81, 0.79, 0.76}, {500, 100, 100, 400, 300, 100, 30});
+  // 2 cm high at 0.3-0.7, 4 cm low at 1-1.3, 10 cm low at 1.7-2.5 but on 29
+  // frames only, nothing faster.
+  const PelvisHeights runtime =
+      Bins({0.935, 0.91, 0.87, 0.79, 0.81, 0.69, 0.0}, {40, 30, 200, 300, 300, 29, 0});
+  PelvisComparison c = ComparePelvisHeights(runtime, data);
+  EXPECT_EQ(c.compared_bins, 5);
+  EXPECT_NEAR(c.difference_m[0], 0.005, 1e-6);
+  EXPECT_NEAR(c.difference_m[1], 0.02, 1e-6);
+  EXPECT_NEAR(c.difference_m[3], -0.04, 1e-6);
+  EXPECT_TRUE(std::isnan(c.difference_m[5]));
+  EXPECT_TRUE(std::isnan(c.difference_m[6]));
+  EXPECT_NEAR(c.largest_abs_m, 0.04, 1e-6);
+  EXPECT_EQ(c.largest_bin, 3);
+  EXPECT_FALSE(c.within_bar);
+  // Within 3 cm once the low bin is 2.5 cm low.
+  PelvisHeights closer = runtime;
+  closer.share_sum[3] = (0.83 - 0.025) / DefaultRestPelvisHeight() * 300;
+  c = ComparePelvisHeights(closer, data);
+  EXPECT_NEAR(c.largest_abs_m, 0.025, 1e-6);
+  EXPECT_EQ(c.largest_bin, 3);
+  EXPECT_TRUE(c.within_bar);
+  // A reference bin short of frames is not compared either.
+  PelvisHeights thin = data;
+  thin.frames[3] = 29;
+  c = ComparePelvisHeights(runtime, thin);
+  EXPECT_EQ(c.compared_bins, 4);
+  EXPECT_EQ(c.largest_bin, 1);
+  // Nothing to compare: no verdict.
+  c = ComparePelvisHeights(PelvisHeights{}, data);
+  EXPECT_EQ(c.compared_bins, 0);
+  EXPECT_TRUE(std::isnan(c.largest_abs_m));
+  EXPECT_EQ(c.largest_bin, -1);
+  EXPECT_FALSE(c.within_bar);
+}
+
 TEST(DrawStartsTest, StartsAreOnTheNavmeshAwayFromTheTargetAndRepeatable) {
   const Room& room = TestRoom();
   const scene::SceneObject* seat = room.scene->FindObject("seat");
