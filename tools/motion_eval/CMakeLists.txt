@@ -2,14 +2,15 @@
 # room file (docs/quality.md, "The motion controller on the demo room" and
 # "Measuring on any room").
 
-# samp::motion_eval: the measures of one episode and the random starts, on
-# their own so that tests/tools/motion_eval can feed them hand-made frames.
-add_library(samp_motion_eval metrics.cc starts.cc)
+# samp::motion_eval: the measures of one episode, the random starts and the
+# training data's pelvis heights, on their own so that tests/tools/motion_eval
+# can feed them hand-made frames.
+add_library(samp_motion_eval metrics.cc starts.cc pelvis_reference.cc)
 add_library(samp::motion_eval ALIAS samp_motion_eval)
 target_link_libraries(samp_motion_eval
   PUBLIC samp::motion samp::nav samp::scene samp::clip samp::geometry samp::skeleton
   PUBLIC absl::function_ref
-  PRIVATE samp::studio_rooms samp::base
+  PRIVATE samp::studio_rooms samp::studio_scenarios samp::studio_locomotion samp::base
   PRIVATE absl::strings)
 
 add_executable(samp-motion-eval main.cc top_view.cc)
