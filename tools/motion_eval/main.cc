@@ -10,7 +10,8 @@
 // of frames penetrating the furniture (studio/penetration.h, the measure
 // docs/quality.md uses for the data) and the goal precision at the end; then
 // markdown tables of the stricter measures of metrics.h (docs/quality.md,
-// "Measuring on any room").
+// "Measuring on any room"), the walking pelvis height by speed next to the
+// training data's (pelvis_reference.h) among them.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,6 +45,7 @@
 #include "studio/room_file.h"
 #include "studio/rooms.h"
 #include "tools/motion_eval/metrics.h"
+#include "tools/motion_eval/pelvis_reference.h"
 #include "tools/motion_eval/starts.h"
 #include "tools/motion_eval/top_view.h"
 
@@ -79,6 +81,11 @@ ABSL_FLAG(int, bench, 0,
 ABSL_FLAG(bool, list, false, "print the room's objects and exit");
 ABSL_FLAG(bool, verbose, false, "print every run and each task's starts");
 ABSL_FLAG(int, trace, -1, "print the root and phase every 0.5 s for this run index");
+ABSL_FLAG(std::string, pelvis_reference, "",
+          "the training data's walking pelvis height by speed: empty, a fixed set of studio "
+          "locomotion clips recorded in-process (pelvis_reference.h); or a folder of .sampclip "
+          "files (e.g. samp-studio generate --write_clips's clips/), their frames that neither "
+          "sit nor lie");
 ABSL_FLAG(std::string, top_view, "",
           "write a PNG of the room from above to this path: every run's planned path and goal, "
           "and the root trajectory of run --trace of the first task (run 0 without --trace)");
@@ -395,6 +402,9 @@ bool RunEpisode(const EpisodeSetup& setup, const Task& task, int r, const Start&
                 goal.forward.z(), plan->waypoints.size(), plan->partial ? " (partial)" : "");
   }
   samp::clip::Clip clip;
+  // The body's proportions: the pelvis heights are shares of its rest
+  // pelvis height.
+  clip.proportions = (*character)->skeleton().proportions();
   std::vector<motion::Phase> phases;
   double reached_at = -1.0;
   size_t reached_frame = 0;
@@ -631,7 +641,65 @@ std::string TaskLabel(const Task& task) {
 // Failures by task index, command and "reason (phase)", in task order.
 using FailureMap = std::map<std::tuple<size_t, std::string, std::string>, std::vector<Failure>>;
 
-void PrintTables(const std::vector<Summary>& summaries, const FailureMap& failures) {
+// A pelvis height in cm, "-" without frames.
+std::string HeightCm(const eval::PelvisHeights& h, int bin) {
+  if (h.frames[bin] == 0) return "-";
+  return absl::StrFormat("%.1f", 100.0 * h.MeanHeight(bin));
+}
+
+// The walking pelvis height by speed bin, the data's first, then each
+// row's with its difference from the data where both have enough frames.
+void PrintPelvisTable(const std::vector<const Summary*>& rows,
+                      const eval::PelvisReference& reference) {
+  const eval::MetricOptions options;
+  std::string header = "\n| walking pelvis height, cm (minus the data; frames) |";
+  std::string rule = "|---|";
+  for (int b = 0; b < eval::kSpeedBinCount; ++b) {
+    absl::StrAppend(&header, " ", eval::SpeedBinName(b), " m/s |");
+    absl::StrAppend(&rule, "---|");
+  }
+  absl::StrAppend(&header,
+                  absl::StrFormat(" largest difference (bins of %zu frames or more) |\n",
+                                  options.pelvis_min_frames),
+                  rule, "---|\n");
+  std::printf("%s", header.c_str());
+  std::string data_row = absl::StrCat("| data: ", reference.source, " |");
+  for (int b = 0; b < eval::kSpeedBinCount; ++b) {
+    absl::StrAppend(&data_row, " ", HeightCm(reference.heights, b), " (",
+                    reference.heights.frames[b], ") |");
+  }
+  std::printf("%s - |\n", data_row.c_str());
+  for (const Summary* s : rows) {
+    const eval::PelvisHeights& h = s->counts.walking_pelvis;
+    const eval::PelvisComparison c = eval::ComparePelvisHeights(h, reference.heights, options);
+    std::string row = absl::StrCat("| ", s->name, " |");
+    for (int b = 0; b < eval::kSpeedBinCount; ++b) {
+      if (h.frames[b] == 0) {
+        absl::StrAppend(&row, " - |");
+        continue;
+      }
+      absl::StrAppend(&row, " ", HeightCm(h, b), " (",
+                      std::isnan(c.difference_m[b])
+                          ? std::string("")
+                          : absl::StrFormat("%+.1f; ", 100.0 * c.difference_m[b]),
+                      h.frames[b], ") |");
+    }
+    if (c.compared_bins == 0) {
+      absl::StrAppend(&row, " - |");
+    } else {
+      absl::StrAppend(
+          &row,
+          absl::StrFormat(
+              " %.1f cm at %s m/s%s |", 100.0 * c.largest_abs_m, eval::SpeedBinName(c.largest_bin),
+              c.within_bar ? ""
+                           : absl::StrFormat(" (over %.0f cm)", 100.0 * options.pelvis_bar_m)));
+    }
+    std::printf("%s\n", row.c_str());
+  }
+}
+
+void PrintTables(const std::vector<Summary>& summaries, const FailureMap& failures,
+                 const eval::PelvisReference& pelvis_reference) {
   Summary all;
   all.name = "all";
   for (const Summary& s : summaries) all.Add(s);
@@ -686,6 +754,8 @@ void PrintTables(const std::vector<Summary>& summaries, const FailureMap& failur
                 s->reached, s->runs, s->strict, s->runs, s->miss_horizontal, s->miss_resting,
                 s->miss_facing, s->miss_clear, s->partial);
   }
+
+  PrintPelvisTable(rows, pelvis_reference);
 
   if (failures.empty()) {
     std::printf("\nNo failures.\n");
@@ -779,6 +849,20 @@ int Main() {
   }
 
   if (absl::GetFlag(FLAGS_bench) > 0) return Bench(*world, absl::GetFlag(FLAGS_bench));
+  const auto reference_start = std::chrono::steady_clock::now();
+  const std::string reference_folder = absl::GetFlag(FLAGS_pelvis_reference);
+  absl::StatusOr<eval::PelvisReference> pelvis_reference =
+      reference_folder.empty() ? eval::StudioPelvisReference()
+                               : eval::ClipsPelvisReference(reference_folder);
+  if (!pelvis_reference.ok()) {
+    std::fprintf(stderr, "--pelvis_reference: %s\n",
+                 std::string(pelvis_reference.status().message()).c_str());
+    return 1;
+  }
+  std::printf(
+      "pelvis reference: %s, %zu frames in %.2f s\n", pelvis_reference->source.c_str(),
+      pelvis_reference->heights.TotalFrames(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - reference_start).count());
   const int runs = absl::GetFlag(FLAGS_runs);
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
   const bool verbose = absl::GetFlag(FLAGS_verbose);
@@ -900,7 +984,7 @@ int Main() {
       stepper.total_frames, wall,
       1e6 * stepper.controller_seconds / std::max<size_t>(1, stepper.total_frames),
       1e6 * stepper.network_seconds / std::max<size_t>(1, stepper.total_frames));
-  PrintTables(summaries, failures);
+  PrintTables(summaries, failures, *pelvis_reference);
   if (!top_view.empty()) {
     const std::string title =
         absl::StrCat(room_path.empty() ? "demo room" : room_path, ": ", absl::GetFlag(FLAGS_tasks),
