@@ -151,6 +151,7 @@ struct Control {
   float nav_recover_speed = 1.0f;  // [Units: m/s]
   float engaged_pad = 0.1f;        // [Units: m]
   float squeeze_speed = 0.3f;      // [Units: m/s] a blocked walk toward its path's line
+  float max_wall_push = 0.3f;      // [Units: m] per frame, out of walls
   // SettleOnGoal: once the sit/lie weight passes settle_weight within
   // settle_reach of the goal, the body is warped toward the goal's pelvis
   // and facing at most settle_speed and settle_turn (the network lands
@@ -685,8 +686,9 @@ struct Character::State {
     return want + (step / gap) * back;
   }
 
-  // Toward the line of the route's current leg (zero where there is no
-  // route), at most kControl.squeeze_speed for one frame.
+  // Toward the line of the route's current leg, or along it when on it
+  // (zero where there is no route); at most kControl.squeeze_speed for one
+  // frame.
   Vec3 PathPull(const Vec3& here) const {
     const GoToTask* g = std::get_if<GoToTask>(&task);
     const InteractTask* t = interact();
@@ -702,9 +704,12 @@ struct Character::State {
     const Vec3 ab = b - a;
     const float l2 = ab.squaredNorm();
     const float u = l2 > 1e-8f ? std::clamp((p - a).dot(ab) / l2, 0.0f, 1.0f) : 0.0f;
-    const Vec3 off = Vec3(a + u * ab) - p;
-    const float n = off.norm();
+    // Off the line: toward it. On it (at a corner the walk cannot turn):
+    // along it, toward the leg's end, which is where the corridor goes.
     const float step = kControl.squeeze_speed * static_cast<float>(kFrameSeconds);
+    Vec3 off = Vec3(a + u * ab) - p;
+    if (off.norm() < 0.5f * step) off = b - p;
+    const float n = off.norm();
     return n > step ? Vec3(off * (step / n)) : off;
   }
 
@@ -816,6 +821,54 @@ struct Character::State {
       trajectory[i].position = place_on_floor(trajectory[i].position);
       trajectory[i].direction = spin * trajectory[i].direction;
     }
+    RefreshKeys();
+  }
+
+  // No joint inside a wall: a body that reaches into one (a head lying
+  // against it, a back leaning into it) is moved out, horizontally, by the
+  // deepest joint's way out of each wall it is in, its present and future
+  // with it (the network sees where it is). Walls are WALL objects, boxes
+  // in their own frames.
+  void KeepOutOfWalls() {
+    Vec3 push = Vec3::Zero();
+    for (const scene::SceneObject& wall : world->scene->objects()) {
+      if (wall.category != scene::ObjectCategory::kWall) continue;
+      const Rigid to_local = wall.pose.inverse();
+      const geometry::Aabb& b = wall.local_bounds;
+      // Out on the root's side (the room's): a joint that went more than
+      // half through a thin wall must not be pushed on through it. Along an
+      // axis where the root lies within the wall's extent that face is no
+      // way out; a root inside the wall takes the nearer face.
+      const Vec3 r = to_local * root.translation();
+      Vec3 out = Vec3::Zero();  // the largest way out over the joints, wall-local
+      for (const Vec3& p : state.pose.positions) {
+        const Vec3 q = to_local * (p + push);
+        if (!b.Contains(q)) continue;
+        auto way_out = [&](float v, float lo, float hi, float side) {
+          if (side < lo) return lo - v - 0.01f;
+          if (side > hi) return hi - v + 0.01f;
+          return geometry::kInfinity;
+        };
+        float dx = way_out(q.x(), b.min.x(), b.max.x(), r.x());
+        float dz = way_out(q.z(), b.min.z(), b.max.z(), r.z());
+        if (!std::isfinite(dx) && !std::isfinite(dz)) {
+          dx = q.x() - b.min.x() < b.max.x() - q.x() ? b.min.x() - q.x() - 0.01f
+                                                     : b.max.x() - q.x() + 0.01f;
+          dz = q.z() - b.min.z() < b.max.z() - q.z() ? b.min.z() - q.z() - 0.01f
+                                                     : b.max.z() - q.z() + 0.01f;
+        }
+        const Vec3 step = std::fabs(dx) < std::fabs(dz) ? Vec3(dx, 0, 0) : Vec3(0, 0, dz);
+        if (step.squaredNorm() > out.squaredNorm()) out = step;
+      }
+      push += Horizontal(wall.pose.linear() * out);
+    }
+    const float n = push.norm();
+    if (n <= 0.0f) return;
+    if (n > kControl.max_wall_push) push *= kControl.max_wall_push / n;
+    for (Vec3& p : state.pose.positions) p += push;
+    for (Vec3& p : state.future_positions) p += push;
+    root.translation() += push;
+    for (int i = kNow; i < kDense; ++i) trajectory[i].position += push;
     RefreshKeys();
   }
 
@@ -1214,11 +1267,18 @@ float Character::State::RemainingWork() const {
   if (std::holds_alternative<StandUpTask>(task)) return getting_up;
   if (const InteractTask* t = interact()) {
     switch (t->stage) {
-      case InteractTask::Stage::kWalking:
-        return t->route.Remaining(here) +
-               (t->route.OnLastLeg()
-                    ? kControl.facing_metres * HorizontalAngle(ForwardOf(root), t->approach_facing)
-                    : 0.0f);
+      case InteractTask::Stage::kWalking: {
+        // Turning toward what comes next counts as progress too: the next
+        // waypoint, or near the end the way into the seat (turning round at
+        // the stand point, or after overshooting it).
+        const float left = t->route.Remaining(here);
+        const Vec3 next =
+            t->route.waypoints[std::min(t->route.next, t->route.waypoints.size() - 1)];
+        const Vec3 toward = left < kControl.settle_radius
+                                ? t->approach_facing
+                                : UnitHorizontal(next - here, t->approach_facing);
+        return left + kControl.facing_metres * HorizontalAngle(ForwardOf(root), toward);
+      }
       case InteractTask::Stage::kApproaching:
         return (pelvis - t->goal.position).norm() +
                (t->lie && Upright() ? 0.0f
@@ -1248,11 +1308,11 @@ std::string Character::State::NoProgressFailure() const {
     switch (t->stage) {
       case InteractTask::Stage::kWalking:
         return absl::StrFormat(
-            "%s navigating to the %s's stand point: %.2f m of the path left, facing %.0f deg "
-            "off the way into the %s",
-            head, t->lie ? "bed" : "seat", t->route.Remaining(here),
+            "%s navigating to the stand point of '%s': %.2f m of the path left, the root %.2f m "
+            "off the navigable floor, facing %.0f deg off the way to %s",
+            head, t->object->id, t->route.Remaining(here), std::min(RootOffFloor(), 99.0f),
             HorizontalAngle(ForwardOf(root), t->approach_facing) * 180.0f / kPi,
-            t->lie ? "bed" : "seat");
+            t->lie ? "lie down" : "sit down");
       case InteractTask::Stage::kApproaching:
         return absl::StrCat(head, " ", PhaseName(phase), " on '", t->object->id,
                             "': ", ReachShortfall(*t, CheckReach(*t, /*full=*/true)));
@@ -1795,6 +1855,7 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   s.ShiftWindow(keys);
   s.Steer(next);
   s.SettleOnGoal();
+  s.KeepOutOfWalls();
   s.PlantFeet();
   s.AdvanceTask();
   return s.current;

@@ -20,7 +20,9 @@
 //                     lying keeps turning the body out of the bed while it
 //                     stands) (step 5);
 //       SettleOnGoal  sitting or lying, the last centimetres and degrees to
-//                     the goal are warped in (at most 0.15 m/s, 30 deg/s);
+//                     the goal are warped in (at most 0.15 m/s, 30 deg/s),
+//                     and a pelvis in contact sinks to its resting height;
+//       KeepOutOfWalls a body reaching into a WALL object is moved out;
 //       PlantFeet     the contact stage (foot_contact.h): leg IK keeps a
 //                     foot labelled in contact where it landed and no foot
 //                     joint under the surface below it; the corrected pose
