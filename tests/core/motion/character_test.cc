@@ -526,8 +526,7 @@ TEST_F(CharacterTest, LyingAndGettingUpKeepThePhaseTrueToTheBody) {
 }
 
 // A goal the body cannot take (facing into the backrest): the sit makes no
-// progress once seated and fails with what blocks it, long before its
-// budget.
+// progress and fails with what blocks it, long before its budget.
 TEST_F(CharacterTest, ATaskThatMakesNoProgressFailsWithTheReason) {
   auto c = Make(Vec3(0.3f, 0, 2.0f), 200.0f, 8);
   ASSERT_NE(c, nullptr);
@@ -541,7 +540,7 @@ TEST_F(CharacterTest, ATaskThatMakesNoProgressFailsWithTheReason) {
   Run(c.get(), 60.0);
   ASSERT_EQ(c->task().state, TaskState::kFailed);
   EXPECT_THAT(c->task().detail, HasSubstr("no progress for 5 s"));
-  EXPECT_THAT(c->task().detail, HasSubstr("deg off"));
+  EXPECT_THAT(c->task().detail, HasSubstr("from the goal"));
   EXPECT_LT(c->time(), 45.0);
 }
 
