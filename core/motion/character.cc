@@ -152,15 +152,21 @@ struct Control {
   float engaged_pad = 0.1f;        // [Units: m]
   float squeeze_speed = 0.3f;      // [Units: m/s] a blocked walk toward its path's line
   float max_wall_push = 0.3f;      // [Units: m] per frame, out of walls
-  // SettleOnGoal: once the sit/lie weight passes settle_weight within
+  // SettleOnGoal: once the sit/lie weight passes settle_weight with the
+  // pelvis on the seat (its contact above settle_contact) within
   // settle_reach of the goal, the body is warped toward the goal's pelvis
   // and facing at most settle_speed and settle_turn (the network lands
-  // within 10-20 cm of the goal and stops correcting).
-  float settle_weight = 0.5f;
+  // within 10-20 cm of the goal and stops correcting). Warping earlier, while
+  // the body still lowers, drags the thighs through the seat's front (7 %
+  // of the demo sofa's frames penetrating against 0.6 %); pressing the
+  // pelvis down onto the seat did the same (15 %).
+  float settle_weight = 0.9f;
+  float settle_contact = 0.5f;      // and the pelvis on the seat
   float settle_reach = 0.35f;       // [Units: m]
   float settle_speed = 0.15f;       // [Units: m/s]
   float settle_turn = 0.52f;        // [Units: rad/s] 30 deg/s
   float settle_max_facing = 0.79f;  // [Units: rad] 45 deg
+  float settle_clearance = 0.02f;   // [Units: m] how deep the torso may rest in a backrest
   // The progress watchdog: the task's remaining-work measure must fall by
   // progress_step within kNoProgressSeconds (m of path or distance; facing
   // error counts facing_metres per radian, a sit/lie weight short of its
@@ -774,7 +780,9 @@ struct Character::State {
         status.state != TaskState::kRunning) {
       return;
     }
-    if (ActionWeight(t->lie ? kL : kS) < kControl.settle_weight) return;
+    if (ActionWeight(t->lie ? kL : kS) < kControl.settle_weight ||
+        PelvisContact() < kControl.settle_contact)
+      return;
     const Vec3 pelvis = state.pose.positions[0];
     const Vec3 error = Horizontal(t->goal.position - pelvis);
     const float distance = error.norm();
@@ -798,27 +806,21 @@ struct Character::State {
     Vec3 move = distance > 1e-6f
                     ? Vec3(error * (std::min(distance, kControl.settle_speed * kDt) / distance))
                     : Vec3::Zero();
-    // And down onto the seat: a pelvis in contact but higher than the data's
-    // resting height above the surface under it sinks to it.
-    if (PelvisContact() > 0.5f) {
-      const float above = pelvis.y() - kPelvisAboveSeat - SeatUnder(*t->object, pelvis);
-      if (above > 0.0f) move.y() = -std::min(above, kControl.settle_speed * kDt);
-    }
+    // Never into the furniture: a move that brings the torso or head deeper
+    // than kControl.settle_clearance into a backrest or armrest (their flesh
+    // radii as the penetration measure has them) is not taken.
+    if (move.squaredNorm() > 0.0f && TorsoIntrudes(move)) move = Vec3::Zero();
     const Quat spin(Eigen::AngleAxisf(turn, Vec3::UnitY()));
     const Vec3 pivot(pelvis.x(), 0.0f, pelvis.z());
-    // The body moves in 3D; the root and the trajectory stay on the floor.
     auto place = [&](const Vec3& p) { return Vec3(pivot + spin * (p - pivot) + move); };
-    auto place_on_floor = [&](const Vec3& p) {
-      return Vec3(pivot + spin * (p - pivot) + Horizontal(move));
-    };
     for (Vec3& p : state.pose.positions) p = place(p);
     for (Quat& q : state.pose.rotations) q = (spin * q).normalized();
     for (Vec3& v : state.velocities) v = spin * v;
     for (Vec3& p : state.future_positions) p = place(p);
-    root.translation() = place_on_floor(root.translation());
+    root.translation() = place(root.translation());
     root.linear() = spin.toRotationMatrix() * root.linear();
     for (int i = kNow; i < kDense; ++i) {
-      trajectory[i].position = place_on_floor(trajectory[i].position);
+      trajectory[i].position = place(trajectory[i].position);
       trajectory[i].direction = spin * trajectory[i].direction;
     }
     RefreshKeys();
@@ -870,6 +872,32 @@ struct Character::State {
     root.translation() += push;
     for (int i = kNow; i < kDense; ++i) trajectory[i].position += push;
     RefreshKeys();
+  }
+
+  // Whether moving the body by `move` takes a torso or head joint deeper
+  // into geometry than it is now, past kControl.settle_clearance (signed
+  // distance less the joint's flesh radius).
+  bool TorsoIntrudes(const Vec3& move) const {
+    struct Part {
+      Joint joint;
+      float radius;  // [Units: m] studio/penetration.h's capsule radii
+    };
+    static constexpr std::array<Part, 5> kParts = {{{Joint::kSpine1, 0.12f},
+                                                    {Joint::kSpine2, 0.12f},
+                                                    {Joint::kSpine3, 0.12f},
+                                                    {Joint::kNeck, 0.08f},
+                                                    {Joint::kHead, 0.10f}}};
+    const scene::Scene& scene = *world->scene;
+    auto clearance = [&](const Vec3& p, float radius) {
+      const float inside = scene.PenetrationDepth(p);
+      return (inside > 0.0f ? -inside : scene.SurfaceDistance(p)) - radius;
+    };
+    for (const Part& part : kParts) {
+      const Vec3& p = state.pose.positions[skeleton::Index(part.joint)];
+      const float after = clearance(p + move, part.radius);
+      if (after < -kControl.settle_clearance && after < clearance(p, part.radius)) return true;
+    }
+    return false;
   }
 
   // The surface a foot joint at `p` must stay above: the floor, or the top

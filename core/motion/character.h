@@ -19,9 +19,9 @@
 //                     future trajectory (a simulated walker along the path;
 //                     lying keeps turning the body out of the bed while it
 //                     stands) (step 5);
-//       SettleOnGoal  sitting or lying, the last centimetres and degrees to
-//                     the goal are warped in (at most 0.15 m/s, 30 deg/s),
-//                     and a pelvis in contact sinks to its resting height;
+//       SettleOnGoal  seated or lying on the object, the last centimetres
+//                     and degrees to the goal are warped in (at most
+//                     0.15 m/s, 30 deg/s);
 //       KeepOutOfWalls a body reaching into a WALL object is moved out;
 //       PlantFeet     the contact stage (foot_contact.h): leg IK keeps a
 //                     foot labelled in contact where it landed and no foot
@@ -129,7 +129,9 @@ struct ReachTolerances {
   float penetration = 0.03f;     // [Units: m] [Limit: 0.005 .. 0.5]
 };
 inline constexpr float kPelvisAboveSeat = 0.10f;  // [Units: m]
-inline constexpr float kRestingHeight = 0.05f;    // [Units: m]
+// Cushions give: the meshes are their uncompressed tops, and the shipped
+// network rests the pelvis 0.14-0.15 m above a soft sofa's (samp-motion-eval).
+inline constexpr float kRestingHeight = 0.07f;  // [Units: m]
 // Errors: InvalidArgument naming "<prefix>.position" etc.
 absl::Status ValidateReachTolerances(const ReachTolerances& tolerances, std::string_view prefix);
 

@@ -79,6 +79,9 @@ ABSL_FLAG(int, bench, 0,
           "10 s of motion and print the controller's and the network's time per character "
           "and frame (demo room)");
 ABSL_FLAG(bool, list, false, "print the room's objects and exit");
+ABSL_FLAG(bool, feed_back_contacts, false,
+          "feed the contact stage's corrected pose back to the network "
+          "(CharacterOptions::feed_back_contacts) instead of the network's own");
 ABSL_FLAG(bool, verbose, false, "print every run and each task's starts");
 ABSL_FLAG(int, trace, -1, "print the root and phase every 0.5 s for this run index");
 ABSL_FLAG(std::string, pelvis_reference, "",
@@ -354,6 +357,7 @@ bool RunEpisode(const EpisodeSetup& setup, const Task& task, int r, const Start&
   options.start_position = Vec3(st.x, 0.0f, st.z);
   options.start_heading = st.heading_deg * 3.14159265f / 180.0f;
   options.seed = seed;
+  options.feed_back_contacts = absl::GetFlag(FLAGS_feed_back_contacts);
   auto character = motion::Character::Create(world, options);
   if (!character.ok()) {
     std::fprintf(stderr, "run %d: %s\n", r, std::string(character.status().message()).c_str());

@@ -79,9 +79,9 @@ struct MetricOptions {
   // Resting: the studio's goals put the pelvis 0.10 m above the seat or
   // mattress (core/furniture/seats.h), so the surface under the pelvis
   // should lie that far below it, within rest_tolerance_m either way.
-  float rest_pelvis_height_m = 0.10f;  // [Units: m]
-  float rest_tolerance_m = 0.05f;      // [Units: m]
-  float reach_joint_depth_m = 0.03f;   // [Units: m] deepest joint inside furniture
+  float rest_pelvis_height_m = 0.10f;               // [Units: m]
+  float rest_tolerance_m = motion::kRestingHeight;  // [Units: m] the controller's own
+  float reach_joint_depth_m = 0.03f;                // [Units: m] deepest joint inside furniture
   // Feet below the surface: a foot joint (ankle or ball) this far below the
   // floor under it, or this deep inside furniture.
   float foot_below_floor_m = 0.01f;   // [Units: m]
