@@ -18,5 +18,5 @@ target_link_libraries(samp-motion-eval
   PRIVATE samp::motion_eval samp::motion samp::furniture samp::studio_rooms samp::scene
   PRIVATE samp::skeleton samp::clip
   # The room picture (--top_view) is the `samp` tool's top view.
-  PRIVATE samp_cli_output
+  PRIVATE samp_cli_output samp::cli_scene
   PRIVATE absl::flags absl::flags_parse absl::flags_usage absl::strings)

@@ -1,39 +1,12 @@
 #include "tools/motion_eval/top_view.h"
 
+#include "client/cli/scene_spec.h"
 #include "client/cli/top_view.h"
 
 namespace samp::motion_eval {
 namespace {
 
 client::Vec3 ToClient(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-
-client::ObjectCategory ToClient(scene::ObjectCategory category) {
-  switch (category) {
-    case scene::ObjectCategory::kFloor:
-      return client::ObjectCategory::kFloor;
-    case scene::ObjectCategory::kWall:
-      return client::ObjectCategory::kWall;
-    case scene::ObjectCategory::kObstacle:
-      return client::ObjectCategory::kObstacle;
-    case scene::ObjectCategory::kChair:
-      return client::ObjectCategory::kChair;
-    case scene::ObjectCategory::kArmchair:
-      return client::ObjectCategory::kArmchair;
-    case scene::ObjectCategory::kStool:
-      return client::ObjectCategory::kStool;
-    case scene::ObjectCategory::kBench:
-      return client::ObjectCategory::kBench;
-    case scene::ObjectCategory::kSofa:
-      return client::ObjectCategory::kSofa;
-    case scene::ObjectCategory::kLShapedSofa:
-      return client::ObjectCategory::kLShapedSofa;
-    case scene::ObjectCategory::kBed:
-      return client::ObjectCategory::kBed;
-    case scene::ObjectCategory::kTable:
-      return client::ObjectCategory::kTable;
-  }
-  return client::ObjectCategory::kObstacle;
-}
 
 client::Phase ToClient(motion::Phase phase) {
   switch (phase) {
@@ -70,7 +43,7 @@ absl::Status WriteTopView(const scene::Scene& scene, const std::vector<DrawnRun>
   for (const scene::SceneObject& object : scene.objects()) {
     client::ObjectSpec& o = spec.objects.emplace_back();
     o.id = object.id;
-    o.category = ToClient(object.category);
+    o.category = cli::ToClientCategory(object.category);
     client::TriangleArrays triangles;
     triangles.positions.reserve(3 * object.world_mesh.vertices.size());
     for (const geometry::Vec3& v : object.world_mesh.vertices) {
