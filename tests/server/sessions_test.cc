@@ -98,6 +98,38 @@ TEST_F(SessionsTest, MalformedCreateSessionNamesTheField) {
   }
 }
 
+// A start inside the crate (x, z in [-1, 1] x [-2, 2]) stands on the nearest
+// navigable floor, and the response says where; one deeper than 1 m from
+// any floor is refused naming the field.
+TEST_F(SessionsTest, AStartInsideFurnitureIsMovedBesideItOrRefused) {
+  samp::v1::CreateSessionRequest request = SessionRequest(BoxRoomId());
+  *request.mutable_start_position() = V(0.8f, 0, 0.3f);
+  samp::v1::CreateSessionResponse response;
+  const grpc::Status status = CreateSession(request, &response);
+  ASSERT_TRUE(status.ok()) << Describe(status);
+  EXPECT_GE(response.start_position().x(), 1.0f + 0.2f) << "outside the crate, by the radius";
+  EXPECT_NEAR(response.start_position().z(), 0.3f, 0.05f);
+  EXPECT_NEAR(response.start_position().y(), 0.0f, 0.05f);
+  const StreamResult result = StepFrames(Steps(response.session_id(), 1));
+  ASSERT_TRUE(result.status.ok()) << Describe(result.status);
+  ASSERT_EQ(result.frames().size(), 1u);
+  EXPECT_GE(result.frames()[0]->root().translation().x(), 1.15f);
+
+  *request.mutable_start_position() = V(0, 0, 0);  // 1.25 m from the floor beside it
+  EXPECT_CODE(CreateSession(request, &response), grpc::StatusCode::INVALID_ARGUMENT,
+              "start_position");
+}
+
+TEST_F(SessionsTest, AStartOnTheFloorIsWhereTheCharacterStands) {
+  samp::v1::CreateSessionRequest request = SessionRequest(BoxRoomId());
+  *request.mutable_start_position() = V(-3, 0.7f, 1);
+  samp::v1::CreateSessionResponse response;
+  ASSERT_TRUE(CreateSession(request, &response).ok());
+  EXPECT_NEAR(response.start_position().x(), -3.0f, 1e-4f);
+  EXPECT_NEAR(response.start_position().y(), 0.0f, 1e-4f);  // the floor's height
+  EXPECT_NEAR(response.start_position().z(), 1.0f, 1e-4f);
+}
+
 TEST_F(SessionsTest, ANewAgentSizeBuildsItsWorldAndWorks) {
   samp::v1::CreateSessionRequest request = SessionRequest(BoxRoomId());
   request.mutable_agent()->set_radius(0.4f);
@@ -216,6 +248,20 @@ TEST_F(SessionsTest, MalformedCommandsNameTheField) {
          i->set_object_id("crate");
          i->set_action(samp::v1::ACTION_SIT);
          *i->mutable_goal()->mutable_position() = V(0, kNaN, 0);
+       }},
+      {"command.interact.tolerance.position",
+       [](auto& r) {
+         samp::v1::Command::Interact* i = r.mutable_command()->mutable_interact();
+         i->set_object_id("crate");
+         i->set_action(samp::v1::ACTION_SIT);
+         i->mutable_tolerance()->set_position(2.0f);
+       }},
+      {"command.interact.tolerance.facing_degrees",
+       [](auto& r) {
+         samp::v1::Command::Interact* i = r.mutable_command()->mutable_interact();
+         i->set_object_id("crate");
+         i->set_action(samp::v1::ACTION_SIT);
+         i->mutable_tolerance()->set_facing_degrees(kNaN);
        }},
       {"command: ", [](auto& r) { r.mutable_command()->set_time_budget(5); }},
       {"pacing", [](auto& r) { r.set_pacing(static_cast<samp::v1::Pacing>(7)); }},
