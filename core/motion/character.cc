@@ -65,11 +65,6 @@ struct Control {
   float idle_hold = 0.25f;
   // The static goal's per-frame weight at sub-sample i: ((i+1)/61)^2 x this.
   float static_goal = 0.25f;
-  // The goal-relative prediction's weight near the goal, ((k-6)/7)^(100 d^2)
-  // x takeover (method.md step 4). With the shipped model it slides the
-  // seated body into the backrest, so it is off.
-  float takeover_sharpness = 100.0f;
-  float takeover = 0.0f;
   // The stand-in's actions blended into the future trajectory's labels
   // (ramped like the directions), and standing up from a seat or a bed.
   float user_actions = 0.5f;
@@ -414,14 +409,14 @@ struct Character::State {
     const Vec3& pelvis = current.global_positions[0];
     return pelvis.y() - FloorAt(pelvis) > StandingHeight();
   }
-  // Which way the body faces for a goal: seated, the root's forward; lying,
-  // along the body from the pelvis to the neck (the lie goal's forward).
-  Vec3 BodyFacing(bool lie) const {
+  // Which way the body at `positions` faces for a goal: seated, the root's
+  // forward; lying, along the body from the pelvis to the neck (the lie
+  // goal's forward).
+  Vec3 FacingOf(const skeleton::JointPositions& positions, bool lie) const {
     if (!lie) return ForwardOf(root);
-    const Vec3 along =
-        current.global_positions[skeleton::Index(Joint::kNeck)] - current.global_positions[0];
-    return UnitHorizontal(along, ForwardOf(root));
+    return UnitHorizontal(positions[skeleton::Index(Joint::kNeck)] - positions[0], ForwardOf(root));
   }
+  Vec3 BodyFacing(bool lie) const { return FacingOf(current.global_positions, lie); }
   // The deepest joint inside furniture.
   std::pair<float, Joint> DeepestJoint() const {
     float depth = 0.0f;
@@ -451,8 +446,6 @@ struct Character::State {
     return near.ok() ? HorizontalDistance(*near, here) : geometry::kInfinity;
   }
 
-  // The highest surface under the pelvis within kSeatSearch below it, or
-  // NaN: stepped down in centimetres to the first point on or in geometry.
   // The seat under the pelvis: the highest point of the object's own mesh
   // below it (NaN off the object).
   static float SeatUnder(const scene::SceneObject& object, const Vec3& pelvis) {
@@ -470,8 +463,7 @@ struct Character::State {
     c.weight = ActionWeight(t.lie ? kL : kS);
     if (!full && (c.distance > t.tolerances.position || c.facing > t.tolerances.facing_degrees ||
                   c.weight <= options.reached_action_weight || PelvisContact() <= 0.5f)) {
-      c.height = pelvis.y() - t.goal.position.y();
-      return c;
+      return c;  // not reached whatever the rest: height, resting and depth unmeasured
     }
     c.height = pelvis.y() - kPelvisAboveSeat - SeatUnder(*t.object, pelvis);  // NaN: none
     c.resting = PelvisContact() > 0.5f && std::fabs(c.height) <= kRestingHeight;
@@ -791,12 +783,7 @@ struct Character::State {
     const float yaw_error =
         t->lie && TorsoTiltOf(state.pose.positions) < kControl.upright_angle
             ? 0.0f
-            : SignedYaw(t->lie
-                            ? UnitHorizontal(state.pose.positions[skeleton::Index(Joint::kNeck)] -
-                                                 state.pose.positions[0],
-                                             ForwardOf(root))
-                            : ForwardOf(root),
-                        t->goal.forward);
+            : SignedYaw(FacingOf(state.pose.positions, t->lie), t->goal.forward);
     // A body facing far from the goal stays as it is: spinning it round on
     // the seat would be no sitting anyone does.
     if (std::fabs(yaw_error) > kControl.settle_max_facing) return;
