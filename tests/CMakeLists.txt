@@ -11,6 +11,7 @@ endfunction()
 
 if(SAMP_BUILD_TESTS)
   add_subdirectory(core/base)
+  add_subdirectory(core/geometry)
   add_subdirectory(core/scene)
   add_subdirectory(core/nav)
   add_subdirectory(core/furniture)

@@ -21,6 +21,7 @@ add_library(samp_cli_output STATIC motion_bvh.cc top_view.cc)
 target_link_libraries(samp_cli_output
   PUBLIC samp_cli_lib
   PUBLIC samp::bvh
+  PRIVATE samp::geometry
   PRIVATE PkgConfig::CAIRO)
 
 # The subcommands that run scenarios (`samp step`, `samp demo`), callable

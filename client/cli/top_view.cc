@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "absl/strings/str_cat.h"
+#include "core/geometry/geometry.h"
 
 namespace samp::cli {
 namespace {
@@ -76,26 +77,15 @@ void SetColour(cairo_t* cr, const Rgb& c, double alpha = 1.0) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
 
-// Andrew's monotone chain on (x, z); counter-clockwise, no repeated end.
-std::vector<client::Vec3> ConvexHull(std::vector<client::Vec3> points) {
-  std::sort(points.begin(), points.end(), [](const client::Vec3& a, const client::Vec3& b) {
-    return a.x < b.x || (a.x == b.x && a.z < b.z);
-  });
-  if (points.size() < 3) return points;
-  const auto cross = [](const client::Vec3& o, const client::Vec3& a, const client::Vec3& b) {
-    return (a.x - o.x) * (b.z - o.z) - (a.z - o.z) * (b.x - o.x);
-  };
-  std::vector<client::Vec3> hull(2 * points.size());
-  size_t k = 0;
-  for (const client::Vec3& p : points) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
+// The outline of points on the floor: their convex hull in (x, z).
+std::vector<client::Vec3> FloorHull(const std::vector<client::Vec3>& points) {
+  std::vector<Eigen::Vector2d> flat;
+  flat.reserve(points.size());
+  for (const client::Vec3& p : points) flat.emplace_back(p.x, p.z);
+  std::vector<client::Vec3> hull;
+  for (const Eigen::Vector2d& p : geometry::ConvexHull(std::move(flat))) {
+    hull.push_back({static_cast<float>(p.x()), 0.0f, static_cast<float>(p.y())});
   }
-  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
   return hull;
 }
 
@@ -209,7 +199,7 @@ std::vector<Footprint> FootprintsOf(const client::SceneSpec& scene) {
     Footprint& footprint = footprints.emplace_back();
     footprint.id = object.id;
     footprint.category = object.category;
-    footprint.outline = ConvexHull(std::move(points));
+    footprint.outline = FloorHull(points);
   }
   // Floors underneath everything else.
   std::stable_partition(footprints.begin(), footprints.end(), [](const Footprint& f) {

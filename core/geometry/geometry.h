@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <limits>
+#include <vector>
 
 namespace samp::geometry {
 
@@ -60,6 +61,12 @@ inline bool IsFinite(const Vec3& v) { return v.allFinite(); }
 
 // A rigid transform rotating by `yaw` radians about +Y, then translating.
 Rigid YawTranslation(float yaw, const Vec3& translation);
+
+// The convex hull of points in a plane (Andrew's monotone chain):
+// counter-clockwise, without repeated or collinear points. Fewer than 3
+// distinct points, or all on one line, come back sorted and without
+// duplicates (1 or 2 points for a line: its ends). O(n log n).
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points);
 
 }  // namespace samp::geometry
 

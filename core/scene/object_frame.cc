@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/geometry/geometry.h"
+
 namespace samp::scene {
 namespace {
 
@@ -66,30 +68,9 @@ double QuarterDistance(double a, double b) {
   return std::min(d, M_PI / 2 - d);
 }
 
+// Twice the signed area of triangle (o, a, b): positive counter-clockwise.
 double Cross(const P2& o, const P2& a, const P2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-// Andrew's monotone chain: the convex hull counter-clockwise, without
-// collinear points; fewer than 3 points for collinear input.
-std::vector<P2> ConvexHull(std::vector<P2> points) {
-  std::sort(points.begin(), points.end(), [](const P2& a, const P2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return points;
-  std::vector<P2> hull(2 * points.size());
-  size_t k = 0;
-  for (const P2& p : points) {
-    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
-  }
-  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && Cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return hull;
 }
 
 // The box's horizontal axes at `angle`: u = (cos, sin), v = (-sin, cos) in
@@ -316,7 +297,7 @@ double ChooseAxisAngle(const TriangleMesh& mesh, const geometry::Rigid& pose, Ax
   std::vector<P2> points;
   points.reserve(mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) points.emplace_back(v.x(), v.z());
-  const std::vector<P2> hull = ConvexHull(std::move(points));
+  const std::vector<P2> hull = geometry::ConvexHull(std::move(points));
   if (hull.size() == 2) {  // a flat upright panel: along it
     *from = AxesFrom::kFootprint;
     const P2 d = hull[1] - hull[0];
