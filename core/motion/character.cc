@@ -139,12 +139,10 @@ struct Control {
   // MoveRoot: the root stays on the navigable floor (within nav_slack of
   // the mesh, which keeps the agent radius from obstacles); a root found
   // off it (rising from a seat) is brought back at nav_recover_speed. While
-  // the body is on or at its object the root may also stand over the
-  // object's footprint padded by the agent radius (where the mesh ends)
-  // plus engaged_pad, on covered floor and outside walls.
+  // the body is on or at its object the root may also stand in the
+  // object's engaged region (world.h's InEngagedRegion).
   float nav_slack = 0.03f;         // [Units: m]
   float nav_recover_speed = 1.0f;  // [Units: m/s]
-  float engaged_pad = 0.1f;        // [Units: m]
   float squeeze_speed = 0.3f;      // [Units: m/s] a blocked walk toward its path's line
   float max_wall_push = 0.3f;      // [Units: m] per frame, out of walls
   // SettleOnGoal: once the sit/lie weight passes settle_weight with the
@@ -177,7 +175,7 @@ struct Control {
   float feet_on_floor = 0.03f;  // [Units: m]
   float body_clear = 0.03f;     // [Units: m]
   // PlantFeet: a foot joint inside furniture is lifted out by stepping up
-  // to at most surface_search metres.
+  // to at most surface_search metres, or moved out through its side as far.
   float surface_search = 0.4f;  // [Units: m]
   float surface_step = 0.02f;   // [Units: m]
 };
@@ -597,21 +595,8 @@ struct Character::State {
   }
 
   bool InEngagedRegion(const scene::SceneObject& object, const Vec3& p) const {
-    const geometry::Aabb& b = object.world_bounds;
-    const float pad = world->navmesh->agent().radius + kControl.engaged_pad;
-    if (p.x() < b.min.x() - pad || p.x() > b.max.x() + pad || p.z() < b.min.z() - pad ||
-        p.z() > b.max.z() + pad) {
-      return false;
-    }
-    if (!world->floor->Covers(p.x(), p.z())) return false;
-    for (const scene::SceneObject& o : world->scene->objects()) {
-      if (o.category != scene::ObjectCategory::kWall) continue;
-      const geometry::Aabb& w = o.world_bounds;
-      if (p.x() >= w.min.x() && p.x() <= w.max.x() && p.z() >= w.min.z() && p.z() <= w.max.z()) {
-        return false;
-      }
-    }
-    return true;
+    return motion::InEngagedRegion(*world->scene, *world->floor, world->navmesh->agent().radius,
+                                   object, p);
   }
 
   // ---- Stages of FinishFrame (in order).
@@ -817,8 +802,23 @@ struct Character::State {
   // against it, a back leaning into it) is moved out, horizontally, by the
   // deepest joint's way out of each wall it is in, its present and future
   // with it (the network sees where it is). Walls are WALL objects, boxes
-  // in their own frames.
-  void KeepOutOfWalls() {
+  // in their own frames. Run on the network's pose, and again on the
+  // streamed one after PlantFeet (KeepFrameOutOfWalls), whose IK can move a
+  // foot the last centimetre into a wall the body stands against.
+  void KeepOutOfWalls() { MoveBody(WallPush(state.pose.positions)); }
+
+  void KeepFrameOutOfWalls() {
+    const Vec3 push = WallPush(current.global_positions);
+    if (push.squaredNorm() <= 0.0f) return;
+    MoveBody(push);
+    for (Vec3& p : current.global_positions) p += push;
+    current.root = root;
+    feet.Shift(push);
+  }
+
+  // The horizontal move (at most kControl.max_wall_push) that takes every
+  // one of `joints` out of every wall, on the root's side.
+  Vec3 WallPush(const skeleton::JointPositions& joints) const {
     Vec3 push = Vec3::Zero();
     for (const scene::SceneObject& wall : world->scene->objects()) {
       if (wall.category != scene::ObjectCategory::kWall) continue;
@@ -830,7 +830,7 @@ struct Character::State {
       // way out; a root inside the wall takes the nearer face.
       const Vec3 r = to_local * root.translation();
       Vec3 out = Vec3::Zero();  // the largest way out over the joints, wall-local
-      for (const Vec3& p : state.pose.positions) {
+      for (const Vec3& p : joints) {
         const Vec3 q = to_local * (p + push);
         if (!b.Contains(q)) continue;
         auto way_out = [&](float v, float lo, float hi, float side) {
@@ -852,8 +852,13 @@ struct Character::State {
       push += Horizontal(wall.pose.linear() * out);
     }
     const float n = push.norm();
-    if (n <= 0.0f) return;
     if (n > kControl.max_wall_push) push *= kControl.max_wall_push / n;
+    return push;
+  }
+
+  // Moves the body's present and future (pose, root, trajectory) by `push`.
+  void MoveBody(const Vec3& push) {
+    if (push.squaredNorm() <= 0.0f) return;
     for (Vec3& p : state.pose.positions) p += push;
     for (Vec3& p : state.future_positions) p += push;
     root.translation() += push;
@@ -901,6 +906,34 @@ struct Character::State {
     return floor;  // deep inside: not a surface the foot stands on
   }
 
+  // The way out of a solid's side for a foot joint at `p` (foot_contact.h's
+  // SurfaceExit): deeper than 1 cm in furniture, it goes horizontally
+  // toward the nearest navigable floor (where the free floor beside the
+  // furniture is) until it is out, kControl.surface_step at a time for at
+  // most kControl.surface_search, when that is shorter than the way up to
+  // the top (SurfaceUnder): a toe in a sofa's front comes forward rather
+  // than up onto the seat. Elsewhere, or with no way out that near, zero.
+  // (The depth's own slope is no guide: furniture modelled as separate
+  // parts has hollows whose nearest way out leads under a seat.)
+  Vec3 WayOutOfSide(const Vec3& p) const {
+    const scene::Scene& scene = *world->scene;
+    if (scene.PenetrationDepth(p) <= 0.01f) return Vec3::Zero();
+    const float top = SurfaceUnder(p);
+    const float up = top > FloorAt(p) ? top - p.y() : geometry::kInfinity;
+    const absl::StatusOr<Vec3> free = world->navmesh->NearestNavigable(p);
+    if (!free.ok()) return Vec3::Zero();
+    const Vec3 way = Horizontal(*free - p);
+    const float n = way.norm();
+    if (n < 1e-4f) return Vec3::Zero();
+    const Vec3 unit = way / n;
+    for (float moved = kControl.surface_step;
+         moved <= kControl.surface_search && moved < up; moved += kControl.surface_step) {
+      const Vec3 q = p + moved * unit;
+      if (scene.PenetrationDepth(q) <= 0.0f) return q - p;
+    }
+    return Vec3::Zero();
+  }
+
   // The contact stage (foot_contact.h) on the rotations fitted to the
   // positions: the streamed pose, and the state when fed back.
   void PlantFeet() {
@@ -911,7 +944,8 @@ struct Character::State {
                           TorsoTiltOf(state.pose.positions) < kControl.upright_angle;
     feet.Apply(
         skeleton, state.contacts, grounded, static_cast<float>(kFrameSeconds),
-        [this](const Vec3& p) { return SurfaceUnder(p); }, &local);
+        [this](const Vec3& p) { return SurfaceUnder(p); },
+        [this](const Vec3& p) { return WayOutOfSide(p); }, &local);
     const skeleton::GlobalPose global = skeleton::ForwardKinematics(skeleton, local);
     if (options.feed_back_contacts) {
       state.pose.positions = global.positions;
@@ -1872,6 +1906,7 @@ CharacterFrame Character::FinishFrame(absl::Span<const float> y) {
   s.SettleOnGoal();
   s.KeepOutOfWalls();
   s.PlantFeet();
+  s.KeepFrameOutOfWalls();
   s.AdvanceTask();
   return s.current;
 }

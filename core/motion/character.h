@@ -12,8 +12,9 @@
 //       ApplyPose     pose blend and bone lengths (step 3);
 //       MoveRoot      the predicted root on the floor, kept on the navigable
 //                     floor (slid along obstacles as Detour's
-//                     moveAlongSurface) or, while sitting or lying, beside
-//                     the object (step 4);
+//                     moveAlongSurface) or, from the last steps to its
+//                     object until it has left it, in the object's engaged
+//                     region (world.h) (step 4);
 //       ShiftWindow   the past shifts, the future is re-interpolated (6);
 //       Steer         the running task's control of the goal series and the
 //                     future trajectory (a simulated walker along the path;
@@ -25,10 +26,13 @@
 //       KeepOutOfWalls a body reaching into a WALL object is moved out;
 //       PlantFeet     the contact stage (foot_contact.h): leg IK keeps a
 //                     foot labelled in contact where it landed and no foot
-//                     joint under the surface below it; the corrected pose
-//                     is streamed, the network's own fed back
+//                     joint under the surface below it nor inside
+//                     furniture's side; the corrected pose is streamed, the
+//                     network's own fed back
 //                     (CharacterOptions::feed_back_contacts; docs/quality.md
 //                     measures both choices);
+//       KeepFrameOutOfWalls the streamed pose, whose feet PlantFeet moved,
+//                     out of walls as KeepOutOfWalls (the body with it);
 //       AdvanceTask   reached / failed (the strict reach rule, a
 //                     no-progress watchdog, the time budget) and the phase,
 //                     read from the body as well as the command.

@@ -43,6 +43,20 @@ Vec3 KneePole(const skeleton::GlobalPose& g, const Leg& leg) {
   return g.rotations[I(Joint::kPelvis)] * Vec3::UnitZ();
 }
 
+// The lowest height at or above `p.y()` that is `clearance` above the
+// surface under it. Raising a joint out of one solid can put it into
+// another above (a bed's frame under its mattress), so the surface is
+// asked again at each new height, a few times.
+float ClearedHeight(SurfaceHeight surface, Vec3 p, float clearance) {
+  constexpr int kMaxRaises = 4;
+  for (int i = 0; i < kMaxRaises; ++i) {
+    const float want = surface(p) + clearance;
+    if (p.y() >= want) break;
+    p.y() = want;
+  }
+  return p.y();
+}
+
 }  // namespace
 
 void FootContact::Reset() {
@@ -50,8 +64,17 @@ void FootContact::Reset() {
   lift_ = 0.0f;
 }
 
+void FootContact::Shift(const Vec3& offset) {
+  for (Foot& foot : feet_) {
+    foot.lock += offset;
+    foot.lock_ball += offset;
+    foot.last_ankle += offset;
+  }
+}
+
 void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels& contacts,
-                        bool grounded, float dt, SurfaceHeight surface, skeleton::Pose* pose) {
+                        bool grounded, float dt, SurfaceHeight surface, SurfaceExit exit,
+                        skeleton::Pose* pose) {
   const float ankle_height = sk.ankle_height();
   const float ball_height = sk.foot_height();
   skeleton::GlobalPose g = skeleton::ForwardKinematics(sk, *pose);
@@ -107,7 +130,16 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
       target.x() += foot.weight * (foot.lock.x() - ankle.x());
       target.z() += foot.weight * (foot.lock.z() - ankle.z());
     }
-    target.y() = std::max(target.y(), surface(target) + options_.min_ankle_share * ankle_height);
+    // Out of a solid's side: by the ankle's own way out, then the ball's.
+    target += exit(target);
+    target += exit(ball + (target - ankle));
+    // A ball that pitching the ankle cannot lift clear (toes in a sofa's
+    // armrest) lifts the ankle with it, then the ankle clears its own.
+    const Vec3 ball_at = ball + (target - ankle);
+    const float ball_clear = ClearedHeight(surface, ball_at, options_.min_ball_share * ball_height);
+    const float pitch_reach = options_.max_ball_rise * (ball - ankle).norm();
+    target.y() = std::max(target.y(), ball_clear - pitch_reach);
+    target.y() = ClearedHeight(surface, target, options_.min_ankle_share * ankle_height);
     if ((target - ankle).squaredNorm() > 1e-8f) {
       skeleton::SolveTwoBoneIk(sk, leg.limb, target, KneePole(g, leg), pose);
       skeleton::ForwardKinematics(sk, *pose, &g);
@@ -135,7 +167,7 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
     // lifts the ankle-to-ball bone, keeping its horizontal heading.
     const Vec3 a = g.positions[I(leg.ankle)];
     const Vec3 b = g.positions[I(leg.ball)];
-    const float floor_b = surface(b) + options_.min_ball_share * ball_height;
+    const float floor_b = ClearedHeight(surface, b, options_.min_ball_share * ball_height);
     if (b.y() < floor_b) {
       const Vec3 bone = b - a;
       const float length = bone.norm();
@@ -150,6 +182,15 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
         pose->local_rotations[I(leg.ankle)] = (parent.conjugate() * global).normalized();
         skeleton::ForwardKinematics(sk, *pose, &g);
       }
+    }
+
+    // A ball that the turns above left inside a solid's side takes the foot
+    // out with it (IK keeps the ankle's rotation, so the foot moves whole).
+    const Vec3 ball_out = exit(g.positions[I(leg.ball)]);
+    if (ball_out.squaredNorm() > 0.0f) {
+      skeleton::SolveTwoBoneIk(sk, leg.limb, g.positions[I(leg.ankle)] + ball_out,
+                               KneePole(g, leg), pose);
+      skeleton::ForwardKinematics(sk, *pose, &g);
     }
   }
 }

@@ -15,7 +15,9 @@
 //      over blend_in_frames and out of it over blend_out_frames, so no lock
 //      pops the foot by more than the motion itself moves it.
 //   3. Surface: the ankle is kept at least min_ankle_share of its flat-foot
-//      height above the surface under it, the ball (foot joint) half its own.
+//      height above the surface under it, the ball (foot joint) half its own
+//      (pitching the ankle, and lifting it where pitching cannot); a foot
+//      deep inside furniture's side is first moved out through it.
 //   4. Two-bone IK (skeleton::SolveTwoBoneIk) moves each ankle to its target
 //      with the knee in the plane it already bends in; a locked foot's ankle
 //      then turns so that the ball points where it was at the lock (the
@@ -47,6 +49,10 @@ struct FootContactOptions {
   int blend_out_frames = 6;       // [Limit: >= 1]
   float min_ankle_share = 0.85f;  // of the flat-foot ankle height, above the surface
   float min_ball_share = 0.5f;    // of the flat-foot ball height
+  // The most the ankle's pitch may raise the ball above the ankle, as a
+  // share of the ankle-ball bone (sin 45 deg); a ball needing more lifts
+  // the ankle too.
+  float max_ball_rise = 0.7f;
   float max_lift = 0.2f;          // [Units: m] body height correction, up
   float max_lower = 0.05f;        // [Units: m] and down
   float lift_rate = 0.35f;        // share of the remaining correction per frame
@@ -55,6 +61,10 @@ struct FootContactOptions {
 // The height of the surface a foot joint at `p` must stay above (world y,
 // metres): the floor, or the top of furniture the joint is inside.
 using SurfaceHeight = absl::FunctionRef<float(const Vec3& p)>;
+// The horizontal move that takes a foot joint at `p` out of furniture it
+// is inside with no top near above it (a toe in a sofa's base, whose way
+// out is its side); zero where there is none.
+using SurfaceExit = absl::FunctionRef<Vec3(const Vec3& p)>;
 
 class FootContact {
  public:
@@ -66,10 +76,13 @@ class FootContact {
   // lying: the pelvis is then left where it is and the height correction
   // relaxes to 0); `dt` the frame time in seconds.
   void Apply(const skeleton::Skeleton& skeleton, const clip::ContactLabels& contacts, bool grounded,
-             float dt, SurfaceHeight surface, skeleton::Pose* pose);
+             float dt, SurfaceHeight surface, SurfaceExit exit, skeleton::Pose* pose);
 
   // Forgets locks and the height correction (a teleport, a new start).
   void Reset();
+  // Moves the locks by `offset` (the whole body was moved, e.g. out of a
+  // wall), so that a locked foot moves with it.
+  void Shift(const Vec3& offset);
 
   // For tests and measurements: whether the left (0) or right (1) foot is
   // locked, and the current body height correction in metres.

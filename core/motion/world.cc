@@ -153,6 +153,25 @@ bool FloorMap::Covers(float x, float z) const {
   return covered_[static_cast<size_t>(row) * columns_ + col];
 }
 
+bool InEngagedRegion(const scene::Scene& scene, const FloorMap& floor, float agent_radius,
+                     const scene::SceneObject& object, const Vec3& p) {
+  const geometry::Aabb& b = object.world_bounds;
+  const float pad = agent_radius + kEngagedPad;
+  if (p.x() < b.min.x() - pad || p.x() > b.max.x() + pad || p.z() < b.min.z() - pad ||
+      p.z() > b.max.z() + pad) {
+    return false;
+  }
+  if (!floor.Covers(p.x(), p.z())) return false;
+  for (const scene::SceneObject& o : scene.objects()) {
+    if (o.category != scene::ObjectCategory::kWall) continue;
+    const geometry::Aabb& w = o.world_bounds;
+    if (p.x() >= w.min.x() && p.x() <= w.max.x() && p.z() >= w.min.z() && p.z() <= w.max.z()) {
+      return false;
+    }
+  }
+  return true;
+}
+
 absl::StatusOr<std::shared_ptr<const World>> BuildWorld(
     std::shared_ptr<const scene::Scene> scene, const nav::AgentParams& agent,
     std::shared_ptr<const model::MotionNet> motion_net,

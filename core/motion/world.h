@@ -49,6 +49,21 @@ class FloorMap {
   std::vector<bool> covered_;   // the same cells; empty: all covered
 };
 
+// The engaged region of `object`: where the root of a character at it
+// (walking its last steps to it, seated or lying on it, getting up from it)
+// may be off the navigation mesh. The mesh keeps a walking root the agent
+// radius from everything, but people about to sit stand with their calves
+// at the seat, and a seated or lying root is over the object itself. The
+// region is the object's world bounds padded horizontally by
+// `agent_radius` plus kEngagedPad, where `floor` covers the floor, outside
+// every WALL object's world bounds. The controller keeps a root on the
+// navmesh or in its object's engaged region (docs/quality.md, "Motion that
+// respects the world"); samp-motion-eval counts the same region as the
+// navigable floor of a task at that object.
+inline constexpr float kEngagedPad = 0.1f;  // [Units: m]
+bool InEngagedRegion(const scene::Scene& scene, const FloorMap& floor, float agent_radius,
+                     const scene::SceneObject& object, const Vec3& p);
+
 // Everything a Character reads besides its own state. All members non-null.
 struct World {
   std::shared_ptr<const scene::Scene> scene;

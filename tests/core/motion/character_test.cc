@@ -378,16 +378,29 @@ float RootOffFloor(const World& world, const CharacterFrame& f) {
   return near.ok() ? Horizontal(*near, f.root.translation()) : 99.0f;
 }
 
-// Every streamed frame: the foot joints no more than 1 cm under the floor,
-// and the phase consistent with the pose (character.h, Phase).
+bool InAWall(const World& world, const Vec3& p) {
+  for (const scene::SceneObject& o : world.scene->objects()) {
+    if (o.category == scene::ObjectCategory::kWall &&
+        o.local_bounds.Contains(o.pose.inverse() * p)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Every streamed frame: the foot joints no more than 1 cm under the floor
+// or inside furniture, no joint inside a wall, and the phase consistent
+// with the pose (character.h, Phase).
 void ExpectFramesRespectTheWorld(const World& world, const std::vector<CharacterFrame>& frames) {
   using skeleton::Joint;
-  int below = 0, inconsistent = 0;
+  int below = 0, in_furniture = 0, in_wall = 0, inconsistent = 0;
   for (const CharacterFrame& f : frames) {
     for (Joint j : {Joint::kLeftAnkle, Joint::kLeftFoot, Joint::kRightAnkle, Joint::kRightFoot}) {
       const Vec3& p = f.global_positions[skeleton::Index(j)];
       if (p.y() < world.floor->HeightAt(p.x(), p.z()) - 0.01f) ++below;
+      if (world.scene->PenetrationDepth(p) > 0.01f) ++in_furniture;
     }
+    for (const Vec3& p : f.global_positions) in_wall += InAWall(world, p);
     const float tilt = TorsoTiltDeg(f);
     switch (f.phase) {
       case Phase::kIdle:
@@ -405,6 +418,8 @@ void ExpectFramesRespectTheWorld(const World& world, const std::vector<Character
     }
   }
   EXPECT_EQ(below, 0) << "foot joints more than 1 cm under the floor";
+  EXPECT_EQ(in_furniture, 0) << "foot joints more than 1 cm inside furniture";
+  EXPECT_EQ(in_wall, 0) << "joints inside a wall";
   EXPECT_EQ(inconsistent, 0) << "frames whose phase says upright or seated while the torso lies";
 }
 

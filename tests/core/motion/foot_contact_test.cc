@@ -21,6 +21,7 @@ clip::ContactLabels FeetDown() { return {0, 0, 0, 1, 1}; }
 clip::ContactLabels FeetUp() { return {0, 0, 0, 0, 0}; }
 
 float Level(const Vec3&) { return 0.0f; }
+Vec3 NoExit(const Vec3&) { return Vec3::Zero(); }
 
 TEST(FootContactTest, SunkFeetComeUpToTheirFlatHeightWithTheBody) {
   const skeleton::Skeleton sk = Body();
@@ -30,7 +31,7 @@ TEST(FootContactTest, SunkFeetComeUpToTheirFlatHeightWithTheBody) {
   skeleton::Pose out = pose;
   for (int f = 0; f < 30; ++f) {
     out = pose;
-    contact.Apply(sk, FeetDown(), /*grounded=*/true, kDt, Level, &out);
+    contact.Apply(sk, FeetDown(), /*grounded=*/true, kDt, Level, NoExit, &out);
   }
   EXPECT_NEAR(contact.lift(), 0.06f, 0.005f);
   EXPECT_NEAR(At(sk, out, Joint::kLeftAnkle).y(), sk.ankle_height(), 0.005f);
@@ -47,7 +48,7 @@ TEST(FootContactTest, SeatedTheBodyStaysButNoFootJointGoesUnderTheFloor) {
   skeleton::Pose out = pose;
   for (int f = 0; f < 10; ++f) {
     out = pose;
-    contact.Apply(sk, FeetUp(), /*grounded=*/false, kDt, Level, &out);
+    contact.Apply(sk, FeetUp(), /*grounded=*/false, kDt, Level, NoExit, &out);
   }
   EXPECT_NEAR(out.root_position.y(), pelvis, 1e-6f);
   const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk, out);
@@ -70,7 +71,7 @@ TEST(FootContactTest, ALockedFootStaysWhereItLandedWhileTheNetworkSlidesIt) {
     skeleton::Pose out = rest;
     out.root_position.z() += 0.01f * static_cast<float>(f);
     if (f > 0) out.root_position.y() -= 0.05f;
-    contact.Apply(sk, FeetDown(), /*grounded=*/false, kDt, Level, &out);
+    contact.Apply(sk, FeetDown(), /*grounded=*/false, kDt, Level, NoExit, &out);
     const Vec3 ankle = At(sk, out, Joint::kLeftAnkle);
     const Vec3 ball = At(sk, out, Joint::kLeftFoot);
     if (f == 0) {
@@ -104,7 +105,7 @@ TEST(FootContactTest, ReleasingALockBlendsOutWithoutAPop) {
     if (f > 0) out.root_position.y() -= 0.05f;
     network = At(sk, out, Joint::kLeftAnkle).z();
     const clip::ContactLabels labels = f < 10 ? FeetDown() : FeetUp();
-    contact.Apply(sk, labels, /*grounded=*/false, kDt, far_below, &out);
+    contact.Apply(sk, labels, /*grounded=*/false, kDt, far_below, NoExit, &out);
     const float z = At(sk, out, Joint::kLeftAnkle).z();
     if (f > 0) {
       // The lock holds the foot up to 1 cm a frame behind the network's.
@@ -126,10 +127,60 @@ TEST(FootContactTest, AFootInsideFurnitureStandsOnItsTop) {
   // A step 5 cm high under the left foot only (left is +X).
   auto step = [](const Vec3& p) { return p.x() > 0.05f ? 0.05f : 0.0f; };
   skeleton::Pose out = pose;
-  contact.Apply(sk, FeetUp(), /*grounded=*/false, kDt, step, &out);
+  contact.Apply(sk, FeetUp(), /*grounded=*/false, kDt, step, NoExit, &out);
   EXPECT_GT(At(sk, out, Joint::kLeftAnkle).y(), 0.05f + 0.8f * sk.ankle_height());
   EXPECT_GT(At(sk, out, Joint::kLeftFoot).y(), 0.05f);
   EXPECT_NEAR(At(sk, out, Joint::kRightAnkle).y(), sk.ankle_height(), 1e-3f);
+}
+
+// A bed's frame under its mattress: the left ankle raised out of the frame
+// (top 0.10 m) lands in the mattress (0.12 to 0.30 m) and must be asked
+// again, up onto the mattress's top.
+TEST(FootContactTest, AFootRaisedOutOfOneSolidIntoAnotherClearsBoth) {
+  const skeleton::Skeleton sk = Body();
+  FootContact contact;
+  skeleton::Pose pose = skeleton::Pose::Rest(sk);
+  auto stacked = [](const Vec3& p) {
+    if (p.x() <= 0.05f) return 0.0f;
+    if (p.y() < 0.10f) return 0.10f;
+    if (p.y() < 0.30f) return 0.30f;
+    return 0.0f;  // above both: the floor is the surface beneath
+  };
+  skeleton::Pose out = pose;
+  contact.Apply(sk, FeetUp(), /*grounded=*/false, kDt, stacked, NoExit, &out);
+  EXPECT_GT(At(sk, out, Joint::kLeftAnkle).y(), 0.30f + 0.8f * sk.ankle_height());
+}
+
+// A ledge 0.2 m high just in front of the left ankle: the ball is too far
+// below it for the ankle's pitch, so the ankle rises with it.
+TEST(FootContactTest, ABallThatPitchingCannotClearLiftsTheAnkle) {
+  const skeleton::Skeleton sk = Body();
+  FootContact contact;
+  const skeleton::Pose pose = skeleton::Pose::Rest(sk);
+  const float ankle_z = At(sk, pose, Joint::kLeftAnkle).z();
+  auto ledge = [ankle_z](const Vec3& p) {
+    return p.x() > 0.05f && p.z() > ankle_z + 0.04f ? 0.2f : 0.0f;
+  };
+  skeleton::Pose out = pose;
+  contact.Apply(sk, FeetUp(), /*grounded=*/false, kDt, ledge, NoExit, &out);
+  EXPECT_GT(At(sk, out, Joint::kLeftFoot).y(), 0.2f);
+  EXPECT_NEAR(At(sk, out, Joint::kRightFoot).y(), At(sk, pose, Joint::kRightFoot).y(), 1e-3f);
+}
+
+// A slab from x = 0 to 0.3 m over the left foot, too tall to step on: its
+// way out is its side (+X), and the whole foot takes it.
+TEST(FootContactTest, AFootInsideASolidsSideIsMovedOutThroughIt) {
+  const skeleton::Skeleton sk = Body();
+  FootContact contact;
+  const skeleton::Pose pose = skeleton::Pose::Rest(sk);
+  auto out_of_slab = [](const Vec3& p) {
+    return p.x() > 0.0f && p.x() < 0.3f ? Vec3(0.3f - p.x() + 0.01f, 0, 0) : Vec3::Zero();
+  };
+  skeleton::Pose out = pose;
+  contact.Apply(sk, FeetUp(), /*grounded=*/false, kDt, Level, out_of_slab, &out);
+  EXPECT_GE(At(sk, out, Joint::kLeftAnkle).x(), 0.3f);
+  EXPECT_GE(At(sk, out, Joint::kLeftFoot).x(), 0.3f);
+  EXPECT_NEAR(At(sk, out, Joint::kRightAnkle).x(), At(sk, pose, Joint::kRightAnkle).x(), 1e-3f);
 }
 
 }  // namespace
