@@ -636,6 +636,13 @@ std::string Share(size_t part, size_t whole) {
   return absl::StrFormat("%.1f %%", 100.0 * static_cast<double>(part) / static_cast<double>(whole));
 }
 
+// A share whose target is zero: the frame count too, so that a few frames
+// do not read as "0.0 %".
+std::string Frames(size_t part, size_t whole) {
+  if (whole == 0) return "-";
+  return part == 0 ? "0" : absl::StrCat(part, " (", Share(part, whole), ")");
+}
+
 std::string TaskLabel(const Task& task) {
   if (task.kind != TaskKind::kInteract) return absl::StrCat("`", task.name, "`");
   return absl::StrCat(task.action == samp::clip::Action::kLieDown ? "lie on `" : "sit on `",
@@ -714,7 +721,8 @@ void PrintTables(const std::vector<Summary>& summaries, const FailureMap& failur
   std::printf(
       "\n| task | reached | strict | time to reach, mean / max | pelvis / facing error at the end "
       "| penetrating frames: walking / getting down / resting / standing up | feet below surface "
-      "| mid-stance foot speed | root off navmesh | joint outside walls | stood up |\n"
+      "| mid-stance foot speed | root off the navigable floor (off the navmesh at the target) "
+      "| joint outside walls | stood up |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Summary* s : rows) {
     const double n = std::max(1, s->reached);
@@ -733,15 +741,12 @@ void PrintTables(const std::vector<Summary>& summaries, const FailureMap& failur
         s->reached > 0
             ? absl::StrFormat("%.1f cm / %.1f deg", 100.0 * s->sum_pe / n, s->sum_fe / n).c_str()
             : "-",
-        pen.c_str(), Share(c.feet_below_surface, c.frames).c_str(),
+        pen.c_str(), Frames(c.feet_below_surface, c.frames).c_str(),
         c.stance_samples > 0 ? absl::StrFormat("%.3f m/s", c.MeanStanceSpeed()).c_str() : "-",
-        absl::StrCat(
-            Share(c.off_navmesh, c.frames),
-            c.off_navmesh_at_target > 0
-                ? absl::StrCat(" (", Share(c.off_navmesh_at_target, c.frames), " at the target)")
-                : "")
+        absl::StrCat(Frames(c.off_navmesh, c.frames), " (",
+                     Share(c.off_navmesh_at_target, c.frames), ")")
             .c_str(),
-        Share(c.outside_walls, c.frames).c_str(),
+        Frames(c.outside_walls, c.frames).c_str(),
         s->stand_asked > 0 ? absl::StrFormat("%d / %d, %.1f / %.1f s", s->stood, s->stand_asked,
                                              s->sum_stand / std::max(1, s->stood), s->max_stand)
                                  .c_str()

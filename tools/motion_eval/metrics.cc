@@ -65,7 +65,8 @@ RootPlace PlaceOfRoot(const clip::Frame& frame, const EpisodeScene& scene,
     return RootPlace::kOnNavmesh;
   }
   if (scene.target != nullptr &&
-      FootprintDistance(*scene.target, root) <= options.footprint_pad_m) {
+      motion::InEngagedRegion(*scene.scene, *scene.floor, scene.navmesh->agent().radius,
+                              *scene.target, root)) {
     return RootPlace::kAtTarget;
   }
   return RootPlace::kOff;
@@ -155,10 +156,6 @@ const char* StageName(Stage stage) {
       return "standing up";
   }
   return "?";
-}
-
-bool IsInteractionPhase(motion::Phase phase) {
-  return phase == motion::Phase::kApproaching || StageOf(phase) != Stage::kWalking;
 }
 
 bool IsUprightWalkingPhase(motion::Phase phase) {
@@ -370,11 +367,8 @@ absl::StatusOr<EpisodeCounts> MeasureEpisode(const clip::Clip& clip,
     by_stage[stage].frames.push_back(frame);
     counts.feet_below_surface += FeetBelowSurface(frame, scene, options);
     const RootPlace place = PlaceOfRoot(frame, scene, options);
-    if (place == RootPlace::kOff ||
-        (place == RootPlace::kAtTarget && !IsInteractionPhase(phases[f]))) {
-      ++counts.off_navmesh;
-      counts.off_navmesh_at_target += place == RootPlace::kAtTarget;
-    }
+    counts.off_navmesh += place == RootPlace::kOff;
+    counts.off_navmesh_at_target += place == RootPlace::kAtTarget;
     counts.outside_walls += OutsideWalls(frame, *scene.scene);
   }
   for (int s = 0; s < kStageCount; ++s) {

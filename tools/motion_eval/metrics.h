@@ -60,11 +60,6 @@ inline constexpr int kStageCount = 4;
 Stage StageOf(motion::Phase phase);
 const char* StageName(Stage stage);  // "walking", "getting down", "resting", "standing up"
 
-// The interaction's own phases, where the root may leave the navigable
-// floor for the target's footprint: approaching, sitting down, seated,
-// lying down, lying, standing up.
-bool IsInteractionPhase(motion::Phase phase);
-
 // The phases whose pelvis height is compared with the data's walking:
 // idle, locomoting and navigating (to the stand point and the turn there).
 // Approaching is left out: its sit or lie goal is on and the body may
@@ -91,10 +86,9 @@ struct MetricOptions {
   float stance_contact = 0.5f;
   int stance_trim_frames = 3;
   // The root off the navigable floor: further than this from the nearest
-  // navigable point, and (in the interaction's phases) further than
-  // footprint_pad_m from the target's footprint.
-  float off_navmesh_m = 0.05f;   // [Units: m] horizontal
-  float footprint_pad_m = 0.5f;  // [Units: m]
+  // navigable point and, on a task at an object, outside that object's
+  // engaged region (motion::InEngagedRegion, the controller's own).
+  float off_navmesh_m = 0.05f;  // [Units: m] horizontal
   // Walking pelvis height (RootSpeeds, AddPelvisHeights,
   // ComparePelvisHeights): the root speed's half window, the frames a bin
   // needs on both sides to be compared, and issue 15's bar on the largest
@@ -250,14 +244,14 @@ struct EpisodeCounts {
   // neither among the run's first nor its last stance_trim_frames frames.
   double stance_speed_sum = 0.0;  // [Units: m/s] summed over samples
   size_t stance_samples = 0;      // (side, frame) pairs
-  // Frames whose root is further than off_navmesh_m horizontally from
-  // NavMesh::NearestNavigable (or has no navigable point within 2 m),
-  // except in the interaction's phases with the root within
-  // footprint_pad_m of the target's footprint.
+  // Frames whose root is off the navigable floor: further than
+  // off_navmesh_m horizontally from NavMesh::NearestNavigable (or with no
+  // navigable point within 2 m) and not in the target's engaged region.
   size_t off_navmesh = 0;
-  // Of them, those within footprint_pad_m of the target (outside its
-  // phases: the last steps to a stand point, which lies closer to the
-  // furniture than the agent radius, and the turn there).
+  // Frames whose root is that far off the navmesh but in the target's
+  // engaged region (not counted above): the last steps to a stand point,
+  // which lies closer to the furniture than the agent radius, the turn
+  // there, sitting or lying on the target and getting up from it.
   size_t off_navmesh_at_target = 0;
   // Frames with a joint outside every FLOOR object's horizontal bounds or
   // inside a WALL object's box (its local bounds placed by its pose); a

@@ -166,16 +166,6 @@ TEST(StageTest, GroupsEveryPhase) {
   EXPECT_STREQ(StageName(Stage::kGettingDown), "getting down");
 }
 
-TEST(StageTest, InteractionPhasesStartWithTheApproach) {
-  EXPECT_FALSE(IsInteractionPhase(Phase::kIdle));
-  EXPECT_FALSE(IsInteractionPhase(Phase::kLocomoting));
-  EXPECT_FALSE(IsInteractionPhase(Phase::kNavigating));
-  for (Phase p : {Phase::kApproaching, Phase::kSittingDown, Phase::kSeated, Phase::kLyingDown,
-                  Phase::kLying, Phase::kStandingUp}) {
-    EXPECT_TRUE(IsInteractionPhase(p)) << motion::PhaseName(p);
-  }
-}
-
 TEST(FailureReasonTest, KeepsTheLeadingWords) {
   EXPECT_EQ(FailureReason("time budget of 30 s exhausted 0.84 m from the goal (navigating)"),
             "time budget");
@@ -329,29 +319,30 @@ TEST(MeasureEpisodeTest, MidStanceFootSpeedSkipsTheRunsEndsAndOtherStages) {
   EXPECT_EQ(c.stance_samples, 0u);
 }
 
-TEST(MeasureEpisodeTest, RootOffTheNavmeshExceptAtTheTargetWhileInteracting) {
+TEST(MeasureEpisodeTest, RootOffTheNavigableFloorExceptInTheTargetsEngagedRegion) {
   auto at = [](const Vec3& root) {
     clip::Frame f = Standing(-1.0f, 2.0f);
     f.root = geometry::YawTranslation(0.0f, root);
     return f;
   };
   const clip::Frame open = at(Vec3(-1.0f, 0, 2.0f));
+  // 0.2 m in front of the seat: the navmesh ends 0.3 m from it (the agent
+  // radius), its engaged region 0.4 m.
+  const clip::Frame at_front = at(Vec3(0.0f, 0, 0.45f));
   const clip::Frame on_seat = at(Vec3(0.0f, 0, 0.1f));
   const clip::Frame at_crate = at(Vec3(-1.5f, 0, -1.5f));
-  // Walking: only the open floor is on the navmesh; the frame on the seat
-  // is off, at the target.
-  EpisodeCounts c = Measure({open, on_seat, at_crate}, std::vector<Phase>(3, Phase::kNavigating),
-                            TestRoom().Where("seat"));
-  EXPECT_EQ(c.off_navmesh, 2u);
-  EXPECT_EQ(c.off_navmesh_at_target, 1u);
-  // Seated on the target: its padded footprint is allowed, the crate is not.
-  c = Measure({open, on_seat, at_crate}, std::vector<Phase>(3, Phase::kSeated),
-              TestRoom().Where("seat"));
-  EXPECT_EQ(c.off_navmesh, 1u);
-  EXPECT_EQ(c.off_navmesh_at_target, 0u);
+  const std::vector<clip::Frame> frames = {open, at_front, on_seat, at_crate};
+  // A task at the seat: in front of it and on it are its engaged region,
+  // in any phase; the crate is not.
+  for (Phase phase : {Phase::kNavigating, Phase::kSeated}) {
+    EpisodeCounts c = Measure(frames, std::vector<Phase>(4, phase), TestRoom().Where("seat"));
+    EXPECT_EQ(c.off_navmesh, 1u) << motion::PhaseName(phase);
+    EXPECT_EQ(c.off_navmesh_at_target, 2u) << motion::PhaseName(phase);
+  }
   // Without a target nothing is allowed.
-  c = Measure({open, on_seat, at_crate}, std::vector<Phase>(3, Phase::kSeated), TestRoom().Where());
-  EXPECT_EQ(c.off_navmesh, 2u);
+  EpisodeCounts c = Measure(frames, std::vector<Phase>(4, Phase::kSeated), TestRoom().Where());
+  EXPECT_EQ(c.off_navmesh, 3u);
+  EXPECT_EQ(c.off_navmesh_at_target, 0u);
 }
 
 TEST(MeasureEpisodeTest, CountsJointsInAWallOrBeyondTheFloor) {
