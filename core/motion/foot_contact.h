@@ -44,7 +44,7 @@ struct FootContactOptions {
   float lock_on = 0.6f;           // contact label that locks a foot [Limit: 0 .. 1]
   float lock_off = 0.4f;          // and that lets it go (< lock_on)
   float max_lock_speed = 1.0f;    // [Units: m/s] a faster foot is swinging, not landing
-  float max_drift = 0.15f;        // [Units: m] the network's ankle this far from its lock frees it
+  float max_drift = 0.2f;        // [Units: m] the network's ankle this far from its lock frees it
   int blend_in_frames = 3;        // [Limit: >= 1]
   int blend_out_frames = 6;       // [Limit: >= 1]
   float min_ankle_share = 0.85f;  // of the flat-foot ankle height, above the surface
