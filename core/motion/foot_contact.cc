@@ -117,9 +117,21 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
       foot.lock = foot.weight > 0.0f ? Vec3(ankle + foot.weight * (foot.lock - ankle)) : ankle;
       foot.lock_ball =
           foot.weight > 0.0f ? Vec3(ball + foot.weight * (foot.lock_ball - ball)) : ball;
-    } else if (foot.locked && (label < options_.lock_off ||
-                               HorizontalDistance(ankle, foot.lock) > options_.max_drift)) {
+    } else if (foot.locked && label < options_.lock_off) {
       foot.locked = false;
+    } else if (foot.locked) {
+      // The network slides the whole body (a shuffle it labels as
+      // contact): the lock is dragged along to max_drift behind its ankle,
+      // so the shown foot glides as the network's does. Letting go here
+      // and locking again the next frame stepped the foot by a sixth of
+      // the drift every other frame.
+      const float drift = HorizontalDistance(ankle, foot.lock);
+      if (drift > options_.max_drift) {
+        const float pull = 1.0f - options_.max_drift / drift;
+        const Vec3 move(pull * (ankle.x() - foot.lock.x()), 0.0f, pull * (ankle.z() - foot.lock.z()));
+        foot.lock += move;
+        foot.lock_ball += move;
+      }
     }
     const float step = foot.locked ? 1.0f / static_cast<float>(options_.blend_in_frames)
                                    : -1.0f / static_cast<float>(options_.blend_out_frames);

@@ -10,8 +10,10 @@
 //      flat-foot height on the surface, smoothed over a few frames.
 //   2. Locks: a foot whose ankle contact label rises above lock_on while it
 //      moves slower than max_lock_speed is locked where it is; the lock is
-//      let go when the label falls below lock_off or the network's ankle
-//      has moved max_drift away from it. The IK target blends into a lock
+//      let go when the label falls below lock_off, and dragged along to
+//      stay within max_drift of the network's ankle (a network gliding the
+//      body with its feet in contact glides the shown feet as smoothly,
+//      never faster than its own). The IK target blends into a lock
 //      over blend_in_frames and out of it over blend_out_frames, so no lock
 //      pops the foot by more than the motion itself moves it.
 //   3. Surface: the ankle is kept at least min_ankle_share of its flat-foot
@@ -44,7 +46,7 @@ struct FootContactOptions {
   float lock_on = 0.6f;           // contact label that locks a foot [Limit: 0 .. 1]
   float lock_off = 0.4f;          // and that lets it go (< lock_on)
   float max_lock_speed = 1.0f;    // [Units: m/s] a faster foot is swinging, not landing
-  float max_drift = 0.2f;        // [Units: m] the network's ankle this far from its lock frees it
+  float max_drift = 0.2f;        // [Units: m] the farthest a lock trails the network's ankle
   int blend_in_frames = 3;        // [Limit: >= 1]
   int blend_out_frames = 6;       // [Limit: >= 1]
   float min_ankle_share = 0.85f;  // of the flat-foot ankle height, above the surface

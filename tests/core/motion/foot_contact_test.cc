@@ -133,6 +133,32 @@ TEST(FootContactTest, AFootInsideFurnitureStandsOnItsTop) {
   EXPECT_NEAR(At(sk, out, Joint::kRightAnkle).y(), sk.ankle_height(), 1e-3f);
 }
 
+// The network glides the whole body 1 cm a frame for 2 s with the feet
+// labelled in contact (a shuffle): past max_drift the lock is dragged
+// along, so the shown foot never moves further in a frame than the
+// network's does and trails it by max_drift at most. (Letting go and
+// locking again stepped it by a sixth of the drift every other frame.)
+TEST(FootContactTest, AGlidingNetworkDragsTheLockWithoutSteps) {
+  const skeleton::Skeleton sk = Body();
+  FootContactOptions options;
+  FootContact contact(options);
+  const skeleton::Pose rest = skeleton::Pose::Rest(sk);
+  float previous = 0.0f;
+  for (int f = 0; f < 60; ++f) {
+    skeleton::Pose out = rest;
+    out.root_position.z() += 0.01f * static_cast<float>(f);
+    const float network = At(sk, out, Joint::kLeftAnkle).z();
+    contact.Apply(sk, FeetDown(), /*grounded=*/false, kDt, Level, NoExit, &out);
+    const float z = At(sk, out, Joint::kLeftAnkle).z();
+    if (f > 0) {
+      EXPECT_LE(std::fabs(z - previous), 0.0105f) << "frame " << f;
+    }
+    EXPECT_LE(network - z, options.max_drift + 1e-3f) << "frame " << f;
+    previous = z;
+  }
+  EXPECT_TRUE(contact.locked(0));
+}
+
 // A bed's frame under its mattress: the left ankle raised out of the frame
 // (top 0.10 m) lands in the mattress (0.12 to 0.30 m) and must be asked
 // again, up onto the mattress's top.
