@@ -61,6 +61,10 @@ absl::Status ServerConfig::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat("session_ttl_seconds: must be in (0, ", kMaxTtl,
                                                    "], got ", session_ttl_seconds));
   }
+  if (!(stream_stall_seconds >= 0.1 && stream_stall_seconds <= 3600)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "stream_stall_seconds: must be in [0.1, 3600], got ", stream_stall_seconds));
+  }
   // gRPC takes the message size as an int.
   if (limits.max_message_bytes == 0 || limits.max_message_bytes > size_t{INT_MAX}) {
     return absl::InvalidArgumentError(absl::StrCat("limits.max_message_bytes: must be in [1, ",
@@ -76,6 +80,7 @@ absl::Status ServerConfig::Validate() const {
       {"limits.max_agent_variants", limits.max_agent_variants},
       {"limits.max_sessions", limits.max_sessions},
       {"limits.max_streams", limits.max_streams},
+      {"limits.max_streams_per_connection", limits.max_streams_per_connection},
   };
   for (const auto& [field, value] : sizes) {
     if (absl::Status s = Positive(field, value); !s.ok()) return s;

@@ -33,6 +33,7 @@ struct RequestLimits {
   // Characters (docs/sessions.md).
   size_t max_sessions = 1000;  // [Limit: > 0] open sessions, all scenes together
   size_t max_streams = 500;    // [Limit: > 0] StepFrames calls running at once
+  size_t max_streams_per_connection = 100;  // [Limit: > 0] of them on one client connection
   // [Limit: 1 .. 2^31 - 1] frames one StepFrames may ask for (10 min at 30 fps).
   uint32_t max_frame_budget = 30 * 600;
   int max_goals = 64;  // [Limit: 1 .. kMaxGoalsLimit] goals per SampleGoals
@@ -51,7 +52,9 @@ std::string DefaultModelsDir();
 std::string ModelPath(const std::string& dir, const std::string& file);
 
 struct ServerConfig {
-  std::string host = "0.0.0.0";  // [Limit: non-empty] address to listen on
+  // [Limit: non-empty] address to listen on: loopback unless told otherwise
+  // (the container and Kubernetes manifests pass --host=0.0.0.0).
+  std::string host = "127.0.0.1";
   int port = kDefaultPort;       // [Limit: 0 .. 65535] 0 = pick a free port (tests)
   int worker_threads = 2;        // [Limit: 1 .. 256] the service's own pool for heavy work
   // [Limit: > 0] tasks waiting for a worker; beyond it: RESOURCE_EXHAUSTED.
@@ -85,6 +88,9 @@ struct ServerConfig {
   std::string motion_kernel;
   // A session nobody streams, creates or closes for this long is closed.
   double session_ttl_seconds = 600.0;  // [Units: s] [Limit: > 0 .. 2592000 (30 days)]
+  // A StepFrames call whose client takes no frame (its write does not
+  // complete) for this long is cancelled and its session freed.
+  double stream_stall_seconds = 5.0;  // [Units: s] [Limit: 0.1 .. 3600]
   RequestLimits limits;
 
   // Errors name the field, e.g. "port: must be in [0, 65535], got -1".

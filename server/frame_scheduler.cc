@@ -8,6 +8,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+#include "grpcpp/server_context.h"
 #include "server/convert.h"
 
 namespace samp::server {
@@ -62,6 +64,7 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   void Write(bool frame, Clock::time_point tick) {
     frame_write_ = frame;
     tick_ = tick;
+    write_started_ = Clock::now();
     // Before StartWrite: the completion may run on another thread at once.
     wake_on_done_.store(true);
     write_in_flight_.store(true);
@@ -116,6 +119,10 @@ class FrameScheduler::Stream final : public grpc::ServerWriteReactor<samp::v1::S
   samp::v1::StepFramesResponse message_;  // the one in flight
   bool frame_write_ = false;
   Clock::time_point tick_;
+  Clock::time_point write_started_;  // of the write in flight
+  // When the loop first saw the session closed with a write in flight.
+  std::optional<Clock::time_point> closed_seen_;
+  bool cancel_requested_ = false;  // TryCancel was called (a stall)
   // The frame computed and not yet written: a real-time frame until its due
   // time (and its previous write's completion), an as-fast-as-possible one
   // until the write in flight completes.
@@ -151,13 +158,27 @@ grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* FrameScheduler::Start(
           absl::StrCat("StepFrames: ", options_.max_streams,
                        " streams already running, the server's limit (--max_streams); retry "
                        "later or on another replica"));
+    } else if (size_t& on_connection = per_connection_[stream->request_.connection];
+               on_connection >= options_.max_streams_per_connection) {
+      refused = grpc::Status(
+          grpc::StatusCode::RESOURCE_EXHAUSTED,
+          absl::StrCat("StepFrames: ", on_connection,
+                       " streams already running on this connection, the server's limit "
+                       "(--max_streams_per_connection); end one first or open another "
+                       "connection"));
     } else {
+      ++on_connection;
       open_streams_.fetch_add(1);
       stream->wait_until_ = Clock::now() + ToClock(options_.takeover_wait);
       incoming_.push_back(stream);
       wake_ = true;
       return stream;
     }
+  }
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = per_connection_.find(stream->request_.connection);
+    if (it != per_connection_.end() && it->second == 0) per_connection_.erase(it);
   }
   stream->Finish(refused);
   return stream;
@@ -283,7 +304,9 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
         // Its completion wakes the loop; until then only the second frame
         // slot may be filled, so that a stream whose reader is a little
         // behind still joins its grid point's batch instead of being stepped
-        // later in a batch of its own.
+        // later in a batch of its own. A write that never completes (the
+        // client reads nothing) is cancelled in time.
+        wake_at = std::min(wake_at, CancelIfStalled(stream, now));
         if (stream->stage_ != Stream::Stage::kRunning || stream->has_pending_ ||
             stream->BlockedOnWrite(stopping, drain_at && now >= *drain_at)) {
           return false;
@@ -371,6 +394,7 @@ Clock::time_point FrameScheduler::Tick(Clock::time_point now, bool stopping,
       wake_at = std::min(wake_at, stream->pending_due_);
     }
     if (stream->write_in_flight_.load()) {
+      wake_at = std::min(wake_at, stream->write_started_ + ToClock(options_.stall_timeout));
       // Wake on the write's completion only if something waits for it (a
       // real-time stream's next step is timed): a grid point's hundreds of
       // completions need not each run a tick.
@@ -438,12 +462,44 @@ FrameScheduler::Admission FrameScheduler::Admit(Stream* stream, Clock::time_poin
   return Admission::kRunning;
 }
 
+Clock::time_point FrameScheduler::CancelIfStalled(Stream* stream, Clock::time_point now) {
+  if (stream->cancel_requested_) return Clock::time_point::max();
+  Clock::time_point deadline = stream->write_started_ + ToClock(options_.stall_timeout);
+  const bool closed = stream->session().closed();
+  if (closed) {
+    if (!stream->closed_seen_) stream->closed_seen_ = now;
+    deadline = std::min(deadline, *stream->closed_seen_ + ToClock(options_.close_grace));
+  }
+  if (now < deadline) return deadline;
+  stream->cancel_requested_ = true;
+  log_(absl::StrCat(
+      "StepFrames: session ", stream->session().id(), ": no write completed in ",
+      absl::FormatDuration(absl::FromChrono(now - stream->write_started_)),
+      closed ? " after the session was closed" : " (the client reads no frames)",
+      "; the call is cancelled"));
+  if (!closed) {
+    absl::MutexLock lock(&stats_mu_);
+    ++counts_.streams_stalled;
+  }
+  // The write in flight then completes (not ok) and the next tick
+  // finishes the stream, freeing its slot and its session.
+  stream->request_.context->TryCancel();
+  return Clock::time_point::max();
+}
+
+void FrameScheduler::ReleaseSlot(Stream* stream) {
+  open_streams_.fetch_sub(1);
+  absl::MutexLock lock(&mu_);
+  auto it = per_connection_.find(stream->request_.connection);
+  if (it != per_connection_.end() && --it->second == 0) per_connection_.erase(it);
+}
+
 void FrameScheduler::FinishStream(Stream* stream, const grpc::Status& status) {
   if (stream->driving_) {
     sessions_->EndDrive(stream->session());
     stream->driving_ = false;
   }
-  open_streams_.fetch_sub(1);
+  ReleaseSlot(stream);
   stream->Finish(status);  // gRPC may delete it from here on
 }
 
@@ -454,7 +510,7 @@ void FrameScheduler::WriteEnd(Stream* stream, samp::v1::EndReason reason, std::s
     sessions_->EndDrive(stream->session());
     stream->driving_ = false;
   }
-  open_streams_.fetch_sub(1);
+  ReleaseSlot(stream);
   samp::v1::StreamEnd* end = stream->message_.mutable_end();
   end->set_reason(reason);
   end->set_detail(std::move(detail));

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "absl/base/thread_annotations.h"
+#include "absl/container/flat_hash_map.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "core/model/task_runner.h"
@@ -58,6 +59,12 @@ namespace samp::server {
 
 // A StepFrames call, decoded and validated on the RPC thread.
 struct StreamRequest {
+  // The call's context (non-null, gRPC's, alive until the reactor's OnDone):
+  // a stalled stream is cancelled through it.
+  grpc::CallbackServerContext* context = nullptr;
+  // The client's connection (ServerContext::peer(), "ipv4:host:port"): the
+  // streams of one connection are counted together.
+  std::string connection;
   std::shared_ptr<Session> session;        // non-null
   std::optional<motion::Command> command;  // unset: go on with the current one
   uint32_t frame_budget = 1;               // [Limit: >= 1]
@@ -72,6 +79,14 @@ class FrameScheduler {
   struct Options {
     int motion_threads = 2;    // [Limit: 1 .. model::ThreadTeam::kMaxThreads]
     size_t max_streams = 500;  // [Limit: > 0] streams open at once
+    // [Limit: > 0] streams open at once on one client connection.
+    size_t max_streams_per_connection = 100;
+    // A stream whose write has not completed for this long (its client
+    // reads no frame: gone without closing, or hostile) is cancelled, and
+    // its slot and session freed; so is one whose session was closed and
+    // whose write has not completed close_grace after the close.
+    absl::Duration stall_timeout = absl::Seconds(5);
+    absl::Duration close_grace = absl::Milliseconds(250);
     // Real-time frames `lead` before their due time (above); false: at it
     // (lead 0), each written as soon as computed.
     bool compute_ahead = true;
@@ -89,8 +104,9 @@ class FrameScheduler {
   FrameScheduler& operator=(const FrameScheduler&) = delete;
 
   // The reactor that runs one StepFrames call (gRPC owns it; it deletes
-  // itself when done). Over max_streams it finishes at once with
-  // RESOURCE_EXHAUSTED; while draining with UNAVAILABLE.
+  // itself when done). Over max_streams (or max_streams_per_connection on
+  // its connection) it finishes at once with RESOURCE_EXHAUSTED; while
+  // draining with UNAVAILABLE.
   grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* Start(StreamRequest request);
 
   // Ends the loop's wait now (e.g. a session was closed: its stream ends).
@@ -123,6 +139,12 @@ class FrameScheduler {
   enum class Admission { kRunning, kWaiting, kFinished };
   Admission Admit(Stream* stream, Clock::time_point now);
   void FinishStream(Stream* stream, const grpc::Status& status);
+  // The stream no longer counts against the limits (it finishes now).
+  void ReleaseSlot(Stream* stream);
+  // A write in flight that has waited too long (stall_timeout, or
+  // close_grace after its session's close) cancels the call; else the time
+  // at which it would, for the loop's wake-up.
+  Clock::time_point CancelIfStalled(Stream* stream, Clock::time_point now);
   void WriteEnd(Stream* stream, samp::v1::EndReason reason, std::string detail);
   // Steps the batch; each frame goes to its stream's pending slot.
   void StepBatch(const std::vector<Stream*>& batch, Clock::time_point now);
@@ -148,6 +170,8 @@ class FrameScheduler {
   bool draining_ ABSL_GUARDED_BY(mu_) = false;
   Clock::time_point drain_at_ ABSL_GUARDED_BY(mu_);
   std::vector<Stream*> incoming_ ABSL_GUARDED_BY(mu_);
+  // Open streams per client connection (StreamRequest::connection).
+  absl::flat_hash_map<std::string, size_t> per_connection_ ABSL_GUARDED_BY(mu_);
 
   // The loop's own (only the loop thread touches them).
   std::vector<Stream*> streams_;

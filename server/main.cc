@@ -26,7 +26,9 @@ constexpr uint64_t kMiB = uint64_t{1} << 20;
 
 }  // namespace
 
-ABSL_FLAG(std::string, host, kDefaults.host, "Address to listen on.");
+ABSL_FLAG(std::string, host, kDefaults.host,
+          "Address to listen on (loopback by default; 0.0.0.0 for every interface, as the "
+          "container does).");
 ABSL_FLAG(int, port, kDefaults.port, "Port to listen on; 0 picks a free one (printed at start).");
 ABSL_FLAG(int, worker_threads, kDefaults.worker_threads,
           "Threads for heavy work (mesh import, scene and navmesh builds).");
@@ -61,6 +63,10 @@ ABSL_FLAG(uint64_t, max_sessions, kDefaults.limits.max_sessions,
           "Sessions open at once; CreateSession beyond it fails RESOURCE_EXHAUSTED.");
 ABSL_FLAG(uint64_t, max_streams, kDefaults.limits.max_streams,
           "StepFrames streams running at once; beyond it they fail RESOURCE_EXHAUSTED.");
+ABSL_FLAG(uint64_t, max_streams_per_connection, kDefaults.limits.max_streams_per_connection,
+          "StepFrames streams running at once on one client connection.");
+ABSL_FLAG(double, stream_stall_seconds, kDefaults.stream_stall_seconds,
+          "A StepFrames stream whose client takes no frame for this long is cancelled.");
 ABSL_FLAG(uint32_t, max_frame_budget, kDefaults.limits.max_frame_budget,
           "Frames one StepFrames may ask for.");
 ABSL_FLAG(int, max_goals, kDefaults.limits.max_goals, "Goals one SampleGoals may ask for.");
@@ -109,6 +115,7 @@ samp::server::ServerConfig ConfigFromFlags() {
   config.compute_ahead = absl::GetFlag(FLAGS_compute_ahead);
   config.motion_kernel = absl::GetFlag(FLAGS_motion_kernel);
   config.session_ttl_seconds = absl::GetFlag(FLAGS_session_ttl_seconds);
+  config.stream_stall_seconds = absl::GetFlag(FLAGS_stream_stall_seconds);
   samp::server::RequestLimits& limits = config.limits;
   limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) * kMiB;
   limits.max_objects = absl::GetFlag(FLAGS_max_objects);
@@ -122,6 +129,7 @@ samp::server::ServerConfig ConfigFromFlags() {
   limits.max_agent_variants = absl::GetFlag(FLAGS_max_agent_variants);
   limits.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   limits.max_streams = absl::GetFlag(FLAGS_max_streams);
+  limits.max_streams_per_connection = absl::GetFlag(FLAGS_max_streams_per_connection);
   limits.max_frame_budget = absl::GetFlag(FLAGS_max_frame_budget);
   limits.max_goals = absl::GetFlag(FLAGS_max_goals);
   return config;

@@ -450,12 +450,14 @@ absl::StatusOr<uint32_t> ToFrameBudget(uint32_t budget, uint32_t limit) {
 }  // namespace
 
 grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* MotionService::StepFrames(
-    grpc::CallbackServerContext* /*context*/, const samp::v1::StepFramesRequest* request) {
+    grpc::CallbackServerContext* context, const samp::v1::StepFramesRequest* request) {
   auto refuse = [](const absl::Status& status) { return new RefusedStream(ToGrpcStatus(status)); };
   if (request->session_id().empty()) {
     return refuse(absl::InvalidArgumentError("session_id: must be set"));
   }
   StreamRequest stream;
+  stream.context = context;
+  stream.connection = context->peer();
   absl::StatusOr<uint32_t> budget =
       ToFrameBudget(request->frame_budget(), limits_.max_frame_budget);
   if (!budget.ok()) return refuse(budget.status());

@@ -48,6 +48,8 @@ FrameScheduler::Options SchedulerOptions(const ServerConfig& config) {
   options.motion_threads = config.motion_threads;
   options.compute_ahead = config.compute_ahead;
   options.max_streams = config.limits.max_streams;
+  options.max_streams_per_connection = config.limits.max_streams_per_connection;
+  options.stall_timeout = absl::Seconds(config.stream_stall_seconds);
   return options;
 }
 
@@ -111,6 +113,12 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& config
   // stale process, a typo in a port) share the port and take half the calls.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.limits.max_message_bytes));
+  // gRPC inflates a compressed request before it checks the message limit:
+  // 1 MB of gzip can become 1 GB. Compressed requests are refused
+  // (UNIMPLEMENTED, "Compression algorithm 'gzip' is disabled") when their
+  // headers arrive, before any inflation; scenes are uploaded uncompressed.
+  builder.SetCompressionAlgorithmSupportStatus(GRPC_COMPRESS_DEFLATE, false);
+  builder.SetCompressionAlgorithmSupportStatus(GRPC_COMPRESS_GZIP, false);
   builder.RegisterService(&impl->service);
   impl->server = builder.BuildAndStart();
   if (impl->server == nullptr || impl->port == 0) {

@@ -14,6 +14,7 @@ struct StreamStats {
   uint64_t ticks = 0;            // batches evaluated
   uint64_t frames = 0;           // frames produced (all streams)
   size_t largest_batch = 0;
+  uint64_t streams_stalled = 0;  // cancelled: no write completed in the stall timeout
   // Per frame: from its due time (real time) or the start of the tick that
   // computed it (as fast as possible) to the completion of its write (gRPC
   // took the message for the transport). [Units: ms]

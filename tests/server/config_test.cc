@@ -19,6 +19,10 @@ using ::testing::HasSubstr;
 
 TEST(ServerConfigTest, DefaultsAreValid) { EXPECT_TRUE(ServerConfig().Validate().ok()); }
 
+// Exposing the service is a decision (docs/reliability.md): by default only
+// this machine can reach it.
+TEST(ServerConfigTest, ListensOnLoopbackByDefault) { EXPECT_EQ(ServerConfig().host, "127.0.0.1"); }
+
 struct BadField {
   std::string field;  // what the error must name
   std::function<void(ServerConfig&)> spoil;
@@ -79,6 +83,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"session_ttl_seconds", [](ServerConfig& c) { c.session_ttl_seconds = 1e9; }},
         BadField{"limits.max_sessions", [](ServerConfig& c) { c.limits.max_sessions = 0; }},
         BadField{"limits.max_streams", [](ServerConfig& c) { c.limits.max_streams = 0; }},
+        BadField{"limits.max_streams_per_connection",
+                 [](ServerConfig& c) { c.limits.max_streams_per_connection = 0; }},
+        BadField{"stream_stall_seconds", [](ServerConfig& c) { c.stream_stall_seconds = 0; }},
+        BadField{"stream_stall_seconds",
+                 [](ServerConfig& c) { c.stream_stall_seconds = std::nan(""); }},
         BadField{"limits.max_frame_budget", [](ServerConfig& c) { c.limits.max_frame_budget = 0; }},
         BadField{"limits.max_frame_budget",
                  [](ServerConfig& c) { c.limits.max_frame_budget = 0x80000000u; }},

@@ -1,0 +1,7 @@
+# Hostile clients replayed against a real server (docs/reliability.md):
+# bounded, a few seconds each.
+add_library(samp_raw_http2 STATIC raw_http2.cc)
+target_link_libraries(samp_raw_http2 PUBLIC samp::base)
+
+samp_add_test(reliability_hostile_clients_test SOURCES hostile_clients_test.cc
+  LIBS samp_server_test_support samp_raw_http2)

@@ -1,0 +1,160 @@
+// The attacks of docs/reliability.md replayed against a real in-process
+// server over real connections: a client that opens StepFrames streams and
+// never reads them (raw HTTP/2, raw_http2.h), CloseSession on such a
+// stream, many streams on one connection, and a gzip-compressed request.
+// Each test failed on the server before its defence and is bounded to a few
+// seconds.
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "grpc/grpc.h"
+#include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
+#include "gtest/gtest.h"
+#include "tests/reliability/raw_http2.h"
+#include "tests/server/server_fixture.h"
+#include "tests/server/test_scenes.h"
+
+namespace samp::server::testing {
+namespace {
+
+using reliability::NeverReadingCall;
+
+constexpr char kStepFrames[] = "/samp.v1.MotionService/StepFrames";
+
+samp::v1::StepFramesRequest Steps(const std::string& session_id, uint32_t budget,
+                                  samp::v1::Pacing pacing = samp::v1::PACING_REAL_TIME) {
+  samp::v1::StepFramesRequest request;
+  request.set_session_id(session_id);
+  request.set_frame_budget(budget);
+  request.set_pacing(pacing);
+  return request;
+}
+
+// Polls `done` every 20 ms until it holds or `timeout` passes.
+template <typename Predicate>
+bool Eventually(Predicate done, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+class HostileClientTest : public ServerTest {
+ protected:
+  void SetUp() override {}  // each test starts the server it needs
+
+  size_t OpenStreams() const { return server_->stream_stats().streams_open; }
+};
+
+TEST_F(HostileClientTest, StreamsWhoseClientNeverReadsAreCancelledAndTheirSessionsFreed) {
+  ServerConfig config = TestConfig();
+  config.limits.max_streams = 2;
+  config.stream_stall_seconds = 2.0;
+  StartServer(config);
+  const std::string scene = BoxRoomId();
+  const std::string a = NewSession(scene, V(-3, 0, 0), 1);
+  const std::string b = NewSession(scene, V(3, 0, 0), 2);
+  const std::string c = NewSession(scene, V(0, 0, 3), 3);
+  NeverReadingCall stall_a, stall_b;
+  ASSERT_TRUE(stall_a.Start(server_->port(), kStepFrames, Steps(a, 9000).SerializeAsString()).ok());
+  ASSERT_TRUE(stall_b.Start(server_->port(), kStepFrames, Steps(b, 9000).SerializeAsString()).ok());
+  ASSERT_TRUE(Eventually([&] { return OpenStreams() == 2; }, std::chrono::seconds(2)));
+  // Both slots are held: a well-behaved client is refused meanwhile.
+  EXPECT_CODE(StepFrames(Steps(c, 3)).status, grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "--max_streams");
+  // Within the stall timeout (and a margin for a slow machine) both are
+  // cancelled and counted.
+  EXPECT_TRUE(Eventually([&] { return OpenStreams() == 0; }, std::chrono::seconds(8)))
+      << OpenStreams() << " streams still open";
+  EXPECT_EQ(server_->stream_stats().streams_stalled, 2u);
+  // The slots and the sessions are free again.
+  for (const std::string& session : {a, c}) {
+    const StreamResult result = StepFrames(Steps(session, 3, samp::v1::PACING_AS_FAST_AS_POSSIBLE));
+    EXPECT_TRUE(result.status.ok()) << Describe(result.status);
+    EXPECT_EQ(result.frames().size(), 3u);
+  }
+}
+
+TEST_F(HostileClientTest, CloseSessionEndsAStreamWhoseClientNeverReadsAtOnce) {
+  ServerConfig config = TestConfig();
+  config.stream_stall_seconds = 600.0;  // only the close may end it
+  StartServer(config);
+  const std::string session = NewSession(BoxRoomId(), V(-3, 0, 0), 1);
+  NeverReadingCall stall;
+  ASSERT_TRUE(
+      stall.Start(server_->port(), kStepFrames, Steps(session, 9000).SerializeAsString()).ok());
+  ASSERT_TRUE(Eventually([&] { return OpenStreams() == 1; }, std::chrono::seconds(2)));
+  const auto closed_at = std::chrono::steady_clock::now();
+  ASSERT_TRUE(CloseSession(session).ok());
+  EXPECT_TRUE(Eventually([&] { return OpenStreams() == 0; }, std::chrono::seconds(2)))
+      << "the stream still holds its slot after CloseSession";
+  const auto took = std::chrono::steady_clock::now() - closed_at;
+  EXPECT_LT(took, std::chrono::seconds(2));
+  EXPECT_EQ(server_->stream_stats().streams_stalled, 0u);  // closed, not stalled
+}
+
+TEST_F(HostileClientTest, OneConnectionGetsAtMostItsShareOfTheStreams) {
+  ServerConfig config = TestConfig();
+  config.limits.max_streams_per_connection = 2;
+  StartServer(config);
+  const std::string scene = BoxRoomId();
+  // Two real-time streams held open on the fixture's connection.
+  struct Held {
+    grpc::ClientContext context;
+    std::unique_ptr<grpc::ClientReader<samp::v1::StepFramesResponse>> reader;
+  };
+  std::vector<std::unique_ptr<Held>> held;
+  for (uint64_t seed : {1, 2}) {
+    auto h = std::make_unique<Held>();
+    h->context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    h->reader = stub_->StepFrames(&h->context, Steps(NewSession(scene, V(-3, 0, 0), seed), 9000));
+    samp::v1::StepFramesResponse first;
+    ASSERT_TRUE(h->reader->Read(&first));  // admitted and streaming
+    held.push_back(std::move(h));
+  }
+  const std::string third = NewSession(scene, V(3, 0, 0), 3);
+  EXPECT_CODE(StepFrames(Steps(third, 3)).status, grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "--max_streams_per_connection");
+  // Another connection (its own subchannel, not the shared one) may stream.
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  auto other = samp::v1::MotionService::NewStub(
+      grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args));
+  const StreamResult result = RunStepFrames(other.get(), Steps(third, 3));
+  EXPECT_TRUE(result.status.ok()) << Describe(result.status);
+  for (auto& h : held) {
+    h->context.TryCancel();
+    h->reader->Finish();
+  }
+}
+
+TEST_F(HostileClientTest, ACompressedRequestIsRefusedBeforeItIsInflated) {
+  StartServer(TestConfig());
+  // A valid scene whose OBJ carries 32 MiB of blank lines: about 32 KiB
+  // once gzip-compressed.
+  samp::v1::SetSceneRequest request = BoxRoom();
+  samp::v1::SceneObject* padded = request.add_objects();
+  padded->set_id("padded");
+  padded->set_category(samp::v1::OBJECT_CATEGORY_OBSTACLE);
+  samp::v1::MeshFile* file = padded->mutable_mesh()->mutable_file();
+  file->set_format(samp::v1::MESH_FORMAT_OBJ);
+  file->set_data(BoxObj(3, 0, 3, 4, 1, 4) + std::string(size_t{32} << 20, '\n'));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  context.set_compression_algorithm(GRPC_COMPRESS_GZIP);
+  samp::v1::SetSceneResponse response;
+  const grpc::Status status = stub_->SetScene(&context, request, &response);
+  EXPECT_CODE(status, grpc::StatusCode::UNIMPLEMENTED, "'gzip' is disabled");
+  ExpectStillServes();
+}
+
+}  // namespace
+}  // namespace samp::server::testing
