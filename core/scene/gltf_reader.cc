@@ -3,8 +3,10 @@
 // buffer views) is validated here, because tinygltf 2.7 leaves index
 // ranges, strides and offsets to the caller. Two checks run before tinygltf
 // sees the bytes: the GLB chunk layout (its BIN chunk check ignores the
-// 8-byte chunk header, so a crafted length reads past the input) and the
-// JSON nesting depth (it converts `extras` recursively).
+// 8-byte chunk header, so a crafted length reads past the input), the JSON
+// nesting depth (it converts `extras` recursively) and the JSON's size and
+// value count (its JSON tree and model take about 200 bytes per value: an
+// unbounded chunk of small numbers grows about 100-fold in memory).
 #include <tiny_gltf.h>
 
 #include <cstring>
@@ -31,7 +33,7 @@ uint32_t ReadU32(std::string_view bytes, size_t offset) {
   return v;
 }
 
-absl::Status CheckContainer(std::string_view bytes) {
+absl::Status CheckContainer(std::string_view bytes, const ImportLimits& limits) {
   if (bytes.size() < 20) {
     return absl::InvalidArgumentError(
         absl::StrFormat("%d bytes is too short for a GLB header", bytes.size()));
@@ -62,10 +64,19 @@ absl::Status CheckContainer(std::string_view bytes) {
       return absl::InvalidArgumentError("the second chunk is not a BIN chunk within the file");
     }
   }
-  // Deeply nested JSON would recurse deeply inside tinygltf.
+  if (json_length > limits.max_glb_json_bytes) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "the JSON chunk is %d bytes, more than the limit of %d (geometry belongs in the BIN "
+        "chunk)",
+        json_length, limits.max_glb_json_bytes));
+  }
+  // Deeply nested JSON would recurse deeply inside tinygltf; every value
+  // costs memory there. A value starts at a bracket, a quote (keys too) or
+  // the first character of a number or literal.
   const std::string_view json = bytes.substr(20, json_length);
   int depth = 0;
-  bool in_string = false, escaped = false;
+  size_t values = 0;
+  bool in_string = false, escaped = false, in_scalar = false;
   for (char c : json) {
     if (in_string) {
       if (escaped) {
@@ -75,9 +86,21 @@ absl::Status CheckContainer(std::string_view bytes) {
       } else if (c == '"') {
         in_string = false;
       }
-    } else if (c == '"') {
+      continue;
+    }
+    const bool delimiter = c == '[' || c == '{' || c == ']' || c == '}' || c == ',' || c == ':' ||
+                           c == '"' || c == ' ' || c == '\t' || c == '\n' || c == '\r';
+    if (!delimiter) {
+      values += !in_scalar;
+      in_scalar = true;
+      continue;
+    }
+    in_scalar = false;
+    if (c == '"') {
       in_string = true;
+      ++values;
     } else if (c == '[' || c == '{') {
+      ++values;
       if (++depth > kMaxJsonDepth) {
         return absl::InvalidArgumentError(
             absl::StrFormat("the JSON nests deeper than %d levels", kMaxJsonDepth));
@@ -85,6 +108,12 @@ absl::Status CheckContainer(std::string_view bytes) {
     } else if (c == ']' || c == '}') {
       --depth;
     }
+  }
+  if (values > limits.max_glb_json_values) {
+    return absl::ResourceExhaustedError(
+        absl::StrFormat("the JSON chunk holds %d values (numbers, strings, keys, arrays, "
+                        "objects), more than the limit of %d (geometry belongs in the BIN chunk)",
+                        values, limits.max_glb_json_values));
   }
   return absl::OkStatus();
 }
@@ -336,8 +365,8 @@ absl::Status AddScene(const tinygltf::Model& model, MeshBuilder* builder) {
   return absl::OkStatus();
 }
 
-absl::Status ParseGlb(std::string_view bytes, MeshBuilder* builder) {
-  if (absl::Status s = CheckContainer(bytes); !s.ok()) return s;
+absl::Status ParseGlb(std::string_view bytes, const ImportLimits& limits, MeshBuilder* builder) {
+  if (absl::Status s = CheckContainer(bytes, limits); !s.ok()) return s;
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) {
     return absl::ResourceExhaustedError("GLB files of 4 GiB or more are not supported");
   }
@@ -367,7 +396,7 @@ absl::Status ParseGlb(std::string_view bytes, MeshBuilder* builder) {
 
 absl::StatusOr<TriangleMesh> ReadGlb(std::string_view bytes, const ImportLimits& limits) {
   MeshBuilder builder(limits);
-  if (absl::Status s = ParseGlb(bytes, &builder); !s.ok()) return WithContext(s, "glTF");
+  if (absl::Status s = ParseGlb(bytes, limits, &builder); !s.ok()) return WithContext(s, "glTF");
   absl::StatusOr<TriangleMesh> mesh = std::move(builder).Finish();
   if (!mesh.ok()) {
     return absl::InvalidArgumentError("glTF: the default scene has no TRIANGLES primitive");

@@ -23,6 +23,13 @@ struct ImportLimits {
   size_t max_file_bytes = 64u << 20;  // [Limit: > 0] bytes of one mesh file
   size_t max_triangles = 2'000'000;   // [Limit: > 0] triangles after triangulation
   size_t max_vertices = 4'000'000;    // [Limit: > 0]
+  // A GLB's JSON chunk: its parser holds about 200 bytes per JSON value
+  // (numbers, strings, keys, arrays, objects), so the values are counted
+  // before it runs. Real models keep their geometry in the BIN chunk and
+  // need a few thousand values; at these limits the worst JSON peaks at
+  // about 50 MiB (tests/reliability/upload_memory_test.cc, docs/reliability.md).
+  size_t max_glb_json_bytes = 4u << 20;  // [Limit: > 0]
+  size_t max_glb_json_values = 250'000;  // [Limit: > 0]
 };
 
 // Parses a mesh file's bytes. Polygons are fan-triangulated; OBJ materials,

@@ -5,3 +5,4 @@ target_link_libraries(samp_raw_http2 PUBLIC samp::base)
 
 samp_add_test(reliability_hostile_clients_test SOURCES hostile_clients_test.cc
   LIBS samp_server_test_support samp_raw_http2)
+samp_add_test(reliability_upload_memory_test SOURCES upload_memory_test.cc LIBS samp::scene)

@@ -483,6 +483,35 @@ TEST(ImportGlbTest, RejectsDeeplyNestedJson) {
   ExpectInvalid(Import(MeshFormat::kGlb, MakeGlb(json, "")), "nests deeper");
 }
 
+// The JSON's size and value count are bounded before tinygltf builds its
+// tree (about 200 bytes a value): a chunk of small numbers would otherwise
+// grow about 100-fold in memory.
+TEST(ImportGlbTest, BoundsTheJsonChunkBeforeParsingIt) {
+  ImportLimits limits;
+  limits.max_glb_json_values = 1000;
+  auto extras = [](int zeros) {
+    std::string json = R"({"asset":{"version":"2.0"},"extras":[0)";
+    for (int i = 1; i < zeros; ++i) json += ",0";
+    return json + "]}";
+  };
+  // The outer object, "asset" and its object, "version", "2.0", "extras"
+  // and its array: 7 values besides the zeros.
+  const auto under = Import(MeshFormat::kGlb, MakeGlb(extras(1000 - 7), ""), limits);
+  EXPECT_NE(under.status().code(), absl::StatusCode::kResourceExhausted) << under.status();
+  const auto over = Import(MeshFormat::kGlb, MakeGlb(extras(1000 - 6), ""), limits);
+  ExpectExhausted(over);
+  EXPECT_THAT(over.status().message(), HasSubstr("1001 values"));
+  // Strings count once, whatever they hold; bytes are bounded on their own.
+  limits = ImportLimits();
+  limits.max_glb_json_bytes = 1024;
+  const auto long_string = Import(
+      MeshFormat::kGlb,
+      MakeGlb(R"({"asset":{"version":"2.0"},"extras":")" + std::string(2000, 'x') + R"("})", ""),
+      limits);
+  ExpectExhausted(long_string);
+  EXPECT_THAT(long_string.status().message(), HasSubstr("JSON chunk is"));
+}
+
 TEST(ImportGlbTest, RefusesExternalBufferFiles) {
   const std::string json =
       R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":12,"uri":"/etc/hostname"}]})";
