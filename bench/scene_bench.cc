@@ -21,6 +21,7 @@
 #include "core/furniture/catalog.h"
 #include "core/furniture/demo_room.h"
 #include "core/nav/navmesh.h"
+#include "core/scene/mesh.h"
 #include "core/scene/scene.h"
 #include "samp/client/client.h"
 #include "server/server.h"
@@ -135,6 +136,55 @@ void BM_BuildScene_200kTriangles(benchmark::State& state) {
   BuildSceneAndNavMesh(state, LargeInputs());
 }
 BENCHMARK(BM_BuildScene_200kTriangles)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// `count` posts (0.3 x 0.5 x 0.3 m boxes) on a 1 m lattice over a 24 x 24 m
+// floor, row by row from a corner: the walkways between them are 0.7 m,
+// 0.2 m of navigable floor for the default agent, so one region holds
+// hundreds of holes. The scene of issue 16's slow builds (511 boxes took
+// 149.5 s, nearly all of it in the navmesh); scattered boxes are easy.
+std::vector<samp::scene::ObjectInput> LatticeOfPosts(int count) {
+  std::vector<samp::scene::ObjectInput> inputs;
+  samp::scene::ObjectInput floor;
+  floor.id = "floor";
+  floor.category = samp::scene::ObjectCategory::kFloor;
+  floor.local_mesh = samp::scene::BoxMesh(Vec3(-12, -0.1f, -12), Vec3(12, 0, 12));
+  inputs.push_back(std::move(floor));
+  constexpr int kPerRow = 23;
+  for (int i = 0; i < count; ++i) {
+    samp::scene::ObjectInput post;
+    post.id = "post_" + std::to_string(i);
+    post.category = samp::scene::ObjectCategory::kObstacle;
+    const Vec3 c(-11.4f + static_cast<float>(i / kPerRow), 0, -11.4f + static_cast<float>(i % kPerRow));
+    post.local_mesh = samp::scene::BoxMesh(c - Vec3(0.15f, 0, 0.15f), c + Vec3(0.15f, 0.5f, 0.15f));
+    inputs.push_back(std::move(post));
+  }
+  return inputs;
+}
+
+// The navmesh stage alone, by post count (state.range(0)).
+void BM_NavMesh_LatticeOfPosts(benchmark::State& state) {
+  auto scene = samp::scene::Scene::Build(LatticeOfPosts(static_cast<int>(state.range(0))), {});
+  if (!scene.ok()) {
+    state.SkipWithError(std::string(scene.status().message()).c_str());
+    return;
+  }
+  const samp::nav::NavInput input = samp::nav::NavInputFromScene(**scene);
+  for (auto _ : state) {
+    auto navmesh = samp::nav::NavMesh::Build(input, {});
+    if (!navmesh.ok()) {
+      state.SkipWithError(std::string(navmesh.status().message()).c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(navmesh);
+  }
+}
+BENCHMARK(BM_NavMesh_LatticeOfPosts)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // A local server and client for the end-to-end benchmarks.
 struct Loopback {

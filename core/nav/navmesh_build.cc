@@ -1,6 +1,6 @@
 // NavMesh::Build: the Recast pipeline over one tile, in named stages:
 // heightfield (walkable, then obstacle triangles) and its span filters ->
-// compact heightfield eroded by the exact agent radius -> regions ->
+// compact heightfield eroded by the exact agent radius -> monotone regions ->
 // contours -> polygon mesh -> detail mesh -> Detour tile, plus the corridor
 // search's portal graph. The queries are in navmesh.cc.
 #include <DetourNavMesh.h>
@@ -334,12 +334,18 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(const NavInput& in
   solid.reset();
   ErodeToRadius(erosion_cells, *chf);
 
-  // Stage 3: regions (watershed over the distance field).
-  if (!rcBuildDistanceField(&ctx, *chf)) return StageFailed("rcBuildDistanceField", ctx);
+  // Stage 3: regions, by monotone partitioning. Watershed regions wrap
+  // around obstacles, so a floor dotted with posts became one region with
+  // hundreds of holes, whose contour rcBuildPolyMesh triangulates and merges
+  // in about cubic time: 500 posts on a 1 m lattice took 146 s, now 0.33 s
+  // (bench/scene_bench.cc, BM_NavMesh_LatticeOfPosts; docs/performance.md).
+  // Monotone regions have no holes; their polygons are longer and thinner,
+  // which the corridor search and the funnel do not mind (paths are as
+  // short: tests/core/nav).
   const int min_region = std::max(1, static_cast<int>(kMinRegionArea / (cs * cs)));
   const int merge_region = std::max(1, static_cast<int>(kMergeRegionArea / (cs * cs)));
-  if (!rcBuildRegions(&ctx, *chf, /*borderSize=*/0, min_region, merge_region)) {
-    return StageFailed("rcBuildRegions", ctx);
+  if (!rcBuildRegionsMonotone(&ctx, *chf, /*borderSize=*/0, min_region, merge_region)) {
+    return StageFailed("rcBuildLayerRegions", ctx);
   }
 
   // Stage 4: contours and polygons.
