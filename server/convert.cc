@@ -54,7 +54,8 @@ absl::Status CheckObjectId(absl::string_view id, absl::string_view path) {
   }
   if (!ok) {
     return Invalid(path, absl::StrCat("must be 1 to ", kMaxIdLength,
-                                      " characters of [A-Za-z0-9_.-], got ", QuoteForError(id)));
+                                      " characters of [A-Za-z0-9_.-], got ",
+                                      QuoteForError(std::string_view(id.data(), id.size()))));
   }
   return absl::OkStatus();
 }
@@ -594,14 +595,11 @@ void ToProto(const motion::CharacterFrame& frame, samp::v1::Frame* out) {
   out->set_phase(ToProto(frame.phase));
 }
 
-std::string QuoteForError(absl::string_view s) {
-  constexpr size_t kShown = 40;
-  return absl::StrCat("'", absl::CHexEscape(s.substr(0, kShown)), s.size() > kShown ? "...'" : "'");
-}
-
 grpc::Status ToGrpcStatus(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
-  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
+  const absl::string_view message = status.message();  // Debian's abseil: not std's
+  return grpc::Status(static_cast<grpc::StatusCode>(status.code()),
+                      BoundedLine(std::string_view(message.data(), message.size())));
 }
 
 }  // namespace samp::server

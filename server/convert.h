@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/quote.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
@@ -128,13 +129,11 @@ void ToProto(const motion::TaskPlan& plan, samp::v1::TaskPlan* out);
 // per stream).
 void ToProto(const motion::CharacterFrame& frame, samp::v1::Frame* out);
 
-// A client-sent string for an error message: quoted, escaped, and cut after
-// 40 characters ("'abc'", "'0123...'"), so errors never echo megabytes.
-std::string QuoteForError(absl::string_view s);
-
 // ---- status ----------------------------------------------------------------
 
-// absl and gRPC share the canonical code numbering; the message is kept.
+// absl and gRPC share the canonical code numbering; the message is kept,
+// bounded and with control bytes escaped (core/base/quote.h BoundedLine):
+// the last guard against client bytes that an error quotes whole.
 grpc::Status ToGrpcStatus(const absl::Status& status);
 
 }  // namespace samp::server

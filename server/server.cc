@@ -9,6 +9,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "core/base/quote.h"
 #include "core/model/goal_net.h"
 #include "core/model/motion_net.h"
 #include "grpc/grpc.h"
@@ -37,8 +38,9 @@ void EnableReflectionOnce() {
 }
 
 void LogToStderr(const std::string& line) {
-  // One write per line, so lines from several threads do not interleave.
-  const std::string with_newline = line + "\n";
+  // One write per line, so lines from several threads do not interleave;
+  // bounded and escaped, since lines may quote what clients sent.
+  const std::string with_newline = BoundedLine(line) + "\n";
   std::fwrite(with_newline.data(), 1, with_newline.size(), stderr);
   std::fflush(stderr);
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/base/quote.h"
 #include "core/scene/mesh_import_internal.h"
 
 namespace samp::scene::internal {
@@ -26,6 +27,7 @@ constexpr uint32_t kChunkJson = 0x4E4F534A;
 constexpr uint32_t kChunkBin = 0x004E4942;
 constexpr int kMaxJsonDepth = 64;
 constexpr size_t kMaxCount = std::numeric_limits<size_t>::max();
+constexpr size_t kMaxQuotedError = 256;  // bytes of tinygltf's message kept
 
 uint32_t ReadU32(std::string_view bytes, size_t offset) {
   uint32_t v;
@@ -383,11 +385,14 @@ absl::Status ParseGlb(std::string_view bytes, const ImportLimits& limits, MeshBu
   } catch (const std::exception& e) {
     // tinygltf reports some malformed inputs by letting std::vector::at or
     // the JSON library throw.
-    return absl::InvalidArgumentError(absl::StrFormat("malformed glTF (%s)", e.what()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("malformed glTF (%s)", BoundedLine(e.what(), kMaxQuotedError)));
   }
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
-    return absl::InvalidArgumentError(absl::StrFormat("malformed glTF: %s", err));
+    // tinygltf's messages quote the file (names, URIs, JSON excerpts).
+    return absl::InvalidArgumentError(
+        absl::StrFormat("malformed glTF: %s", BoundedLine(err, kMaxQuotedError)));
   }
   return AddScene(model, builder);
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/base/quote.h"
 #include "core/scene/mesh_import_internal.h"
 
 namespace samp::scene::internal {
@@ -25,7 +26,7 @@ absl::Status ParseFaceVertex(std::string_view token, size_t vertex_count, uint64
   int64_t value = 0;
   if (!ParseInt64(head, &value)) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("face vertex '%s' does not start with an integer", token));
+        absl::StrFormat("face vertex %s does not start with an integer", QuoteForError(token)));
   }
   const int64_t n = static_cast<int64_t>(vertex_count);
   int64_t resolved;
@@ -57,7 +58,7 @@ absl::Status ParseLine(std::string_view line, MeshBuilder* builder,
       }
       if (!ParseDouble(token, &c)) {
         return absl::InvalidArgumentError(
-            absl::StrFormat("vertex coordinate '%s' is not a number", token));
+            absl::StrFormat("vertex coordinate %s is not a number", QuoteForError(token)));
       }
     }
     // Further values (w, or per-vertex colours) do not change the position.

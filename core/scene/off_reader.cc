@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/base/quote.h"
 #include "core/scene/mesh_import_internal.h"
 
 namespace samp::scene::internal {
@@ -52,7 +53,8 @@ absl::Status ParseKeyword(std::string_view keyword, OffHeader* header) {
   if (take("n")) return absl::InvalidArgumentError("n-dimensional OFF (nOFF) is not supported");
   if (k != "OFF") {
     return absl::InvalidArgumentError(
-        absl::StrFormat("the file does not start with an OFF keyword (got '%s')", keyword));
+        absl::StrFormat("the file does not start with an OFF keyword (got %s)",
+                        QuoteForError(keyword)));
   }
   return absl::OkStatus();
 }
@@ -81,8 +83,9 @@ absl::Status ParseOff(std::string_view bytes, MeshBuilder* builder, LineReader* 
   }
   if (!ParseUint64(counts[0], &header.vertices) || !ParseUint64(counts[1], &header.faces)) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("line %d: counts '%s %s' are not non-negative integers",
-                        reader->line_number(), counts[0], counts[1]));
+        absl::StrFormat("line %d: counts %s %s are not non-negative integers",
+                        reader->line_number(), QuoteForError(counts[0]),
+                        QuoteForError(counts[1])));
   }
   const ImportLimits& limits = builder->limits();
   if (header.vertices > limits.max_vertices) {
@@ -145,7 +148,8 @@ absl::Status ParseOff(std::string_view bytes, MeshBuilder* builder, LineReader* 
       }
       if (!ParseUint64(token, &index)) {
         return absl::InvalidArgumentError(absl::StrFormat(
-            "line %d: face %d index '%s' is not a non-negative integer", line_number, f, token));
+            "line %d: face %d index %s is not a non-negative integer", line_number, f,
+            QuoteForError(token)));
       }
       polygon.push_back(index);
     }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/base/quote.h"
 #include "core/scene/mesh_import_internal.h"
 
 namespace samp::scene::internal {
@@ -87,27 +88,29 @@ absl::Status ParseProperty(std::string_view line, PlyElement* element) {
     property.count_type = FindType(count_type);
     if (property.count_type == nullptr) {
       return absl::InvalidArgumentError(
-          absl::StrFormat("list property '%s' has unknown count type '%s'", name, count_type));
+          absl::StrFormat("list property %s has unknown count type %s", QuoteForError(name),
+                          QuoteForError(count_type)));
     }
     // CGAL allocates a list before reading its entries; a 32-bit or signed
     // count would let one item request gigabytes.
     if (property.count_type->is_float || property.count_type->is_signed ||
         property.count_type->bytes > 2) {
       return absl::InvalidArgumentError(absl::StrFormat(
-          "list property '%s' has count type '%s'; only uchar and ushort are supported", name,
-          count_type));
+          "list property %s has count type %s; only uchar and ushort are supported",
+          QuoteForError(name), QuoteForError(count_type)));
     }
     type = entry_type;
   }
   property.type = FindType(type);
   if (property.type == nullptr) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("property '%s' has unknown type '%s'", name, type));
+        absl::StrFormat("property %s has unknown type %s", QuoteForError(name), QuoteForError(type)));
   }
   property.name = std::string(name);
   if (element->Find(property.name) != nullptr) {
-    return absl::InvalidArgumentError(absl::StrFormat("element '%s' has two properties named '%s'",
-                                                      element->name, property.name));
+    return absl::InvalidArgumentError(absl::StrFormat("element %s has two properties named %s",
+                                                      QuoteForError(element->name),
+                                                      QuoteForError(property.name)));
   }
   element->properties.push_back(std::move(property));
   return absl::OkStatus();
@@ -131,7 +134,7 @@ absl::Status ParseHeader(std::string_view bytes, PlyHeader* header) {
   } else if (format == "binary_big_endian") {
     header->format = PlyFormat::kBinaryBigEndian;
   } else {
-    return absl::InvalidArgumentError(absl::StrFormat("unknown format '%s'", format));
+    return absl::InvalidArgumentError(absl::StrFormat("unknown format %s", QuoteForError(format)));
   }
   while (reader.NextLine(&line)) {
     const size_t n = reader.line_number();
@@ -166,7 +169,7 @@ absl::Status ParseHeader(std::string_view bytes, PlyHeader* header) {
       continue;
     }
     return absl::InvalidArgumentError(
-        absl::StrFormat("header line %d: unknown keyword '%s'", n, keyword));
+        absl::StrFormat("header line %d: unknown keyword %s", n, QuoteForError(keyword)));
   }
   return absl::InvalidArgumentError("the header has no 'end_header' line");
 }
@@ -184,7 +187,8 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
         const PlyProperty* p = e.Find(axis);
         if (p == nullptr || p->count_type != nullptr || !p->type->is_float) {
           return absl::InvalidArgumentError(
-              absl::StrFormat("element '%s' needs a float or double property '%s'", e.name, axis));
+              absl::StrFormat("element %s needs a float or double property '%s'",
+                              QuoteForError(e.name), axis));
         }
       }
       vertices += e.count;
@@ -201,7 +205,8 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
       }
       if (!has_indices) {
         return absl::InvalidArgumentError(absl::StrFormat(
-            "element '%s' needs a list property 'vertex_indices' of int or uint", e.name));
+            "element %s needs a list property 'vertex_indices' of int or uint",
+            QuoteForError(e.name)));
       }
       faces += e.count;
       if (faces > limits.max_triangles) {
@@ -214,14 +219,15 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
         const PlyProperty* p = e.Find(name);
         if (p != nullptr && (p->count_type != nullptr || p->type->name != "uint")) {
           return absl::InvalidArgumentError(
-              absl::StrFormat("halfedge property '%s' must be uint", name));
+              absl::StrFormat("halfedge property %s must be uint", QuoteForError(name)));
         }
       }
     }
     if (e.count == 0) continue;
     if (e.properties.empty()) {
       return absl::InvalidArgumentError(
-          absl::StrFormat("element '%s' has %d items but no properties", e.name, e.count));
+          absl::StrFormat("element %s has %d items but no properties", QuoteForError(e.name),
+                          e.count));
     }
     // Every item needs some bytes: at least its scalars and list counts in
     // binary, a digit and a separator per value in ASCII. Checking the sum
@@ -237,8 +243,8 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
     if (e.count > data_bytes || e.count * item_bytes > data_bytes + 1 ||
         min_data_bytes + e.count * item_bytes > data_bytes + 1) {
       return absl::InvalidArgumentError(
-          absl::StrFormat("header declares %d '%s' items, more than the %d bytes of data can hold",
-                          e.count, e.name, data_bytes));
+          absl::StrFormat("header declares %d %s items, more than the %d bytes of data can hold",
+                          e.count, QuoteForError(e.name), data_bytes));
     }
     min_data_bytes += e.count * item_bytes;
   }

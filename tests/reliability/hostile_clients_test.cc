@@ -156,5 +156,34 @@ TEST_F(HostileClientTest, ACompressedRequestIsRefusedBeforeItIsInflated) {
   ExpectStillServes();
 }
 
+// A scene whose one OBJ file is `obj`.
+samp::v1::SetSceneRequest OneObjScene(const std::string& obj) {
+  samp::v1::SetSceneRequest request = BoxRoom();
+  samp::v1::SceneObject* object = request.add_objects();
+  object->set_id("hostile");
+  object->set_category(samp::v1::OBJECT_CATEGORY_OBSTACLE);
+  samp::v1::MeshFile* file = object->mutable_mesh()->mutable_file();
+  file->set_format(samp::v1::MESH_FORMAT_OBJ);
+  file->set_data(obj);
+  return request;
+}
+
+TEST_F(HostileClientTest, ErrorsQuoteAShortEscapedExcerptOfWhatTheClientSent) {
+  StartServer(TestConfig());
+  // A 10 MiB coordinate: the error used to quote it whole, which does not
+  // fit in gRPC's trailers (the client saw RESOURCE_EXHAUSTED about
+  // metadata instead of the error).
+  samp::v1::SetSceneResponse response;
+  grpc::Status status = SetScene(OneObjScene("v 1 2 " + std::string(10 << 20, 'x') + "\n"),
+                                 &response);
+  EXPECT_CODE(status, grpc::StatusCode::INVALID_ARGUMENT, "(10485760 bytes)");
+  EXPECT_LT(status.error_message().size(), 1024u) << status.error_message().substr(0, 2000);
+  // Terminal escape sequences come back escaped.
+  status = SetScene(OneObjScene("v 1 2 \x1b[2J\x1b[31m\n"), &response);
+  EXPECT_CODE(status, grpc::StatusCode::INVALID_ARGUMENT, "'\\x1b[2J\\x1b[31m'");
+  EXPECT_EQ(status.error_message().find('\x1b'), std::string::npos);
+  ExpectStillServes();
+}
+
 }  // namespace
 }  // namespace samp::server::testing
