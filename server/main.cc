@@ -35,7 +35,8 @@ ABSL_FLAG(int, worker_threads, kDefaults.worker_threads,
 ABSL_FLAG(uint64_t, worker_queue, kDefaults.worker_queue_size,
           "Tasks that may wait for a worker; beyond it calls fail RESOURCE_EXHAUSTED.");
 ABSL_FLAG(uint64_t, scene_store_mb, kDefaults.scene_store_bytes / kMiB,
-          "Memory for stored scenes (MiB); least recently used scenes are evicted beyond it.");
+          "Memory for stored scenes (MiB), those that sessions use included; least recently "
+          "used idle scenes are evicted beyond it.");
 ABSL_FLAG(double, shutdown_notice_seconds, kDefaults.shutdown_notice_seconds,
           "After SIGTERM, how long the server keeps accepting calls while its health "
           "service already reports NOT_SERVING (time for load balancers to notice).");

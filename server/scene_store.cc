@@ -146,6 +146,15 @@ absl::StatusOr<std::shared_ptr<const StoredScene>> SceneStore::Insert(
     lru_.splice(lru_.begin(), lru_, it->second.lru_position);
     return it->second.scene;
   }
+  // Would it fit once every idle scene were gone?
+  size_t held = 0;
+  for (const auto& [id, entry] : entries_) held += Idle(entry) ? 0 : entry.bytes;
+  if (held + bytes > capacity_bytes_) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "scene needs ", bytes, " bytes of server memory, but ", held, " of the scene store's ",
+        capacity_bytes_, " bytes (--scene_store_mb) hold scenes that live sessions use; close "
+        "sessions (CloseSession) or retry on another replica"));
+  }
   lru_.push_front(scene->id);
   const std::string& id = lru_.front();
   entries_.emplace(id, Entry{scene, bytes, lru_.begin()});
@@ -169,6 +178,7 @@ void SceneStore::EvictLocked(std::string_view keep) {
     --victim;
     if (*victim == keep) continue;
     auto entry = entries_.find(*victim);
+    if (!Idle(entry->second)) continue;  // evicting it would free nothing
     used_bytes_ -= entry->second.bytes;
     entries_.erase(entry);
     victim = lru_.erase(victim);

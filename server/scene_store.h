@@ -82,8 +82,10 @@ struct StoredScene {
 size_t MemoryBytesOf(const StoredScene& stored);
 
 // Thread-safe. The mutex is held only for map operations; callers keep the
-// shared_ptrs they got, so eviction never invalidates work in progress (an
-// evicted scene lives until its last user drops it, but no longer counts).
+// shared_ptrs they got, so eviction never invalidates work in progress.
+// Eviction spares scenes that someone else holds (a live session, a call in
+// progress): evicting them would free nothing, so they stay stored and keep
+// counting against the capacity until their last holder lets go.
 class SceneStore {
  public:
   explicit SceneStore(size_t capacity_bytes);
@@ -93,17 +95,19 @@ class SceneStore {
   std::shared_ptr<const StoredScene> Get(std::string_view id);
 
   // Stores `scene` as `bytes` big and marks it most recently used, evicting
-  // least recently used scenes until everything fits. If a scene with the
-  // same id is already present, keeps and returns that one instead (ids are
-  // content hashes, so both are the same scene). Error ResourceExhausted when
-  // `bytes` exceeds the whole capacity (nothing is evicted then).
+  // least recently used scenes nobody else holds until everything fits. If a
+  // scene with the same id is already present, keeps and returns that one
+  // instead (ids are content hashes, so both are the same scene). Error
+  // ResourceExhausted when `bytes` exceeds the whole capacity, or when it
+  // does not fit beside the scenes that are held (nothing is evicted then).
   absl::StatusOr<std::shared_ptr<const StoredScene>> Insert(
       std::shared_ptr<const StoredScene> scene, size_t bytes);
 
   // Records that scene `id` now occupies `bytes` (it built a navmesh for a
-  // new agent size) and evicts other scenes, least recently used first, until
-  // everything fits again. The scene itself is never evicted by its own
-  // growth. No-op if `id` is absent.
+  // new agent size) and evicts other scenes nobody else holds, least
+  // recently used first, until everything fits again (or only held scenes
+  // are left: the navmesh exists already). The scene itself is never
+  // evicted by its own growth. No-op if `id` is absent.
   void Resize(std::string_view id, size_t bytes);
 
   size_t capacity_bytes() const { return capacity_bytes_; }
@@ -119,9 +123,11 @@ class SceneStore {
     std::list<std::string>::iterator lru_position;
   };
 
-  // Evicts from the least recently used end, sparing `keep`, until used <=
-  // capacity or only `keep` is left.
+  // Evicts from the least recently used end, sparing `keep` and the scenes
+  // held outside the store, until used <= capacity or none is left to evict.
   void EvictLocked(std::string_view keep) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Whether only the store holds `entry`'s scene.
+  static bool Idle(const Entry& entry) { return entry.scene.use_count() == 1; }
 
   const size_t capacity_bytes_;
   mutable absl::Mutex mu_;

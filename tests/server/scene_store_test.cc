@@ -137,15 +137,32 @@ TEST(SceneStoreTest, InsertingAPresentIdKeepsTheStoredScene) {
   EXPECT_EQ(store.used_bytes(), 10u);
 }
 
-TEST(SceneStoreTest, EvictedScenesLiveOnWhileInUse) {
-  SceneStore store(50);
+// A scene a live session holds stays stored and counted: evicting it would
+// free nothing (the session keeps it alive), so the store would hold more
+// than its capacity while saying it does not.
+TEST(SceneStoreTest, HeldScenesAreNotEvictedAndCountAgainstTheCapacity) {
+  SceneStore store(100);
   ASSERT_TRUE(store.Insert(Entry("a"), 40).ok());
-  std::shared_ptr<const StoredScene> held = store.Get("a");
+  std::shared_ptr<const StoredScene> held = store.Get("a");  // a session's
   ASSERT_TRUE(store.Insert(Entry("b"), 40).ok());
+  // c evicts b, the idle one, although a is the least recently used.
+  ASSERT_TRUE(store.Insert(Entry("c"), 40).ok());
+  EXPECT_NE(store.Get("a"), nullptr);
+  EXPECT_EQ(store.Get("b"), nullptr);
+  EXPECT_EQ(store.used_bytes(), 80u);
+  // Beside a and c, both held, d cannot fit: refused, nothing evicted.
+  std::shared_ptr<const StoredScene> also_held = store.Get("c");
+  absl::StatusOr<std::shared_ptr<const StoredScene>> d = store.Insert(Entry("d"), 40);
+  EXPECT_EQ(d.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(d.status().message(), HasSubstr("live sessions"));
+  EXPECT_EQ(store.size(), 2u);
+  EXPECT_EQ(store.used_bytes(), 80u);
+  // Once the sessions let go, their scenes are evictable again.
+  held.reset();
+  ASSERT_TRUE(store.Insert(Entry("d"), 40).ok());
   EXPECT_EQ(store.Get("a"), nullptr);
-  ASSERT_NE(held, nullptr);
-  EXPECT_EQ(held->id, "a");
-  EXPECT_EQ(store.used_bytes(), 40u);  // the evicted one no longer counts
+  EXPECT_NE(store.Get("c"), nullptr);
+  EXPECT_EQ(store.used_bytes(), 80u);
 }
 
 TEST(SceneStoreTest, GrowingSceneEvictsOthersButNotItself) {
