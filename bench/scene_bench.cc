@@ -154,7 +154,8 @@ std::vector<samp::scene::ObjectInput> LatticeOfPosts(int count) {
     samp::scene::ObjectInput post;
     post.id = "post_" + std::to_string(i);
     post.category = samp::scene::ObjectCategory::kObstacle;
-    const Vec3 c(-11.4f + static_cast<float>(i / kPerRow), 0, -11.4f + static_cast<float>(i % kPerRow));
+    const Vec3 c(-11.4f + static_cast<float>(i / kPerRow), 0,
+                 -11.4f + static_cast<float>(i % kPerRow));
     post.local_mesh = samp::scene::BoxMesh(c - Vec3(0.15f, 0, 0.15f), c + Vec3(0.15f, 0.5f, 0.15f));
     inputs.push_back(std::move(post));
   }

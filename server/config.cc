@@ -62,8 +62,8 @@ absl::Status ServerConfig::Validate() const {
                                                    "], got ", session_ttl_seconds));
   }
   if (!(stream_stall_seconds >= 0.1 && stream_stall_seconds <= 3600)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "stream_stall_seconds: must be in [0.1, 3600], got ", stream_stall_seconds));
+    return absl::InvalidArgumentError(
+        absl::StrCat("stream_stall_seconds: must be in [0.1, 3600], got ", stream_stall_seconds));
   }
   // gRPC takes the message size as an int.
   if (limits.max_message_bytes == 0 || limits.max_message_bytes > size_t{INT_MAX}) {

@@ -31,8 +31,8 @@ struct RequestLimits {
   int max_path_waypoints = 256;      // [Limit: 2 .. 65535] a longer path is partial
   size_t max_agent_variants = 8;     // [Limit: > 0] navmeshes per scene (agent sizes)
   // Characters (docs/sessions.md).
-  size_t max_sessions = 1000;  // [Limit: > 0] open sessions, all scenes together
-  size_t max_streams = 500;    // [Limit: > 0] StepFrames calls running at once
+  size_t max_sessions = 1000;               // [Limit: > 0] open sessions, all scenes together
+  size_t max_streams = 500;                 // [Limit: > 0] StepFrames calls running at once
   size_t max_streams_per_connection = 100;  // [Limit: > 0] of them on one client connection
   // [Limit: 1 .. 2^31 - 1] frames one StepFrames may ask for (10 min at 30 fps).
   uint32_t max_frame_budget = 30 * 600;
@@ -55,8 +55,8 @@ struct ServerConfig {
   // [Limit: non-empty] address to listen on: loopback unless told otherwise
   // (the container and Kubernetes manifests pass --host=0.0.0.0).
   std::string host = "127.0.0.1";
-  int port = kDefaultPort;       // [Limit: 0 .. 65535] 0 = pick a free port (tests)
-  int worker_threads = 2;        // [Limit: 1 .. 256] the service's own pool for heavy work
+  int port = kDefaultPort;  // [Limit: 0 .. 65535] 0 = pick a free port (tests)
+  int worker_threads = 2;   // [Limit: 1 .. 256] the service's own pool for heavy work
   // [Limit: > 0] tasks waiting for a worker; beyond it: RESOURCE_EXHAUSTED.
   size_t worker_queue_size = 64;
   size_t scene_store_bytes = size_t{4} << 30;  // [Limit: > 0] LRU-evicted beyond this

@@ -53,9 +53,9 @@ absl::Status CheckObjectId(absl::string_view id, absl::string_view path) {
          (absl::ascii_isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-');
   }
   if (!ok) {
-    return Invalid(path, absl::StrCat("must be 1 to ", kMaxIdLength,
-                                      " characters of [A-Za-z0-9_.-], got ",
-                                      QuoteForError(std::string_view(id.data(), id.size()))));
+    return Invalid(
+        path, absl::StrCat("must be 1 to ", kMaxIdLength, " characters of [A-Za-z0-9_.-], got ",
+                           QuoteForError(std::string_view(id.data(), id.size()))));
   }
   return absl::OkStatus();
 }

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "core/base/quote.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "core/base/quote.h"
 #include "core/geometry/geometry.h"
 #include "core/motion/character.h"
 #include "core/nav/navmesh.h"

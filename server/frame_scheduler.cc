@@ -472,11 +472,10 @@ Clock::time_point FrameScheduler::CancelIfStalled(Stream* stream, Clock::time_po
   }
   if (now < deadline) return deadline;
   stream->cancel_requested_ = true;
-  log_(absl::StrCat(
-      "StepFrames: session ", stream->session().id(), ": no write completed in ",
-      absl::FormatDuration(absl::FromChrono(now - stream->write_started_)),
-      closed ? " after the session was closed" : " (the client reads no frames)",
-      "; the call is cancelled"));
+  log_(absl::StrCat("StepFrames: session ", stream->session().id(), ": no write completed in ",
+                    absl::FormatDuration(absl::FromChrono(now - stream->write_started_)),
+                    closed ? " after the session was closed" : " (the client reads no frames)",
+                    "; the call is cancelled"));
   if (!closed) {
     absl::MutexLock lock(&stats_mu_);
     ++counts_.streams_stalled;

@@ -150,10 +150,11 @@ absl::StatusOr<std::shared_ptr<const StoredScene>> SceneStore::Insert(
   size_t held = 0;
   for (const auto& [id, entry] : entries_) held += Idle(entry) ? 0 : entry.bytes;
   if (held + bytes > capacity_bytes_) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "scene needs ", bytes, " bytes of server memory, but ", held, " of the scene store's ",
-        capacity_bytes_, " bytes (--scene_store_mb) hold scenes that live sessions use; close "
-        "sessions (CloseSession) or retry on another replica"));
+    return absl::ResourceExhaustedError(
+        absl::StrCat("scene needs ", bytes, " bytes of server memory, but ", held,
+                     " of the scene store's ", capacity_bytes_,
+                     " bytes (--scene_store_mb) hold scenes that live sessions use; close "
+                     "sessions (CloseSession) or retry on another replica"));
   }
   lru_.push_front(scene->id);
   const std::string& id = lru_.front();

@@ -926,8 +926,8 @@ struct Character::State {
     const float n = way.norm();
     if (n < 1e-4f) return Vec3::Zero();
     const Vec3 unit = way / n;
-    for (float moved = kControl.surface_step;
-         moved <= kControl.surface_search && moved < up; moved += kControl.surface_step) {
+    for (float moved = kControl.surface_step; moved <= kControl.surface_search && moved < up;
+         moved += kControl.surface_step) {
       const Vec3 q = p + moved * unit;
       if (scene.PenetrationDepth(q) <= 0.0f) return q - p;
     }

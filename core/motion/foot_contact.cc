@@ -128,7 +128,8 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
       const float drift = HorizontalDistance(ankle, foot.lock);
       if (drift > options_.max_drift) {
         const float pull = 1.0f - options_.max_drift / drift;
-        const Vec3 move(pull * (ankle.x() - foot.lock.x()), 0.0f, pull * (ankle.z() - foot.lock.z()));
+        const Vec3 move(pull * (ankle.x() - foot.lock.x()), 0.0f,
+                        pull * (ankle.z() - foot.lock.z()));
         foot.lock += move;
         foot.lock_ball += move;
       }
@@ -200,8 +201,8 @@ void FootContact::Apply(const skeleton::Skeleton& sk, const clip::ContactLabels&
     // out with it (IK keeps the ankle's rotation, so the foot moves whole).
     const Vec3 ball_out = exit(g.positions[I(leg.ball)]);
     if (ball_out.squaredNorm() > 0.0f) {
-      skeleton::SolveTwoBoneIk(sk, leg.limb, g.positions[I(leg.ankle)] + ball_out,
-                               KneePole(g, leg), pose);
+      skeleton::SolveTwoBoneIk(sk, leg.limb, g.positions[I(leg.ankle)] + ball_out, KneePole(g, leg),
+                               pose);
       skeleton::ForwardKinematics(sk, *pose, &g);
     }
   }

@@ -46,7 +46,7 @@ struct FootContactOptions {
   float lock_on = 0.6f;           // contact label that locks a foot [Limit: 0 .. 1]
   float lock_off = 0.4f;          // and that lets it go (< lock_on)
   float max_lock_speed = 1.0f;    // [Units: m/s] a faster foot is swinging, not landing
-  float max_drift = 0.2f;        // [Units: m] the farthest a lock trails the network's ankle
+  float max_drift = 0.2f;         // [Units: m] the farthest a lock trails the network's ankle
   int blend_in_frames = 3;        // [Limit: >= 1]
   int blend_out_frames = 6;       // [Limit: >= 1]
   float min_ankle_share = 0.85f;  // of the flat-foot ankle height, above the surface
@@ -55,9 +55,9 @@ struct FootContactOptions {
   // share of the ankle-ball bone (sin 45 deg); a ball needing more lifts
   // the ankle too.
   float max_ball_rise = 0.7f;
-  float max_lift = 0.2f;          // [Units: m] body height correction, up
-  float max_lower = 0.05f;        // [Units: m] and down
-  float lift_rate = 0.35f;        // share of the remaining correction per frame
+  float max_lift = 0.2f;    // [Units: m] body height correction, up
+  float max_lower = 0.05f;  // [Units: m] and down
+  float lift_rate = 0.35f;  // share of the remaining correction per frame
 };
 
 // The height of the surface a foot joint at `p` must stay above (world y,

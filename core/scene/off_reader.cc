@@ -52,9 +52,8 @@ absl::Status ParseKeyword(std::string_view keyword, OffHeader* header) {
   header->homogeneous = take("4");
   if (take("n")) return absl::InvalidArgumentError("n-dimensional OFF (nOFF) is not supported");
   if (k != "OFF") {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("the file does not start with an OFF keyword (got %s)",
-                        QuoteForError(keyword)));
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "the file does not start with an OFF keyword (got %s)", QuoteForError(keyword)));
   }
   return absl::OkStatus();
 }
@@ -84,8 +83,7 @@ absl::Status ParseOff(std::string_view bytes, MeshBuilder* builder, LineReader* 
   if (!ParseUint64(counts[0], &header.vertices) || !ParseUint64(counts[1], &header.faces)) {
     return absl::InvalidArgumentError(
         absl::StrFormat("line %d: counts %s %s are not non-negative integers",
-                        reader->line_number(), QuoteForError(counts[0]),
-                        QuoteForError(counts[1])));
+                        reader->line_number(), QuoteForError(counts[0]), QuoteForError(counts[1])));
   }
   const ImportLimits& limits = builder->limits();
   if (header.vertices > limits.max_vertices) {
@@ -147,9 +145,9 @@ absl::Status ParseOff(std::string_view bytes, MeshBuilder* builder, LineReader* 
             "line %d: face %d declares %d vertices but lists %d", line_number, f, size, i));
       }
       if (!ParseUint64(token, &index)) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "line %d: face %d index %s is not a non-negative integer", line_number, f,
-            QuoteForError(token)));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("line %d: face %d index %s is not a non-negative integer", line_number,
+                            f, QuoteForError(token)));
       }
       polygon.push_back(index);
     }

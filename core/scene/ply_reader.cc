@@ -95,16 +95,16 @@ absl::Status ParseProperty(std::string_view line, PlyElement* element) {
     // count would let one item request gigabytes.
     if (property.count_type->is_float || property.count_type->is_signed ||
         property.count_type->bytes > 2) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "list property %s has count type %s; only uchar and ushort are supported",
-          QuoteForError(name), QuoteForError(count_type)));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("list property %s has count type %s; only uchar and ushort are supported",
+                          QuoteForError(name), QuoteForError(count_type)));
     }
     type = entry_type;
   }
   property.type = FindType(type);
   if (property.type == nullptr) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("property %s has unknown type %s", QuoteForError(name), QuoteForError(type)));
+    return absl::InvalidArgumentError(absl::StrFormat("property %s has unknown type %s",
+                                                      QuoteForError(name), QuoteForError(type)));
   }
   property.name = std::string(name);
   if (element->Find(property.name) != nullptr) {
@@ -186,9 +186,8 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
       for (const char* axis : {"x", "y", "z"}) {
         const PlyProperty* p = e.Find(axis);
         if (p == nullptr || p->count_type != nullptr || !p->type->is_float) {
-          return absl::InvalidArgumentError(
-              absl::StrFormat("element %s needs a float or double property '%s'",
-                              QuoteForError(e.name), axis));
+          return absl::InvalidArgumentError(absl::StrFormat(
+              "element %s needs a float or double property '%s'", QuoteForError(e.name), axis));
         }
       }
       vertices += e.count;
@@ -204,9 +203,9 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
             p != nullptr && p->count_type != nullptr && p->type->bytes == 4 && !p->type->is_float;
       }
       if (!has_indices) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "element %s needs a list property 'vertex_indices' of int or uint",
-            QuoteForError(e.name)));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("element %s needs a list property 'vertex_indices' of int or uint",
+                            QuoteForError(e.name)));
       }
       faces += e.count;
       if (faces > limits.max_triangles) {
@@ -225,9 +224,8 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
     }
     if (e.count == 0) continue;
     if (e.properties.empty()) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("element %s has %d items but no properties", QuoteForError(e.name),
-                          e.count));
+      return absl::InvalidArgumentError(absl::StrFormat("element %s has %d items but no properties",
+                                                        QuoteForError(e.name), e.count));
     }
     // Every item needs some bytes: at least its scalars and list counts in
     // binary, a digit and a separator per value in ASCII. Checking the sum

@@ -26,15 +26,7 @@ namespace {
 using reliability::NeverReadingCall;
 
 constexpr char kStepFrames[] = "/samp.v1.MotionService/StepFrames";
-
-samp::v1::StepFramesRequest Steps(const std::string& session_id, uint32_t budget,
-                                  samp::v1::Pacing pacing = samp::v1::PACING_REAL_TIME) {
-  samp::v1::StepFramesRequest request;
-  request.set_session_id(session_id);
-  request.set_frame_budget(budget);
-  request.set_pacing(pacing);
-  return request;
-}
+constexpr samp::v1::Pacing kRealTime = samp::v1::PACING_REAL_TIME;
 
 // Polls `done` every 20 ms until it holds or `timeout` passes.
 template <typename Predicate>
@@ -64,11 +56,15 @@ TEST_F(HostileClientTest, StreamsWhoseClientNeverReadsAreCancelledAndTheirSessio
   const std::string b = NewSession(scene, V(3, 0, 0), 2);
   const std::string c = NewSession(scene, V(0, 0, 3), 3);
   NeverReadingCall stall_a, stall_b;
-  ASSERT_TRUE(stall_a.Start(server_->port(), kStepFrames, Steps(a, 9000).SerializeAsString()).ok());
-  ASSERT_TRUE(stall_b.Start(server_->port(), kStepFrames, Steps(b, 9000).SerializeAsString()).ok());
+  ASSERT_TRUE(
+      stall_a.Start(server_->port(), kStepFrames, Steps(a, 9000, kRealTime).SerializeAsString())
+          .ok());
+  ASSERT_TRUE(
+      stall_b.Start(server_->port(), kStepFrames, Steps(b, 9000, kRealTime).SerializeAsString())
+          .ok());
   ASSERT_TRUE(Eventually([&] { return OpenStreams() == 2; }, std::chrono::seconds(2)));
   // Both slots are held: a well-behaved client is refused meanwhile.
-  EXPECT_CODE(StepFrames(Steps(c, 3)).status, grpc::StatusCode::RESOURCE_EXHAUSTED,
+  EXPECT_CODE(StepFrames(Steps(c, 3, kRealTime)).status, grpc::StatusCode::RESOURCE_EXHAUSTED,
               "--max_streams");
   // Within the stall timeout (and a margin for a slow machine) both are
   // cancelled and counted.
@@ -77,7 +73,7 @@ TEST_F(HostileClientTest, StreamsWhoseClientNeverReadsAreCancelledAndTheirSessio
   EXPECT_EQ(server_->stream_stats().streams_stalled, 2u);
   // The slots and the sessions are free again.
   for (const std::string& session : {a, c}) {
-    const StreamResult result = StepFrames(Steps(session, 3, samp::v1::PACING_AS_FAST_AS_POSSIBLE));
+    const StreamResult result = StepFrames(Steps(session, 3));
     EXPECT_TRUE(result.status.ok()) << Describe(result.status);
     EXPECT_EQ(result.frames().size(), 3u);
   }
@@ -90,7 +86,8 @@ TEST_F(HostileClientTest, CloseSessionEndsAStreamWhoseClientNeverReadsAtOnce) {
   const std::string session = NewSession(BoxRoomId(), V(-3, 0, 0), 1);
   NeverReadingCall stall;
   ASSERT_TRUE(
-      stall.Start(server_->port(), kStepFrames, Steps(session, 9000).SerializeAsString()).ok());
+      stall.Start(server_->port(), kStepFrames, Steps(session, 9000, kRealTime).SerializeAsString())
+          .ok());
   ASSERT_TRUE(Eventually([&] { return OpenStreams() == 1; }, std::chrono::seconds(2)));
   const auto closed_at = std::chrono::steady_clock::now();
   ASSERT_TRUE(CloseSession(session).ok());
@@ -115,20 +112,21 @@ TEST_F(HostileClientTest, OneConnectionGetsAtMostItsShareOfTheStreams) {
   for (uint64_t seed : {1, 2}) {
     auto h = std::make_unique<Held>();
     h->context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-    h->reader = stub_->StepFrames(&h->context, Steps(NewSession(scene, V(-3, 0, 0), seed), 9000));
+    h->reader = stub_->StepFrames(&h->context,
+                                  Steps(NewSession(scene, V(-3, 0, 0), seed), 9000, kRealTime));
     samp::v1::StepFramesResponse first;
     ASSERT_TRUE(h->reader->Read(&first));  // admitted and streaming
     held.push_back(std::move(h));
   }
   const std::string third = NewSession(scene, V(3, 0, 0), 3);
-  EXPECT_CODE(StepFrames(Steps(third, 3)).status, grpc::StatusCode::RESOURCE_EXHAUSTED,
+  EXPECT_CODE(StepFrames(Steps(third, 3, kRealTime)).status, grpc::StatusCode::RESOURCE_EXHAUSTED,
               "--max_streams_per_connection");
   // Another connection (its own subchannel, not the shared one) may stream.
   grpc::ChannelArguments args;
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
   auto other = samp::v1::MotionService::NewStub(
       grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args));
-  const StreamResult result = RunStepFrames(other.get(), Steps(third, 3));
+  const StreamResult result = RunStepFrames(other.get(), Steps(third, 3, kRealTime));
   EXPECT_TRUE(result.status.ok()) << Describe(result.status);
   for (auto& h : held) {
     h->context.TryCancel();
@@ -174,8 +172,8 @@ TEST_F(HostileClientTest, ErrorsQuoteAShortEscapedExcerptOfWhatTheClientSent) {
   // fit in gRPC's trailers (the client saw RESOURCE_EXHAUSTED about
   // metadata instead of the error).
   samp::v1::SetSceneResponse response;
-  grpc::Status status = SetScene(OneObjScene("v 1 2 " + std::string(10 << 20, 'x') + "\n"),
-                                 &response);
+  grpc::Status status =
+      SetScene(OneObjScene("v 1 2 " + std::string(10 << 20, 'x') + "\n"), &response);
   EXPECT_CODE(status, grpc::StatusCode::INVALID_ARGUMENT, "(10485760 bytes)");
   EXPECT_LT(status.error_message().size(), 1024u) << status.error_message().substr(0, 2000);
   // Terminal escape sequences come back escaped.

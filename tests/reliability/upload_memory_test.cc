@@ -48,7 +48,7 @@ std::string ObjectsGlb(size_t count) {
 }
 
 struct Measured {
-  double peak_mib = 0;      // of the import, less the bytes' own
+  double peak_mib = 0;  // of the import, less the bytes' own
   double input_mib = 0;
   absl::StatusCode code = absl::StatusCode::kOk;
 };
@@ -58,7 +58,10 @@ Measured MeasureImport(const std::function<std::string()>& make, const ImportLim
   const std::string probe = make();
   m.input_mib = static_cast<double>(probe.size()) / (1 << 20);
   m.code = ImportMeshFile(MeshFormat::kGlb, probe, limits).status().code();
-  const double bytes_only = ChildPeakMiB([&] { volatile size_t n = make().size(); (void)n; });
+  const double bytes_only = ChildPeakMiB([&] {
+    volatile size_t n = make().size();
+    (void)n;
+  });
   const double with_import = ChildPeakMiB([&] {
     const std::string bytes = make();
     (void)ImportMeshFile(MeshFormat::kGlb, bytes, limits);

@@ -48,6 +48,15 @@ const samp::v1::TaskPlan* StreamResult::plan() const {
   return nullptr;
 }
 
+samp::v1::StepFramesRequest Steps(const std::string& session_id, uint32_t budget,
+                                  samp::v1::Pacing pacing) {
+  samp::v1::StepFramesRequest request;
+  request.set_session_id(session_id);
+  request.set_frame_budget(budget);
+  request.set_pacing(pacing);
+  return request;
+}
+
 std::string Describe(const grpc::Status& status) {
   return absl::StrCat(status.error_code(), ": ", status.error_message());
 }

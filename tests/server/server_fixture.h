@@ -46,6 +46,10 @@ StreamResult RunStepFrames(samp::v1::MotionService::Stub* stub,
 std::string NewSessionOn(samp::v1::MotionService::Stub* stub, const std::string& scene_id,
                          const samp::v1::Vec3& start, uint64_t seed, float heading = 0.0f);
 
+// A StepFrames request: `budget` frames of `session_id`'s current command.
+samp::v1::StepFramesRequest Steps(const std::string& session_id, uint32_t budget,
+                                  samp::v1::Pacing pacing = samp::v1::PACING_AS_FAST_AS_POSSIBLE);
+
 // "CODE: message", for assertion output.
 std::string Describe(const grpc::Status& status);
 

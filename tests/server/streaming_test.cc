@@ -30,15 +30,6 @@ using Steady = std::chrono::steady_clock;
 
 constexpr double kFrame = 1.0 / 30.0;
 
-samp::v1::StepFramesRequest Steps(const std::string& session_id, uint32_t budget,
-                                  samp::v1::Pacing pacing = samp::v1::PACING_AS_FAST_AS_POSSIBLE) {
-  samp::v1::StepFramesRequest request;
-  request.set_session_id(session_id);
-  request.set_frame_budget(budget);
-  request.set_pacing(pacing);
-  return request;
-}
-
 // A stream read message by message, for tests that act in the middle of it.
 class OpenStream {
  public:
