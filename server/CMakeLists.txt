@@ -42,6 +42,7 @@ add_library(samp_server_lib STATIC
   convert.cc
   deferred_call.cc
   frame_scheduler.cc
+  malformed_request.cc
   models.cc
   motion_service.cc
   scene_store.cc

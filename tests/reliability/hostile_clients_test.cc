@@ -5,6 +5,7 @@
 // Each test failed on the server before its defence and is bounded to a few
 // seconds.
 #include <chrono>
+#include <future>
 #include <memory>
 #include <string>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "grpc/grpc.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
+#include "grpcpp/generic/generic_stub.h"
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
 #include "gtest/gtest.h"
@@ -180,6 +182,55 @@ TEST_F(HostileClientTest, ErrorsQuoteAShortEscapedExcerptOfWhatTheClientSent) {
   status = SetScene(OneObjScene("v 1 2 \x1b[2J\x1b[31m\n"), &response);
   EXPECT_CODE(status, grpc::StatusCode::INVALID_ARGUMENT, "'\\x1b[2J\\x1b[31m'");
   EXPECT_EQ(status.error_message().find('\x1b'), std::string::npos);
+  ExpectStillServes();
+}
+
+// `bytes` sent as the request of `method`, unparsed: what a broken or
+// hostile client puts on the wire.
+grpc::Status CallWithRawRequest(grpc::Channel* channel, const std::string& method,
+                                const std::string& bytes) {
+  grpc::GenericStub stub(channel->shared_from_this());
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  const grpc::Slice slice(bytes);
+  const grpc::ByteBuffer request(&slice, 1);
+  grpc::ByteBuffer response;
+  std::promise<grpc::Status> done;
+  stub.UnaryCall(&context, method, grpc::StubOptions(), &request, &response,
+                 [&done](grpc::Status status) { done.set_value(std::move(status)); });
+  return done.get_future().get();
+}
+
+TEST_F(HostileClientTest, MalformedRequestsAreInvalidArgumentNamingTheMessage) {
+  StartServer(TestConfig());
+  struct Case {
+    const char* method;
+    std::string bytes;
+  };
+  const Case cases[] = {
+      // session_id (field 1, a string) of 5 bytes, 2 sent.
+      {"/samp.v1.MotionService/CloseSession", std::string("\x0a\x05"
+                                                          "ab",
+                                                          4)},
+      // A varint that never ends.
+      {"/samp.v1.MotionService/SampleGoals", std::string("\x20\xff\xff\xff", 4)},
+      // Invalid UTF-8 in a string field.
+      {"/samp.v1.MotionService/CreateSession", std::string("\x0a\x02\xff\xfe", 4)},
+      // Field number 0.
+      {"/samp.v1.MotionService/PlanPath", std::string("\x00\x01", 2)},
+      // A server-streaming call, truncated.
+      {"/samp.v1.MotionService/StepFrames", std::string("\x0a\x09sess", 6)},
+  };
+  for (const Case& c : cases) {
+    const grpc::Status status = CallWithRawRequest(channel_.get(), c.method, c.bytes);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
+        << c.method << ": " << Describe(status);
+    EXPECT_THAT(status.error_message(), ::testing::HasSubstr("request: not a valid samp.v1."))
+        << c.method;
+  }
+  // A method that does not exist is still UNIMPLEMENTED.
+  EXPECT_EQ(CallWithRawRequest(channel_.get(), "/samp.v1.MotionService/Nope", "").error_code(),
+            grpc::StatusCode::UNIMPLEMENTED);
   ExpectStillServes();
 }
 
