@@ -49,10 +49,16 @@ bool DeferredCall::Finish(const grpc::Status& status, const google::protobuf::Me
   return true;
 }
 
+bool DeferredCall::Wanted() const {
+  absl::MutexLock lock(&mu_);
+  return state_ != State::kFinished && !cancelled_;
+}
+
 void DeferredCall::OnCancel() {
   grpc::ServerUnaryReactor* reactor;
   {
     absl::MutexLock lock(&mu_);
+    cancelled_ = true;
     // A working call still has a worker reading its request; it finishes the
     // call itself (and gRPC drops the late answer).
     if (state_ != State::kPending) return;

@@ -37,6 +37,11 @@ class DeferredCall {
   // becomes a copy of `response` first.
   bool Finish(const grpc::Status& status, const google::protobuf::Message* response = nullptr);
 
+  // Whether the call still wants an answer: not finished, and not
+  // cancelled (a working call stays open after its cancellation, but its
+  // client has gone: whatever it waits for may be abandoned).
+  bool Wanted() const;
+
   // The call's response message, to fill in place. Only between a successful
   // BeginWork() and Finish().
   google::protobuf::Message* response() const { return response_; }
@@ -49,8 +54,9 @@ class DeferredCall {
   void OnCancel();
 
   google::protobuf::Message* const response_;
-  absl::Mutex mu_;
+  mutable absl::Mutex mu_;
   State state_ ABSL_GUARDED_BY(mu_) = State::kPending;
+  bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
   grpc::ServerUnaryReactor* reactor_ ABSL_GUARDED_BY(mu_) = nullptr;  // until Finish
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -76,14 +77,25 @@ struct BuiltScene {
   double navmesh_seconds = 0;
 };
 
+// Between its stages a build asks `abandoned` whether anyone still waits
+// for it; if not, it stops with CANCELLED naming the stage it got to.
+absl::Status CheckWanted(const std::function<bool()>& abandoned, const char* stage) {
+  if (!abandoned()) return absl::OkStatus();
+  return absl::CancelledError(
+      absl::StrCat("abandoned after ", stage, ": every caller cancelled or passed its deadline"));
+}
+
 absl::StatusOr<BuiltScene> Build(const std::string& id, const samp::v1::SetSceneRequest& request,
-                                 const RequestLimits& limits) {
+                                 const RequestLimits& limits,
+                                 const std::function<bool()>& abandoned) {
   const absl::Time start = absl::Now();
   absl::StatusOr<SceneBuildInput> input = ToSceneBuildInput(request, limits);
   if (!input.ok()) return input.status();
+  if (absl::Status s = CheckWanted(abandoned, "the mesh import"); !s.ok()) return s;
   absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
       scene::Scene::Build(std::move(input->objects), input->options);
   if (!scene.ok()) return scene.status();
+  if (absl::Status s = CheckWanted(abandoned, "the scene stage"); !s.ok()) return s;
   const absl::Time scene_done = absl::Now();
 
   BuiltScene built;
@@ -98,12 +110,13 @@ absl::StatusOr<BuiltScene> Build(const std::string& id, const samp::v1::SetScene
   // never waits for one.
   const nav::AgentParams default_agent;
   absl::StatusOr<std::shared_ptr<const nav::NavMesh>> navmesh =
-      built.stored->navmeshes->Get(default_agent);
+      built.stored->navmeshes->Get(default_agent, abandoned);
   if (!navmesh.ok()) {
     return absl::Status(navmesh.status().code(),
                         absl::StrCat("navigation mesh: ", navmesh.status().message()));
   }
   built.stored->built_agents.Add(default_agent);
+  if (absl::Status s = CheckWanted(abandoned, "the navmesh stage"); !s.ok()) return s;
   absl::StatusOr<std::unique_ptr<const motion::FloorMap>> floor = BuildFloor(*built.stored->scene);
   if (!floor.ok()) {
     return absl::Status(floor.status().code(),
@@ -179,7 +192,22 @@ void MotionService::BuildScene(const std::string& id, const samp::v1::SetSceneRe
     return;
   }
   const absl::Time start = absl::Now();
-  absl::StatusOr<BuiltScene> built = Build(id, *request, limits_);
+  // Abandoned once neither this call nor any call waiting for the same
+  // scene still wants it (cancelled, or past its deadline).
+  auto abandoned = [this, &id, &call] {
+    if (call->Wanted()) return false;
+    absl::MutexLock lock(&building_mu_);
+    auto it = building_.find(id);
+    if (it == building_.end()) return true;
+    for (const std::shared_ptr<DeferredCall>& waiter : it->second) {
+      if (waiter->Wanted()) return false;
+    }
+    return true;
+  };
+  absl::StatusOr<BuiltScene> built = Build(id, *request, limits_, abandoned);
+  if (built.status().code() == absl::StatusCode::kCancelled) {
+    builds_abandoned_.fetch_add(1);
+  }
   absl::Status status = built.status();
   std::shared_ptr<const StoredScene> stored;
   if (built.ok()) {

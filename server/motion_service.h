@@ -6,6 +6,8 @@
 #ifndef SAMP_SERVER_MOTION_SERVICE_H_
 #define SAMP_SERVER_MOTION_SERVICE_H_
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -55,6 +57,9 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* StepFrames(
       grpc::CallbackServerContext* context, const samp::v1::StepFramesRequest* request) override;
 
+  // Scene builds stopped between stages because every caller had gone.
+  uint64_t builds_abandoned() const { return builds_abandoned_.load(); }
+
  private:
   // The shared world of `stored`'s characters of this agent size, built (and
   // cached in the scene) if needed: building a navmesh for a new agent size
@@ -83,6 +88,7 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   FrameScheduler* const scheduler_;
   const ServerModels models_;
   const LogSink log_;
+  std::atomic<uint64_t> builds_abandoned_{0};
 
   // Scenes being built, by id, with the calls that asked for the same scene
   // meanwhile: they share the one build instead of repeating it.

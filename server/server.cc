@@ -186,6 +186,8 @@ void Server::Shutdown(double grace_seconds) {
 
 StreamStats Server::stream_stats() const { return impl_->scheduler.stats(); }
 
+uint64_t Server::builds_abandoned() const { return impl_->service.builds_abandoned(); }
+
 size_t Server::open_sessions() const { return impl_->sessions.size(); }
 
 void Server::Wait() {

@@ -3,6 +3,7 @@
 #ifndef SAMP_SERVER_SERVER_H_
 #define SAMP_SERVER_SERVER_H_
 
+#include <cstdint>
 #include <memory>
 
 #include "absl/status/statusor.h"
@@ -43,6 +44,9 @@ class Server {
   StreamStats stream_stats() const;
   // Sessions open now (expired ones count until they are noticed).
   size_t open_sessions() const;
+  // SetScene builds stopped early because every caller had cancelled or
+  // passed its deadline (docs/reliability.md).
+  uint64_t builds_abandoned() const;
 
   struct Impl;
 

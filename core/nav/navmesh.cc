@@ -468,8 +468,8 @@ absl::StatusOr<Vec3> NavMesh::NearestNavigable(const Vec3& p, float max_distance
                         impl_->pool->Borrow(PathLimits{}.max_search_nodes));
   QueryLease scratch(impl_->pool.get(), std::move(borrowed));
   Vec3 snapped;
-  const dtPolyRef ref = SnapToMesh(*scratch->query, impl_->filter, p, agent_.radius,
-                                   agent_.height, max_distance, &snapped);
+  const dtPolyRef ref = SnapToMesh(*scratch->query, impl_->filter, p, agent_.radius, agent_.height,
+                                   max_distance, &snapped);
   if (ref == 0 || HorizontalDistance(p, snapped) > max_distance) {
     return absl::NotFoundError(
         absl::StrFormat("no navigable floor within %g m of %s", max_distance, Format(p)));
@@ -489,8 +489,8 @@ absl::StatusOr<Vec3> NavMesh::MoveAlongSurface(const Vec3& start, const Vec3& en
   QueryLease scratch(impl_->pool.get(), std::move(borrowed));
   const dtNavMeshQuery& query = *scratch->query;
   Vec3 start_point;
-  const dtPolyRef start_ref = SnapToMesh(query, impl_->filter, start, agent_.radius,
-                                         agent_.height, kMaxSnapDistance, &start_point);
+  const dtPolyRef start_ref = SnapToMesh(query, impl_->filter, start, agent_.radius, agent_.height,
+                                         kMaxSnapDistance, &start_point);
   if (start_ref == 0) {
     return absl::InvalidArgumentError(absl::StrFormat("start: no navigable floor within %g m of %s",
                                                       kMaxSnapDistance, Format(start)));
@@ -516,7 +516,8 @@ absl::StatusOr<Vec3> NavMesh::MoveAlongSurface(const Vec3& start, const Vec3& en
 NavMeshSet::NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants)
     : input_(std::move(input)), options_(options), max_variants_(max_variants) {}
 
-absl::StatusOr<std::shared_ptr<const NavMesh>> NavMeshSet::Get(const AgentParams& agent) {
+absl::StatusOr<std::shared_ptr<const NavMesh>> NavMeshSet::Get(
+    const AgentParams& agent, const std::function<bool()>& abandoned) {
   SAMP_RETURN_IF_ERROR(ValidateAgent(agent));
   const auto cm = [](float metres) { return static_cast<int>(std::lround(metres * 100.0f)); };
   const Key key{cm(agent.radius), cm(agent.height), cm(agent.max_climb),
@@ -544,7 +545,7 @@ absl::StatusOr<std::shared_ptr<const NavMesh>> NavMeshSet::Get(const AgentParams
   rounded.height = std::get<1>(key) / 100.0f;
   rounded.max_climb = std::get<2>(key) / 100.0f;
   rounded.max_slope_deg = static_cast<float>(std::get<3>(key));
-  Result result = NavMesh::Build(input_, rounded, options_);
+  Result result = NavMesh::Build(input_, rounded, options_, abandoned);
   promise.set_value(result);
   if (!result.ok()) {
     // A failed build must not use up a variant slot; callers already

@@ -6,6 +6,7 @@
 #define SAMP_CORE_NAV_NAVMESH_H_
 
 #include <cstddef>
+#include <functional>
 #include <future>
 #include <map>
 #include <memory>
@@ -92,10 +93,12 @@ class NavMesh {
   // (bad agent or options, naming the field; empty or non-finite input;
   // nothing walkable for this agent), ResourceExhausted (heightfield over
   // options.max_heightfield_cells, or more polygon vertices than one Detour
-  // tile holds), Internal (a Recast/Detour stage failed; message from its log).
-  static absl::StatusOr<std::unique_ptr<const NavMesh>> Build(const NavInput& input,
-                                                              const AgentParams& agent,
-                                                              const NavBuildOptions& options = {});
+  // tile holds), Internal (a Recast/Detour stage failed; message from its log),
+  // Cancelled (`abandoned`, asked between the stages, said to stop: nobody
+  // waits for the mesh any more).
+  static absl::StatusOr<std::unique_ptr<const NavMesh>> Build(
+      const NavInput& input, const AgentParams& agent, const NavBuildOptions& options = {},
+      const std::function<bool()>& abandoned = nullptr);
   ~NavMesh();
 
   // An obstacle-free path from `start` to `goal` (world coordinates, metres)
@@ -150,9 +153,11 @@ class NavMesh {
 class NavMeshSet {
  public:
   NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants);
-  // Errors: those of ValidateAgent and NavMesh::Build (a failed build is not
-  // kept); ResourceExhausted when a new size would exceed max_variants.
-  absl::StatusOr<std::shared_ptr<const NavMesh>> Get(const AgentParams& agent);
+  // Errors: those of ValidateAgent and NavMesh::Build (a failed or abandoned
+  // build is not kept; `abandoned` is passed to a build this call starts);
+  // ResourceExhausted when a new size would exceed max_variants.
+  absl::StatusOr<std::shared_ptr<const NavMesh>> Get(
+      const AgentParams& agent, const std::function<bool()>& abandoned = nullptr);
   // The input meshes plus every built variant.
   size_t MemoryBytes() const;
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -241,9 +242,15 @@ FlatMesh Flatten(const scene::TriangleMesh& mesh) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(const NavInput& input,
-                                                              const AgentParams& agent,
-                                                              const NavBuildOptions& options) {
+absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(
+    const NavInput& input, const AgentParams& agent, const NavBuildOptions& options,
+    const std::function<bool()>& abandoned) {
+  // Asked between the stages, each of which is linear or so in the cells.
+  const auto stop_after = [&abandoned](const char* stage) {
+    return abandoned != nullptr && abandoned()
+               ? absl::CancelledError(absl::StrCat("navmesh build abandoned after ", stage))
+               : absl::OkStatus();
+  };
   SAMP_RETURN_IF_ERROR(ValidateAgent(agent));
   SAMP_RETURN_IF_ERROR(ValidateOptions(options));
   SAMP_RETURN_IF_ERROR(ValidateMesh("input.walkable", input.walkable));
@@ -325,6 +332,8 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(const NavInput& in
   rcFilterLedgeSpans(&ctx, walkable_height, walkable_climb, *solid);
   rcFilterWalkableLowHeightSpans(&ctx, walkable_height, *solid);
 
+  SAMP_RETURN_IF_ERROR(stop_after("the heightfield"));
+
   // Stage 2: compact heightfield, eroded by the agent radius.
   RcPtr<rcCompactHeightfield> chf(rcAllocCompactHeightfield());
   if (chf == nullptr) return absl::ResourceExhaustedError("navmesh: out of memory");
@@ -333,6 +342,7 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(const NavInput& in
   }
   solid.reset();
   ErodeToRadius(erosion_cells, *chf);
+  SAMP_RETURN_IF_ERROR(stop_after("the erosion"));
 
   // Stage 3: regions, by monotone partitioning. Watershed regions wrap
   // around obstacles, so a floor dotted with posts became one region with
@@ -347,6 +357,8 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(const NavInput& in
   if (!rcBuildRegionsMonotone(&ctx, *chf, /*borderSize=*/0, min_region, merge_region)) {
     return StageFailed("rcBuildLayerRegions", ctx);
   }
+
+  SAMP_RETURN_IF_ERROR(stop_after("the regions"));
 
   // Stage 4: contours and polygons.
   RcPtr<rcContourSet> contours(rcAllocContourSet());
@@ -378,6 +390,8 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(const NavInput& in
   }
   chf.reset();
   contours.reset();
+
+  SAMP_RETURN_IF_ERROR(stop_after("the polygons"));
 
   // Stage 5: Detour tile.
   for (int i = 0; i < polys->npolys; ++i) polys->flags[i] = kWalkFlag;

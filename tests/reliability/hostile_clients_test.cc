@@ -185,6 +185,32 @@ TEST_F(HostileClientTest, ErrorsQuoteAShortEscapedExcerptOfWhatTheClientSent) {
   ExpectStillServes();
 }
 
+// A build nobody waits for any more stops at its next stage: a 200 x 200 m
+// floor takes a few seconds (32 M occupancy cells, a 5.8 M cell navmesh);
+// its caller gives up after 50 ms.
+TEST_F(HostileClientTest, ASceneBuildStopsOnceEveryCallerHasGone) {
+  ServerConfig config = TestConfig();
+  config.scene_store_bytes = size_t{2} << 30;
+  StartServer(config);
+  samp::v1::SetSceneRequest request;
+  *request.add_objects() =
+      BoxObject("floor", samp::v1::OBJECT_CATEGORY_FLOOR, -100, -0.1f, -100, 100, 0, 100);
+  *request.add_objects() =
+      BoxObject("crate", samp::v1::OBJECT_CATEGORY_OBSTACLE, -1, 0, -1, 1, 1, 1);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(50));
+  samp::v1::SetSceneResponse response;
+  EXPECT_EQ(stub_->SetScene(&context, request, &response).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_TRUE(
+      Eventually([&] { return server_->builds_abandoned() == 1; }, std::chrono::seconds(60)));
+  // Nothing was stored; asked again with time to wait, it builds.
+  const grpc::Status again = SetScene(request, &response);
+  EXPECT_TRUE(again.ok()) << Describe(again);
+  EXPECT_FALSE(response.already_present());
+  EXPECT_EQ(server_->builds_abandoned(), 1u);
+}
+
 // `bytes` sent as the request of `method`, unparsed: what a broken or
 // hostile client puts on the wire.
 grpc::Status CallWithRawRequest(grpc::Channel* channel, const std::string& method,
