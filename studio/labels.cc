@@ -12,9 +12,7 @@ using clip::ContactPoint;
 using skeleton::Joint;
 using skeleton::Vec3;
 
-float HorizontalDistance(const Vec3& a, const Vec3& b) {
-  return std::hypot(a.x() - b.x(), a.z() - b.z());
-}
+using geometry::HorizontalDistance;
 
 // Contact of one foot at frame t: the lower of its ankle and ball points is
 // near the floor and barely moving.

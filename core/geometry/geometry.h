@@ -7,6 +7,7 @@
 #define SAMP_CORE_GEOMETRY_GEOMETRY_H_
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -23,6 +24,11 @@ inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 // The world's up axis.
 inline Vec3 Up() { return Vec3::UnitY(); }
+
+// Distance between `a` and `b` on the floor plane (x-z), ignoring height.
+inline float HorizontalDistance(const Vec3& a, const Vec3& b) {
+  return std::hypot(a.x() - b.x(), a.z() - b.z());
+}
 
 // Axis-aligned box. Default-constructed boxes are empty (min > max).
 struct Aabb {

@@ -187,9 +187,7 @@ float Clamp01(float v) { return std::clamp(v, 0.0f, 1.0f); }
 
 Vec3 Horizontal(const Vec3& v) { return Vec3(v.x(), 0.0f, v.z()); }
 
-float HorizontalDistance(const Vec3& a, const Vec3& b) {
-  return std::hypot(a.x() - b.x(), a.z() - b.z());
-}
+using geometry::HorizontalDistance;
 
 Vec3 ForwardOf(const Rigid& frame) { return frame.linear() * Vec3::UnitZ(); }
 

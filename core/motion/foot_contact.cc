@@ -24,9 +24,7 @@ constexpr std::array<Leg, 2> kLegs = {{
 
 int I(Joint joint) { return skeleton::Index(joint); }
 
-float HorizontalDistance(const Vec3& a, const Vec3& b) {
-  return std::hypot(a.x() - b.x(), a.z() - b.z());
-}
+using geometry::HorizontalDistance;
 
 // The direction the knee bends toward: its offset from the hip-ankle line,
 // so that IK keeps the bend plane the network chose. A straight leg falls

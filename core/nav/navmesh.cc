@@ -172,9 +172,7 @@ constexpr int kMinSearchNodes = 4;
 constexpr int kMaxSearchNodes = 65535;  // Detour's limit (16-bit node indices)
 constexpr int kMaxBufferLimit = 65535;
 
-float HorizontalDistance(const Vec3& a, const Vec3& b) {
-  return std::hypot(a.x() - b.x(), a.z() - b.z());
-}
+using geometry::HorizontalDistance;
 
 absl::Status ValidateLimits(const PathLimits& limits) {
   SAMP_RETURN_IF_ERROR(CheckRange("limits.max_search_nodes", limits.max_search_nodes,
