@@ -153,6 +153,16 @@ bool FloorMap::Covers(float x, float z) const {
   return covered_[static_cast<size_t>(row) * columns_ + col];
 }
 
+bool InsideAWall(const scene::Scene& scene, const Vec3& p) {
+  for (const scene::SceneObject& o : scene.objects()) {
+    if (o.category == scene::ObjectCategory::kWall &&
+        o.local_bounds.Contains(o.pose.inverse() * p)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 bool InEngagedRegion(const scene::Scene& scene, const FloorMap& floor, float agent_radius,
                      const scene::SceneObject& object, const Vec3& p) {
   const geometry::Aabb& b = object.world_bounds;

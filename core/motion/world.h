@@ -49,6 +49,10 @@ class FloorMap {
   std::vector<bool> covered_;   // the same cells; empty: all covered
 };
 
+// Whether `p` lies inside a WALL object's box (its local bounds placed by
+// its pose, so exact for a turned wall).
+bool InsideAWall(const scene::Scene& scene, const Vec3& p);
+
 // The engaged region of `object`: where the root of a character at it
 // (walking its last steps to it, seated or lying on it, getting up from it)
 // may be off the navigation mesh. The mesh keeps a walking root the agent

@@ -26,9 +26,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr Joint kFootJoints[] = {Joint::kLeftAnkle, Joint::kLeftFoot, Joint::kRightAnkle,
                                  Joint::kRightFoot};
 
-float HorizontalDistance(const Vec3& a, const Vec3& b) {
-  return std::hypot(a.x() - b.x(), a.z() - b.z());
-}
+using geometry::HorizontalDistance;
 
 // `p` in the object's own frame (its pose is rigid).
 Vec3 ToLocal(const scene::SceneObject& object, const Vec3& p) { return object.pose.inverse() * p; }
@@ -78,16 +76,13 @@ bool OutsideWalls(const clip::Frame& frame, const scene::Scene& scene) {
     has_floor = has_floor || object.category == scene::ObjectCategory::kFloor;
   }
   for (const Vec3& p : frame.joints.positions) {
+    if (motion::InsideAWall(scene, p)) return true;
     bool over_floor = !has_floor;
     for (const scene::SceneObject& object : scene.objects()) {
-      if (object.category == scene::ObjectCategory::kFloor) {
-        const geometry::Aabb& b = object.world_bounds;
-        over_floor = over_floor || (p.x() >= b.min.x() && p.x() <= b.max.x() &&
-                                    p.z() >= b.min.z() && p.z() <= b.max.z());
-      } else if (object.category == scene::ObjectCategory::kWall &&
-                 object.local_bounds.Contains(ToLocal(object, p))) {
-        return true;
-      }
+      if (object.category != scene::ObjectCategory::kFloor) continue;
+      const geometry::Aabb& b = object.world_bounds;
+      over_floor = over_floor || (p.x() >= b.min.x() && p.x() <= b.max.x() && p.z() >= b.min.z() &&
+                                  p.z() <= b.max.z());
     }
     if (!over_floor) return true;
   }

@@ -378,16 +378,6 @@ float RootOffFloor(const World& world, const CharacterFrame& f) {
   return near.ok() ? Horizontal(*near, f.root.translation()) : 99.0f;
 }
 
-bool InAWall(const World& world, const Vec3& p) {
-  for (const scene::SceneObject& o : world.scene->objects()) {
-    if (o.category == scene::ObjectCategory::kWall &&
-        o.local_bounds.Contains(o.pose.inverse() * p)) {
-      return true;
-    }
-  }
-  return false;
-}
-
 // Every streamed frame: the foot joints no more than 1 cm under the floor
 // or inside furniture, no joint inside a wall, and the phase consistent
 // with the pose (character.h, Phase).
@@ -400,7 +390,7 @@ void ExpectFramesRespectTheWorld(const World& world, const std::vector<Character
       if (p.y() < world.floor->HeightAt(p.x(), p.z()) - 0.01f) ++below;
       if (world.scene->PenetrationDepth(p) > 0.01f) ++in_furniture;
     }
-    for (const Vec3& p : f.global_positions) in_wall += InAWall(world, p);
+    for (const Vec3& p : f.global_positions) in_wall += InsideAWall(*world.scene, p);
     const float tilt = TorsoTiltDeg(f);
     switch (f.phase) {
       case Phase::kIdle:
