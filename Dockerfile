@@ -1,6 +1,6 @@
 # samp-server image: build on debian:bookworm, run on debian:bookworm-slim as
-# a non-root user. Build:  docker build -t samp-server:0.1.0 .
-# Run:   docker run -p 50051:50051 samp-server:0.1.0
+# a non-root user. Build:  docker build -t samp-server:0.2.0 .
+# Run:   docker run -p 50051:50051 samp-server:0.2.0
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/
@@ -14,7 +14,7 @@ RUN cmake --preset release -DSAMP_BUILD_TESTS=OFF -DSAMP_BUILD_BENCHMARKS=OFF \
 
 FROM debian:bookworm-slim
 LABEL org.opencontainers.image.title="samp-server" \
-      org.opencontainers.image.version="0.1.0" \
+      org.opencontainers.image.version="0.2.0" \
       org.opencontainers.image.description="SAMP scene-aware motion synthesis gRPC service"
 # The runtime packages are listed once, in scripts/runtime-packages.txt;
 # tests/deploy checks that they cover every library samp-server links.

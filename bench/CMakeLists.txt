@@ -20,5 +20,5 @@ endif()
 # an in-process server (docs/performance.md, "Motion runtime (issue 7)").
 add_executable(samp-load-bench load_bench.cc)
 target_link_libraries(samp-load-bench PRIVATE
-  samp::server samp::proto samp::model samp::furniture samp::cli_scene samp::client
+  samp::server samp::client_security samp::proto samp::model samp::furniture samp::cli_scene samp::client
   gRPC::grpc++ absl::flags absl::flags_parse absl::flags_usage absl::strings absl::str_format)

@@ -83,12 +83,22 @@
 #include "grpcpp/grpcpp.h"
 #include "samp/client/client.h"
 #include "samp/v1/samp.grpc.pb.h"
+#include "server/client_security.h"
 #include "server/config.h"
 #include "server/models.h"
 #include "server/server.h"
 
 ABSL_FLAG(std::string, server, "",
           "host:port of a running server; empty: a fresh in-process server per trial");
+ABSL_FLAG(std::string, tls_cert_file, "",
+          "in-process server: its TLS certificate chain (PEM; with --tls_key_file)");
+ABSL_FLAG(std::string, tls_key_file, "", "in-process server: its TLS private key (PEM)");
+ABSL_FLAG(std::string, tenants_file, "", "in-process server: its tenants file");
+ABSL_FLAG(std::string, tls_ca_file, "",
+          "client: connect over TLS, verifying against these PEM roots ('system': the system's)");
+ABSL_FLAG(std::string, tls_server_name, "",
+          "client: the name the server's certificate carries, if not the address's host");
+ABSL_FLAG(std::string, token_file, "", "client: a file holding a tenant's bearer token");
 ABSL_FLAG(std::string, models, "shipped,full",
           "networks to measure, in-process: 'shipped' (models/motionnet.safetensors) and 'full' "
           "(the authors' architecture, random weights); with --server, one label for the "
@@ -141,6 +151,10 @@ struct LoadConfig {
   int channels = 4;
   int motion_threads = 2;
   bool compute_ahead = true;
+  // TLS and tenants: of the in-process server (empty: plaintext, none) and
+  // of the client side (files to reach a server with them).
+  std::string tls_cert_file, tls_key_file, tenants_file;
+  server::ClientSecurity security;
 };
 
 // One StepFrames stream, driven by the completion queue it was started on:
@@ -150,9 +164,10 @@ class StreamReader {
  public:
   StreamReader(v1::MotionService::Stub* stub, grpc::CompletionQueue* cq,
                v1::StepFramesRequest request, std::chrono::system_clock::time_point deadline,
-               size_t expected_frames)
+               size_t expected_frames, const server::ClientSecurity& security)
       : stub_(stub), cq_(cq), request_(std::move(request)) {
     context_.set_deadline(deadline);
+    security.Authorize(&context_);
     arrivals_ns_.reserve(expected_frames);
   }
 
@@ -320,6 +335,9 @@ class LoadBench {
       sc.port = 0;
       sc.motion_threads = config_.motion_threads;
       sc.compute_ahead = config_.compute_ahead;
+      sc.tls_cert_file = config_.tls_cert_file;
+      sc.tls_key_file = config_.tls_key_file;
+      sc.tenants_file = config_.tenants_file;
       sc.limits.max_sessions = std::max<size_t>(sc.limits.max_sessions, characters + 16);
       sc.limits.max_streams = std::max<size_t>(sc.limits.max_streams, characters + 16);
       const Clock::time_point before = Clock::now();
@@ -333,7 +351,13 @@ class LoadBench {
     }
 
     // The scene, through the client library (as a game would upload it).
-    auto client = client::Client::Connect(address);
+    client::ClientOptions options;
+    if (config_.security.tls) {
+      options.tls = client::ClientOptions::Tls{config_.security.root_certificates_pem,
+                                               config_.security.server_name};
+    }
+    options.bearer_token = config_.security.token;
+    auto client = client::Client::Connect(address, options);
     auto scene = client->SetScene(cli::ToSceneSpec(room_));
     if (!scene.ok()) Die(absl::StrCat("SetScene: ", scene.error().message));
     const std::string scene_id = scene.value().scene_id;
@@ -344,8 +368,7 @@ class LoadBench {
       grpc::ChannelArguments args;
       // A connection of its own per channel, not one shared subchannel.
       args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-      channels.push_back(
-          grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+      channels.push_back(config_.security.Channel(address, args));
       if (!channels.back()->WaitForConnected(In(std::chrono::seconds(10)))) {
         Die(absl::StrCat("cannot connect to ", address));
       }
@@ -364,6 +387,7 @@ class LoadBench {
       v1::CreateSessionResponse response;
       grpc::ClientContext context;
       context.set_deadline(In(std::chrono::seconds(10)));
+      config_.security.Authorize(&context);
       const grpc::Status status = stubs[0]->CreateSession(&context, request, &response);
       if (status.ok()) {
         sessions.push_back(response.session_id());
@@ -396,9 +420,9 @@ class LoadBench {
       walk->mutable_direction()->set_x(std::cos(a));
       walk->mutable_direction()->set_z(std::sin(a));
       walk->set_speed(1.0f);
-      streams.push_back(std::make_unique<StreamReader>(stubs[i % stubs.size()].get(),
-                                                       readers.queue(i), std::move(request),
-                                                       In(stream_limit), budget + 2));
+      streams.push_back(std::make_unique<StreamReader>(
+          stubs[i % stubs.size()].get(), readers.queue(i), std::move(request), In(stream_limit),
+          budget + 2, config_.security));
     }
     for (auto& stream : streams) stream->Start();
     const Clock::time_point started = Clock::now();
@@ -446,6 +470,7 @@ class LoadBench {
         v1::CloseSessionResponse response;
         grpc::ClientContext context;
         context.set_deadline(In(std::chrono::seconds(10)));
+        config_.security.Authorize(&context);
         stubs[0]->CloseSession(&context, request, &response);  // best effort: they also expire
       }
     }
@@ -668,6 +693,14 @@ int Main(int argc, char** argv) {
   config.channels = absl::GetFlag(FLAGS_channels);
   config.motion_threads = absl::GetFlag(FLAGS_motion_threads);
   config.compute_ahead = absl::GetFlag(FLAGS_compute_ahead);
+  config.tls_cert_file = absl::GetFlag(FLAGS_tls_cert_file);
+  config.tls_key_file = absl::GetFlag(FLAGS_tls_key_file);
+  config.tenants_file = absl::GetFlag(FLAGS_tenants_file);
+  absl::StatusOr<server::ClientSecurity> security = server::LoadClientSecurity(
+      {absl::GetFlag(FLAGS_tls_ca_file), absl::GetFlag(FLAGS_tls_server_name),
+       absl::GetFlag(FLAGS_token_file)});
+  if (!security.ok()) Die(security.status().ToString());
+  config.security = *std::move(security);
   const int start = absl::GetFlag(FLAGS_start);
   const int max_characters = absl::GetFlag(FLAGS_max_characters);
   const double resolution = absl::GetFlag(FLAGS_resolution);

@@ -33,12 +33,23 @@ struct Client::Impl {
     context->set_deadline(std::chrono::system_clock::now() + timeout);
   }
 
-  void SetDeadline(grpc::ClientContext* context) const { SetDeadlineIn(ClampedTimeout(), context); }
+  void AddToken(grpc::ClientContext* context) const {
+    if (!options.bearer_token.empty()) {
+      context->AddMetadata("authorization", "Bearer " + options.bearer_token);
+    }
+  }
+
+  // A unary call's deadline and token.
+  void Prepare(grpc::ClientContext* context) const {
+    SetDeadlineIn(ClampedTimeout(), context);
+    AddToken(context);
+  }
 
   // A stream's budget in real time on top of the call timeout (see
   // ClientOptions): a real-time stream needs it, and a fast one ends sooner.
-  void SetStreamDeadline(uint32_t frame_budget, grpc::ClientContext* context) const {
+  void PrepareStream(uint32_t frame_budget, grpc::ClientContext* context) const {
     SetDeadlineIn(ClampedTimeout() + frame_budget / kFramesPerSecond, context);
+    AddToken(context);
   }
 
   static constexpr double kFramesPerSecond = 30.0;
@@ -109,7 +120,16 @@ std::unique_ptr<Client> Client::Connect(const std::string& address, const Client
       static_cast<int>(std::min<size_t>(options.max_message_bytes, static_cast<size_t>(INT_MAX)));
   args.SetMaxSendMessageSize(max_bytes);
   args.SetMaxReceiveMessageSize(max_bytes);
-  impl->channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (options.tls) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = options.tls->root_certificates_pem;
+    credentials = grpc::SslCredentials(ssl);
+    if (!options.tls->server_name.empty()) {
+      args.SetSslTargetNameOverride(options.tls->server_name);
+    }
+  }
+  impl->channel = grpc::CreateCustomChannel(address, credentials, args);
   impl->stub = v1::MotionService::NewStub(impl->channel);
   return std::unique_ptr<Client>(new Client(std::move(impl)));
 }
@@ -122,7 +142,7 @@ Result<SceneInfo> Client::SetScene(const SceneSpec& scene) {
   internal::ToProto(scene, &request);
   v1::SetSceneResponse response;
   grpc::ClientContext context;
-  impl_->SetDeadline(&context);
+  impl_->Prepare(&context);
   const grpc::Status status = impl_->stub->SetScene(&context, request, &response);
   if (!status.ok()) return internal::FromStatus(status);
   return internal::FromProto(response);
@@ -134,7 +154,7 @@ Result<Path> Client::PlanPath(const std::string& scene_id, const Vec3& start, co
   internal::ToProto(scene_id, start, goal, agent, &request);
   v1::PlanPathResponse response;
   grpc::ClientContext context;
-  impl_->SetDeadline(&context);
+  impl_->Prepare(&context);
   const grpc::Status status = impl_->stub->PlanPath(&context, request, &response);
   if (!status.ok()) return internal::FromStatus(status);
   return internal::FromProto(response);
@@ -146,7 +166,7 @@ Result<SessionInfo> Client::CreateSession(const std::string& scene_id,
   internal::ToProto(scene_id, options, &request);
   v1::CreateSessionResponse response;
   grpc::ClientContext context;
-  impl_->SetDeadline(&context);
+  impl_->Prepare(&context);
   const grpc::Status status = impl_->stub->CreateSession(&context, request, &response);
   if (!status.ok()) return internal::FromStatus(status);
   return internal::FromProto(response);
@@ -157,7 +177,7 @@ Result<std::monostate> Client::CloseSession(const std::string& session_id) {
   request.set_session_id(session_id);
   v1::CloseSessionResponse response;
   grpc::ClientContext context;
-  impl_->SetDeadline(&context);
+  impl_->Prepare(&context);
   const grpc::Status status = impl_->stub->CloseSession(&context, request, &response);
   if (!status.ok()) return internal::FromStatus(status);
   return std::monostate{};
@@ -170,7 +190,7 @@ Result<std::vector<Goal>> Client::SampleGoals(const std::string& scene_id,
   internal::ToProto(scene_id, object_id, action, count, seed, &request);
   v1::SampleGoalsResponse response;
   grpc::ClientContext context;
-  impl_->SetDeadline(&context);
+  impl_->Prepare(&context);
   const grpc::Status status = impl_->stub->SampleGoals(&context, request, &response);
   if (!status.ok()) return internal::FromStatus(status);
   return internal::FromProto(response);
@@ -183,7 +203,7 @@ std::unique_ptr<FrameStream> Client::OpenFrameStream(const std::string& session_
   internal::ToProto(session_id, command, frame_budget, pacing, &request);
   auto stream = std::make_unique<FrameStream::Impl>();
   stream->channel = impl_->channel;
-  impl_->SetStreamDeadline(frame_budget, &stream->context);
+  impl_->PrepareStream(frame_budget, &stream->context);
   stream->reader = impl_->stub->StepFrames(&stream->context, request);
   return std::unique_ptr<FrameStream>(new FrameStream(std::move(stream)));
 }

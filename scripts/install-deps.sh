@@ -21,6 +21,7 @@ test_packages=(
   sweethome3d-furniture      # the CC0 furniture of the demo scene
   assimp-testmodels          # CMU BVH clips for the BVH import tests
   procps                     # pkill/pgrep for the end-to-end scripts
+  openssl                    # scripts/make-test-certs.sh: the TLS tests' certificates
   libtorch-dev libopenblas0-pthread  # the reference engine (tests, benchmarks), with a real BLAS
 )
 

@@ -23,12 +23,21 @@ add_custom_command(
   DEPENDS ${SAMP_HEALTH_PROTO}
   COMMENT "Generating C++ from server/grpc_health_v1.proto")
 
+# What our own raw gRPC clients (probe, load bench, tests) need for TLS and
+# tenants' tokens.
+add_library(samp_client_security STATIC client_security.cc)
+add_library(samp::client_security ALIAS samp_client_security)
+target_link_libraries(samp_client_security
+  PUBLIC samp::base
+  PUBLIC gRPC::grpc++)
+
 # The health probe: CheckHealth() for samp-healthcheck and the tests.
 add_library(samp_health_probe STATIC health_probe.cc ${SAMP_HEALTH_SRCS})
 add_library(samp::health_probe ALIAS samp_health_probe)
 target_include_directories(samp_health_probe PUBLIC "${SAMP_HEALTH_OUT}")
 target_link_libraries(samp_health_probe
   PUBLIC samp::base
+  PUBLIC samp::client_security
   PUBLIC protobuf::libprotobuf
   PUBLIC gRPC::grpc++)
 
@@ -48,6 +57,7 @@ add_library(samp_server_lib STATIC
   scene_store.cc
   server.cc
   session_store.cc
+  tenants.cc
   worker_pool.cc)
 add_library(samp::server ALIAS samp_server_lib)
 # The shipped weights (models/): ServerConfig's default paths. The Docker

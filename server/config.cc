@@ -65,6 +65,11 @@ absl::Status ServerConfig::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("stream_stall_seconds: must be in [0.1, 3600], got ", stream_stall_seconds));
   }
+  if (tls_cert_file.empty() != tls_key_file.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        tls_cert_file.empty() ? "tls_cert_file" : "tls_key_file",
+        ": TLS needs both tls_cert_file and tls_key_file (or neither, for plaintext)"));
+  }
   // gRPC takes the message size as an int.
   if (limits.max_message_bytes == 0 || limits.max_message_bytes > size_t{INT_MAX}) {
     return absl::InvalidArgumentError(absl::StrCat("limits.max_message_bytes: must be in [1, ",
@@ -81,6 +86,8 @@ absl::Status ServerConfig::Validate() const {
       {"limits.max_sessions", limits.max_sessions},
       {"limits.max_streams", limits.max_streams},
       {"limits.max_streams_per_connection", limits.max_streams_per_connection},
+      {"limits.max_sessions_per_tenant", limits.max_sessions_per_tenant},
+      {"limits.max_streams_per_tenant", limits.max_streams_per_tenant},
   };
   for (const auto& [field, value] : sizes) {
     if (absl::Status s = Positive(field, value); !s.ok()) return s;

@@ -34,6 +34,12 @@ struct RequestLimits {
   size_t max_sessions = 1000;               // [Limit: > 0] open sessions, all scenes together
   size_t max_streams = 500;                 // [Limit: > 0] StepFrames calls running at once
   size_t max_streams_per_connection = 100;  // [Limit: > 0] of them on one client connection
+  // With a tenants file (ServerConfig::tenants_file), each tenant's share:
+  // one tenant cannot take every character or stream. The single unnamed
+  // tenant of a server without one has the whole of max_sessions and
+  // max_streams.
+  size_t max_sessions_per_tenant = 500;  // [Limit: > 0]
+  size_t max_streams_per_tenant = 250;   // [Limit: > 0]
   // [Limit: 1 .. 2^31 - 1] frames one StepFrames may ask for (10 min at 30 fps).
   uint32_t max_frame_budget = 30 * 600;
   int max_goals = 64;  // [Limit: 1 .. kMaxGoalsLimit] goals per SampleGoals
@@ -91,6 +97,13 @@ struct ServerConfig {
   // A StepFrames call whose client takes no frame (its write does not
   // complete) for this long is cancelled and its session freed.
   double stream_stall_seconds = 5.0;  // [Units: s] [Limit: 0.1 .. 3600]
+  // TLS (docs/reliability.md, "Tenants and TLS"): the server's certificate
+  // chain and private key, PEM files read at start; both empty: plaintext.
+  std::string tls_cert_file;  // [Limit: empty, or both non-empty]
+  std::string tls_key_file;
+  // The tenants and their bearer tokens (server/tenants.h), read at start;
+  // empty: one unnamed tenant and no tokens.
+  std::string tenants_file;
   RequestLimits limits;
 
   // Errors name the field, e.g. "port: must be in [0, 65535], got -1".

@@ -17,6 +17,17 @@ namespace {
 
 using Clock = FrameScheduler::Clock;
 
+// Open streams per connection or tenant: absent keys count 0, and a key
+// whose count drops to 0 is removed, so the maps hold only what is open.
+size_t CountOf(const absl::flat_hash_map<std::string, size_t>& counts, const std::string& key) {
+  auto it = counts.find(key);
+  return it == counts.end() ? 0 : it->second;
+}
+void Decrement(absl::flat_hash_map<std::string, size_t>& counts, const std::string& key) {
+  auto it = counts.find(key);
+  if (it != counts.end() && --it->second == 0) counts.erase(it);
+}
+
 // One frame at 30 fps, in the clock's own unit (1/30 s is not a whole number
 // of nanoseconds; the grid is computed from frame counts, not by adding
 // this, so it does not drift).
@@ -158,7 +169,7 @@ grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* FrameScheduler::Start(
           absl::StrCat("StepFrames: ", options_.max_streams,
                        " streams already running, the server's limit (--max_streams); retry "
                        "later or on another replica"));
-    } else if (size_t& on_connection = per_connection_[stream->request_.connection];
+    } else if (const size_t on_connection = CountOf(per_connection_, stream->request_.connection);
                on_connection >= options_.max_streams_per_connection) {
       refused = grpc::Status(
           grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -166,19 +177,23 @@ grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* FrameScheduler::Start(
                        " streams already running on this connection, the server's limit "
                        "(--max_streams_per_connection); end one first or open another "
                        "connection"));
+    } else if (const std::string& tenant = stream->request_.tenant;
+               !tenant.empty() && CountOf(per_tenant_, tenant) >= options_.max_streams_per_tenant) {
+      refused = grpc::Status(
+          grpc::StatusCode::RESOURCE_EXHAUSTED,
+          absl::StrCat("StepFrames: ", CountOf(per_tenant_, tenant),
+                       " streams already running for tenant '", tenant,
+                       "', the server's limit per tenant (--max_streams_per_tenant); end one "
+                       "first"));
     } else {
-      ++on_connection;
+      ++per_connection_[stream->request_.connection];
+      if (!tenant.empty()) ++per_tenant_[tenant];
       open_streams_.fetch_add(1);
       stream->wait_until_ = Clock::now() + ToClock(options_.takeover_wait);
       incoming_.push_back(stream);
       wake_ = true;
       return stream;
     }
-  }
-  {
-    absl::MutexLock lock(&mu_);
-    auto it = per_connection_.find(stream->request_.connection);
-    if (it != per_connection_.end() && it->second == 0) per_connection_.erase(it);
   }
   stream->Finish(refused);
   return stream;
@@ -489,8 +504,8 @@ Clock::time_point FrameScheduler::CancelIfStalled(Stream* stream, Clock::time_po
 void FrameScheduler::ReleaseSlot(Stream* stream) {
   open_streams_.fetch_sub(1);
   absl::MutexLock lock(&mu_);
-  auto it = per_connection_.find(stream->request_.connection);
-  if (it != per_connection_.end() && --it->second == 0) per_connection_.erase(it);
+  Decrement(per_connection_, stream->request_.connection);
+  if (!stream->request_.tenant.empty()) Decrement(per_tenant_, stream->request_.tenant);
 }
 
 void FrameScheduler::FinishStream(Stream* stream, const grpc::Status& status) {

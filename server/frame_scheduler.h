@@ -65,6 +65,9 @@ struct StreamRequest {
   // The client's connection (ServerContext::peer(), "ipv4:host:port"): the
   // streams of one connection are counted together.
   std::string connection;
+  // The caller's tenant (server/tenants.h); "" without tenants, whose
+  // streams count only against max_streams.
+  std::string tenant;
   std::shared_ptr<Session> session;        // non-null
   std::optional<motion::Command> command;  // unset: go on with the current one
   uint32_t frame_budget = 1;               // [Limit: >= 1]
@@ -81,6 +84,8 @@ class FrameScheduler {
     size_t max_streams = 500;  // [Limit: > 0] streams open at once
     // [Limit: > 0] streams open at once on one client connection.
     size_t max_streams_per_connection = 100;
+    // [Limit: > 0] streams open at once of one named tenant.
+    size_t max_streams_per_tenant = 250;
     // A stream whose write has not completed for this long (its client
     // reads no frame: gone without closing, or hostile) is cancelled, and
     // its slot and session freed; so is one whose session was closed and
@@ -105,7 +110,8 @@ class FrameScheduler {
 
   // The reactor that runs one StepFrames call (gRPC owns it; it deletes
   // itself when done). Over max_streams (or max_streams_per_connection on
-  // its connection) it finishes at once with RESOURCE_EXHAUSTED; while
+  // its connection, or max_streams_per_tenant of its named tenant) it
+  // finishes at once with RESOURCE_EXHAUSTED naming the limit; while
   // draining with UNAVAILABLE.
   grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* Start(StreamRequest request);
 
@@ -172,6 +178,8 @@ class FrameScheduler {
   std::vector<Stream*> incoming_ ABSL_GUARDED_BY(mu_);
   // Open streams per client connection (StreamRequest::connection).
   absl::flat_hash_map<std::string, size_t> per_connection_ ABSL_GUARDED_BY(mu_);
+  // Open streams per named tenant (StreamRequest::tenant).
+  absl::flat_hash_map<std::string, size_t> per_tenant_ ABSL_GUARDED_BY(mu_);
 
   // The loop's own (only the loop thread touches them).
   std::vector<Stream*> streams_;

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "absl/status/statusor.h"
+#include "server/client_security.h"
 
 namespace samp::server {
 
@@ -15,14 +16,16 @@ enum class ServingStatus { kUnknown, kServing, kNotServing, kServiceUnknown };
 
 std::string_view ServingStatusName(ServingStatus status);
 
-// Asks the server at `address` ("host:port", plaintext) for the status of
-// `service` ("" = the whole server), waiting at most `timeout_seconds` (> 0)
-// in total, connection included. Errors: the call's status, e.g. Unavailable
-// (nothing listening, or the server is shutting down), DeadlineExceeded,
-// NotFound (the server does not know `service`), InvalidArgument (bad
-// timeout).
+// Asks the server at `address` ("host:port") for the status of `service`
+// ("" = the whole server), waiting at most `timeout_seconds` (> 0) in total,
+// connection included; over TLS when `security` says so (null: plaintext).
+// The health service admits calls without a tenant's token. Errors: the
+// call's status, e.g. Unavailable (nothing listening, the server is
+// shutting down, or a TLS handshake failed), DeadlineExceeded, NotFound (the
+// server does not know `service`), InvalidArgument (bad timeout).
 absl::StatusOr<ServingStatus> CheckHealth(const std::string& address, const std::string& service,
-                                          double timeout_seconds);
+                                          double timeout_seconds,
+                                          const ClientSecurity* security = nullptr);
 
 }  // namespace samp::server
 

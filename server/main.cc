@@ -66,6 +66,17 @@ ABSL_FLAG(uint64_t, max_streams, kDefaults.limits.max_streams,
           "StepFrames streams running at once; beyond it they fail RESOURCE_EXHAUSTED.");
 ABSL_FLAG(uint64_t, max_streams_per_connection, kDefaults.limits.max_streams_per_connection,
           "StepFrames streams running at once on one client connection.");
+ABSL_FLAG(uint64_t, max_sessions_per_tenant, kDefaults.limits.max_sessions_per_tenant,
+          "Sessions open at once of one tenant (with --tenants_file).");
+ABSL_FLAG(uint64_t, max_streams_per_tenant, kDefaults.limits.max_streams_per_tenant,
+          "StepFrames streams running at once of one tenant (with --tenants_file).");
+ABSL_FLAG(std::string, tls_cert_file, kDefaults.tls_cert_file,
+          "PEM certificate chain of the server; with --tls_key_file the port speaks TLS only. "
+          "Empty: plaintext.");
+ABSL_FLAG(std::string, tls_key_file, kDefaults.tls_key_file, "PEM private key of --tls_cert_file.");
+ABSL_FLAG(std::string, tenants_file, kDefaults.tenants_file,
+          "File of '<tenant> <token>' lines: every call must then carry 'authorization: Bearer "
+          "<token>', and sees only its tenant's scenes and sessions. Empty: no tenants.");
 ABSL_FLAG(double, stream_stall_seconds, kDefaults.stream_stall_seconds,
           "A StepFrames stream whose client takes no frame for this long is cancelled.");
 ABSL_FLAG(uint32_t, max_frame_budget, kDefaults.limits.max_frame_budget,
@@ -117,6 +128,9 @@ samp::server::ServerConfig ConfigFromFlags() {
   config.motion_kernel = absl::GetFlag(FLAGS_motion_kernel);
   config.session_ttl_seconds = absl::GetFlag(FLAGS_session_ttl_seconds);
   config.stream_stall_seconds = absl::GetFlag(FLAGS_stream_stall_seconds);
+  config.tls_cert_file = absl::GetFlag(FLAGS_tls_cert_file);
+  config.tls_key_file = absl::GetFlag(FLAGS_tls_key_file);
+  config.tenants_file = absl::GetFlag(FLAGS_tenants_file);
   samp::server::RequestLimits& limits = config.limits;
   limits.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) * kMiB;
   limits.max_objects = absl::GetFlag(FLAGS_max_objects);
@@ -131,6 +145,8 @@ samp::server::ServerConfig ConfigFromFlags() {
   limits.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   limits.max_streams = absl::GetFlag(FLAGS_max_streams);
   limits.max_streams_per_connection = absl::GetFlag(FLAGS_max_streams_per_connection);
+  limits.max_sessions_per_tenant = absl::GetFlag(FLAGS_max_sessions_per_tenant);
+  limits.max_streams_per_tenant = absl::GetFlag(FLAGS_max_streams_per_tenant);
   limits.max_frame_budget = absl::GetFlag(FLAGS_max_frame_budget);
   limits.max_goals = absl::GetFlag(FLAGS_max_goals);
   return config;

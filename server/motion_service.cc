@@ -131,10 +131,11 @@ absl::StatusOr<BuiltScene> Build(const std::string& id, const samp::v1::SetScene
 
 }  // namespace
 
-MotionService::MotionService(const RequestLimits& limits, SceneStore* store, WorkerPool* pool,
-                             SessionStore* sessions, FrameScheduler* scheduler, ServerModels models,
-                             LogSink log)
+MotionService::MotionService(const RequestLimits& limits, const Tenants* tenants, SceneStore* store,
+                             WorkerPool* pool, SessionStore* sessions, FrameScheduler* scheduler,
+                             ServerModels models, LogSink log)
     : limits_(limits),
+      tenants_(tenants),
       store_(store),
       pool_(pool),
       sessions_(sessions),
@@ -142,9 +143,30 @@ MotionService::MotionService(const RequestLimits& limits, SceneStore* store, Wor
       models_(std::move(models)),
       log_(std::move(log)) {}
 
+absl::StatusOr<std::string> MotionService::TenantOf(
+    const grpc::CallbackServerContext& context) const {
+  if (!tenants_->enabled()) return std::string();
+  const auto& metadata = context.client_metadata();
+  auto it = metadata.find(kAuthorizationKey);
+  if (it == metadata.end()) return tenants_->Authenticate(nullptr);
+  const std::string value(it->second.data(), it->second.size());
+  return tenants_->Authenticate(&value);
+}
+
+std::shared_ptr<const StoredScene> MotionService::FindScene(const std::string& tenant,
+                                                            const std::string& scene_id) {
+  std::shared_ptr<const StoredScene> stored = store_->Get(scene_id);
+  // Another tenant's scene id (learnt somehow) finds nothing: ids are
+  // per tenant, and this check keeps them so.
+  if (stored != nullptr && stored->tenant != tenant) return nullptr;
+  return stored;
+}
+
 grpc::ServerUnaryReactor* MotionService::SetScene(grpc::CallbackServerContext* context,
                                                   const samp::v1::SetSceneRequest* request,
                                                   samp::v1::SetSceneResponse* response) {
+  absl::StatusOr<std::string> tenant = TenantOf(*context);
+  if (!tenant.ok()) return Finished(context, ToGrpcStatus(tenant.status()));
   if (absl::Status valid = ValidateSetSceneRequest(*request, limits_); !valid.ok()) {
     log_(absl::StrCat("SetScene rejected: ", valid.ToString()));
     return Finished(context, ToGrpcStatus(valid));
@@ -152,7 +174,7 @@ grpc::ServerUnaryReactor* MotionService::SetScene(grpc::CallbackServerContext* c
   // Hashing is linear in the request bytes, like the parsing gRPC has already
   // done on this thread, and it lets a re-upload answer without queueing
   // behind scene builds on the pool.
-  const std::string id = SceneIdFor(*request);
+  const std::string id = SceneIdFor(*request, *tenant);
 
   auto [reactor, deferred] = DeferredCall::Create(response);
   std::shared_ptr<DeferredCall> call = std::move(deferred);  // a lambda captures it
@@ -160,7 +182,7 @@ grpc::ServerUnaryReactor* MotionService::SetScene(grpc::CallbackServerContext* c
     absl::MutexLock lock(&building_mu_);
     // Looked up under building_mu_: a build stores its scene before it leaves
     // building_, so a scene is always found in one of the two.
-    if (std::shared_ptr<const StoredScene> stored = store_->Get(id)) {
+    if (std::shared_ptr<const StoredScene> stored = FindScene(*tenant, id)) {
       FillSceneResponse(*stored, /*already_present=*/true, response);
       log_(absl::StrCat("SetScene ", id, ": already present"));
       call->Finish(grpc::Status::OK);
@@ -172,7 +194,8 @@ grpc::ServerUnaryReactor* MotionService::SetScene(grpc::CallbackServerContext* c
       return reactor;
     }
   }
-  absl::Status queued = pool_->Submit([this, id, request, call] { BuildScene(id, request, call); });
+  absl::Status queued = pool_->Submit(
+      [this, id, tenant = *tenant, request, call] { BuildScene(id, tenant, request, call); });
   if (!queued.ok()) {
     log_(absl::StrCat("SetScene ", id, " not queued: ", queued.ToString()));
     FinishBuild(id, call, ToGrpcStatus(queued), nullptr);
@@ -180,7 +203,8 @@ grpc::ServerUnaryReactor* MotionService::SetScene(grpc::CallbackServerContext* c
   return reactor;
 }
 
-void MotionService::BuildScene(const std::string& id, const samp::v1::SetSceneRequest* request,
+void MotionService::BuildScene(const std::string& id, const std::string& tenant,
+                               const samp::v1::SetSceneRequest* request,
                                const std::shared_ptr<DeferredCall>& call) {
   if (!call->BeginWork()) {
     // Cancelled while queued: `request` is gone with its call.
@@ -211,6 +235,7 @@ void MotionService::BuildScene(const std::string& id, const samp::v1::SetSceneRe
   absl::Status status = built.status();
   std::shared_ptr<const StoredScene> stored;
   if (built.ok()) {
+    built->stored->tenant = tenant;
     absl::StatusOr<std::shared_ptr<const StoredScene>> inserted =
         store_->Insert(built->stored, MemoryBytesOf(*built->stored));
     status = inserted.status();
@@ -262,9 +287,11 @@ void MotionService::FinishBuild(const std::string& id, const std::shared_ptr<Def
 grpc::ServerUnaryReactor* MotionService::PlanPath(grpc::CallbackServerContext* context,
                                                   const samp::v1::PlanPathRequest* request,
                                                   samp::v1::PlanPathResponse* response) {
+  absl::StatusOr<std::string> tenant = TenantOf(*context);
+  if (!tenant.ok()) return Finished(context, ToGrpcStatus(tenant.status()));
   absl::StatusOr<PathQuery> query = ToPathQuery(*request);
   if (!query.ok()) return Finished(context, ToGrpcStatus(query.status()));
-  std::shared_ptr<const StoredScene> stored = store_->Get(request->scene_id());
+  std::shared_ptr<const StoredScene> stored = FindScene(*tenant, request->scene_id());
   if (stored == nullptr) return Finished(context, NotFound(request->scene_id()));
 
   const nav::PathLimits path_limits = ToPathLimits(limits_);
@@ -339,7 +366,8 @@ absl::StatusOr<std::shared_ptr<const motion::World>> MotionService::WorldFor(
   return stored->worlds.Add(agent, std::move(world));
 }
 
-absl::Status MotionService::NewSession(const std::shared_ptr<const StoredScene>& stored,
+absl::Status MotionService::NewSession(const std::string& tenant,
+                                       const std::shared_ptr<const StoredScene>& stored,
                                        std::shared_ptr<const motion::World> world,
                                        const motion::CharacterOptions& options,
                                        samp::v1::CreateSessionResponse* response) {
@@ -348,7 +376,7 @@ absl::Status MotionService::NewSession(const std::shared_ptr<const StoredScene>&
   if (!character.ok()) return character.status();
   const geometry::Vec3 start = (*character)->current().root.translation();
   absl::StatusOr<std::shared_ptr<Session>> session =
-      sessions_->Create(stored, std::move(world), *std::move(character));
+      sessions_->Create(tenant, stored, std::move(world), *std::move(character));
   if (!session.ok()) return session.status();
   response->set_session_id((*session)->id());
   ToProto(start, response->mutable_start_position());
@@ -358,9 +386,11 @@ absl::Status MotionService::NewSession(const std::shared_ptr<const StoredScene>&
 grpc::ServerUnaryReactor* MotionService::CreateSession(
     grpc::CallbackServerContext* context, const samp::v1::CreateSessionRequest* request,
     samp::v1::CreateSessionResponse* response) {
+  absl::StatusOr<std::string> tenant = TenantOf(*context);
+  if (!tenant.ok()) return Finished(context, ToGrpcStatus(tenant.status()));
   absl::StatusOr<SessionStart> start = ToSessionStart(*request);
   if (!start.ok()) return Finished(context, ToGrpcStatus(start.status()));
-  std::shared_ptr<const StoredScene> stored = store_->Get(request->scene_id());
+  std::shared_ptr<const StoredScene> stored = FindScene(*tenant, request->scene_id());
   if (stored == nullptr) return Finished(context, NotFound(request->scene_id()));
 
   // With the agent's navmesh built, a world is a few pointers and a
@@ -369,12 +399,12 @@ grpc::ServerUnaryReactor* MotionService::CreateSession(
   if (stored->worlds.Find(start->agent) != nullptr || stored->built_agents.Contains(start->agent)) {
     absl::StatusOr<std::shared_ptr<const motion::World>> world = WorldFor(stored, start->agent);
     if (!world.ok()) return Finished(context, ToGrpcStatus(world.status()));
-    absl::Status created = NewSession(stored, *std::move(world), start->options, response);
+    absl::Status created = NewSession(*tenant, stored, *std::move(world), start->options, response);
     return Finished(context, ToGrpcStatus(created));
   }
   auto [reactor, deferred] = DeferredCall::Create(response);
   std::shared_ptr<DeferredCall> call = std::move(deferred);  // a lambda captures it
-  absl::Status queued = pool_->Submit([this, stored, s = *start, call] {
+  absl::Status queued = pool_->Submit([this, tenant = *tenant, stored, s = *start, call] {
     if (!call->BeginWork()) return;
     absl::StatusOr<std::shared_ptr<const motion::World>> world = WorldFor(stored, s.agent);
     if (!world.ok()) {
@@ -382,7 +412,7 @@ grpc::ServerUnaryReactor* MotionService::CreateSession(
       return;
     }
     call->Finish(
-        ToGrpcStatus(NewSession(stored, *std::move(world), s.options,
+        ToGrpcStatus(NewSession(tenant, stored, *std::move(world), s.options,
                                 static_cast<samp::v1::CreateSessionResponse*>(call->response()))));
   });
   if (!queued.ok()) call->Finish(ToGrpcStatus(queued));
@@ -392,11 +422,13 @@ grpc::ServerUnaryReactor* MotionService::CreateSession(
 grpc::ServerUnaryReactor* MotionService::CloseSession(
     grpc::CallbackServerContext* context, const samp::v1::CloseSessionRequest* request,
     samp::v1::CloseSessionResponse* /*response*/) {
+  absl::StatusOr<std::string> tenant = TenantOf(*context);
+  if (!tenant.ok()) return Finished(context, ToGrpcStatus(tenant.status()));
   if (request->session_id().empty()) {
     return Finished(context,
                     grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "session_id: must be set"));
   }
-  if (!sessions_->Close(request->session_id())) {
+  if (!sessions_->Close(*tenant, request->session_id())) {
     return Finished(context, SessionNotFound(request->session_id()));
   }
   // A stream driving the session ends at the loop's next tick.
@@ -407,6 +439,8 @@ grpc::ServerUnaryReactor* MotionService::CloseSession(
 grpc::ServerUnaryReactor* MotionService::SampleGoals(grpc::CallbackServerContext* context,
                                                      const samp::v1::SampleGoalsRequest* request,
                                                      samp::v1::SampleGoalsResponse* response) {
+  absl::StatusOr<std::string> tenant = TenantOf(*context);
+  if (!tenant.ok()) return Finished(context, ToGrpcStatus(tenant.status()));
   auto invalid = [&](const char* field, const std::string& what) {
     return Finished(
         context, grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, absl::StrCat(field, ": ", what)));
@@ -425,7 +459,7 @@ grpc::ServerUnaryReactor* MotionService::SampleGoals(grpc::CallbackServerContext
                               absl::StrCat("count: ", request->count(),
                                            " goals, more than the server's limit of ", max_goals)));
   }
-  std::shared_ptr<const StoredScene> stored = store_->Get(request->scene_id());
+  std::shared_ptr<const StoredScene> stored = FindScene(*tenant, request->scene_id());
   if (stored == nullptr) return Finished(context, NotFound(request->scene_id()));
   const scene::SceneObject* object = stored->scene->FindObject(request->object_id());
   if (object == nullptr) {
@@ -480,12 +514,15 @@ absl::StatusOr<uint32_t> ToFrameBudget(uint32_t budget, uint32_t limit) {
 grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* MotionService::StepFrames(
     grpc::CallbackServerContext* context, const samp::v1::StepFramesRequest* request) {
   auto refuse = [](const absl::Status& status) { return new RefusedStream(ToGrpcStatus(status)); };
+  absl::StatusOr<std::string> tenant = TenantOf(*context);
+  if (!tenant.ok()) return refuse(tenant.status());
   if (request->session_id().empty()) {
     return refuse(absl::InvalidArgumentError("session_id: must be set"));
   }
   StreamRequest stream;
   stream.context = context;
   stream.connection = context->peer();
+  stream.tenant = *tenant;
   absl::StatusOr<uint32_t> budget =
       ToFrameBudget(request->frame_budget(), limits_.max_frame_budget);
   if (!budget.ok()) return refuse(budget.status());
@@ -507,7 +544,7 @@ grpc::ServerWriteReactor<samp::v1::StepFramesResponse>* MotionService::StepFrame
     if (!command.ok()) return refuse(command.status());
     stream.command = *std::move(command);
   }
-  stream.session = sessions_->Get(request->session_id());
+  stream.session = sessions_->Get(*tenant, request->session_id());
   if (stream.session == nullptr) return new RefusedStream(SessionNotFound(request->session_id()));
   return scheduler_->Start(std::move(stream));
 }

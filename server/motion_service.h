@@ -23,6 +23,7 @@
 #include "server/models.h"
 #include "server/scene_store.h"
 #include "server/session_store.h"
+#include "server/tenants.h"
 #include "server/worker_pool.h"
 
 namespace samp::server {
@@ -35,9 +36,12 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   // Everything it points to must outlive the service, and the pool must be
   // drained (WorkerPool::Shutdown) before the service is destroyed: its tasks
   // call back into the service. `models` must be non-null.
-  MotionService(const RequestLimits& limits, SceneStore* store, WorkerPool* pool,
-                SessionStore* sessions, FrameScheduler* scheduler, ServerModels models,
-                LogSink log);
+  // With tenants->enabled(), every call must carry a tenant's token
+  // (UNAUTHENTICATED otherwise) and sees only that tenant's scenes and
+  // sessions.
+  MotionService(const RequestLimits& limits, const Tenants* tenants, SceneStore* store,
+                WorkerPool* pool, SessionStore* sessions, FrameScheduler* scheduler,
+                ServerModels models, LogSink log);
 
   grpc::ServerUnaryReactor* SetScene(grpc::CallbackServerContext* context,
                                      const samp::v1::SetSceneRequest* request,
@@ -61,6 +65,12 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
   uint64_t builds_abandoned() const { return builds_abandoned_.load(); }
 
  private:
+  // The tenant the call's token names ("" without tenants). Errors:
+  // Unauthenticated.
+  absl::StatusOr<std::string> TenantOf(const grpc::CallbackServerContext& context) const;
+  // `tenant`'s stored scene `scene_id`; nullptr if absent or another's.
+  std::shared_ptr<const StoredScene> FindScene(const std::string& tenant,
+                                               const std::string& scene_id);
   // The shared world of `stored`'s characters of this agent size, built (and
   // cached in the scene) if needed: building a navmesh for a new agent size
   // takes milliseconds to seconds, so only the pool calls it then.
@@ -68,20 +78,23 @@ class MotionService final : public samp::v1::MotionService::CallbackService {
       const std::shared_ptr<const StoredScene>& stored, const nav::AgentParams& agent);
   // A character at `options` in `world`, stored as a new session; fills
   // the response (its id and where the character stands).
-  absl::Status NewSession(const std::shared_ptr<const StoredScene>& stored,
+  absl::Status NewSession(const std::string& tenant,
+                          const std::shared_ptr<const StoredScene>& stored,
                           std::shared_ptr<const motion::World> world,
                           const motion::CharacterOptions& options,
                           samp::v1::CreateSessionResponse* response);
 
   // Runs on the pool: import, repair, voxelise, build the default navmesh,
   // store, then answer the builder and every call waiting for the same id.
-  void BuildScene(const std::string& id, const samp::v1::SetSceneRequest* request,
+  void BuildScene(const std::string& id, const std::string& tenant,
+                  const samp::v1::SetSceneRequest* request,
                   const std::shared_ptr<DeferredCall>& call);
   // Finishes the builder and the waiters of `id`.
   void FinishBuild(const std::string& id, const std::shared_ptr<DeferredCall>& builder,
                    const grpc::Status& status, samp::v1::SetSceneResponse* response);
 
   const RequestLimits limits_;
+  const Tenants* const tenants_;
   SceneStore* const store_;
   WorkerPool* const pool_;
   SessionStore* const sessions_;

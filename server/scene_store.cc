@@ -58,11 +58,20 @@ class DigestStream final : public google::protobuf::io::ZeroCopyOutputStream {
 };
 
 // SHA-256 over kIdFormat and the deterministic serialization of `request`.
-bool Digest(const samp::v1::SetSceneRequest& request, EVP_MD_CTX* ctx, unsigned char* digest,
-            unsigned int* digest_size) {
+bool Digest(const samp::v1::SetSceneRequest& request, std::string_view tenant, EVP_MD_CTX* ctx,
+            unsigned char* digest, unsigned int* digest_size) {
   if (EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) != 1 ||
       EVP_DigestUpdate(ctx, kIdFormat.data(), kIdFormat.size()) != 1) {
     return false;
+  }
+  // The name's length first, so that no name and request can pass for
+  // another name and request; no tenant hashes as before tenants existed.
+  if (!tenant.empty()) {
+    const std::string prefix = absl::StrCat("tenant:", tenant.size(), ":");
+    if (EVP_DigestUpdate(ctx, prefix.data(), prefix.size()) != 1 ||
+        EVP_DigestUpdate(ctx, tenant.data(), tenant.size()) != 1) {
+      return false;
+    }
   }
   auto stream = std::make_unique<DigestStream>(ctx);  // 64 KiB: not on the stack
   {
@@ -76,11 +85,11 @@ bool Digest(const samp::v1::SetSceneRequest& request, EVP_MD_CTX* ctx, unsigned 
 
 }  // namespace
 
-std::string SceneIdFor(const samp::v1::SetSceneRequest& request) {
+std::string SceneIdFor(const samp::v1::SetSceneRequest& request, std::string_view tenant) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int digest_size = 0;
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-  const bool ok = ctx != nullptr && Digest(request, ctx, digest, &digest_size);
+  const bool ok = ctx != nullptr && Digest(request, tenant, ctx, digest, &digest_size);
   EVP_MD_CTX_free(ctx);
   // SHA-256 of in-memory bytes cannot fail; if it does, OpenSSL is broken and
   // no request could be answered correctly.

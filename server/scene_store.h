@@ -23,12 +23,14 @@
 
 namespace samp::server {
 
-// The id of the scene `request` describes: "sc_" + the first 32 hex digits of
-// SHA-256 over a format tag and the request's deterministic protobuf
-// serialization. Equal requests get equal ids on every replica of the same
-// version; requests that differ in any field (even an explicit default versus
-// an unset one) get different ids.
-std::string SceneIdFor(const samp::v1::SetSceneRequest& request);
+// The id of the scene `request` describes for `tenant`: "sc_" + the first 32
+// hex digits of SHA-256 over a format tag, the tenant's name (when not
+// empty) and the request's deterministic protobuf serialization. Equal
+// requests of one tenant get equal ids on every replica of the same version;
+// requests that differ in any field (even an explicit default versus an
+// unset one), or come from another tenant, get different ids: whether a
+// scene is present says nothing about other tenants' uploads.
+std::string SceneIdFor(const samp::v1::SetSceneRequest& request, std::string_view tenant = "");
 
 // The agent sizes a scene has navmeshes for, rounded to 1 cm like
 // nav::NavMeshSet rounds them, so PlanPath can tell a query that only reads a
@@ -69,6 +71,7 @@ class SceneWorlds {
 // variants on demand, the record of them, and the worlds; all thread-safe.
 struct StoredScene {
   std::string id;
+  std::string tenant;  // who uploaded it (server/tenants.h); "" without tenants
   std::shared_ptr<const scene::Scene> scene;
   std::shared_ptr<nav::NavMeshSet> navmeshes;
   // The floor's heights, built with the scene (every character's world

@@ -11,6 +11,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "core/base/quote.h"
+#include "core/base/read_file.h"
 #include "core/model/goal_net.h"
 #include "core/model/motion_net.h"
 #include "grpc/grpc.h"
@@ -24,6 +25,7 @@
 #include "server/motion_service.h"
 #include "server/scene_store.h"
 #include "server/session_store.h"
+#include "server/tenants.h"
 #include "server/worker_pool.h"
 
 namespace samp::server {
@@ -53,22 +55,45 @@ FrameScheduler::Options SchedulerOptions(const ServerConfig& config) {
   options.compute_ahead = config.compute_ahead;
   options.max_streams = config.limits.max_streams;
   options.max_streams_per_connection = config.limits.max_streams_per_connection;
+  options.max_streams_per_tenant = config.limits.max_streams_per_tenant;
   options.stall_timeout = absl::Seconds(config.stream_stall_seconds);
   return options;
+}
+
+// The listening port's credentials: TLS from the config's PEM files, or
+// plaintext. Errors name the flag whose file is missing or unreadable.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ListeningCredentials(
+    const ServerConfig& config) {
+  if (config.tls_cert_file.empty()) return grpc::InsecureServerCredentials();
+  // Certificate chains and keys are kilobytes.
+  constexpr size_t kMaxPemBytes = 1u << 20;
+  absl::StatusOr<std::string> cert =
+      ReadSmallFile(config.tls_cert_file, "tls_cert_file", kMaxPemBytes);
+  if (!cert.ok()) return cert.status();
+  absl::StatusOr<std::string> key =
+      ReadSmallFile(config.tls_key_file, "tls_key_file", kMaxPemBytes);
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions options;
+  options.pem_key_cert_pairs.push_back({*std::move(key), *std::move(cert)});
+  return grpc::SslServerCredentials(options);
 }
 
 }  // namespace
 
 struct Server::Impl {
-  Impl(const ServerConfig& c, ServerModels models)
+  Impl(const ServerConfig& c, Tenants t, ServerModels models)
       : config(c),
+        tenants(std::move(t)),
         pool(c.worker_threads, c.worker_queue_size),
         store(c.scene_store_bytes),
-        sessions(c.limits.max_sessions, absl::Seconds(c.session_ttl_seconds)),
+        sessions(c.limits.max_sessions, c.limits.max_sessions_per_tenant,
+                 absl::Seconds(c.session_ttl_seconds)),
         scheduler(SchedulerOptions(c), &sessions, LogToStderr),
-        service(c.limits, &store, &pool, &sessions, &scheduler, std::move(models), LogToStderr) {}
+        service(c.limits, &tenants, &store, &pool, &sessions, &scheduler, std::move(models),
+                LogToStderr) {}
 
   const ServerConfig config;
+  const Tenants tenants;
   // Declaration order is destruction order reversed: the gRPC server goes
   // first, then the service it calls, then what the service uses.
   WorkerPool pool;
@@ -100,19 +125,35 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& config
   if (models.goal_net == nullptr) {
     return absl::InvalidArgumentError("models.goal_net: must not be null");
   }
+  Tenants tenants;
+  if (!config.tenants_file.empty()) {
+    absl::StatusOr<Tenants> loaded = Tenants::FromFile(config.tenants_file);
+    if (!loaded.ok()) return loaded.status();
+    tenants = *std::move(loaded);
+  }
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      ListeningCredentials(config);
+  if (!credentials.ok()) return credentials.status();
+  LogToStderr(absl::StrCat(config.tls_cert_file.empty() ? "plaintext" : "TLS", ", ",
+                           tenants.enabled()
+                               ? absl::StrCat(tenants.size(), " tenants (bearer tokens)")
+                               : std::string("no tenants (every call admitted)")));
+  if (tenants.enabled() && config.tls_cert_file.empty()) {
+    LogToStderr(
+        "warning: tenants' tokens travel in plaintext; give --tls_cert_file and "
+        "--tls_key_file unless TLS ends in front of this server on a trusted network");
+  }
   LogToStderr(absl::StrCat("MotionNet: ", models.motion_net->architecture().ParameterCount(),
                            " parameters, kernel ",
                            model::KernelIsaName(models.motion_net->kernel()), ", ",
                            config.motion_threads, " motion threads"));
-  auto impl = std::make_unique<Impl>(config, std::move(models));
+  auto impl = std::make_unique<Impl>(config, std::move(tenants), std::move(models));
 
   grpc::EnableDefaultHealthCheckService(true);
   EnableReflectionOnce();
   grpc::ServerBuilder builder;
   const std::string address = absl::StrCat(config.host, ":", config.port);
-  // The service answers on a trusted network behind the load balancer; TLS,
-  // where wanted, terminates there.
-  builder.AddListeningPort(address, grpc::InsecureServerCredentials(), &impl->port);
+  builder.AddListeningPort(address, *credentials, &impl->port);
   // gRPC sets SO_REUSEPORT by default, which would let a second server (a
   // stale process, a typo in a port) share the port and take half the calls.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);

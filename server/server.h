@@ -22,7 +22,8 @@ class Server {
   // reflection, the MotionService) with networks loaded by the caller (tests
   // and benchmarks share one load among many servers); the config's model
   // paths are not read. Errors: the config is invalid, a network is null
-  // (InvalidArgument naming "models.motion_net"), the port cannot be bound.
+  // (InvalidArgument naming "models.motion_net"), the TLS or tenants file
+  // cannot be read or parsed (naming its flag), the port cannot be bound.
   static absl::StatusOr<std::unique_ptr<Server>> Start(const ServerConfig& config,
                                                        ServerModels models);
   ~Server();  // Shutdown() if not done yet

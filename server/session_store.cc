@@ -20,10 +20,11 @@ std::string NewSessionId() {
                                  absl::string_view(reinterpret_cast<char*>(bytes), sizeof(bytes))));
 }
 
-Session::Session(std::string id, std::shared_ptr<const StoredScene> scene,
+Session::Session(std::string id, std::string tenant, std::shared_ptr<const StoredScene> scene,
                  std::shared_ptr<const motion::World> world,
                  std::unique_ptr<motion::Character> character)
     : id_(std::move(id)),
+      tenant_(std::move(tenant)),
       scene_(std::move(scene)),
       world_(std::move(world)),
       character_(std::move(character)) {}
@@ -33,12 +34,16 @@ bool Session::closed() const {
   return closed_;
 }
 
-SessionStore::SessionStore(size_t max_sessions, absl::Duration ttl, Clock clock)
-    : max_sessions_(max_sessions), ttl_(ttl), clock_(std::move(clock)) {}
+SessionStore::SessionStore(size_t max_sessions, size_t max_sessions_per_tenant, absl::Duration ttl,
+                           Clock clock)
+    : max_sessions_(max_sessions),
+      max_sessions_per_tenant_(max_sessions_per_tenant),
+      ttl_(ttl),
+      clock_(std::move(clock)) {}
 
 absl::StatusOr<std::shared_ptr<Session>> SessionStore::Create(
-    std::shared_ptr<const StoredScene> scene, std::shared_ptr<const motion::World> world,
-    std::unique_ptr<motion::Character> character) {
+    std::string tenant, std::shared_ptr<const StoredScene> scene,
+    std::shared_ptr<const motion::World> world, std::unique_ptr<motion::Character> character) {
   const absl::Time now = clock_();
   absl::MutexLock lock(&mu_);
   ExpireLocked(now);
@@ -47,8 +52,18 @@ absl::StatusOr<std::shared_ptr<Session>> SessionStore::Create(
         absl::StrCat("sessions: ", sessions_.size(), " open, the server's limit (", max_sessions_,
                      "); close sessions that are no longer needed"));
   }
-  auto session = std::make_shared<Session>(NewSessionId(), std::move(scene), std::move(world),
-                                           std::move(character));
+  if (!tenant.empty()) {
+    auto it = per_tenant_.find(tenant);
+    if (it != per_tenant_.end() && it->second >= max_sessions_per_tenant_) {
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "sessions: ", it->second, " open for tenant '", tenant,
+          "', the server's limit per tenant (--max_sessions_per_tenant); close sessions that "
+          "are no longer needed"));
+    }
+    ++per_tenant_[tenant];
+  }
+  auto session = std::make_shared<Session>(NewSessionId(), std::move(tenant), std::move(scene),
+                                           std::move(world), std::move(character));
   {
     absl::MutexLock session_lock(&session->mu_);
     session->last_used_ = now;
@@ -57,11 +72,11 @@ absl::StatusOr<std::shared_ptr<Session>> SessionStore::Create(
   return session;
 }
 
-std::shared_ptr<Session> SessionStore::Get(std::string_view id) {
+std::shared_ptr<Session> SessionStore::Get(std::string_view tenant, std::string_view id) {
   const absl::Time now = clock_();
   absl::MutexLock lock(&mu_);
   auto it = sessions_.find(std::string(id));
-  if (it == sessions_.end()) return nullptr;
+  if (it == sessions_.end() || it->second->tenant() != tenant) return nullptr;
   if (ExpiredLocked(*it->second, now)) {
     RemoveLocked(it);
     return nullptr;
@@ -72,11 +87,11 @@ std::shared_ptr<Session> SessionStore::Get(std::string_view id) {
   return session;
 }
 
-bool SessionStore::Close(std::string_view id) {
+bool SessionStore::Close(std::string_view tenant, std::string_view id) {
   const absl::Time now = clock_();
   absl::MutexLock lock(&mu_);
   auto it = sessions_.find(std::string(id));
-  if (it == sessions_.end()) return false;
+  if (it == sessions_.end() || it->second->tenant() != tenant) return false;
   const bool expired = ExpiredLocked(*it->second, now);
   RemoveLocked(it);
   return !expired;
@@ -133,6 +148,10 @@ void SessionStore::RemoveLocked(
   {
     absl::MutexLock session_lock(&it->second->mu_);
     it->second->closed_ = true;
+  }
+  if (const std::string& tenant = it->second->tenant(); !tenant.empty()) {
+    auto count = per_tenant_.find(tenant);
+    if (count != per_tenant_.end() && --count->second == 0) per_tenant_.erase(count);
   }
   sessions_.erase(it);
 }

@@ -1,6 +1,7 @@
 // The server's characters: one Session per CreateSession, found by an
 // unguessable id, closed by CloseSession or after an idle time, and driven by
-// at most one StepFrames stream at a time.
+// at most one StepFrames stream at a time. Each belongs to the tenant that
+// created it (server/tenants.h); to any other tenant it does not exist.
 #ifndef SAMP_SERVER_SESSION_STORE_H_
 #define SAMP_SERVER_SESSION_STORE_H_
 
@@ -36,10 +37,12 @@ class SessionStore;
 // a time.
 class Session {
  public:
-  Session(std::string id, std::shared_ptr<const StoredScene> scene,
+  Session(std::string id, std::string tenant, std::shared_ptr<const StoredScene> scene,
           std::shared_ptr<const motion::World> world, std::unique_ptr<motion::Character> character);
 
   const std::string& id() const { return id_; }
+  // "" on a server without tenants.
+  const std::string& tenant() const { return tenant_; }
   const StoredScene& scene() const { return *scene_; }
   const motion::World& world() const { return *world_; }
   // Only while driving it.
@@ -52,6 +55,7 @@ class Session {
  private:
   friend class SessionStore;
   const std::string id_;
+  const std::string tenant_;
   const std::shared_ptr<const StoredScene> scene_;
   const std::shared_ptr<const motion::World> world_;
   const std::unique_ptr<motion::Character> character_;
@@ -69,22 +73,27 @@ class SessionStore {
  public:
   using Clock = std::function<absl::Time()>;
 
-  // [Limit: max_sessions > 0, ttl > 0]
-  SessionStore(size_t max_sessions, absl::Duration ttl, Clock clock = absl::Now);
+  // [Limit: max_sessions > 0, max_sessions_per_tenant > 0 (applies to named
+  // tenants; the unnamed tenant "" has all of max_sessions), ttl > 0]
+  SessionStore(size_t max_sessions, size_t max_sessions_per_tenant, absl::Duration ttl,
+               Clock clock = absl::Now);
 
-  // Stores a new session with a fresh id. Errors: ResourceExhausted when
-  // max_sessions are open (after expiring idle ones).
-  absl::StatusOr<std::shared_ptr<Session>> Create(std::shared_ptr<const StoredScene> scene,
+  // Stores a new session of `tenant` with a fresh id. Errors:
+  // ResourceExhausted when max_sessions are open, or max_sessions_per_tenant
+  // of this named tenant (after expiring idle ones).
+  absl::StatusOr<std::shared_ptr<Session>> Create(std::string tenant,
+                                                  std::shared_ptr<const StoredScene> scene,
                                                   std::shared_ptr<const motion::World> world,
                                                   std::unique_ptr<motion::Character> character);
 
-  // The session, its idle time restarted; nullptr if unknown, closed or
-  // expired.
-  std::shared_ptr<Session> Get(std::string_view id);
+  // `tenant`'s session `id`, its idle time restarted; nullptr if unknown,
+  // closed, expired or another tenant's.
+  std::shared_ptr<Session> Get(std::string_view tenant, std::string_view id);
 
-  // Removes the session and marks it closed (a stream driving it ends).
-  // False if it was unknown, closed or expired.
-  bool Close(std::string_view id);
+  // Removes `tenant`'s session `id` and marks it closed (a stream driving it
+  // ends). False if it was unknown, closed, expired or another tenant's
+  // (which stays open).
+  bool Close(std::string_view tenant, std::string_view id);
 
   // Takes the right to step `session`'s character. Errors: NotFound when it
   // was closed or expired meanwhile; FailedPrecondition when a stream drives
@@ -107,11 +116,14 @@ class SessionStore {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const size_t max_sessions_;
+  const size_t max_sessions_per_tenant_;
   const absl::Duration ttl_;
   const Clock clock_;
   // Lock order: mu_ before any Session::mu_.
   mutable absl::Mutex mu_;
   std::unordered_map<std::string, std::shared_ptr<Session>> sessions_ ABSL_GUARDED_BY(mu_);
+  // Open sessions of each named tenant.
+  std::unordered_map<std::string, size_t> per_tenant_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace samp::server

@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "core/base/read_file.h"
 #include "core/base/status_macros.h"
 
 namespace samp::cli {
@@ -53,7 +54,11 @@ const char kUsage[] =
   samp help
 Options are written --name VALUE or --name=VALUE. --timeout is the deadline
 of each call in seconds (default 30); a motion stream gets its frame budget
-in real time (frames / 30 s) on top.
+in real time (frames / 30 s) on top. Every subcommand also takes
+  --tls_ca_file FILE     connect over TLS, verifying the server's certificate
+                         against these PEM roots ('system': the system's)
+  --tls_server_name NAME the name the certificate carries, if not the host's
+  --token_file FILE      send the bearer token in FILE (servers with tenants)
 Exit status: 0 success, 1 RPC or I/O error, 2 usage error.
 )";
 
@@ -143,18 +148,36 @@ absl::StatusOr<float> PositiveFloat(absl::string_view name, absl::string_view te
   return *value;
 }
 
+// A subcommand's own options plus those of the connection.
+std::set<absl::string_view> WithConnection(std::set<absl::string_view> own) {
+  own.insert({"server", "timeout", "tls_ca_file", "tls_server_name", "token_file"});
+  return own;
+}
+
 absl::StatusOr<Connection> ParseConnection(const OptionMap& options) {
   Connection connection;
   SAMP_ASSIGN_OR_RETURN(connection.server, Required(options, "server"));
   if (const std::string* timeout = Single(options, "timeout")) {
     SAMP_ASSIGN_OR_RETURN(connection.timeout_seconds, PositiveFloat("--timeout", *timeout));
   }
+  if (Single(options, "tls_ca_file") != nullptr) {
+    SAMP_ASSIGN_OR_RETURN(connection.tls_ca_file, Required(options, "tls_ca_file"));
+  }
+  if (Single(options, "tls_server_name") != nullptr) {
+    if (connection.tls_ca_file.empty()) {
+      return absl::InvalidArgumentError("--tls_server_name needs --tls_ca_file");
+    }
+    SAMP_ASSIGN_OR_RETURN(connection.tls_server_name, Required(options, "tls_server_name"));
+  }
+  if (Single(options, "token_file") != nullptr) {
+    SAMP_ASSIGN_OR_RETURN(connection.token_file, Required(options, "token_file"));
+  }
   return connection;
 }
 
 absl::StatusOr<Command> ParseSetScene(const std::vector<std::string>& args) {
   SAMP_ASSIGN_OR_RETURN(const OptionMap options,
-                        CollectOptions(args, {"server", "timeout", "object"}, {"object"}));
+                        CollectOptions(args, WithConnection({"object"}), {"object"}));
   SetSceneArgs result;
   SAMP_ASSIGN_OR_RETURN(result.connection, ParseConnection(options));
   const auto objects = options.find("object");
@@ -175,7 +198,7 @@ absl::StatusOr<Command> ParseSetScene(const std::vector<std::string>& args) {
 absl::StatusOr<Command> ParsePlan(const std::vector<std::string>& args) {
   SAMP_ASSIGN_OR_RETURN(
       const OptionMap options,
-      CollectOptions(args, {"server", "timeout", "scene", "from", "to", "radius", "height"}, {}));
+      CollectOptions(args, WithConnection({"scene", "from", "to", "radius", "height"}), {}));
   PlanArgs result;
   SAMP_ASSIGN_OR_RETURN(result.connection, ParseConnection(options));
   SAMP_ASSIGN_OR_RETURN(result.scene_id, Required(options, "scene"));
@@ -195,9 +218,8 @@ absl::StatusOr<Command> ParsePlan(const std::vector<std::string>& args) {
 }
 
 absl::StatusOr<Command> ParseDemo(const std::vector<std::string>& args) {
-  SAMP_ASSIGN_OR_RETURN(
-      const OptionMap options,
-      CollectOptions(args, {"server", "timeout", "library", "out_dir", "seed"}, {}));
+  SAMP_ASSIGN_OR_RETURN(const OptionMap options,
+                        CollectOptions(args, WithConnection({"library", "out_dir", "seed"}), {}));
   DemoArgs result;
   SAMP_ASSIGN_OR_RETURN(result.connection, ParseConnection(options));
   if (Single(options, "library") != nullptr) {
@@ -228,8 +250,8 @@ absl::StatusOr<Command> ParseStep(const std::vector<std::string>& args) {
   SAMP_ASSIGN_OR_RETURN(
       const OptionMap options,
       CollectOptions(args,
-                     {"server", "timeout", "library", "start", "heading_deg", "seed", "sigma",
-                      "command", "frames", "time_budget", "pacing", "out", "top_view"},
+                     WithConnection({"library", "start", "heading_deg", "seed", "sigma", "command",
+                                     "frames", "time_budget", "pacing", "out", "top_view"}),
                      {"command"}));
   StepArgs result;
   SAMP_ASSIGN_OR_RETURN(result.connection, ParseConnection(options));
@@ -311,6 +333,25 @@ absl::StatusOr<client::Vec3> ParseFloorPoint(absl::string_view text) {
 }
 
 }  // namespace
+
+absl::StatusOr<client::ClientOptions> ToClientOptions(const Connection& connection) {
+  client::ClientOptions options;
+  options.timeout_seconds = connection.timeout_seconds;
+  if (!connection.tls_ca_file.empty()) {
+    client::ClientOptions::Tls tls;
+    if (connection.tls_ca_file != "system") {
+      SAMP_ASSIGN_OR_RETURN(tls.root_certificates_pem,
+                            ReadSmallFile(connection.tls_ca_file, "--tls_ca_file"));
+    }
+    tls.server_name = connection.tls_server_name;
+    options.tls = std::move(tls);
+  }
+  if (!connection.token_file.empty()) {
+    SAMP_ASSIGN_OR_RETURN(options.bearer_token,
+                          ReadTokenFile(connection.token_file, "--token_file"));
+  }
+  return options;
+}
 
 absl::StatusOr<Command> ParseCommandLine(const std::vector<std::string>& args) {
   if (args.empty()) return absl::InvalidArgumentError("no subcommand given");

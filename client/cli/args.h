@@ -23,7 +23,14 @@ extern const char kUsage[];
 struct Connection {
   std::string server;             // --server host:port, required
   double timeout_seconds = 30.0;  // --timeout, per RPC [Limit: > 0]
+  std::string tls_ca_file;        // --tls_ca_file: PEM roots or "system"; empty: plaintext
+  std::string tls_server_name;    // --tls_server_name (with --tls_ca_file)
+  std::string token_file;         // --token_file: a tenant's bearer token
 };
+
+// The client library's options for `connection`, its TLS roots and token
+// read from their files. Errors name the option (--tls_ca_file, --token_file).
+absl::StatusOr<client::ClientOptions> ToClientOptions(const Connection& connection);
 
 // One --object value: id=ID,category=NAME,file=PATH[,format=obj|ply|off|glb]
 // [,unit_scale=S][,up=y|z][,at=x,y,z][,yaw_deg=D][,scale=sx,sy,sz].

@@ -20,10 +20,15 @@ constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitUsage = 2;
 
+// A client for `connection`; nullptr, after saying why, when its TLS roots
+// or token cannot be read.
 std::unique_ptr<client::Client> Connect(const Connection& connection) {
-  client::ClientOptions options;
-  options.timeout_seconds = connection.timeout_seconds;
-  return client::Client::Connect(connection.server, options);
+  absl::StatusOr<client::ClientOptions> options = ToClientOptions(connection);
+  if (!options.ok()) {
+    std::cerr << "samp: " << options.status().message() << "\n";
+    return nullptr;
+  }
+  return client::Client::Connect(connection.server, *options);
 }
 
 int RunSetScene(const SetSceneArgs& args) {
@@ -46,7 +51,9 @@ int RunSetScene(const SetSceneArgs& args) {
     spec.rotation = YawQuaternion(object.yaw_deg);
     spec.scale = object.scale;
   }
-  const client::Result<client::SceneInfo> info = Connect(args.connection)->SetScene(scene);
+  const std::unique_ptr<client::Client> client = Connect(args.connection);
+  if (client == nullptr) return kExitError;
+  const client::Result<client::SceneInfo> info = client->SetScene(scene);
   if (!info.ok()) {
     PrintError(info.error(), std::cerr);
     return kExitError;
@@ -56,8 +63,10 @@ int RunSetScene(const SetSceneArgs& args) {
 }
 
 int RunPlan(const PlanArgs& args) {
+  const std::unique_ptr<client::Client> client = Connect(args.connection);
+  if (client == nullptr) return kExitError;
   const client::Result<client::Path> path =
-      Connect(args.connection)->PlanPath(args.scene_id, args.from, args.to, args.agent);
+      client->PlanPath(args.scene_id, args.from, args.to, args.agent);
   if (!path.ok()) {
     PrintError(path.error(), std::cerr);
     return kExitError;
@@ -80,10 +89,12 @@ int Main(int argc, char** argv) {
   if (const auto* set_scene = std::get_if<SetSceneArgs>(&*command)) return RunSetScene(*set_scene);
   if (const auto* plan = std::get_if<PlanArgs>(&*command)) return RunPlan(*plan);
   if (const auto* step = std::get_if<StepArgs>(&*command)) {
-    return RunStep(*Connect(step->connection), *step, std::cout, std::cerr);
+    const std::unique_ptr<client::Client> client = Connect(step->connection);
+    return client == nullptr ? kExitError : RunStep(*client, *step, std::cout, std::cerr);
   }
   const auto& demo = std::get<DemoArgs>(*command);
-  return RunDemo(*Connect(demo.connection), demo, std::cout, std::cerr);
+  const std::unique_ptr<client::Client> client = Connect(demo.connection);
+  return client == nullptr ? kExitError : RunDemo(*client, demo, std::cout, std::cerr);
 }
 
 }  // namespace

@@ -1,6 +1,14 @@
 # Kubernetes manifests for samp-server. Apply: kubectl apply -f deploy/k8s/
-# tests/deploy cross-checks ports, probe service names, image and user against
-# the server's defaults (server/config.h) and the Dockerfile.
+# tests/deploy cross-checks ports, probe service names, image, user and the
+# TLS and tenants files against the server's defaults (server/config.h) and
+# the Dockerfile.
+#
+# The server speaks TLS only and admits only tenants' tokens. It needs two
+# Secrets first (docs/reliability.md, "Tenants and TLS"):
+#   kubectl create secret generic samp-server-tls --from-file=tls.crt \
+#     --from-file=tls.key --from-file=ca.crt   # a certificate for "samp-server"
+#   kubectl create secret generic samp-server-tenants --from-file=tenants
+# where tenants holds one "<name> <token>" line per tenant.
 apiVersion: apps/v1
 kind: Deployment
 metadata:
@@ -27,25 +35,42 @@ spec:
         fsGroup: 10001
       containers:
         - name: samp-server
-          image: samp-server:0.1.0
+          image: samp-server:0.2.0
           # On SIGTERM: NOT_SERVING for 5 s while still serving (probes and the
           # Service notice), then 10 s for calls in flight.
           args: ["--host=0.0.0.0", "--port=50051", "--shutdown_notice_seconds=5",
-                 "--shutdown_grace_seconds=10"]
+                 "--shutdown_grace_seconds=10",
+                 "--tls_cert_file=/etc/samp/tls/tls.crt", "--tls_key_file=/etc/samp/tls/tls.key",
+                 "--tenants_file=/etc/samp/tenants/tenants"]
+          volumeMounts:
+            - name: tls
+              mountPath: /etc/samp/tls
+              readOnly: true
+            - name: tenants
+              mountPath: /etc/samp/tenants
+              readOnly: true
           ports:
             - name: grpc
               containerPort: 50051
               protocol: TCP
+          # Kubernetes' own gRPC probe speaks no TLS: the probe binary runs in
+          # the container, over TLS to the loopback address, trusting ca.crt
+          # and checking the certificate's name. The health service needs no
+          # token.
           readinessProbe:
-            grpc:
-              port: 50051
-              service: samp.v1.MotionService
+            exec:
+              command: ["/usr/local/bin/samp-healthcheck", "--address=127.0.0.1:50051",
+                        "--service=samp.v1.MotionService", "--tls_ca_file=/etc/samp/tls/ca.crt",
+                        "--tls_server_name=samp-server"]
+            timeoutSeconds: 3
             periodSeconds: 5
             failureThreshold: 2
           livenessProbe:
-            grpc:
-              port: 50051
-              service: samp.v1.MotionService
+            exec:
+              command: ["/usr/local/bin/samp-healthcheck", "--address=127.0.0.1:50051",
+                        "--service=samp.v1.MotionService", "--tls_ca_file=/etc/samp/tls/ca.crt",
+                        "--tls_server_name=samp-server"]
+            timeoutSeconds: 3
             initialDelaySeconds: 10
             periodSeconds: 10
             failureThreshold: 3
@@ -60,6 +85,15 @@ spec:
             readOnlyRootFilesystem: true
             capabilities:
               drop: ["ALL"]
+      volumes:
+        - name: tls
+          secret:
+            secretName: samp-server-tls
+            defaultMode: 0440  # readable by fsGroup (the server's group)
+        - name: tenants
+          secret:
+            secretName: samp-server-tenants
+            defaultMode: 0440  # readable by fsGroup (the server's group)
 ---
 apiVersion: v1
 kind: Service

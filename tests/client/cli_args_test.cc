@@ -10,6 +10,7 @@ namespace samp::cli {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 MATCHER_P(IsInvalidArgumentWith, text, "") {
   return arg.status().code() == absl::StatusCode::kInvalidArgument &&
@@ -332,6 +333,46 @@ TEST(ParseCommandLineTest, RejectsMalformedCommandLines) {
               IsInvalidArgumentWith("--radius: must be > 0"));
   EXPECT_THAT(ParseCommandLine({"demo", "--server", "a:1", "--timeout", "-1"}),
               IsInvalidArgumentWith("--timeout: must be > 0"));
+}
+
+TEST(ParseConnectionTest, TakesTlsAndTokenOptionsOnEverySubcommand) {
+  const absl::StatusOr<Command> command =
+      ParseCommandLine({"plan", "--server=h:2", "--scene=s", "--from=0,0,0", "--to=1,0,1",
+                        "--tls_ca_file=ca.pem", "--tls_server_name=samp", "--token_file=t"});
+  ASSERT_TRUE(command.ok()) << command.status();
+  const Connection& connection = std::get<PlanArgs>(*command).connection;
+  EXPECT_EQ(connection.tls_ca_file, "ca.pem");
+  EXPECT_EQ(connection.tls_server_name, "samp");
+  EXPECT_EQ(connection.token_file, "t");
+  for (const char* sub : {"set-scene", "demo", "step"}) {
+    const absl::StatusOr<Command> other =
+        ParseCommandLine({sub, "--server=h:2", "--tls_ca_file=system", "--token_file=t"});
+    // Whatever else a subcommand misses, these options are known to it.
+    if (!other.ok()) EXPECT_THAT(other.status().message(), Not(HasSubstr("tls_ca_file"))) << sub;
+  }
+}
+
+TEST(ParseConnectionTest, AServerNameNeedsTls) {
+  const absl::StatusOr<Command> command = ParseCommandLine(
+      {"plan", "--server=h:2", "--scene=s", "--from=0,0,0", "--to=1,0,1", "--tls_server_name=x"});
+  ASSERT_FALSE(command.ok());
+  EXPECT_THAT(command.status().message(), HasSubstr("--tls_server_name needs --tls_ca_file"));
+}
+
+TEST(ToClientOptionsTest, PlaintextWithoutTlsAndUnreadableFilesAreNamed) {
+  Connection connection;
+  connection.server = "h:2";
+  absl::StatusOr<client::ClientOptions> plain = ToClientOptions(connection);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain->tls.has_value());
+  EXPECT_TRUE(plain->bearer_token.empty());
+  connection.tls_ca_file = "system";
+  absl::StatusOr<client::ClientOptions> system = ToClientOptions(connection);
+  ASSERT_TRUE(system.ok());
+  ASSERT_TRUE(system->tls.has_value());
+  EXPECT_TRUE(system->tls->root_certificates_pem.empty());
+  connection.tls_ca_file = "/no/such/ca.pem";
+  EXPECT_THAT(ToClientOptions(connection).status().message(), HasSubstr("--tls_ca_file"));
 }
 
 }  // namespace

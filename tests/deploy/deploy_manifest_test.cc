@@ -102,6 +102,29 @@ class DeployManifestTest : public ::testing::Test {
     }
     return "";
   }
+  // The value of `--flag=value` in a probe's exec command, or "".
+  std::string ProbeArg(const char* probe, const std::string& flag) const {
+    for (const auto& arg : container_[probe]["exec"]["command"]) {
+      const std::string a = arg.as<std::string>();
+      if (absl::StartsWith(a, flag + "=")) return a.substr(flag.size() + 1);
+    }
+    return "";
+  }
+  // The mount path of the secret volume holding `path`, or "".
+  std::string SecretMountOf(const std::string& path) const {
+    const YAML::Node volumes = docs_.at("Deployment")["spec"]["template"]["spec"]["volumes"];
+    for (const auto& mount : container_["volumeMounts"]) {
+      const std::string dir = mount["mountPath"].as<std::string>();
+      if (!absl::StartsWith(path, dir + "/") || !mount["readOnly"].as<bool>(false)) continue;
+      for (const auto& volume : volumes) {
+        if (volume["name"].as<std::string>() == mount["name"].as<std::string>() &&
+            volume["secret"]["secretName"].IsDefined()) {
+          return dir;
+        }
+      }
+    }
+    return "";
+  }
   std::string Label(const std::string& key) const {
     const std::string label = Final("LABEL");
     const size_t at = label.find(key + "=\"");
@@ -134,8 +157,9 @@ TEST_F(DeployManifestTest, PortsAgreeWithTheServerDefault) {
 
   EXPECT_EQ(container_["ports"][0]["containerPort"].as<int>(), port);
   EXPECT_EQ(ContainerArg("--port"), std::to_string(port));
-  EXPECT_EQ(container_["readinessProbe"]["grpc"]["port"].as<int>(), port);
-  EXPECT_EQ(container_["livenessProbe"]["grpc"]["port"].as<int>(), port);
+  for (const char* probe : {"readinessProbe", "livenessProbe"}) {
+    EXPECT_EQ(ProbeArg(probe, "--address"), "127.0.0.1:" + std::to_string(port)) << probe;
+  }
 
   const YAML::Node service_port = docs_["Service"]["spec"]["ports"][0];
   EXPECT_EQ(service_port["port"].as<int>(), port);
@@ -183,10 +207,34 @@ TEST_F(DeployManifestTest, ShipsTheModelsWhereTheServerLooks) {
 
 TEST_F(DeployManifestTest, ProbesAskForTheServiceName) {
   const std::string name = samp::server::kServiceName;
-  EXPECT_EQ(container_["readinessProbe"]["grpc"]["service"].as<std::string>(), name);
-  EXPECT_EQ(container_["livenessProbe"]["grpc"]["service"].as<std::string>(), name);
+  for (const char* probe : {"readinessProbe", "livenessProbe"}) {
+    EXPECT_EQ(ProbeArg(probe, "--service"), name) << probe;
+    EXPECT_EQ(container_[probe]["exec"]["command"][0].as<std::string>(),
+              "/usr/local/bin/samp-healthcheck")
+        << probe;
+  }
   EXPECT_EQ(FindArg(Final("HEALTHCHECK"), "--service"), name);
   EXPECT_THAT(Final("HEALTHCHECK"), HasSubstr("samp-healthcheck"));
+}
+
+// The server speaks TLS with tenants from mounted Secrets, and the probes
+// trust the authority mounted beside the server's certificate.
+TEST_F(DeployManifestTest, ServesTlsAndTenantsFromMountedSecrets) {
+  const std::string cert = ContainerArg("--tls_cert_file");
+  const std::string key = ContainerArg("--tls_key_file");
+  const std::string tenants = ContainerArg("--tenants_file");
+  ASSERT_FALSE(cert.empty());
+  ASSERT_FALSE(key.empty());
+  ASSERT_FALSE(tenants.empty());
+  const std::string tls_dir = SecretMountOf(cert);
+  EXPECT_FALSE(tls_dir.empty()) << cert << " is not in a read-only Secret mount";
+  EXPECT_EQ(SecretMountOf(key), tls_dir);
+  EXPECT_FALSE(SecretMountOf(tenants).empty()) << tenants;
+  for (const char* probe : {"readinessProbe", "livenessProbe"}) {
+    const std::string ca = ProbeArg(probe, "--tls_ca_file");
+    EXPECT_EQ(SecretMountOf(ca), tls_dir) << probe << ": " << ca;
+    EXPECT_FALSE(ProbeArg(probe, "--tls_server_name").empty()) << probe;
+  }
 }
 
 TEST_F(DeployManifestTest, ImageNameAndVersionMatchTheDockerfile) {

@@ -7,6 +7,7 @@ target_link_libraries(samp_server_test_support
   PUBLIC samp::furniture samp::scene samp::model)
 
 samp_add_test(server_config_test SOURCES config_test.cc LIBS samp::server)
+samp_add_test(server_tenants_test SOURCES tenants_test.cc LIBS samp::server)
 samp_add_test(server_worker_pool_test SOURCES worker_pool_test.cc
   LIBS samp::server absl::synchronization)
 samp_add_test(server_scene_store_test SOURCES scene_store_test.cc

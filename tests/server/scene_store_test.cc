@@ -54,6 +54,15 @@ TEST(SceneIdTest, IsPinnedForTheBoxRoom) {
   EXPECT_EQ(SceneIdFor(testing::BoxRoom()), "sc_0c3b8cd0f1aa63af38a1e66e8b19392d");
 }
 
+TEST(SceneIdTest, DiffersPerTenantAndIsUnchangedWithoutOne) {
+  const samp::v1::SetSceneRequest room = testing::BoxRoom();
+  EXPECT_EQ(SceneIdFor(room, ""), SceneIdFor(room));
+  EXPECT_EQ(SceneIdFor(room, "alice"), SceneIdFor(room, "alice"));
+  EXPECT_NE(SceneIdFor(room, "alice"), SceneIdFor(room));
+  EXPECT_NE(SceneIdFor(room, "alice"), SceneIdFor(room, "bob"));
+  EXPECT_NE(SceneIdFor(room, "alice"), SceneIdFor(room, "alice2"));
+}
+
 TEST(SceneIdTest, IsStableForEqualRequests) {
   // Built twice, independently: same bytes, same id.
   EXPECT_EQ(SceneIdFor(testing::BoxRoom()), SceneIdFor(testing::BoxRoom()));

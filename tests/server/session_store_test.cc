@@ -5,6 +5,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "absl/strings/ascii.h"
 #include "absl/time/time.h"
@@ -28,11 +29,13 @@ class FakeClock {
 
 class SessionStoreTest : public ::testing::Test {
  protected:
-  SessionStore MakeStore(size_t max_sessions, absl::Duration ttl) {
-    return SessionStore(max_sessions, ttl, [this] { return clock_.Now(); });
+  SessionStore MakeStore(size_t max_sessions, absl::Duration ttl,
+                         size_t max_sessions_per_tenant = 1000) {
+    return SessionStore(max_sessions, max_sessions_per_tenant, ttl,
+                        [this] { return clock_.Now(); });
   }
   std::shared_ptr<Session> MustCreate(SessionStore& store) {
-    absl::StatusOr<std::shared_ptr<Session>> session = store.Create(nullptr, nullptr, nullptr);
+    absl::StatusOr<std::shared_ptr<Session>> session = store.Create("", nullptr, nullptr, nullptr);
     EXPECT_TRUE(session.ok()) << session.status();
     return session.ok() ? *session : nullptr;
   }
@@ -55,13 +58,13 @@ TEST_F(SessionStoreTest, GetFindsWhatCreateStoredAndCloseRemovesIt) {
   SessionStore store = MakeStore(10, absl::Minutes(10));
   std::shared_ptr<Session> session = MustCreate(store);
   ASSERT_NE(session, nullptr);
-  EXPECT_EQ(store.Get(session->id()), session);
+  EXPECT_EQ(store.Get("", session->id()), session);
   EXPECT_EQ(store.size(), 1u);
   EXPECT_FALSE(session->closed());
-  EXPECT_TRUE(store.Close(session->id()));
+  EXPECT_TRUE(store.Close("", session->id()));
   EXPECT_TRUE(session->closed());
-  EXPECT_EQ(store.Get(session->id()), nullptr);
-  EXPECT_FALSE(store.Close(session->id()));
+  EXPECT_EQ(store.Get("", session->id()), nullptr);
+  EXPECT_FALSE(store.Close("", session->id()));
   EXPECT_EQ(store.size(), 0u);
 }
 
@@ -69,12 +72,12 @@ TEST_F(SessionStoreTest, RefusesSessionsBeyondTheLimit) {
   SessionStore store = MakeStore(2, absl::Minutes(10));
   MustCreate(store);
   std::shared_ptr<Session> second = MustCreate(store);
-  absl::StatusOr<std::shared_ptr<Session>> third = store.Create(nullptr, nullptr, nullptr);
+  absl::StatusOr<std::shared_ptr<Session>> third = store.Create("", nullptr, nullptr, nullptr);
   EXPECT_EQ(third.status().code(), absl::StatusCode::kResourceExhausted);
   EXPECT_THAT(third.status().message(), HasSubstr("sessions: "));
   // Closing one makes room.
-  EXPECT_TRUE(store.Close(second->id()));
-  EXPECT_TRUE(store.Create(nullptr, nullptr, nullptr).ok());
+  EXPECT_TRUE(store.Close("", second->id()));
+  EXPECT_TRUE(store.Create("", nullptr, nullptr, nullptr).ok());
 }
 
 TEST_F(SessionStoreTest, IdleSessionsExpireAfterTheTtl) {
@@ -82,19 +85,19 @@ TEST_F(SessionStoreTest, IdleSessionsExpireAfterTheTtl) {
   std::shared_ptr<Session> kept = MustCreate(store);
   std::shared_ptr<Session> idle = MustCreate(store);
   clock_.Advance(absl::Seconds(40));
-  ASSERT_NE(store.Get(kept->id()), nullptr);  // restarts its idle time
-  clock_.Advance(absl::Seconds(40));          // idle: 80 s, kept: 40 s
-  EXPECT_EQ(store.Get(idle->id()), nullptr);
+  ASSERT_NE(store.Get("", kept->id()), nullptr);  // restarts its idle time
+  clock_.Advance(absl::Seconds(40));              // idle: 80 s, kept: 40 s
+  EXPECT_EQ(store.Get("", idle->id()), nullptr);
   EXPECT_TRUE(idle->closed());
-  EXPECT_NE(store.Get(kept->id()), nullptr);
+  EXPECT_NE(store.Get("", kept->id()), nullptr);
 }
 
 TEST_F(SessionStoreTest, ExpiredSessionsFreeTheirPlaceForNewOnes) {
   SessionStore store = MakeStore(1, absl::Seconds(60));
   std::shared_ptr<Session> old = MustCreate(store);
-  EXPECT_FALSE(store.Create(nullptr, nullptr, nullptr).ok());
+  EXPECT_FALSE(store.Create("", nullptr, nullptr, nullptr).ok());
   clock_.Advance(absl::Seconds(61));
-  EXPECT_TRUE(store.Create(nullptr, nullptr, nullptr).ok());
+  EXPECT_TRUE(store.Create("", nullptr, nullptr, nullptr).ok());
   EXPECT_TRUE(old->closed());
 }
 
@@ -113,21 +116,54 @@ TEST_F(SessionStoreTest, ADrivenSessionNeverExpiresAndItsIdleTimeStartsAtTheEnd)
   SessionStore store = MakeStore(10, absl::Seconds(60));
   std::shared_ptr<Session> session = MustCreate(store);
   ASSERT_TRUE(store.Drive(*session).ok());
-  clock_.Advance(absl::Minutes(30));                          // a long stream
-  ASSERT_TRUE(store.Create(nullptr, nullptr, nullptr).ok());  // sweeps expired ones
+  clock_.Advance(absl::Minutes(30));                              // a long stream
+  ASSERT_TRUE(store.Create("", nullptr, nullptr, nullptr).ok());  // sweeps expired ones
   EXPECT_FALSE(session->closed());
   store.EndDrive(*session);
   clock_.Advance(absl::Seconds(59));
-  EXPECT_NE(store.Get(session->id()), nullptr);
+  EXPECT_NE(store.Get("", session->id()), nullptr);
   clock_.Advance(absl::Seconds(61));
-  EXPECT_EQ(store.Get(session->id()), nullptr);
+  EXPECT_EQ(store.Get("", session->id()), nullptr);
 }
 
 TEST_F(SessionStoreTest, DrivingAClosedSessionIsNotFound) {
   SessionStore store = MakeStore(10, absl::Minutes(10));
   std::shared_ptr<Session> session = MustCreate(store);
-  ASSERT_TRUE(store.Close(session->id()));
+  ASSERT_TRUE(store.Close("", session->id()));
   EXPECT_EQ(store.Drive(*session).code(), absl::StatusCode::kNotFound);
+}
+
+TEST_F(SessionStoreTest, ASessionDoesNotExistForAnotherTenant) {
+  SessionStore store = MakeStore(10, absl::Minutes(10));
+  absl::StatusOr<std::shared_ptr<Session>> mine = store.Create("alice", nullptr, nullptr, nullptr);
+  ASSERT_TRUE(mine.ok()) << mine.status();
+  EXPECT_EQ((*mine)->tenant(), "alice");
+  EXPECT_EQ(store.Get("bob", (*mine)->id()), nullptr);
+  EXPECT_EQ(store.Get("", (*mine)->id()), nullptr);
+  EXPECT_FALSE(store.Close("bob", (*mine)->id()));
+  EXPECT_FALSE((*mine)->closed());  // bob's close left it open
+  EXPECT_EQ(store.Get("alice", (*mine)->id()), *mine);
+  EXPECT_TRUE(store.Close("alice", (*mine)->id()));
+}
+
+TEST_F(SessionStoreTest, ANamedTenantGetsAtMostItsShareOfTheSessions) {
+  SessionStore store = MakeStore(10, absl::Minutes(10), /*max_sessions_per_tenant=*/2);
+  std::vector<std::shared_ptr<Session>> alice;
+  for (int i = 0; i < 2; ++i) {
+    absl::StatusOr<std::shared_ptr<Session>> s = store.Create("alice", nullptr, nullptr, nullptr);
+    ASSERT_TRUE(s.ok()) << s.status();
+    alice.push_back(*s);
+  }
+  const absl::StatusOr<std::shared_ptr<Session>> third =
+      store.Create("alice", nullptr, nullptr, nullptr);
+  EXPECT_EQ(third.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(third.status().message(), HasSubstr("--max_sessions_per_tenant"));
+  EXPECT_TRUE(store.Create("bob", nullptr, nullptr, nullptr).ok());
+  // The unnamed tenant of a server without tenants has all of max_sessions.
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(store.Create("", nullptr, nullptr, nullptr).ok());
+  // A closed session gives its tenant's slot back.
+  ASSERT_TRUE(store.Close("alice", alice[0]->id()));
+  EXPECT_TRUE(store.Create("alice", nullptr, nullptr, nullptr).ok());
 }
 
 }  // namespace

@@ -331,6 +331,23 @@ struct ClientOptions {
   // Largest request or response [Units: bytes]; keep it at or below the
   // server's --max_message_bytes. Values over 2 GiB are clamped.
   size_t max_message_bytes = 256u << 20;
+
+  // Connect over TLS, verifying the server's certificate. Unset: plaintext.
+  struct Tls {
+    // PEM certificates the server's chain must lead to; empty: the system's
+    // trusted roots.
+    std::string root_certificates_pem;
+    // The name the server's certificate must carry, when it is not the
+    // address's host (e.g. the address is an IP, or 127.0.0.1 inside a pod);
+    // empty: the address's host.
+    std::string server_name;
+  };
+  std::optional<Tls> tls;
+  // For a server with tenants: sent with every call as "authorization:
+  // Bearer <token>". Empty: sent no token (a server with tenants then
+  // answers kUnauthenticated). Send it over TLS only, unless the network
+  // is trusted.
+  std::string bearer_token;
 };
 
 class FrameStream;
@@ -439,7 +456,7 @@ class SAMP_CLIENT_EXPORT FrameStream {
   std::unique_ptr<Impl> impl_;
 };
 
-// The library's version, "MAJOR.MINOR.PATCH" (e.g. "0.1.0"); equals
+// The library's version, "MAJOR.MINOR.PATCH" (e.g. "0.2.0"); equals
 // SAMP_CLIENT_VERSION of the headers it was built with.
 SAMP_CLIENT_EXPORT const char* Version();
 
