@@ -78,6 +78,7 @@ absl::Status ServerConfig::Validate() const {
       {"limits.max_occupancy_cells", limits.max_occupancy_cells},
       {"limits.max_nav_heightfield_cells", limits.max_nav_heightfield_cells},
       {"limits.max_agent_variants", limits.max_agent_variants},
+      {"limits.max_nav_scene_columns", limits.max_nav_scene_columns},
       {"limits.max_sessions", limits.max_sessions},
       {"limits.max_streams", limits.max_streams},
       {"limits.max_streams_per_connection", limits.max_streams_per_connection},

@@ -30,6 +30,12 @@ struct RequestLimits {
   int max_path_search_nodes = 4096;  // [Limit: 4 .. 65535] Detour A* node pool per query
   int max_path_waypoints = 256;      // [Limit: 2 .. 65535] a longer path is partial
   size_t max_agent_variants = 8;     // [Limit: > 0] navmeshes per scene (agent sizes)
+  // [Limit: > 0] Recast columns over all of a scene's navmeshes together:
+  // a build's time grows with its columns (16 M take about 5.7 s), and
+  // without this the agent sizes multiplied it (8 x 16 M). SetScene checks
+  // the default agent's before the scene is built, each new agent size its
+  // own before its navmesh is (nav::NavMeshSet).
+  size_t max_nav_scene_columns = 32u << 20;
   // Characters (docs/sessions.md).
   size_t max_sessions = 1000;               // [Limit: > 0] open sessions, all scenes together
   size_t max_streams = 500;                 // [Limit: > 0] StepFrames calls running at once

@@ -10,6 +10,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "core/base/status_macros.h"
 #include "core/model/latent.h"
 
@@ -344,7 +345,35 @@ absl::StatusOr<SceneBuildInput> ToSceneBuildInput(const samp::v1::SetSceneReques
     converted.pose = header.placement.pose;
     input.objects.push_back(std::move(converted));
   }
+  SAMP_RETURN_IF_ERROR(CheckNavWork(input.objects, limits));
   return input;
+}
+
+absl::Status CheckNavWork(const std::vector<scene::ObjectInput>& objects,
+                          const RequestLimits& limits) {
+  // Every vertex placed, as Scene::Build will place it; repair only drops
+  // vertices, so the scene's bounds can only be smaller.
+  geometry::Aabb bounds;
+  for (const scene::ObjectInput& object : objects) {
+    for (const geometry::Vec3& v : object.local_mesh.vertices) bounds.Extend(object.pose * v);
+  }
+  const nav::HeightfieldSize size =
+      nav::HeightfieldSizeFor(bounds, nav::AgentParams(), nav::NavBuildOptions());
+  const std::pair<const char*, size_t> bounds_by[] = {
+      {"max_nav_heightfield_cells", limits.max_nav_heightfield_cells},
+      {"max_nav_scene_columns", limits.max_nav_scene_columns},
+  };
+  for (const auto& [flag, limit] : bounds_by) {
+    if (size.columns() <= static_cast<double>(limit)) continue;
+    const geometry::Vec3 extent = bounds.Size();
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "objects: the scene spans %.0f x %.0f m, so the navmesh of the default agent needs "
+        "%.0f x %.0f columns of %.3g m (%.1f M), more than the server's limit of %.1f M "
+        "(--%s); reduce the scene's horizontal extent (every object counts, the floor too)",
+        extent.x(), extent.z(), size.width, size.depth, size.cell_size, size.columns() / 1e6,
+        static_cast<double>(limit) / 1e6, flag));
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<nav::AgentParams> ToAgent(const samp::v1::Agent& agent) {

@@ -68,6 +68,17 @@ struct SceneBuildInput {
 absl::StatusOr<SceneBuildInput> ToSceneBuildInput(const samp::v1::SetSceneRequest& request,
                                                   const RequestLimits& limits);
 
+// The navmesh work of a scene, estimated from its objects' placed vertices
+// before anything is built (the scene stage of a large upload takes
+// seconds): the heightfield of the default agent's navmesh, which SetScene
+// builds, must fit limits.max_nav_heightfield_cells and
+// limits.max_nav_scene_columns (its columns count towards the latter, like
+// those of every agent size built later: nav::NavMeshSet). Linear in the
+// vertices. Error ResourceExhausted naming the extent, the columns, the
+// limit and what to reduce.
+absl::Status CheckNavWork(const std::vector<scene::ObjectInput>& objects,
+                          const RequestLimits& limits);
+
 // Unset fields take the defaults (radius 0.25 m, height 1.8 m); the result is
 // validated with nav::ValidateAgent (errors name "agent.radius", ...).
 absl::StatusOr<nav::AgentParams> ToAgent(const samp::v1::Agent& agent);

@@ -90,6 +90,9 @@ ABSL_FLAG(int, max_path_waypoints, kDefaults.limits.max_path_waypoints,
           "Waypoints of one path; a longer path is cut and partial.");
 ABSL_FLAG(uint64_t, max_agent_variants, kDefaults.limits.max_agent_variants,
           "Navigation meshes per scene (one per agent size asked for).");
+ABSL_FLAG(uint64_t, max_nav_scene_columns, kDefaults.limits.max_nav_scene_columns,
+          "Recast heightfield columns over all navigation meshes of one scene (its agent "
+          "sizes together); a SetScene or a new agent size beyond it fails RESOURCE_EXHAUSTED.");
 
 namespace {
 
@@ -128,6 +131,7 @@ samp::server::ServerConfig ConfigFromFlags() {
   limits.max_path_search_nodes = absl::GetFlag(FLAGS_max_path_search_nodes);
   limits.max_path_waypoints = absl::GetFlag(FLAGS_max_path_waypoints);
   limits.max_agent_variants = absl::GetFlag(FLAGS_max_agent_variants);
+  limits.max_nav_scene_columns = absl::GetFlag(FLAGS_max_nav_scene_columns);
   limits.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   limits.max_streams = absl::GetFlag(FLAGS_max_streams);
   limits.max_streams_per_connection = absl::GetFlag(FLAGS_max_streams_per_connection);

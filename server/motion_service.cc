@@ -104,8 +104,9 @@ absl::StatusOr<BuiltScene> Build(const std::string& id, const samp::v1::SetScene
   built.stored->scene = std::move(scene).value();
   nav::NavBuildOptions nav_options;
   nav_options.max_heightfield_cells = limits.max_nav_heightfield_cells;
-  built.stored->navmeshes = std::make_shared<nav::NavMeshSet>(
-      nav::NavInputFromScene(*built.stored->scene), nav_options, limits.max_agent_variants);
+  built.stored->navmeshes =
+      std::make_shared<nav::NavMeshSet>(nav::NavInputFromScene(*built.stored->scene), nav_options,
+                                        limits.max_agent_variants, limits.max_nav_scene_columns);
   // The default agent's navmesh is built now, so that the common PlanPath
   // never waits for one.
   const nav::AgentParams default_agent;

@@ -511,8 +511,12 @@ absl::StatusOr<Vec3> NavMesh::MoveAlongSurface(const Vec3& start, const Vec3& en
 
 // ---------------------------------------------------------------------------
 
-NavMeshSet::NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants)
-    : input_(std::move(input)), options_(options), max_variants_(max_variants) {}
+NavMeshSet::NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants,
+                       size_t max_total_columns)
+    : input_(std::move(input)),
+      options_(options),
+      max_variants_(max_variants),
+      max_total_columns_(max_total_columns) {}
 
 absl::StatusOr<std::shared_ptr<const NavMesh>> NavMeshSet::Get(
     const AgentParams& agent, const std::function<bool()>& abandoned) {
@@ -520,6 +524,12 @@ absl::StatusOr<std::shared_ptr<const NavMesh>> NavMeshSet::Get(
   const auto cm = [](float metres) { return static_cast<int>(std::lround(metres * 100.0f)); };
   const Key key{cm(agent.radius), cm(agent.height), cm(agent.max_climb),
                 static_cast<int>(std::lround(agent.max_slope_deg))};
+  AgentParams rounded = agent;
+  rounded.radius = std::get<0>(key) / 100.0f;
+  rounded.height = std::get<1>(key) / 100.0f;
+  rounded.max_climb = std::get<2>(key) / 100.0f;
+  rounded.max_slope_deg = static_cast<float>(std::get<3>(key));
+  const HeightfieldSize size = HeightfieldSizeFor(input_.bounds, rounded, options_);
   std::promise<Result> promise;
   {
     std::unique_lock<std::mutex> lock(mu_);
@@ -531,25 +541,34 @@ absl::StatusOr<std::shared_ptr<const NavMesh>> NavMeshSet::Get(
     }
     if (meshes_.size() >= max_variants_) {
       return absl::ResourceExhaustedError(absl::StrFormat(
-          "agent: a navmesh for a new agent size (radius %g m, height %g m) would exceed the "
+          "a navmesh for a new agent size (radius %g m, height %g m) would exceed the "
           "limit of %d variants per scene",
           agent.radius, agent.height, max_variants_));
     }
+    // Reserved before the build, so that concurrent Gets of new sizes cannot
+    // together exceed the bound either.
+    if (columns_ + size.columns() > static_cast<double>(max_total_columns_)) {
+      return absl::ResourceExhaustedError(absl::StrFormat(
+          "a navmesh for a new agent size (radius %g m: %.0f x %.0f columns of %.3g m, "
+          "%.1f M) would bring this scene's navmeshes to %.1f M columns (the %d agent sizes it "
+          "has: %.1f M), over its limit of %.1f M; use an agent size it has, a larger radius "
+          "(coarser cells), or a scene of smaller extent",
+          rounded.radius, size.width, size.depth, size.cell_size, size.columns() / 1e6,
+          (columns_ + size.columns()) / 1e6, meshes_.size(), columns_ / 1e6,
+          static_cast<double>(max_total_columns_) / 1e6));
+    }
+    columns_ += size.columns();
     meshes_.emplace(key, promise.get_future().share());
   }
   // Build without the lock: other sizes stay available meanwhile.
-  AgentParams rounded = agent;
-  rounded.radius = std::get<0>(key) / 100.0f;
-  rounded.height = std::get<1>(key) / 100.0f;
-  rounded.max_climb = std::get<2>(key) / 100.0f;
-  rounded.max_slope_deg = static_cast<float>(std::get<3>(key));
   Result result = NavMesh::Build(input_, rounded, options_, abandoned);
   promise.set_value(result);
   if (!result.ok()) {
-    // A failed build must not use up a variant slot; callers already
-    // waiting on it get the same error.
+    // A failed build must use up neither a variant slot nor columns; callers
+    // already waiting on it get the same error.
     std::lock_guard<std::mutex> lock(mu_);
     meshes_.erase(key);
+    columns_ -= size.columns();
   }
   return result;
 }

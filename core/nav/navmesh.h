@@ -48,6 +48,21 @@ struct NavBuildOptions {
   size_t max_heightfield_cells = 16u << 20;  // [Limit: > 0] else ResourceExhausted
 };
 
+// The Recast heightfield NavMesh::Build allocates for input bounds `bounds`
+// and `agent`: its cell size (options.cell_size, else the automatic one)
+// and its columns, width x depth in cells, counted in double so that a huge
+// scene cannot overflow. A build's time and memory grow with its columns
+// (about 0.3 us and 50 bytes each on a flat floor, docs/reliability.md), so
+// callers use this to refuse a build before they pay for it.
+struct HeightfieldSize {
+  float cell_size = 0.0f;  // [Units: m]
+  double width = 1.0;      // cells along x, >= 1
+  double depth = 1.0;      // cells along z, >= 1
+  double columns() const { return width * depth; }
+};
+HeightfieldSize HeightfieldSizeFor(const geometry::Aabb& bounds, const AgentParams& agent,
+                                   const NavBuildOptions& options);
+
 // Bounds on the work of one FindPath; out-of-range values are InvalidArgument
 // naming the field ("limits.max_search_nodes").
 struct PathLimits {
@@ -146,16 +161,24 @@ class NavMesh {
 };
 
 // Navigation meshes of one scene for the agent sizes clients ask for, built
-// on first use and kept (at most `max_variants`). Radius, height and climb are
+// on first use and kept: at most `max_variants` of them, and at most
+// `max_total_columns` heightfield columns (HeightfieldSizeFor) over all of
+// them together, so that the work one scene can cause is bounded however
+// many agent sizes are asked for (a smaller radius means finer cells: a
+// 0.05 m agent's heightfield has 25 times the default agent's columns).
+// Both are checked before a build starts. Radius, height and climb are
 // rounded to 1 cm and the slope to 1 degree; the mesh is built for the
 // rounded agent (NavMesh::agent()). Thread-safe: concurrent Gets of a new
 // size build it once, outside the lock; other sizes are served meanwhile.
 class NavMeshSet {
  public:
-  NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants);
+  NavMeshSet(NavInput input, NavBuildOptions options, size_t max_variants,
+             size_t max_total_columns);
   // Errors: those of ValidateAgent and NavMesh::Build (a failed or abandoned
-  // build is not kept; `abandoned` is passed to a build this call starts);
-  // ResourceExhausted when a new size would exceed max_variants.
+  // build is not kept and frees what it reserved; `abandoned` is passed to a
+  // build this call starts); ResourceExhausted when a new size would exceed
+  // max_variants, or its columns with those of the sizes built or being
+  // built would exceed max_total_columns (the message names the figures).
   absl::StatusOr<std::shared_ptr<const NavMesh>> Get(
       const AgentParams& agent, const std::function<bool()>& abandoned = nullptr);
   // The input meshes plus every built variant.
@@ -168,8 +191,10 @@ class NavMeshSet {
   const NavInput input_;
   const NavBuildOptions options_;
   const size_t max_variants_;
+  const size_t max_total_columns_;
   mutable std::mutex mu_;
   std::map<Key, std::shared_future<Result>> meshes_;  // guarded by mu_
+  double columns_ = 0;  // guarded by mu_; of meshes_' sizes, built or being built
 };
 
 }  // namespace samp::nav

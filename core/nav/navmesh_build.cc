@@ -242,6 +242,21 @@ FlatMesh Flatten(const scene::TriangleMesh& mesh) {
 
 }  // namespace
 
+HeightfieldSize HeightfieldSizeFor(const geometry::Aabb& bounds, const AgentParams& agent,
+                                   const NavBuildOptions& options) {
+  HeightfieldSize size;
+  size.cell_size = options.cell_size > 0.0f ? options.cell_size
+                                            : std::min(agent.radius / 3.0f, kMaxAutoCellSize);
+  if (bounds.Empty()) return size;
+  // Count in double: a huge scene with a fine cell must not overflow int.
+  const double cs = size.cell_size;
+  size.width =
+      std::max(std::ceil((static_cast<double>(bounds.max.x()) - bounds.min.x()) / cs), 1.0);
+  size.depth =
+      std::max(std::ceil((static_cast<double>(bounds.max.z()) - bounds.min.z()) / cs), 1.0);
+  return size;
+}
+
 absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(
     const NavInput& input, const AgentParams& agent, const NavBuildOptions& options,
     const std::function<bool()>& abandoned) {
@@ -263,8 +278,8 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(
     return absl::InvalidArgumentError("input.bounds: empty or not finite");
   }
 
-  const float cs = options.cell_size > 0.0f ? options.cell_size
-                                            : std::min(agent.radius / 3.0f, kMaxAutoCellSize);
+  const HeightfieldSize size = HeightfieldSizeFor(input.bounds, agent, options);
+  const float cs = size.cell_size;
   const float ch = options.cell_height;
   // Recast stores span heights in the compact heightfield in 8 bits.
   const int walkable_height = static_cast<int>(std::ceil(agent.height / ch));
@@ -281,14 +296,10 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(
   float bmax[3] = {input.bounds.max.x(), input.bounds.max.y(), input.bounds.max.z()};
   // Room above the highest surface, so its spans are not clipped.
   bmax[1] += agent.height;
-  // Count in double: a huge scene with a fine cell must not overflow int.
-  const double width_d = std::ceil((static_cast<double>(bmax[0]) - bmin[0]) / cs);
-  const double depth_d = std::ceil((static_cast<double>(bmax[2]) - bmin[2]) / cs);
-  const double columns = std::max(width_d, 1.0) * std::max(depth_d, 1.0);
-  if (columns > static_cast<double>(options.max_heightfield_cells)) {
+  if (size.columns() > static_cast<double>(options.max_heightfield_cells)) {
     return absl::ResourceExhaustedError(absl::StrFormat(
         "navmesh heightfield: %.0f x %.0f cells of %g m exceed options.max_heightfield_cells (%d)",
-        width_d, depth_d, cs, options.max_heightfield_cells));
+        size.width, size.depth, cs, options.max_heightfield_cells));
   }
   int width = 0;
   int depth = 0;

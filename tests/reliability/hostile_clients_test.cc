@@ -211,6 +211,76 @@ TEST_F(HostileClientTest, ASceneBuildStopsOnceEveryCallerHasGone) {
   EXPECT_EQ(server_->builds_abandoned(), 1u);
 }
 
+// A square floor of `side` metres with a crate on it.
+samp::v1::SetSceneRequest SquareFloor(float side) {
+  samp::v1::SetSceneRequest request;
+  *request.add_objects() = BoxObject("floor", samp::v1::OBJECT_CATEGORY_FLOOR, -side / 2, -0.1f,
+                                     -side / 2, side / 2, 0, side / 2);
+  *request.add_objects() =
+      BoxObject("crate", samp::v1::OBJECT_CATEGORY_OBSTACLE, -1, 0, -1, 1, 1, 1);
+  return request;
+}
+
+// Each agent size a scene is asked for builds a navmesh of its own, whose
+// time grows with its heightfield's columns: 8 sizes on a 200 m floor held
+// a worker for 8 x 1.5 s. The scene's sizes together get at most
+// --max_nav_scene_columns; here 2.5 times the 480 x 480 columns of a 40 m
+// floor (cells of 1/12 m for every radius from 0.25 m up).
+TEST_F(HostileClientTest, AScenesAgentSizesTogetherGetAtMostItsColumnBound) {
+  ServerConfig config = TestConfig();
+  config.limits.max_nav_scene_columns = static_cast<size_t>(2.5 * 480 * 480);
+  StartServer(config);
+  samp::v1::SetSceneResponse scene;
+  ASSERT_TRUE(SetScene(SquareFloor(40), &scene).ok());
+  auto plan = [&](float radius) {
+    samp::v1::PlanPathRequest request = PathRequest(scene.scene_id(), V(-5, 0, 0), V(5, 0, 0));
+    request.mutable_agent()->set_radius(radius);
+    samp::v1::PlanPathResponse response;
+    return PlanPath(request, &response);
+  };
+  EXPECT_TRUE(plan(0.3f).ok());  // the second size: 2 x 480 x 480 columns
+  EXPECT_CODE(plan(0.35f), grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "would bring this scene's navmeshes to 0.7 M columns (the 2 agent sizes it has: "
+              "0.5 M), over its limit of 0.6 M; use an agent size it has");
+  samp::v1::CreateSessionRequest session;
+  session.set_scene_id(scene.scene_id());
+  *session.mutable_start_position() = V(-5, 0, 0);
+  session.mutable_agent()->set_radius(0.4f);
+  samp::v1::CreateSessionResponse created;
+  EXPECT_CODE(CreateSession(session, &created), grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "over its limit of 0.6 M");
+  // The sizes it has still serve.
+  EXPECT_TRUE(plan(0.25f).ok());
+  EXPECT_TRUE(plan(0.3f).ok());
+}
+
+// A scene whose default navmesh alone is over the bound is refused before
+// anything is built (the scene stage of a large upload takes seconds),
+// naming its extent, the columns, the flag and what to reduce.
+TEST_F(HostileClientTest, ASceneTooWideForItsNavmeshBoundIsRefusedBeforeItIsBuilt) {
+  ServerConfig config = TestConfig();
+  config.limits.max_nav_scene_columns = 1'000'000;
+  StartServer(config);
+  samp::v1::SetSceneResponse response;
+  EXPECT_CODE(SetScene(SquareFloor(200), &response), grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "objects: the scene spans 200 x 200 m, so the navmesh of the default agent needs "
+              "2400 x 2400 columns of 0.0833 m (5.8 M), more than the server's limit of 1.0 M "
+              "(--max_nav_scene_columns); reduce the scene's horizontal extent");
+  // Two crates at opposite corners of a 300 m square, no floor: every
+  // object counts.
+  samp::v1::SetSceneRequest apart;
+  const auto obstacle = samp::v1::OBJECT_CATEGORY_OBSTACLE;
+  *apart.add_objects() = BoxObject("a", obstacle, -150, 0, -150, -149, 1, -149);
+  *apart.add_objects() = BoxObject("b", obstacle, 149, 0, 149, 150, 1, 150);
+  EXPECT_CODE(SetScene(apart, &response), grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "the scene spans 300 x 300 m");
+  config.limits.max_nav_heightfield_cells = 500'000;  // one navmesh's bound, checked as early
+  StartServer(config);
+  EXPECT_CODE(SetScene(SquareFloor(100), &response), grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "(1.4 M), more than the server's limit of 0.5 M (--max_nav_heightfield_cells)");
+  ExpectStillServes();
+}
+
 // `bytes` sent as the request of `method`, unparsed: what a broken or
 // hostile client puts on the wire.
 grpc::Status CallWithRawRequest(grpc::Channel* channel, const std::string& method,

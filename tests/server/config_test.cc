@@ -68,6 +68,8 @@ INSTANTIATE_TEST_SUITE_P(
                  [](ServerConfig& c) { c.limits.max_nav_heightfield_cells = 0; }},
         BadField{"limits.max_agent_variants",
                  [](ServerConfig& c) { c.limits.max_agent_variants = 0; }},
+        BadField{"limits.max_nav_scene_columns",
+                 [](ServerConfig& c) { c.limits.max_nav_scene_columns = 0; }},
         BadField{"limits.max_path_search_nodes",
                  [](ServerConfig& c) { c.limits.max_path_search_nodes = 0; }},
         BadField{"limits.max_path_waypoints",
