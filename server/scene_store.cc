@@ -120,6 +120,7 @@ size_t MemoryBytesOf(const StoredScene& stored) {
   size_t bytes = sizeof(StoredScene) + stored.id.size();
   if (stored.scene != nullptr) bytes += stored.scene->MemoryBytes();
   if (stored.navmeshes != nullptr) bytes += stored.navmeshes->MemoryBytes();
+  if (stored.floor != nullptr) bytes += stored.floor->MemoryBytes();
   return bytes;
 }
 

@@ -78,7 +78,8 @@ struct StoredScene {
   mutable SceneWorlds worlds;
 };
 
-// Bytes a stored scene occupies: the scene plus every navmesh built so far.
+// Bytes a stored scene occupies: the scene, every navmesh built so far and
+// the floor map.
 size_t MemoryBytesOf(const StoredScene& stored);
 
 // Thread-safe. The mutex is held only for map operations; callers keep the

@@ -136,6 +136,10 @@ absl::StatusOr<std::unique_ptr<const FloorMap>> FloorMap::Build(const scene::Sce
   return std::unique_ptr<const FloorMap>(std::move(map));
 }
 
+size_t FloorMap::MemoryBytes() const {
+  return sizeof(*this) + heights_.capacity() * sizeof(float) + (covered_.capacity() + 7) / 8;
+}
+
 float FloorMap::HeightAt(float x, float z) const {
   if (!std::isfinite(x) || !std::isfinite(z)) return heights_.front();
   const int col =

@@ -41,6 +41,10 @@ class FloorMap {
   // a scene without FLOOR objects (a level floor without edges).
   bool Covers(float x, float z) const;
 
+  // Resident size, for the scene store's memory limit: 4 bytes and a bit
+  // per cell (a 10 x 10 m scene at 5 cm: 160 KB; up to kMaxCells: 66 MB).
+  size_t MemoryBytes() const;
+
  private:
   FloorMap() = default;
   float min_x_ = 0, min_z_ = 0, cell_size_ = kDefaultCellSize;

@@ -4,8 +4,13 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/escaping.h"
+#include "core/motion/world.h"
+#include "core/scene/mesh.h"
+#include "core/scene/scene.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/server/test_scenes.h"
@@ -178,6 +183,28 @@ TEST(SceneStoreTest, GrowingSceneEvictsOthersButNotItself) {
   EXPECT_EQ(store.used_bytes(), 120u);
   store.Resize("gone", 10);  // absent: no-op
   EXPECT_EQ(store.size(), 1u);
+}
+
+// The floor map is about 4 bytes per 5 cm cell: 160 KB for the 10 x 10 m
+// BoxRoom, up to 66 MB for a large floor, and counts in the store's budget.
+TEST(MemoryBytesOfTest, CountsTheFloorMap) {
+  std::vector<scene::ObjectInput> objects(1);
+  objects[0].id = "floor";
+  objects[0].category = scene::ObjectCategory::kFloor;
+  objects[0].local_mesh = scene::BoxMesh(geometry::Vec3(-5, -0.1f, -5), geometry::Vec3(5, 0, 5));
+  absl::StatusOr<std::unique_ptr<const scene::Scene>> built =
+      scene::Scene::Build(std::move(objects), scene::SceneBuildOptions{});
+  ASSERT_TRUE(built.ok()) << built.status();
+  auto stored = std::make_shared<StoredScene>();
+  stored->id = "floored";
+  stored->scene = *std::move(built);
+  const size_t without = MemoryBytesOf(*stored);
+  absl::StatusOr<std::unique_ptr<const motion::FloorMap>> floor =
+      motion::FloorMap::Build(*stored->scene);
+  ASSERT_TRUE(floor.ok()) << floor.status();
+  stored->floor = *std::move(floor);
+  EXPECT_EQ(MemoryBytesOf(*stored), without + stored->floor->MemoryBytes());
+  EXPECT_GE(MemoryBytesOf(*stored) - without, size_t{201} * 201 * sizeof(float));
 }
 
 TEST(BuiltAgentsTest, MatchesSizesToTheCentimetre) {

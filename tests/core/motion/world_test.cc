@@ -54,6 +54,19 @@ TEST(FloorMapTest, FollowsFloorSlabsAndIgnoresFurnitureAndHighSurfaces) {
   EXPECT_NEAR((*floor)->HeightAt(50.0f, 0.0f), 0.0f, 1e-4f);
 }
 
+// 4 bytes and a bit per cell of 5 cm: a 10 x 10 m floor has 201 x 201.
+TEST(FloorMapTest, MemoryBytesCountEveryCell) {
+  std::vector<scene::ObjectInput> objects;
+  objects.push_back(Object("floor", ObjectCategory::kFloor, Vec3(-5, -0.1f, -5), Vec3(5, 0, 5)));
+  auto scene = Build(std::move(objects));
+  ASSERT_NE(scene, nullptr);
+  auto floor = FloorMap::Build(*scene);
+  ASSERT_TRUE(floor.ok()) << floor.status();
+  const size_t cells = 201 * 201;
+  EXPECT_GE((*floor)->MemoryBytes(), cells * sizeof(float) + cells / 8);
+  EXPECT_LT((*floor)->MemoryBytes(), cells * sizeof(float) + cells / 8 + 1024);
+}
+
 TEST(FloorMapTest, SlopedFloorIsInterpolated) {
   scene::ObjectInput ramp;
   ramp.id = "ramp";
