@@ -6,3 +6,6 @@ target_link_libraries(samp_raw_http2 PUBLIC samp::base)
 samp_add_test(reliability_hostile_clients_test SOURCES hostile_clients_test.cc
   LIBS samp_server_test_support samp_raw_http2)
 samp_add_test(reliability_upload_memory_test SOURCES upload_memory_test.cc LIBS samp::scene)
+# Peak memory of the worst SetScene the limits allow (children, about 30 s).
+samp_add_test(reliability_scene_memory_test SOURCES scene_memory_test.cc
+  LIBS samp_server_test_support)
