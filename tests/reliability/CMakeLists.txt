@@ -9,3 +9,5 @@ samp_add_test(reliability_upload_memory_test SOURCES upload_memory_test.cc LIBS 
 # Peak memory of the worst SetScene the limits allow (children, about 30 s).
 samp_add_test(reliability_scene_memory_test SOURCES scene_memory_test.cc
   LIBS samp_server_test_support)
+# Resident memory over many scenes and sessions (about 15 s).
+samp_add_test(reliability_soak_test SOURCES soak_test.cc LIBS samp_server_test_support)
