@@ -187,6 +187,42 @@ BENCHMARK(BM_NavMesh_LatticeOfPosts)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// `slabs` floor slabs of 100 x 100 m stacked 0.3 m apart (12 triangles
+// each): the layered work of nav::NavBuildOptions (2 spans a column a
+// slab). The bounds on it are lifted here to time what they refuse.
+void BM_NavMesh_StackedSlabs(benchmark::State& state) {
+  samp::nav::NavInput input;
+  for (int i = 0; i < state.range(0); ++i) {
+    const float y = 0.3f * static_cast<float>(i);
+    input.walkable.Append(samp::scene::BoxMesh(Vec3(0, y - 0.05f, 0), Vec3(100, y, 100)));
+  }
+  input.bounds = input.walkable.Bounds();
+  samp::nav::NavBuildOptions options;
+  options.max_spans = 1e15;
+  options.max_layer_work = 1e15;
+  options.max_seconds = 1e6;
+  const double columns = samp::nav::HeightfieldSizeFor(input.bounds, {}, options).columns();
+  for (auto _ : state) {
+    auto navmesh = samp::nav::NavMesh::Build(input, {}, options);
+    if (!navmesh.ok()) {
+      state.SkipWithError(std::string(navmesh.status().message()).c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(navmesh);
+  }
+  const double spans_per_column = 2.0 * static_cast<double>(state.range(0));
+  state.counters["work_M"] = columns * spans_per_column * spans_per_column / 1e6;
+}
+BENCHMARK(BM_NavMesh_StackedSlabs)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(12)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
 // A local server and client for the end-to-end benchmarks.
 struct Loopback {
   std::unique_ptr<samp::server::Server> server;

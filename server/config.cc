@@ -70,6 +70,10 @@ absl::Status ServerConfig::Validate() const {
         tls_cert_file.empty() ? "tls_cert_file" : "tls_key_file",
         ": TLS needs both tls_cert_file and tls_key_file (or neither, for plaintext)"));
   }
+  if (!(limits.max_nav_build_seconds > 0 && limits.max_nav_build_seconds <= 3600)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "limits.max_nav_build_seconds: must be in (0, 3600], got ", limits.max_nav_build_seconds));
+  }
   // gRPC takes the message size as an int.
   if (limits.max_message_bytes == 0 || limits.max_message_bytes > size_t{INT_MAX}) {
     return absl::InvalidArgumentError(absl::StrCat("limits.max_message_bytes: must be in [1, ",
@@ -84,6 +88,8 @@ absl::Status ServerConfig::Validate() const {
       {"limits.max_nav_heightfield_cells", limits.max_nav_heightfield_cells},
       {"limits.max_agent_variants", limits.max_agent_variants},
       {"limits.max_nav_scene_columns", limits.max_nav_scene_columns},
+      {"limits.max_nav_spans", limits.max_nav_spans},
+      {"limits.max_nav_layer_work", limits.max_nav_layer_work},
       {"limits.max_sessions", limits.max_sessions},
       {"limits.max_streams", limits.max_streams},
       {"limits.max_streams_per_connection", limits.max_streams_per_connection},

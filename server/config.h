@@ -36,6 +36,14 @@ struct RequestLimits {
   // the default agent's before the scene is built, each new agent size its
   // own before its navmesh is (nav::NavMeshSet).
   size_t max_nav_scene_columns = 32u << 20;
+  // [Limit: > 0] One navmesh's Recast spans, layered work and time
+  // (nav::NavBuildOptions): surfaces stacked above one another cost the
+  // square of their count per column (12 floor slabs over 100 x 100 m:
+  // 830 M, 6.2 s); the layered bound allows about 2 s more than a single
+  // floor. Spans are checked while rasterising, the layered work after.
+  size_t max_nav_spans = 64u << 20;
+  size_t max_nav_layer_work = 256u << 20;
+  double max_nav_build_seconds = 60;  // [Units: s] [Limit: > 0 .. 3600]
   // Characters (docs/sessions.md).
   size_t max_sessions = 1000;               // [Limit: > 0] open sessions, all scenes together
   size_t max_streams = 500;                 // [Limit: > 0] StepFrames calls running at once

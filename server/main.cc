@@ -104,6 +104,13 @@ ABSL_FLAG(uint64_t, max_agent_variants, kDefaults.limits.max_agent_variants,
 ABSL_FLAG(uint64_t, max_nav_scene_columns, kDefaults.limits.max_nav_scene_columns,
           "Recast heightfield columns over all navigation meshes of one scene (its agent "
           "sizes together); a SetScene or a new agent size beyond it fails RESOURCE_EXHAUSTED.");
+ABSL_FLAG(uint64_t, max_nav_spans, kDefaults.limits.max_nav_spans,
+          "Recast spans of one navigation mesh (surfaces per column, summed; 16 bytes each).");
+ABSL_FLAG(uint64_t, max_nav_layer_work, kDefaults.limits.max_nav_layer_work,
+          "Layered work of one navigation mesh: the sum over its columns of their spans "
+          "squared; stacked floors or slabs beyond it fail RESOURCE_EXHAUSTED.");
+ABSL_FLAG(double, max_nav_build_seconds, kDefaults.limits.max_nav_build_seconds,
+          "Time one navigation mesh build may take; beyond it RESOURCE_EXHAUSTED.");
 
 namespace {
 
@@ -146,6 +153,9 @@ samp::server::ServerConfig ConfigFromFlags() {
   limits.max_path_waypoints = absl::GetFlag(FLAGS_max_path_waypoints);
   limits.max_agent_variants = absl::GetFlag(FLAGS_max_agent_variants);
   limits.max_nav_scene_columns = absl::GetFlag(FLAGS_max_nav_scene_columns);
+  limits.max_nav_spans = absl::GetFlag(FLAGS_max_nav_spans);
+  limits.max_nav_layer_work = absl::GetFlag(FLAGS_max_nav_layer_work);
+  limits.max_nav_build_seconds = absl::GetFlag(FLAGS_max_nav_build_seconds);
   limits.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   limits.max_streams = absl::GetFlag(FLAGS_max_streams);
   limits.max_streams_per_connection = absl::GetFlag(FLAGS_max_streams_per_connection);

@@ -104,6 +104,9 @@ absl::StatusOr<BuiltScene> Build(const std::string& id, const samp::v1::SetScene
   built.stored->scene = std::move(scene).value();
   nav::NavBuildOptions nav_options;
   nav_options.max_heightfield_cells = limits.max_nav_heightfield_cells;
+  nav_options.max_spans = static_cast<double>(limits.max_nav_spans);
+  nav_options.max_layer_work = static_cast<double>(limits.max_nav_layer_work);
+  nav_options.max_seconds = limits.max_nav_build_seconds;
   built.stored->navmeshes =
       std::make_shared<nav::NavMeshSet>(nav::NavInputFromScene(*built.stored->scene), nav_options,
                                         limits.max_agent_variants, limits.max_nav_scene_columns);

@@ -89,9 +89,29 @@ absl::StatusOr<std::unique_ptr<const FloorMap>> FloorMap::Build(const scene::Sce
           std::min(map->rows_ - 1, static_cast<int>(std::ceil((max_z - map->min_z_) / cell_size)));
       const float det = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
       if (std::fabs(det) < 1e-12f) continue;
+      const Vec3* corners[3] = {&a, &b, &c};
       for (int r = r0; r <= r1; ++r) {
         const float z = map->min_z_ + (static_cast<float>(r) + 0.5f) * cell_size;
-        for (int col = c0; col <= c1; ++col) {
+        // Only the cells near the triangle's x-extent on this row (its
+        // edges' crossings of the row, one cell of margin for the edge
+        // tolerance): a long thin triangle costs its cells, not its box.
+        const float zc = std::clamp(z, min_z, max_z);
+        float x_lo = max_x, x_hi = min_x;
+        for (int i = 0; i < 3; ++i) {
+          const Vec3& p = *corners[i];
+          const Vec3& q = *corners[(i + 1) % 3];
+          if ((p.z() - zc) * (q.z() - zc) > 0.0f) continue;
+          const float x = p.z() == q.z() ? std::min(p.x(), q.x())
+                                         : p.x() + (q.x() - p.x()) * (zc - p.z()) / (q.z() - p.z());
+          const float x_far = p.z() == q.z() ? std::max(p.x(), q.x()) : x;
+          x_lo = std::min(x_lo, x);
+          x_hi = std::max(x_hi, x_far);
+        }
+        const int from =
+            std::max(c0, static_cast<int>(std::floor((x_lo - map->min_x_) / cell_size)) - 1);
+        const int to =
+            std::min(c1, static_cast<int>(std::ceil((x_hi - map->min_x_) / cell_size)) + 1);
+        for (int col = from; col <= to; ++col) {
           const float x = map->min_x_ + (static_cast<float>(col) + 0.5f) * cell_size;
           const float u = ((x - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (z - a.z())) / det;
           const float w = ((b.x() - a.x()) * (z - a.z()) - (x - a.x()) * (b.z() - a.z())) / det;

@@ -46,6 +46,17 @@ struct NavBuildOptions {
   float cell_height = 0.02f;  // [Units: m] [Limit: 0.01 .. 0.1]
   // Columns of the heightfield (width x depth in cells).
   size_t max_heightfield_cells = 16u << 20;  // [Limit: > 0] else ResourceExhausted
+  // Work beyond the columns: surfaces stacked above one another cost the
+  // square of their count per column (Recast's span lists and filters walk
+  // neighbour columns). Rasterisation runs in chunks and stops once the
+  // spans (16 bytes each) pass max_spans; then the sum over the columns of
+  // their spans squared must be within max_layer_work (a floor slab: 4 a
+  // column; 12 slabs over 100 x 100 m: 2 G, 6 s). max_seconds bounds what
+  // neither sees (many tiny triangles stacked in a few columns), checked
+  // between stages and chunks. Over any: ResourceExhausted naming it.
+  double max_spans = 64e6;        // [Limit: > 0]
+  double max_layer_work = 256e6;  // [Limit: > 0]
+  double max_seconds = 60;        // [Units: s] [Limit: > 0]
 };
 
 // The Recast heightfield NavMesh::Build allocates for input bounds `bounds`

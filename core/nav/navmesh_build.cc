@@ -9,6 +9,7 @@
 #include <Recast.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -25,6 +26,7 @@
 #include "core/base/status_macros.h"
 #include "core/nav/navmesh.h"
 #include "core/nav/navmesh_internal.h"
+#include "core/nav/surface_layers.h"
 
 namespace samp::nav {
 
@@ -198,6 +200,10 @@ absl::Status ValidateOptions(const NavBuildOptions& options) {
   if (options.max_heightfield_cells == 0) {
     return absl::InvalidArgumentError("options.max_heightfield_cells: must be > 0");
   }
+  if (!(options.max_spans > 0) || !(options.max_layer_work > 0) || !(options.max_seconds > 0)) {
+    return absl::InvalidArgumentError(
+        "options.max_spans, max_layer_work and max_seconds: must be > 0");
+  }
   return absl::OkStatus();
 }
 
@@ -240,6 +246,86 @@ FlatMesh Flatten(const scene::TriangleMesh& mesh) {
   return flat;
 }
 
+absl::Status LayeredWorkError(double depth, double work, const NavBuildOptions& options) {
+  return absl::ResourceExhaustedError(absl::StrFormat(
+      "navmesh heightfield: surfaces stacked up to %.0f deep over one spot make %.0f M units of "
+      "layered work (the columns' spans squared), over the limit of %.0f M "
+      "(options.max_layer_work); reduce the surfaces stacked above one another (floors, slabs, "
+      "shelves) or the area they cover",
+      depth, work / 1e6, options.max_layer_work / 1e6));
+}
+
+// Spans the heightfield holds room for: its pools of RC_SPANS_PER_POOL
+// (16 bytes a span). Linear in the pools, so cheap between chunks.
+double AllocatedSpans(const rcHeightfield& solid) {
+  double spans = 0;
+  for (const rcSpanPool* pool = solid.pools; pool != nullptr; pool = pool->next) {
+    spans += RC_SPANS_PER_POOL;
+  }
+  return spans;
+}
+
+// The sum over the columns of their spans squared: what Recast's span
+// filters and the compact heightfield's neighbour links cost beyond the
+// columns (each span walks its neighbour columns' lists).
+double LayeredWork(const rcHeightfield& solid, double* max_depth) {
+  double work = 0;
+  *max_depth = 0;
+  for (int i = 0; i < solid.width * solid.height; ++i) {
+    double n = 0;
+    for (const rcSpan* span = solid.spans[i]; span != nullptr; span = span->next) ++n;
+    work += n * n;
+    *max_depth = std::max(*max_depth, n);
+  }
+  return work;
+}
+
+// Rasterises `mesh` into `solid` in chunks (at most 4096 triangles, or
+// about 1 M columns of bounding boxes, each), asking `interrupt` between
+// chunks, and refusing once the spans pass options.max_spans. Inserting a
+// span walks its column's sorted list, so triangles stacked over one spot
+// cost the square of their count; the chunks keep a refusal within one
+// chunk's work of the bound.
+absl::Status RasterizeBounded(RecastContext& ctx, const FlatMesh& mesh, const unsigned char* areas,
+                              int walkable_climb, const NavBuildOptions& options, float cs,
+                              const char* what,
+                              const std::function<absl::Status(const char*)>& interrupt,
+                              rcHeightfield& solid) {
+  constexpr int kMaxChunkTriangles = 4096;
+  constexpr double kMaxChunkCells = 1 << 20;
+  const int count = mesh.triangle_count();
+  int begin = 0;
+  while (begin < count) {
+    int end = begin;
+    double cells = 0;
+    while (end < count && end - begin < kMaxChunkTriangles && cells < kMaxChunkCells) {
+      float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
+      for (int k = 0; k < 3; ++k) {
+        const float* v = &mesh.vertices[3 * static_cast<size_t>(mesh.triangles[3 * end + k])];
+        lo[0] = std::min(lo[0], v[0]), hi[0] = std::max(hi[0], v[0]);
+        lo[1] = std::min(lo[1], v[2]), hi[1] = std::max(hi[1], v[2]);
+      }
+      cells += ((hi[0] - lo[0]) / cs + 1.0) * ((hi[1] - lo[1]) / cs + 1.0);
+      ++end;
+    }
+    if (!rcRasterizeTriangles(&ctx, mesh.vertices.data(), mesh.vertex_count(),
+                              mesh.triangles.data() + 3 * static_cast<size_t>(begin), areas + begin,
+                              end - begin, solid, walkable_climb)) {
+      return StageFailed(what, ctx);
+    }
+    if (const double spans = AllocatedSpans(solid); spans > options.max_spans) {
+      return absl::ResourceExhaustedError(absl::StrFormat(
+          "navmesh heightfield: more than %.0f M spans (options.max_spans) after %d of %d "
+          "triangles of %s; reduce the scene's triangles or the surfaces stacked above one "
+          "another",
+          options.max_spans / 1e6, end, count, what));
+    }
+    SAMP_RETURN_IF_ERROR(interrupt(what));
+    begin = end;
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 HeightfieldSize HeightfieldSizeFor(const geometry::Aabb& bounds, const AgentParams& agent,
@@ -260,11 +346,22 @@ HeightfieldSize HeightfieldSizeFor(const geometry::Aabb& bounds, const AgentPara
 absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(
     const NavInput& input, const AgentParams& agent, const NavBuildOptions& options,
     const std::function<bool()>& abandoned) {
-  // Asked between the stages, each of which is linear or so in the cells.
-  const auto stop_after = [&abandoned](const char* stage) {
-    return abandoned != nullptr && abandoned()
-               ? absl::CancelledError(absl::StrCat("navmesh build abandoned after ", stage))
-               : absl::OkStatus();
+  // Asked between the stages, each of which is linear or so in the cells
+  // once the layered work is bounded, and between rasterisation's chunks.
+  const auto started = std::chrono::steady_clock::now();
+  const std::function<absl::Status(const char*)> stop_after = [&](const char* stage) {
+    if (abandoned != nullptr && abandoned()) {
+      return absl::CancelledError(absl::StrCat("navmesh build abandoned after ", stage));
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (seconds > options.max_seconds) {
+      return absl::ResourceExhaustedError(absl::StrFormat(
+          "navmesh: still building after %.0f s (options.max_seconds), at %s; reduce the "
+          "scene's triangles, its extent or the surfaces stacked above one another",
+          seconds, stage));
+    }
+    return absl::OkStatus();
   };
   SAMP_RETURN_IF_ERROR(ValidateAgent(agent));
   SAMP_RETURN_IF_ERROR(ValidateOptions(options));
@@ -301,6 +398,13 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(
         "navmesh heightfield: %.0f x %.0f cells of %g m exceed options.max_heightfield_cells (%d)",
         size.width, size.depth, cs, options.max_heightfield_cells));
   }
+  // Large surfaces stacked above one another are refused before they are
+  // rasterised (which alone costs the square of their count per column);
+  // the exact count below catches what the estimate cannot see.
+  if (const SurfaceLayers layers = EstimateSurfaceLayers(input, cs);
+      layers.layer_work > options.max_layer_work) {
+    return LayeredWorkError(layers.max_layers, layers.layer_work, options);
+  }
   int width = 0;
   int depth = 0;
   rcCalcGridSize(bmin, bmax, cs, &width, &depth);
@@ -324,20 +428,20 @@ absl::StatusOr<std::unique_ptr<const NavMesh>> NavMesh::Build(
     rcMarkWalkableTriangles(&ctx, agent.max_slope_deg, walkable.vertices.data(),
                             walkable.vertex_count(), walkable.triangles.data(),
                             walkable.triangle_count(), areas.data());
-    if (!rcRasterizeTriangles(&ctx, walkable.vertices.data(), walkable.vertex_count(),
-                              walkable.triangles.data(), areas.data(), walkable.triangle_count(),
-                              *solid, walkable_climb)) {
-      return StageFailed("rasterising input.walkable", ctx);
-    }
+    SAMP_RETURN_IF_ERROR(RasterizeBounded(ctx, walkable, areas.data(), walkable_climb, options, cs,
+                                          "input.walkable", stop_after, *solid));
   }
   if (!input.obstacles.triangles.empty()) {
     const FlatMesh obstacles = Flatten(input.obstacles);
     std::vector<unsigned char> areas(obstacles.triangle_count(), RC_NULL_AREA);
-    if (!rcRasterizeTriangles(&ctx, obstacles.vertices.data(), obstacles.vertex_count(),
-                              obstacles.triangles.data(), areas.data(), obstacles.triangle_count(),
-                              *solid, walkable_climb)) {
-      return StageFailed("rasterising input.obstacles", ctx);
-    }
+    SAMP_RETURN_IF_ERROR(RasterizeBounded(ctx, obstacles, areas.data(), walkable_climb, options, cs,
+                                          "input.obstacles", stop_after, *solid));
+  }
+  // Stacked surfaces: the filters below walk each span's neighbour
+  // columns, about the square of the spans per column.
+  double max_depth = 0;
+  if (const double work = LayeredWork(*solid, &max_depth); work > options.max_layer_work) {
+    return LayeredWorkError(max_depth, work, options);
   }
   rcFilterLowHangingWalkableObstacles(&ctx, walkable_climb, *solid);
   rcFilterLedgeSpans(&ctx, walkable_height, walkable_climb, *solid);

@@ -41,7 +41,8 @@ spec:
           args: ["--host=0.0.0.0", "--port=50051", "--shutdown_notice_seconds=5",
                  "--shutdown_grace_seconds=10",
                  "--tls_cert_file=/etc/samp/tls/tls.crt", "--tls_key_file=/etc/samp/tls/tls.key",
-                 "--tenants_file=/etc/samp/tenants/tenants"]
+                 "--tenants_file=/etc/samp/tenants/tenants",
+                 "--scene_store_mb=2048"]
           volumeMounts:
             - name: tls
               mountPath: /etc/samp/tls
@@ -78,8 +79,11 @@ spec:
             requests:
               cpu: "2"
               memory: 2Gi
+            # The store (2 GiB) plus two of the worst builds the limits allow
+            # at once (--worker_threads 2, about 2.75 GiB each) and the
+            # server itself (about 0.3 GiB): 7.8 GiB (docs/reliability.md).
             limits:
-              memory: 6Gi
+              memory: 8Gi
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true

@@ -5,12 +5,14 @@
 // Each test failed on the server before its defence and is bounded to a few
 // seconds.
 #include <chrono>
+#include <cstdio>
 #include <future>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "grpc/grpc.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
@@ -278,6 +280,36 @@ TEST_F(HostileClientTest, ASceneTooWideForItsNavmeshBoundIsRefusedBeforeItIsBuil
   StartServer(config);
   EXPECT_CODE(SetScene(SquareFloor(100), &response), grpc::StatusCode::RESOURCE_EXHAUSTED,
               "(1.4 M), more than the server's limit of 0.5 M (--max_nav_heightfield_cells)");
+  ExpectStillServes();
+}
+
+// Floors stacked above one another cost the square of their count per
+// column: 40 slabs over 100 x 100 m (480 triangles) took 148 s and 1.8 GiB
+// before the bound on layered work; now they are refused before any is
+// rasterised, naming what to reduce.
+TEST_F(HostileClientTest, StackedFloorsAreRefusedBeforeTheirNavmeshIsBuilt) {
+  StartServer(TestConfig());
+  // `slabs` FLOOR slabs over 100 x 100 m, 0.3 m apart.
+  auto stacked = [](int slabs) {
+    samp::v1::SetSceneRequest request;
+    request.set_occupancy_cell_size(0.25f);  // within the occupancy bound
+    for (int i = 0; i < slabs; ++i) {
+      const float y = 0.3f * static_cast<float>(i);
+      *request.add_objects() = BoxObject(absl::StrCat("slab_", i), samp::v1::OBJECT_CATEGORY_FLOOR,
+                                         0, y - 0.05f, 0, 100, y, 100);
+    }
+    return request;
+  };
+  samp::v1::SetSceneResponse response;
+  for (const int slabs : {8, 40}) {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_CODE(SetScene(stacked(slabs), &response), grpc::StatusCode::RESOURCE_EXHAUSTED,
+                "(options.max_layer_work); reduce the surfaces stacked above one another");
+    std::printf("%d stacked 100 m floors refused in %.3f s\n", slabs,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  // Four are fine (about 93 M of layered work, 1.3 s in BM_NavMesh_StackedSlabs).
+  EXPECT_TRUE(SetScene(stacked(4), &response).ok());
   ExpectStillServes();
 }
 

@@ -1,7 +1,7 @@
 // Peak memory of the worst whole SetScene the default limits allow: a real
 // in-process server and client in a child process each (its peak resident
 // set, ru_maxrss), printed for docs/reliability.md next to the Kubernetes
-// memory limit (deploy/k8s: 6 Gi). The scene is as large as every limit
+// memory limit (deploy/k8s: 8 Gi, of which the scene store 2 GiB). The scene is as large as every limit
 // lets it be at once: two objects of (nearly) max_object_triangles each,
 // sent as triangle soups (three vertices a triangle, the largest request
 // those triangles make), spread so that the occupancy field is near
@@ -169,9 +169,9 @@ TEST(SceneMemoryTest, TheWorstSetSceneTheLimitsAllowFitsThePodLimit) {
       worst.peak_mib - (unsent.peak_mib - small.peak_mib));
   ASSERT_EQ(worst.code, 0) << "the worst scene the limits allow must build";
   ASSERT_GT(small.peak_mib, 0);
-  // The deployment's limit is 6 GiB per pod. Two such builds at once
-  // (--worker_threads=2) beside a full store do not fit it: printed here,
-  // open in docs/reliability.md.
+  // The deployment gives a pod 8 GiB, 2 GiB of it to the store: two such
+  // builds at once (--worker_threads=2) must fit the other 6 GiB. Printed
+  // here for docs/reliability.md; one build is asserted to fit with room.
   std::printf("  two such builds at once, store empty, about:    %7.0f\n",
               2 * (worst.peak_mib - small.peak_mib) + small.peak_mib);
   EXPECT_LT(worst.peak_mib, 6.0 * 1024);

@@ -95,8 +95,8 @@ TEST(UploadMemoryTest, TheWorstGlbJsonTheLimitsAllowStaysSmall) {
               before.input_mib, static_cast<int>(before.code));
   std::printf("  4 MiB of zeros, refused:         %7.1f  %5.2f  %d\n", refused.peak_mib,
               refused.input_mib, static_cast<int>(refused.code));
-  // Parsed (then refused for holding no triangles), well under the 6 GiB
-  // pod limit per upload.
+  // Parsed (then refused for holding no triangles), well under what a pod
+  // leaves a build (deploy/k8s: 6 GiB beside the store).
   EXPECT_EQ(zeros.code, absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(objects.code, absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(refused.code, absl::StatusCode::kResourceExhausted);

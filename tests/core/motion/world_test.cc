@@ -67,6 +67,27 @@ TEST(FloorMapTest, MemoryBytesCountEveryCell) {
   EXPECT_LT((*floor)->MemoryBytes(), cells * sizeof(float) + cells / 8 + 1024);
 }
 
+// A long thin strip along the diagonal (two slivers, 0.3 m wide, 14 m
+// long): rasterised row by row over the cells it covers, not its box.
+TEST(FloorMapTest, ADiagonalStripCoversItsCellsAndNoOthers) {
+  scene::ObjectInput strip;
+  strip.id = "strip";
+  strip.category = ObjectCategory::kFloor;
+  strip.local_mesh.vertices = {{0, 0, 0}, {0.3f, 0, 0}, {10.3f, 0, 10}, {10, 0, 10}};
+  strip.local_mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+  std::vector<scene::ObjectInput> objects;
+  objects.push_back(std::move(strip));
+  auto scene = Build(std::move(objects));
+  ASSERT_NE(scene, nullptr);
+  auto floor = FloorMap::Build(*scene);
+  ASSERT_TRUE(floor.ok()) << floor.status();
+  for (float t = 0.5f; t < 9.5f; t += 0.37f) {
+    EXPECT_TRUE((*floor)->Covers(t + 0.15f, t)) << t;  // on the strip
+    EXPECT_FALSE((*floor)->Covers(t + 1.0f, t)) << t;  // beside it, right
+    EXPECT_FALSE((*floor)->Covers(t - 0.7f, t)) << t;  // and left
+  }
+}
+
 TEST(FloorMapTest, SlopedFloorIsInterpolated) {
   scene::ObjectInput ramp;
   ramp.id = "ramp";

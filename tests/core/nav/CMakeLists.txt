@@ -18,3 +18,6 @@ samp_add_test(nav_input_test
 # Timings for the report (not a test: nothing is asserted).
 add_executable(nav_timing nav_timing.cc)
 target_link_libraries(nav_timing PRIVATE samp_nav_test_support samp_recast)
+samp_add_test(surface_layers_test
+  SOURCES surface_layers_test.cc
+  LIBS samp_nav_test_support)
