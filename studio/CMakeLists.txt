@@ -49,3 +49,8 @@ target_link_libraries(samp_studio_generate
   PRIVATE samp::model samp::scene samp::nav samp::clip Threads::Threads
   PRIVATE absl::strings absl::str_format)
 target_link_libraries(samp-studio PRIVATE samp::studio_generate)
+
+# samp::studio_realism: `samp-studio realism`, motion against real capture
+# (issue 17; studio/realism/).
+add_subdirectory(realism)
+target_link_libraries(samp-studio PRIVATE samp::studio_realism)

@@ -35,6 +35,11 @@
 // category, size, goals, held-out flag, why its goals could not be found),
 // the excluded entries and a summary per category (docs/furniture.md).
 // Exit status: 0 listed, 2 usage error, 1 the library cannot be read.
+//
+//   samp-studio realism [--activity=...] [--plot=FILE.png] [--reference=PATH]... FILE...
+//
+// measures BVH files and clips against real motion capture
+// (studio/realism/realism_command.h, docs/quality.md "Realism").
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -66,6 +71,7 @@
 #include "studio/generate_command.h"
 #include "studio/locomotion.h"
 #include "studio/penetration.h"
+#include "studio/realism/realism_command.h"
 #include "studio/report_print.h"
 #include "studio/room_file.h"
 #include "studio/scenarios.h"
@@ -628,6 +634,7 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fputs(kUsage, stderr);
     std::fputs(samp::studio::kGenerateUsage, stderr);
+    std::fputs(samp::studio::realism::kRealismUsage, stderr);
     return kExitUsage;
   }
   const std::string command = argv[1];
@@ -639,9 +646,13 @@ int main(int argc, char** argv) {
   if (command == "furniture") {
     return RunFurniture(std::vector<std::string>(argv + 2, argv + argc));
   }
+  if (command == "realism") {
+    return samp::studio::realism::RunRealism(std::vector<std::string>(argv + 2, argv + argc));
+  }
   if (command == "--help" || command == "help") {
     std::fputs(kUsage, stdout);
     std::fputs(samp::studio::kGenerateUsage, stdout);
+    std::fputs(samp::studio::realism::kRealismUsage, stdout);
     return kExitPass;
   }
   std::fprintf(stderr, "samp-studio: unknown command %s\n%s", command.c_str(), kUsage);

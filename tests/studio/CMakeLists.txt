@@ -48,3 +48,11 @@ samp_add_test(studio_room_file_test
 add_dependencies(studio_room_file_test samp-studio)
 target_compile_definitions(studio_room_file_test
   PRIVATE SAMP_STUDIO_BINARY="$<TARGET_FILE:samp-studio>")
+
+# studio/realism; the real clips are read from shared/mocap beside the
+# checkout (skipped where it is absent; never copied into the repository).
+samp_add_test(studio_realism_test
+  SOURCES realism_test.cc
+  LIBS samp::studio_realism samp_studio_synthetic_clips samp::bvh samp::skeleton)
+target_compile_definitions(studio_realism_test
+  PRIVATE SAMP_MOCAP_DIR="${PROJECT_SOURCE_DIR}/../shared/mocap")
