@@ -68,20 +68,14 @@ struct GroupCurves {
   bool running = false;
 };
 
-GroupCurves Collect(const PlotGroup& group) {
+GroupCurves Collect(const PlotGroup& group, bool running) {
   GroupCurves g;
+  g.running = running;
   for (const FileMeasure& f : group.files) {
     CycleCurves c;
-    if (FileMeanCurve(f, &c)) {
-      g.files.push_back(c);
-      g.running = g.running || f.cycles_running;
-    }
+    if (MeanCurve(running ? f.run_cycles : f.walk_cycles, &c)) g.files.push_back(c);
   }
-  if (!g.files.empty()) {
-    FileMeasure pooled;
-    for (const CycleCurves& c : g.files) pooled.cycles.push_back(c);
-    FileMeanCurve(pooled, &g.mean);
-  }
+  MeanCurve(g.files, &g.mean);
   return g;
 }
 
@@ -181,33 +175,41 @@ void Panel(cairo_t* cr, const std::vector<GroupCurves>& groups, Curve curve,
 
 }  // namespace
 
-bool FileMeanCurve(const FileMeasure& file, CycleCurves* mean) {
-  if (file.cycles.empty()) return false;
+bool MeanCurve(const std::vector<CycleCurves>& cycles, CycleCurves* mean) {
+  if (cycles.empty()) return false;
   CycleCurves m;
+  const double n = static_cast<double>(cycles.size());
   for (int i = 0; i < kCycleSamples; ++i) {
     double k = 0, h = 0, p = 0;
-    for (const CycleCurves& c : file.cycles) {
+    for (const CycleCurves& c : cycles) {
       k += c.knee[i];
       h += c.hip[i];
       p += c.pitch[i];  // NaN without a ball: stays NaN
     }
-    const double n = static_cast<double>(file.cycles.size());
     m.knee[i] = k / n;
     m.hip[i] = h / n;
     m.pitch[i] = p / n;
   }
   double to = 0;
-  for (const CycleCurves& c : file.cycles) to += c.toe_off_percent;
-  m.toe_off_percent = to / file.cycles.size();
+  for (const CycleCurves& c : cycles) to += c.toe_off_percent;
+  m.toe_off_percent = to / n;
   *mean = m;
   return true;
 }
 
 absl::Status WriteGaitPlot(const std::vector<PlotGroup>& groups, const std::string& png_path) {
+  size_t walk = 0, run = 0;
+  if (!groups.empty()) {
+    for (const FileMeasure& f : groups.back().files) {
+      walk += f.walk_cycles.size();
+      run += f.run_cycles.size();
+    }
+  }
+  const bool running = run > walk;
   std::vector<GroupCurves> curves;
   bool any = false;
   for (const PlotGroup& g : groups) {
-    curves.push_back(Collect(g));
+    curves.push_back(Collect(g, running));
     any = any || !curves.back().files.empty();
   }
   if (!any) return absl::InvalidArgumentError("no file has a stride to draw");
@@ -238,7 +240,8 @@ absl::Status WriteGaitPlot(const std::vector<PlotGroup>& groups, const std::stri
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
     const std::string label =
-        absl::StrCat(groups[gi].name, ": ", curves[gi].files.size(), " files",
+        absl::StrCat(groups[gi].name, ": ", curves[gi].files.size(),
+                     curves[gi].files.size() == 1 ? " file" : " files",
                      curves[gi].running ? " (running strides)" : " (walking strides)");
     cairo_set_font_size(cr, 14);
     cairo_text_extents_t e;

@@ -22,11 +22,11 @@ namespace samp::studio::realism {
 
 struct PlotGroup {
   std::string name;
-  std::vector<FileMeasure> files;  // their `cycles`
+  std::vector<FileMeasure> files;  // their walk_cycles or run_cycles
 };
 
-// The mean curve of one file (over its strides); false when it has none.
-bool FileMeanCurve(const FileMeasure& file, CycleCurves* mean);
+// The mean of `cycles`; false when there are none.
+bool MeanCurve(const std::vector<CycleCurves>& cycles, CycleCurves* mean);
 
 absl::Status WriteGaitPlot(const std::vector<PlotGroup>& groups, const std::string& png_path);
 

@@ -196,10 +196,9 @@ FileMeasure MeasureFile(const KeypointTrack& track, const std::string& path,
   if (!rows.empty()) {
     GaitEvents events = FindGait(track, options.gait);
     const std::array<FootReference, 2> feet = FootReferences(track, events);
-    m.cycles_running = m.walk_strides == 0;
     for (const StrideRow& row : rows) {
-      if (row.stride.running != m.cycles_running) continue;
-      m.cycles.push_back(StrideCurves(track, events, row.stride, feet));
+      (row.stride.running ? m.run_cycles : m.walk_cycles)
+          .push_back(StrideCurves(track, events, row.stride, feet));
     }
   }
 

@@ -102,10 +102,9 @@ struct FileMeasure {
   std::string max_speed_keypoint;  // the fastest keypoint
   double max_speed_time = 0;       // [Units: s] when, from the first kept frame
   double jerk_rate = 0;            // [Units: Hz] the rate jerk was measured at
-  // Mean cycle curves of the walking strides (or the running ones where there
-  // are none), for the plot; empty when there are neither.
-  std::vector<CycleCurves> cycles;
-  bool cycles_running = false;
+  // Cycle curves of every walking and every running stride, for the plot.
+  std::vector<CycleCurves> walk_cycles;
+  std::vector<CycleCurves> run_cycles;
 };
 
 struct MeasureOptions {

@@ -136,11 +136,11 @@ TEST(RealismSyntheticGait, FindsTheKnownEventsAndFigures) {
   EXPECT_EQ(m.run_strides, 0);
 
   // The cycle curves start at heel strike.
-  ASSERT_FALSE(m.cycles.empty());
-  EXPECT_NEAR(m.cycles[0].knee[0], gait.k0_deg, 0.05);
-  EXPECT_NEAR(m.cycles[0].knee[50], gait.k0_deg + gait.k1_deg, 0.05);
-  EXPECT_NEAR(m.cycles[0].hip[50], -gait.amplitude_deg, 0.05);
-  EXPECT_NEAR(m.cycles[0].toe_off_percent, 50, 2);
+  ASSERT_FALSE(m.walk_cycles.empty());
+  EXPECT_NEAR(m.walk_cycles[0].knee[0], gait.k0_deg, 0.05);
+  EXPECT_NEAR(m.walk_cycles[0].knee[50], gait.k0_deg + gait.k1_deg, 0.05);
+  EXPECT_NEAR(m.walk_cycles[0].hip[50], -gait.amplitude_deg, 0.05);
+  EXPECT_NEAR(m.walk_cycles[0].toe_off_percent, 50, 2);
 }
 
 TEST(RealismSyntheticGait, TracksTheDirectionOfTravel) {
