@@ -538,12 +538,15 @@ class Synthesizer {
   }
 
   // Hands: on the lap, the knees or the seat beside the hips once seated,
-  // and on the seat while sitting down or rising if the style supports.
+  // and on the seat while sitting down or rising if the style supports,
+  // blended from where the arms' swing put them. `g` is the pose before
+  // the arms were posed (its hips, knees and trunk are used).
   void PlaceHands(const SitBlend& sit, const skeleton::GlobalPose& g, Pose* pose) const {
     const SitStyle& style = sit.span->sit_style;
     const float rest = sit.settle;
     const Quat pelvis_rotation = pose->local_rotations[skeleton::Index(Joint::kPelvis)];
     const Vec3 up = Vec3::UnitY();
+    const skeleton::GlobalPose arms = skeleton::ForwardKinematics(sk_, *pose);
     for (int side = 0; side < 2; ++side) {
       const bool left = side == 0;
       const float sign = left ? 1.0f : -1.0f;
@@ -588,7 +591,10 @@ class Synthesizer {
           break;
         }
       }
-      const Vec3 current = g.positions[skeleton::Index(wrist)];
+      // Where the swinging arm has put the wrist: `g` was taken before the
+      // arms were posed, and blending from its (T-pose) wrist made both
+      // arms jump about 0.6 m in the frame a sit began or a rise ended.
+      const Vec3 current = arms.positions[skeleton::Index(wrist)];
       Vec3 target = current + rest * (seated_target - current);
       target += sit.support * (on_seat - target);
       if (rest <= 0.0f && sit.support <= 0.0f) continue;
