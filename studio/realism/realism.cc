@@ -79,6 +79,39 @@ std::vector<int> OwnKeypoints(const KeypointTrack& track) {
   return out;
 }
 
+// The fastest of `own`'s keypoints between frames from - 1 and to (both
+// within the track): its speed, the keypoint and the frame; speed NaN when
+// the range holds no pair of frames.
+struct Fastest {
+  double speed = kNaN;
+  int keypoint = 0;
+  int frame = 0;
+};
+Fastest FastestKeypoint(const KeypointTrack& track, const std::vector<int>& own, int from, int to) {
+  Fastest f;
+  for (int t = std::max(1, from); t <= to; ++t) {
+    for (int k : own) {
+      const double v = (track.frames[t][k] - track.frames[t - 1][k]).norm() * track.frame_rate;
+      if (std::isnan(f.speed) || v > f.speed) f = {v, k, t};
+    }
+  }
+  return f;
+}
+
+// One stride row per stride of `events`.
+std::vector<StrideRow> RowsOf(const KeypointTrack& track, const GaitEvents& events,
+                              const std::array<FootReference, 2>& feet,
+                              const MeasureOptions& options) {
+  std::vector<StrideRow> rows;
+  const double leg = track.LegLength();
+  for (Stride stride : events.strides) {
+    if (options.activity == Activity::kWalk) stride.running = false;
+    if (options.activity == Activity::kRun) stride.running = true;
+    rows.push_back({stride, MeasureStride(track, events, stride, feet, leg)});
+  }
+  return rows;
+}
+
 bool WantsGait(Activity a) {
   return a == Activity::kAuto || a == Activity::kWalk || a == Activity::kRun;
 }
@@ -131,17 +164,9 @@ bool Outside(Stat stat, double value) {
 }
 
 std::vector<StrideRow> StrideRows(const KeypointTrack& track, const MeasureOptions& options) {
-  std::vector<StrideRow> rows;
-  if (!WantsGait(options.activity)) return rows;
-  GaitEvents events = FindGait(track, options.gait);
-  const std::array<FootReference, 2> feet = FootReferences(track, events);
-  const double leg = track.LegLength();
-  for (Stride stride : events.strides) {
-    if (options.activity == Activity::kWalk) stride.running = false;
-    if (options.activity == Activity::kRun) stride.running = true;
-    rows.push_back({stride, MeasureStride(track, events, stride, feet, leg)});
-  }
-  return rows;
+  if (!WantsGait(options.activity)) return {};
+  const GaitEvents events = FindGait(track, options.gait);
+  return RowsOf(track, events, FootReferences(track, events), options);
 }
 
 FileMeasure MeasureFile(const KeypointTrack& track, const std::string& path,
@@ -156,8 +181,15 @@ FileMeasure MeasureFile(const KeypointTrack& track, const std::string& path,
   m.leg_length = track.LegLength();
   m.values.fill(kNaN);
 
-  // Gait.
-  std::vector<StrideRow> rows = StrideRows(track, options);
+  // Gait: the events found once, for the figures and the curves.
+  GaitEvents events;
+  std::array<FootReference, 2> feet;
+  std::vector<StrideRow> rows;
+  if (WantsGait(options.activity)) {
+    events = FindGait(track, options.gait);
+    feet = FootReferences(track, events);
+    rows = RowsOf(track, events, feet, options);
+  }
   std::array<std::vector<double>, kStatCount> per_stride;
   auto add = [&](Stat s, double v) {
     if (!std::isnan(v)) per_stride[static_cast<int>(s)].push_back(v);
@@ -193,16 +225,13 @@ FileMeasure MeasureFile(const KeypointTrack& track, const std::string& path,
       add(Stat::kRunFlightShare, st.flight_share);
     }
   }
-  if (!rows.empty()) {
-    GaitEvents events = FindGait(track, options.gait);
-    const std::array<FootReference, 2> feet = FootReferences(track, events);
-    for (const StrideRow& row : rows) {
-      (row.stride.running ? m.run_cycles : m.walk_cycles)
-          .push_back(StrideCurves(track, events, row.stride, feet));
-    }
+  for (const StrideRow& row : rows) {
+    (row.stride.running ? m.run_cycles : m.walk_cycles)
+        .push_back(StrideCurves(track, events, row.stride, feet));
   }
 
   // Sitting down and standing up.
+  const std::vector<int> own = OwnKeypoints(track);
   double transition_speed = kNaN;
   if (options.activity == Activity::kAuto || options.activity == Activity::kSit ||
       options.activity == Activity::kStand) {
@@ -220,11 +249,9 @@ FileMeasure MeasureFile(const KeypointTrack& track, const std::string& path,
         add(Stat::kStandForwardTravel, tr.forward_travel);
         add(Stat::kStandHeightChange, tr.height_change);
       }
-      for (int t = std::max(1, tr.start); t <= tr.end; ++t) {
-        for (int k : OwnKeypoints(track)) {
-          const double v = (track.frames[t][k] - track.frames[t - 1][k]).norm() * track.frame_rate;
-          if (std::isnan(transition_speed) || v > transition_speed) transition_speed = v;
-        }
+      const double v = FastestKeypoint(track, own, tr.start, tr.end).speed;
+      if (!std::isnan(v) && (std::isnan(transition_speed) || v > transition_speed)) {
+        transition_speed = v;
       }
     }
   }
@@ -232,19 +259,15 @@ FileMeasure MeasureFile(const KeypointTrack& track, const std::string& path,
   m.values[static_cast<int>(Stat::kTransitionMaxSpeed)] = transition_speed;
 
   // Speed and jerk over the whole file.
-  const std::vector<int> own = OwnKeypoints(track);
-  double fastest = 0;
-  for (size_t t = 1; t < track.frames.size(); ++t) {
-    for (int k : own) {
-      const double v = (track.frames[t][k] - track.frames[t - 1][k]).norm() * track.frame_rate;
-      if (v > fastest) {
-        fastest = v;
-        m.max_speed_keypoint = kKeypointNames[k];
-        m.max_speed_time = t / track.frame_rate;
-      }
+  const Fastest fastest = FastestKeypoint(track, own, 1, static_cast<int>(track.frames.size()) - 1);
+  if (!std::isnan(fastest.speed)) {
+    m.values[static_cast<int>(Stat::kMaxJointSpeed)] = fastest.speed;
+    // A file that never moves names no keypoint.
+    if (fastest.speed > 0) {
+      m.max_speed_keypoint = kKeypointNames[fastest.keypoint];
+      m.max_speed_time = fastest.frame / track.frame_rate;
     }
   }
-  if (track.frames.size() > 1) m.values[static_cast<int>(Stat::kMaxJointSpeed)] = fastest;
   const double ratio = track.frame_rate / 30.0;
   const int step = std::abs(ratio - std::round(ratio)) < 1e-3 && ratio >= 1.5
                        ? static_cast<int>(std::round(ratio))
