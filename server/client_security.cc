@@ -9,7 +9,6 @@ namespace samp::server {
 
 absl::StatusOr<ClientSecurity> LoadClientSecurity(const ClientSecurityFiles& files) {
   ClientSecurity security;
-  security.credentials = grpc::InsecureChannelCredentials();
   if (!files.tls_ca_file.empty()) {
     grpc::SslCredentialsOptions ssl;
     if (files.tls_ca_file != "system") {

@@ -25,8 +25,10 @@ struct ClientSecurityFiles {
   std::string token_file;
 };
 
+// Default-constructed: plaintext, no token.
 struct ClientSecurity {
-  std::shared_ptr<grpc::ChannelCredentials> credentials;  // never null
+  std::shared_ptr<grpc::ChannelCredentials> credentials =
+      grpc::InsecureChannelCredentials();  // never null
   bool tls = false;
   std::string root_certificates_pem;  // empty with tls: the system's roots
   std::string server_name;

@@ -26,14 +26,12 @@ std::string_view ServingStatusName(ServingStatus status) {
 }
 
 absl::StatusOr<ServingStatus> CheckHealth(const std::string& address, const std::string& service,
-                                          double timeout_seconds, const ClientSecurity* security) {
+                                          double timeout_seconds, const ClientSecurity& security) {
   if (!std::isfinite(timeout_seconds) || timeout_seconds <= 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("timeout_seconds: must be finite and > 0, got ", timeout_seconds));
   }
-  auto channel = security != nullptr
-                     ? security->Channel(address)
-                     : grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+  auto channel = security.Channel(address);
   auto stub = grpc::health::v1::Health::NewStub(channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() +

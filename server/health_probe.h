@@ -18,14 +18,15 @@ std::string_view ServingStatusName(ServingStatus status);
 
 // Asks the server at `address` ("host:port") for the status of `service`
 // ("" = the whole server), waiting at most `timeout_seconds` (> 0) in total,
-// connection included; over TLS when `security` says so (null: plaintext).
+// connection included; over TLS when `security` says so (by default:
+// plaintext).
 // The health service admits calls without a tenant's token. Errors: the
 // call's status, e.g. Unavailable (nothing listening, the server is
 // shutting down, or a TLS handshake failed), DeadlineExceeded, NotFound (the
 // server does not know `service`), InvalidArgument (bad timeout).
 absl::StatusOr<ServingStatus> CheckHealth(const std::string& address, const std::string& service,
                                           double timeout_seconds,
-                                          const ClientSecurity* security = nullptr);
+                                          const ClientSecurity& security = {});
 
 }  // namespace samp::server
 

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   absl::StatusOr<samp::server::ServingStatus> status = samp::server::CheckHealth(
-      absl::GetFlag(FLAGS_address), service, absl::GetFlag(FLAGS_timeout_seconds), &*security);
+      absl::GetFlag(FLAGS_address), service, absl::GetFlag(FLAGS_timeout_seconds), *security);
   if (!status.ok()) {
     std::printf("error: %s\n", status.status().ToString().c_str());
     return 1;

@@ -38,11 +38,8 @@ bool ValidName(std::string_view name) {
 }
 
 bool ValidToken(std::string_view token) {
-  if (token.size() < kMinTokenChars || token.size() > kMaxTokenChars) return false;
-  for (const char c : token) {
-    if (c <= ' ' || c > '~') return false;  // printable ASCII, no space
-  }
-  return true;
+  return token.size() >= kMinTokenChars && token.size() <= kMaxTokenChars &&
+         IsPrintableAsciiWord(absl::string_view(token.data(), token.size()));
 }
 
 }  // namespace

@@ -35,6 +35,15 @@ inline absl::StatusOr<std::string> ReadSmallFile(const std::string& path, const 
   return bytes;
 }
 
+// Whether `token` is one word of printable ASCII (no space, no control
+// byte): what a bearer token may hold.
+inline bool IsPrintableAsciiWord(absl::string_view token) {
+  for (const char c : token) {
+    if (c <= ' ' || c > '~') return false;
+  }
+  return true;
+}
+
 // A bearer token kept in a file (so that it shows in no command line): the
 // file's bytes without surrounding white space. Errors as ReadSmallFile's,
 // and InvalidArgument naming `what` when the token is empty or holds bytes
@@ -46,11 +55,9 @@ inline absl::StatusOr<std::string> ReadTokenFile(const std::string& path, const 
   if (token.empty()) {
     return absl::InvalidArgumentError(absl::StrCat(what, ": '", path, "' holds no token"));
   }
-  for (const char c : token) {
-    if (c <= ' ' || c > '~') {
-      return absl::InvalidArgumentError(absl::StrCat(
-          what, ": '", path, "' holds more than one token, or bytes that are not printable ASCII"));
-    }
+  if (!IsPrintableAsciiWord(token)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        what, ": '", path, "' holds more than one token, or bytes that are not printable ASCII"));
   }
   return std::string(token);
 }

@@ -227,7 +227,7 @@ TEST_F(TenantsTlsTest, TheHealthProbeNeedsTlsButNoToken) {
   absl::StatusOr<ClientSecurity> tls =
       LoadClientSecurity({Path("ca.crt"), /*tls_server_name=*/"localhost", /*token_file=*/""});
   ASSERT_TRUE(tls.ok()) << tls.status();
-  absl::StatusOr<ServingStatus> status = CheckHealth(Address(), kServiceName, 10, &*tls);
+  absl::StatusOr<ServingStatus> status = CheckHealth(Address(), kServiceName, 10, *tls);
   ASSERT_TRUE(status.ok()) << status.status();
   EXPECT_EQ(*status, ServingStatus::kServing);
   // Plaintext against the TLS port fails.
