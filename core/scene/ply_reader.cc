@@ -252,6 +252,77 @@ absl::Status CheckHeader(const PlyHeader& header, size_t data_bytes, const Impor
   return absl::OkStatus();
 }
 
+// A list's count as stored in binary data (uchar or ushort, CheckHeader's
+// only count types).
+uint64_t BinaryCount(const unsigned char* p, int bytes, bool big_endian) {
+  if (bytes == 1) return p[0];
+  return big_endian ? (uint64_t{p[0]} << 8) | p[1] : (uint64_t{p[1]} << 8) | p[0];
+}
+
+// Walks the data as the header lays it out and checks that it holds every
+// item, each list with all the entries its count declares. CGAL resizes a
+// list to its count before it reads the entries, so without this a count
+// near the end of the data (up to 65,535 for ushort) allocates entries the
+// file never carries: 368 bytes held 200 KB. Linear in the data: every
+// value takes at least a byte (a token in ASCII).
+absl::Status CheckData(const PlyHeader& header, std::string_view data) {
+  auto truncated = [](const PlyElement& e, uint64_t item, const PlyProperty& p) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "the data does not match the header: it ends inside %s item %d, property %s "
+        "(truncated, or a list count larger than its entries)",
+        QuoteForError(e.name), item, QuoteForError(p.name)));
+  };
+  if (header.format == PlyFormat::kAscii) {
+    LineReader reader(data);
+    std::string_view line;
+    auto next = [&](std::string_view* token) {
+      while (!NextToken(&line, token)) {
+        if (!reader.NextLine(&line)) return false;
+      }
+      return true;
+    };
+    std::string_view token;
+    for (const PlyElement& e : header.elements) {
+      for (uint64_t item = 0; item < e.count; ++item) {
+        for (const PlyProperty& p : e.properties) {
+          if (!next(&token)) return truncated(e, item, p);
+          uint64_t entries = 0;
+          if (p.count_type != nullptr && !ParseUint64(token, &entries)) {
+            return absl::InvalidArgumentError(absl::StrFormat(
+                "the data does not match the header: %s item %d: list %s has count %s, not a "
+                "whole number",
+                QuoteForError(e.name), item, QuoteForError(p.name), QuoteForError(token)));
+          }
+          for (uint64_t k = 0; k < entries; ++k) {
+            if (!next(&token)) return truncated(e, item, p);
+          }
+        }
+      }
+    }
+    return absl::OkStatus();
+  }
+  const bool big_endian = header.format == PlyFormat::kBinaryBigEndian;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  size_t pos = 0;
+  for (const PlyElement& e : header.elements) {
+    for (uint64_t item = 0; item < e.count; ++item) {
+      for (const PlyProperty& p : e.properties) {
+        uint64_t need = p.type->bytes;
+        if (p.count_type != nullptr) {
+          if (data.size() - pos < static_cast<size_t>(p.count_type->bytes)) {
+            return truncated(e, item, p);
+          }
+          need = BinaryCount(bytes + pos, p.count_type->bytes, big_endian) * p.type->bytes;
+          pos += p.count_type->bytes;
+        }
+        if (data.size() - pos < need) return truncated(e, item, p);
+        pos += need;
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<TriangleMesh> ReadPly(std::string_view bytes, const ImportLimits& limits) {
@@ -259,6 +330,9 @@ absl::StatusOr<TriangleMesh> ReadPly(std::string_view bytes, const ImportLimits&
   if (absl::Status s = ParseHeader(bytes, &header); !s.ok()) return WithContext(s, "PLY");
   const size_t data_bytes = bytes.size() - header.data_offset;
   if (absl::Status s = CheckHeader(header, data_bytes, limits); !s.ok()) {
+    return WithContext(s, "PLY");
+  }
+  if (absl::Status s = CheckData(header, bytes.substr(header.data_offset)); !s.ok()) {
     return WithContext(s, "PLY");
   }
   PlySoup soup;

@@ -308,6 +308,22 @@ TEST(ImportPlyTest, RejectsHeadersClaimingMoreItemsThanTheDataHolds) {
   ExpectInvalid(Import(MeshFormat::kPly, ply), "more than the");
 }
 
+// CGAL sizes a list by its count before reading the entries: a count the
+// data cannot hold is refused before CGAL sees it.
+TEST(ImportPlyTest, RejectsListCountsLargerThanTheirEntries) {
+  std::string ascii = kAsciiPly;
+  ascii.replace(ascii.find("4 0 1 2 3"), 9, "200 0 1 2 3");
+  ExpectInvalid(Import(MeshFormat::kPly, ascii), "it ends inside 'face' item 0");
+  std::string binary = BinaryPly(false);
+  binary[binary.size() - 13] = static_cast<char>(200);  // the face's uchar count, was 3
+  ExpectInvalid(Import(MeshFormat::kPly, binary),
+                "it ends inside 'face' item 0, property 'vertex_indices'");
+  // A count that is not a number.
+  ascii = kAsciiPly;
+  ascii.replace(ascii.find("4 0 1 2 3"), 9, "x 0 1 2 3");
+  ExpectInvalid(Import(MeshFormat::kPly, ascii), "not a whole number");
+}
+
 TEST(ImportPlyTest, RejectsHeadersThatCgalWouldMisread) {
   auto with = [](std::string_view from, std::string_view to) {
     std::string ply = kAsciiPly;
