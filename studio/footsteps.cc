@@ -25,7 +25,7 @@ constexpr float kStartLeadSeconds = 0.25f;
 constexpr float kStillSpeed = 0.03f;   // m/s
 constexpr float kStillYawRate = 0.1f;  // rad/s
 constexpr float kPauseDistance = 0.03f, kPauseYaw = 6.0f * kDeg;
-constexpr float kPlantAt = 0.4f;  // share of the stance where the root is over the plant
+constexpr float kPlantAt = 0.35f;  // share of the stance where the root is over the plant
 constexpr float kStartDistance = 0.05f, kStartYaw = 10.0f * kDeg;
 
 bool Still(const RootSample& s) {
@@ -86,7 +86,10 @@ GaitTiming TimingAt(const RootSample& sample, const LocomotionStyle& style,
   // from the body's heading.
   steps = std::max(steps, 1.5f + 1.0f * std::fabs(sample.yaw_rate));
   const float walk_duty = 0.63f - 0.035f * std::min(v, 1.8f);
-  const float run_duty = std::clamp(0.36f - 0.02f * (v - 2.0f), 0.3f, 0.4f);
+  // Running: the foot is down for about a quarter of the cycle, less the
+  // faster and as long as the style's contact (a flight share of 0.4 to
+  // 0.55).
+  const float run_duty = std::clamp(0.27f - 0.03f * (v - 2.4f), 0.21f, 0.27f) * style.run_contact;
   // The body travels at most about a leg length over a stance, or the leg
   // could not reach from touchdown to toe-off.
   float duty = Lerp(walk_duty, run_duty, w);
@@ -185,9 +188,9 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
         s.swing_progress = Clamp01((u - f.liftoff_u) / std::max(1e-3f, 1.0f - f.liftoff_u));
         s.swing_duration_s = (1.0f - f.liftoff_u) / f_cycle;
         s.stance_progress = 0.0f;
-        // Land where the root will be 40 % into the coming stance: the
-        // foot lands about 0.4 of the stance travel ahead of the hip and
-        // leaves 0.6 behind it, where the raised heel lengthens the leg.
+        // Land where the root will be 35 % into the coming stance: the
+        // foot lands about 0.35 of the stance travel ahead of the hip and
+        // leaves 0.65 behind it, where the raised heel lengthens the leg.
         const float touchdown_frame = static_cast<float>(i) + (1.0f - u) / f_cycle * fps;
         const float mid_stance = touchdown_frame + kPlantAt * timing.duty / f_cycle * fps;
         const FootPlacement target =

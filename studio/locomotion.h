@@ -255,7 +255,7 @@ struct Footsteps {
 };
 
 // Plans the steps: step frequency and stance share from speed and gait,
-// each foot landing where the root will be 40 % into its stance (offset
+// each foot landing where the root will be 35 % into its stance (offset
 // sideways by the style's step width and turned out by its toe-out),
 // steps on the spot while turning, and a closing step that brings the feet
 // side by side when the character stops.

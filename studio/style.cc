@@ -35,6 +35,11 @@ LocomotionStyle DrawStyle(uint64_t seed) {
   s.idle_shift = random.Uniform(0.5f, 1.5f);
   s.breath_period_s = random.Uniform(3.0f, 5.5f);
   s.wander_seed = random.NextBits();
+  s.heel_strike_deg = random.Uniform(25.0f, 36.0f);
+  s.stance_knee_deg = random.Uniform(5.0f, 14.0f);
+  s.swing_knee = random.Uniform(0.8f, 1.2f);
+  s.push_off = random.Uniform(0.9f, 1.1f);
+  s.run_contact = random.Uniform(0.88f, 1.12f);
   return s;
 }
 

@@ -46,6 +46,15 @@ struct LocomotionStyle {
   float idle_shift = 1.0f;           // [Limit: 0.5 .. 1.5]
   float breath_period_s = 4.0f;      // [Units: s] [Limit: 3 .. 5.5]
   uint64_t wander_seed = 0;
+  // The gait's own build, inside the ranges of real walking: how far the
+  // toes are up at heel strike, how bent the knee stays in mid-stance,
+  // how far the knee folds in the swing, how hard the foot pushes off, and
+  // how long a runner's foot stays down.
+  float heel_strike_deg = 30.0f;  // [Units: deg] [Limit: 25 .. 36]
+  float stance_knee_deg = 9.0f;   // [Units: deg] [Limit: 5 .. 14]
+  float swing_knee = 1.0f;        // [Limit: 0.8 .. 1.2] swing knee fold factor
+  float push_off = 1.0f;          // [Limit: 0.9 .. 1.1] heel rise factor at toe-off
+  float run_contact = 1.0f;       // [Limit: 0.88 .. 1.12] a runner's ground contact time factor
 };
 
 // The style of `seed`: each field drawn uniformly from its range.

@@ -59,6 +59,38 @@ class Wander {
   std::array<Wave, 3> waves_ = {};
 };
 
+// How far the pelvis stands below its rest height: knees a little
+// unlocked, about kStandingKneeDeg. [Units: m, deg]
+constexpr float kStandingDrop = 0.006f;
+constexpr float kStandingKneeDeg = 12.0f;
+// How far the heel is behind the ankle, as a share of the ankle-to-ball
+// distance.
+constexpr float kHeelBack = 0.35f;
+// A planted heel may rise from this share of the stance on, at most
+// kMaxHeelPitch. [Units: rad]
+constexpr float kHeelOff = 0.55f;
+constexpr float kMaxHeelPitch = 75.0f * kDeg;
+// The least height of a swinging ball above the floor while it travels:
+// lower and moving, it would read as a foot skimming the floor. [Units: m]
+constexpr float kSwingClearance = 0.052f;
+
+// A key of a smooth curve through (x, y) points: `Keyed` eases between
+// neighbouring keys (flat at each key), holding the end values outside.
+struct Key {
+  float x, y;
+};
+template <size_t N>
+float Keyed(const std::array<Key, N>& keys, float x) {
+  if (x <= keys[0].x) return keys[0].y;
+  for (size_t k = 1; k < N; ++k) {
+    if (x <= keys[k].x) {
+      return Lerp(keys[k - 1].y, keys[k].y,
+                  SmoothStep((x - keys[k - 1].x) / (keys[k].x - keys[k - 1].x)));
+    }
+  }
+  return keys[N - 1].y;
+}
+
 // Where a foot is and how it is turned, for the leg IK.
 struct FootTarget {
   Vec3 ankle;
@@ -81,28 +113,13 @@ class Synthesizer {
     activity_ = internal::Blur(stepping, 0.25f / dt);
     const Vec3 ball = sk.RestOffset(Joint::kLeftFoot);
     ball_offset_ = Vec3(0.0f, ball.y(), ball.z());
+    // The heel: on the floor below the ankle, a little behind it.
+    heel_offset_ = Vec3(0.0f, -sk.ankle_height(), -kHeelBack * ball.z());
   }
 
   clip::Clip Run(const LocomotionScript& script) {
     const size_t n = root_.samples.size();
-    // Pass 1: how much lower the pelvis must be on each frame for the legs
-    // to reach their feet (most of the walking bob: lowest in double
-    // support); spread over neighbouring frames (a max filter
-    // then a narrower blur keeps it at or above what each frame needs).
-    std::vector<float> needed(n, 0.0f);
-    for (size_t i = 0; i < n; ++i) {
-      std::array<float, 2> pitch = {ScheduledHeelPitch(i, true), ScheduledHeelPitch(i, false)};
-      needed[i] = NeededDrop(i, pitch);
-    }
-    std::vector<float> spread(n, 0.0f);
-    constexpr int kRadius = 5;
-    for (size_t i = 0; i < n; ++i) {
-      for (int k = -kRadius; k <= kRadius; ++k) {
-        const int j = std::clamp(static_cast<int>(i) + k, 0, static_cast<int>(n) - 1);
-        spread[i] = std::max(spread[i], needed[j]);
-      }
-    }
-    extra_drop_ = internal::Blur(spread, 1.7f);
+    height_ = CarriedHeights();
 
     clip::Clip clip;
     clip.proportions = sk_.proportions();
@@ -197,7 +214,10 @@ class Synthesizer {
     float list;   // roll of the gait (the swing side drops)
   };
 
-  Pelvis PelvisAt(size_t i, float extra_drop) const {
+  // The pelvis before the legs carry it: placed over the route (sway,
+  // idle weight shift, lean into turns) and turned (hip rotation, list),
+  // at its standing height, the knees a little unlocked.
+  Pelvis StandingPelvis(size_t i) const {
     const RootSample& r = root_.samples[i];
     const GaitFrame& g = steps_.frames[i];
     const float t = Time(i);
@@ -207,19 +227,11 @@ class Synthesizer {
     const float idle = 1.0f - activity_[i];
     const double phase = g.phase;
 
-    // Height: knees a little unlocked standing, lower walking and running.
-    const float drop =
-        Lerp(0.006f, Lerp(0.008f + 0.004f * v, 0.05f + 0.005f * v, w), activity_[i]) + extra_drop;
-    // Bob: walking highest at mid-stance (phase 0.3 / 0.8), running lowest
-    // there; both twice per cycle.
-    const float walk_bob = -std::min(0.012f, 0.008f * v / 1.3f) *
-                           std::cos(2.0f * kTwoPi * static_cast<float>(phase - 0.05));
-    const float run_bob =
-        0.035f * std::cos(2.0f * kTwoPi * (static_cast<float>(phase) - 0.5f * g.duty - 0.25f));
-    const float bob = gait * style_.bob * Lerp(walk_bob, run_bob, w);
-    // Sway toward the stance foot (the left is planted around phase 0.3).
-    const float gait_sway = gait * style_.sway *
-                            Lerp(0.025f - 0.008f * std::min(v, 1.8f), 0.008f, w) *
+    // Sway toward the stance foot (the left is planted around phase 0.3),
+    // a few centimetres each way walking (more when slow), little running.
+    const float sway_factor = Lerp(0.8f, 1.3f, Clamp01((style_.sway - 0.6f) / 0.8f));
+    const float gait_sway = gait * sway_factor *
+                            Lerp(0.044f - 0.008f * std::min(v, 1.8f), 0.008f, w) *
                             std::sin(kTwoPi * static_cast<float>(phase - 0.05));
     // Idle: a slow weight shift from foot to foot.
     const float shift = idle * style_.idle_shift * 0.03f *
@@ -231,7 +243,7 @@ class Synthesizer {
 
     Pelvis p;
     const Vec2 ground = r.position + lateral * Left(r.yaw);
-    p.position = Vec3(ground.x(), floor_ + hip_height - drop + bob, ground.y());
+    p.position = Vec3(ground.x(), floor_ + hip_height - kStandingDrop, ground.y());
     // Hip rotation: the left hip is forward at left heel strike (phase 0).
     p.twist = -gait * style_.hip_rotation * Lerp(5.0f, 7.0f, w) * kDeg *
               std::cos(kTwoPi * static_cast<float>(phase));
@@ -245,81 +257,257 @@ class Synthesizer {
     return p;
   }
 
+  // The pelvis as the stance legs carry it (pass 1's height).
+  Pelvis PelvisAt(size_t i) const {
+    Pelvis p = StandingPelvis(i);
+    p.position.y() = height_[i];
+    return p;
+  }
+
+  // ---- the stance legs carry the pelvis ----
+
+  // The knee flexion a planted leg has at `stance` (its stance progress,
+  // 0 at heel strike, 1 at toe-off), as real gait has it: walking, a
+  // little bent at heel strike, more as it takes the weight, nearly
+  // straight from mid-stance until the heel rises, then bending for
+  // push-off; running, most bent at mid-stance. Standing: unlocked.
+  // [Units: rad]
+  float StanceKnee(size_t i, float stance) const {
+    const RootSample& r = root_.samples[i];
+    // The style's bob deepens the loading dip.
+    const float loading = Lerp(32.0f, 42.0f, Clamp01((style_.bob - 0.7f) / 0.6f));
+    const std::array<Key, 6> walk = {
+        Key{0.0f, 22.0f}, Key{0.18f, loading}, Key{0.45f, style_.stance_knee_deg},
+        Key{0.75f, 5.0f}, Key{0.88f, 6.0f},    Key{1.0f, 42.0f}};
+    const float run_loading = Lerp(34.0f, 46.0f, Clamp01((style_.bob - 0.7f) / 0.6f));
+    const std::array<Key, 3> run = {Key{0.0f, 24.0f}, Key{0.4f, run_loading}, Key{1.0f, 10.0f}};
+    const float moving = Lerp(Keyed(walk, stance), Keyed(run, stance), r.run_weight);
+    return Lerp(kStandingKneeDeg, moving, Gait(i)) * kDeg;
+  }
+
+  // Hip to ankle with the knee bent `knee` (radians).
+  float LegSpan(float knee) const {
+    const float a = sk_.BoneLength(Joint::kLeftKnee);
+    const float b = sk_.BoneLength(Joint::kLeftAnkle);
+    return std::sqrt(a * a + b * b + 2.0f * a * b * std::cos(knee));
+  }
+
+  // Pass 1: the pelvis height per frame. A planted leg before heel-off
+  // carries it: the pelvis is as high as that leg reaches its foot with the
+  // knee StanceKnee gives it, so it vaults over a nearly straight leg. Past
+  // heel-off (walking or running) the heel rises as the leg needs
+  // (HeelPitchForKnee), so such a leg only bounds the height by its reach
+  // with the heel fully up; while no leg carries it (terminal stance into
+  // the next heel strike, a runner's push-off and flight) the pelvis eases
+  // from the height before to the height after, on a ballistic arc when
+  // running. Smoothed so that it stays at or below what each frame allows
+  // (a min filter, then a narrower blur).
+  std::vector<float> CarriedHeights() const {
+    const size_t n = root_.samples.size();
+    std::vector<float> upper(n, 0.0f), carried(n, 0.0f);
+    std::vector<bool> is_carried(n, false);
+    for (size_t i = 0; i < n; ++i) {
+      const Pelvis p = StandingPelvis(i);
+      // Standing, the knees stay unlocked; moving, they may straighten.
+      upper[i] = p.position.y() + Gait(i) * kStandingDrop;
+      carried[i] = upper[i];
+      for (int side = 0; side < 2; ++side) {
+        const bool left = side == 0;
+        const FootState& s = FootOf(i, left);
+        if (!s.planted) continue;
+        const bool heel_free = s.stance_progress > kHeelOff && Gait(i) >= 0.5f;
+        const Joint hip_joint = left ? Joint::kLeftHip : Joint::kRightHip;
+        const Vec3 hip_offset = p.rotation * sk_.RestOffset(hip_joint);
+        const Vec3 ankle =
+            FootTargetAt(i, left, heel_free ? kMaxHeelPitch : StancePitch(i, left)).ankle;
+        const float horizontal = std::hypot(p.position.x() + hip_offset.x() - ankle.x(),
+                                            p.position.z() + hip_offset.z() - ankle.z());
+        const float span = LegSpan(StanceKnee(i, s.stance_progress));
+        // Out of reach at that knee: the heel rise must do it.
+        if (horizontal >= 0.99f * span) continue;
+        const float height =
+            ankle.y() + std::sqrt(span * span - horizontal * horizontal) - hip_offset.y();
+        if (heel_free) {
+          upper[i] = std::min(upper[i], height);
+        } else {
+          carried[i] = std::min(carried[i], height);
+          is_carried[i] = true;
+        }
+      }
+    }
+    std::vector<float> allowed(n, 0.0f);
+    for (size_t i = 0; i < n; ++i) allowed[i] = std::min(upper[i], carried[i]);
+    // Runners differ in how high they bounce about the arc of a body
+    // thrown from take-off to landing.
+    const float bounce = Lerp(0.3f, 1.0f, Clamp01((style_.bob - 0.7f) / 0.6f));
+    for (size_t i = 0; i < n;) {
+      if (is_carried[i]) {
+        ++i;
+        continue;
+      }
+      size_t end = i;
+      while (end < n && !is_carried[end]) ++end;
+      if (i > 0 && end < n) {
+        const float before = allowed[i - 1], after = allowed[end];
+        const float frames = static_cast<float>(end - i + 1);
+        // The flight: the frames without a planted foot.
+        size_t flight_begin = end, flight_end = i;
+        for (size_t k = i; k < end; ++k) {
+          if (!steps_.frames[k].left.planted && !steps_.frames[k].right.planted) {
+            flight_begin = std::min(flight_begin, k);
+            flight_end = k + 1;
+          }
+        }
+        for (size_t k = i; k < end; ++k) {
+          const float u = static_cast<float>(k - i + 1);
+          const float w = root_.samples[k].run_weight;
+          float arc = 0.0f;
+          if (k >= flight_begin && k < flight_end) {
+            arc = 0.5f * kGravity * (static_cast<float>(k - flight_begin + 1) / root_.frame_rate) *
+                  (static_cast<float>(flight_end - k) / root_.frame_rate);
+          }
+          const float eased = Lerp(before, after, Lerp(SmoothStep(u / frames), u / frames, w));
+          allowed[k] = std::min(upper[k], eased + w * bounce * arc);
+        }
+      }
+      i = end;
+    }
+    std::vector<float> lowest(n, 0.0f);
+    constexpr int kRadius = 2;
+    for (size_t i = 0; i < n; ++i) {
+      lowest[i] = allowed[i];
+      for (int k = -kRadius; k <= kRadius; ++k) {
+        const int j = std::clamp(static_cast<int>(i) + k, 0, static_cast<int>(n) - 1);
+        lowest[i] = std::min(lowest[i], allowed[static_cast<size_t>(j)]);
+      }
+    }
+    std::vector<float> height = internal::Blur(lowest, 1.2f);
+    for (size_t i = 0; i < n; ++i) height[i] = std::min(height[i], allowed[i]);
+    return height;
+  }
+
   // ---- feet ----
 
-  float ScheduledHeelPitch(size_t i, bool left) const {
+  // The foot's pitch on a planted foot (positive: heel up, about the ball;
+  // negative: toes up, about the heel): walking, it lands on the heel toes
+  // up and rolls flat over the first fifth of the stance (a runner lands
+  // on the midfoot, a little heel up), stays flat until mid-stance, then
+  // the heel rises ever faster toward toe-off.
+  float StancePitch(size_t i, bool left) const {
     const FootState& s = FootOf(i, left);
     if (!s.planted) return 0.0f;
     const RootSample& r = root_.samples[i];
-    const float lift = Clamp01(r.speed / 1.2f) * Lerp(28.0f, 40.0f, r.run_weight) * kDeg;
-    return lift * SmoothStep((s.stance_progress - 0.5f) / 0.5f) +
-           r.run_weight * 6.0f * kDeg;  // runners land on the midfoot
+    const float w = r.run_weight;
+    const float moving = Gait(i);
+    const float roll = Lerp(1.0f - SmoothStep(s.stance_progress / 0.2f), 1.0f, w);
+    const float rise = std::max(0.0f, (s.stance_progress - 0.8f) / 0.2f);
+    return moving * (StrikePitch(w) * roll +
+                     style_.push_off * Lerp(70.0f, 40.0f, w) * kDeg * std::pow(rise, 1.5f));
   }
 
-  // Foot placement for a planted foot turned `yaw` with its ball at
-  // `ball_ground` and the heel raised by `pitch` about the ball.
-  FootTarget Planted(const Vec2& ball_ground, float yaw, float pitch, float ball_lift) const {
+  // Past heel-off, while walking or running, a planted heel rises as far
+  // as it takes for the knee to keep StanceKnee's flexion, so that the
+  // trailing leg of double support pushes off instead of buckling: the
+  // pitch (at least `pitch`, at most kMaxHeelPitch) at which the ankle is
+  // that far from `hip`, by bisection (the ankle nears the hip as the heel
+  // rises).
+  float HeelPitchForKnee(size_t i, bool left, const Vec3& hip, float pitch) const {
+    const FootState& s = FootOf(i, left);
+    if (!s.planted || s.stance_progress <= kHeelOff || Gait(i) < 0.5f) return pitch;
+    const float span = LegSpan(StanceKnee(i, s.stance_progress));
+    auto distance = [&](float p) {
+      return (FootPose(s.plant, s.plant_yaw, p, 0.0f).ankle - hip).norm();
+    };
+    if (distance(pitch) <= span) return pitch;
+    if (distance(kMaxHeelPitch) >= span) return kMaxHeelPitch;
+    float low = pitch, high = kMaxHeelPitch;
+    for (int k = 0; k < 14; ++k) {
+      const float middle = 0.5f * (low + high);
+      (distance(middle) > span ? low : high) = middle;
+    }
+    return high;
+  }
+
+  // The pitch a foot lands with (see StancePitch).
+  float StrikePitch(float run_weight) const {
+    // Runners land anywhere from the heel (toes up) to the forefoot (heel
+    // up); the style's heel strike walking says which.
+    const float style = Clamp01((style_.heel_strike_deg - 25.0f) / 11.0f);
+    return Lerp(-style_.heel_strike_deg - 4.0f, Lerp(16.0f, -12.0f, style), run_weight) * kDeg;
+  }
+
+  // A foot whose flat position has its ankle over `ankle_ground`, turned
+  // `yaw`, raised `lift` and pitched `pitch`: positive raises the heel
+  // about the ball, negative the toes about the heel, so that a planted
+  // foot rolls without its contact sliding. The toes stay flat while the
+  // heel is up (on the floor, bent at the ball) and turn with the foot
+  // when the toes are up.
+  FootTarget FootPose(const Vec2& ankle_ground, float yaw, float pitch, float lift) const {
     FootTarget t;
     t.foot = Yaw(yaw) * Pitch(pitch);
-    t.toes = Yaw(yaw);
-    const Vec3 ball(ball_ground.x(), floor_ + sk_.foot_height() + ball_lift, ball_ground.y());
-    t.ankle = ball - t.foot * ball_offset_;
+    t.toes = pitch >= 0.0f ? Yaw(yaw) : t.foot;
+    const Vec3& pivot_offset = pitch >= 0.0f ? ball_offset_ : heel_offset_;
+    const Vec3 flat_ankle(ankle_ground.x(), floor_ + sk_.ankle_height() + lift, ankle_ground.y());
+    const Vec3 pivot = flat_ankle + Yaw(yaw) * pivot_offset;
+    t.ankle = pivot - t.foot * pivot_offset;
     return t;
   }
 
-  Vec2 BallGround(const Vec2& ankle_ground, float yaw) const {
-    return ankle_ground + ball_offset_.z() * Forward(yaw);
-  }
-
-  // The foot's pitch before limits: the scheduled heel lift while planted;
-  // in the swing the lift-off pitch relaxing to flat over the first half.
+  // The foot's pitch before limits: StancePitch while planted; in the
+  // swing the lift-off pitch held a moment, relaxing to flat by mid-swing,
+  // then turning to the strike pitch for landing.
   float BasePitch(size_t i, bool left) const {
     const FootState& s = FootOf(i, left);
-    if (s.planted) return ScheduledHeelPitch(i, left);
-    return liftoff_pitch_[left ? 0 : 1] * (1.0f - SmoothStep(s.swing_progress / 0.5f));
+    if (s.planted) return StancePitch(i, left);
+    const float u = s.swing_progress;
+    const float w = root_.samples[i].run_weight;
+    const float strike = Gait(i) * StrikePitch(w);
+    // The foot goes on rolling over the toes as it leaves the floor.
+    const float liftoff = liftoff_pitch_[left ? 0 : 1];
+    const float toe_off =
+        std::max(liftoff, Gait(i) * style_.push_off * Lerp(64.0f, 40.0f, w) * kDeg);
+    return Lerp(liftoff, toe_off, SmoothStep(u / 0.12f)) *
+               (1.0f - SmoothStep((u - 0.12f) / 0.43f)) +
+           strike * SmoothStep((u - 0.55f) / 0.4f);
   }
 
   FootTarget FootTargetAt(size_t i, bool left, float pitch) const {
     const FootState& s = FootOf(i, left);
-    if (s.planted) return Planted(BallGround(s.plant, s.plant_yaw), s.plant_yaw, pitch, 0.0f);
+    if (s.planted) return FootPose(s.plant, s.plant_yaw, pitch, 0.0f);
     const RootSample& r = root_.samples[i];
     const float u = s.swing_progress;
-    // The ball rises quickly, travels while high, and sets down late, so it
-    // never moves fast near the floor. A runner's foot kicks up behind the
-    // body first and comes through later (the thigh stays below level).
     const float w = r.run_weight;
-    const float travel = SmoothStep((u - Lerp(0.1f, 0.15f, w)) / Lerp(0.8f, 0.75f, w));
+    // The foot rises first and sets down last, travelling in between, so
+    // it never moves fast near the floor. Walking, it clears the floor by
+    // a few centimetres through the swing; a runner's foot kicks up
+    // behind the body first and comes through later (the thigh stays
+    // below level).
+    const float travel = SmoothStep((u - Lerp(0.14f, 0.03f, w)) / Lerp(0.76f, 0.94f, w));
     const float yaw = Lerp(
         s.plant_yaw, s.plant_yaw + internal::WrapAngle(s.next_plant_yaw - s.plant_yaw), travel);
-    const Vec2 ball =
-        BallGround(s.plant, s.plant_yaw) +
-        travel * (BallGround(s.next_plant, s.next_plant_yaw) - BallGround(s.plant, s.plant_yaw));
-    const float peak =
-        style_.swing_lift * Lerp(0.08f + 0.015f * r.speed, 0.12f + 0.03f * r.speed, w);
-    const float early = std::pow(u, Lerp(1.0f, 0.7f, w));
-    const float lift = peak * std::pow(std::sin(kPi * early), 0.4f);
-    return Planted(ball, yaw, pitch, lift);
-  }
-
-  // ---- the reach pre-pass ----
-
-  float NeededDrop(size_t i, const std::array<float, 2>& pitch) const {
-    const Pelvis p = PelvisAt(i, 0.0f);
-    const float reach =
-        0.99f * (sk_.BoneLength(Joint::kLeftKnee) + sk_.BoneLength(Joint::kLeftAnkle));
-    float needed = 0.0f;
-    for (int side = 0; side < 2; ++side) {
-      const bool left = side == 0;
-      const Joint hip_joint = left ? Joint::kLeftHip : Joint::kRightHip;
-      const Vec3 hip = p.position + p.rotation * sk_.RestOffset(hip_joint);
-      const Vec3 ankle = FootTargetAt(i, left, pitch[side]).ankle;
-      const Vec3 d = hip - ankle;
-      const float horizontal = std::hypot(d.x(), d.z());
-      if (horizontal >= reach) continue;  // the heel lift must do it
-      const float vertical = std::sqrt(reach * reach - horizontal * horizontal);
-      needed = std::max(needed, d.y() - vertical);
-    }
-    return std::clamp(needed, 0.0f, 0.15f);
+    const Vec2 ground = s.plant + travel * (s.next_plant - s.plant);
+    // Walking, the foot comes down early onto its raised toes (BasePitch);
+    // stepping on the spot, with the foot flat, it stays up longer.
+    const float gait = Gait(i);
+    const float walk_peak = Lerp(0.08f, 0.058f, gait) + 0.02f * (style_.swing_lift - 1.0f);
+    const float walk_lift = walk_peak * SmoothStep(u / 0.16f) *
+                            (1.0f - SmoothStep((u - Lerp(0.75f, 0.62f, gait)) / 0.25f));
+    const float kick = Lerp(0.7f, 1.5f, Clamp01((style_.swing_lift - 0.85f) / 0.35f));
+    // How early the heel kicks up: from the swing knee fold.
+    const float kick_timing = Clamp01((style_.swing_knee - 0.8f) / 0.4f);
+    const float run_lift =
+        kick * (0.12f + 0.03f * r.speed) *
+        std::pow(std::sin(kPi * std::pow(u, Lerp(0.55f, 0.85f, kick_timing))), 0.4f);
+    FootTarget target = FootPose(ground, yaw, pitch, Lerp(walk_lift, run_lift, w));
+    // Until the foot is within a few centimetres of where it lands its ball
+    // stays clear of the floor, whatever pitch the ankle allows (a quick
+    // step never skims it).
+    const float remaining = (1.0f - travel) * (s.next_plant - s.plant).norm();
+    const float clear = kSwingClearance * SmoothStep(remaining / 0.06f);
+    const float ball_sole =
+        (target.ankle + target.foot * ball_offset_).y() - floor_ - sk_.foot_height();
+    if (ball_sole < clear) target.ankle.y() += clear - ball_sole;
+    return target;
   }
 
   // ---- the pose ----
@@ -331,7 +519,7 @@ class Synthesizer {
     const float idle = 1.0f - activity_[i];
     Pose pose = Pose::Rest(sk_);
     const SitBlend sit = BlendAt(i);
-    Pelvis pelvis = PelvisAt(i, extra_drop_[i]);
+    Pelvis pelvis = PelvisAt(i);
     if (sit.span != nullptr) SeatPelvis(sit, &pelvis);
     pose.root_position = pelvis.position;
     auto& q = pose.local_rotations;
@@ -344,7 +532,10 @@ class Synthesizer {
     const float spine_pitch =
         (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg + sit.lean + sit.settle * SeatedLean(sit);
     const float spine_yaw = -1.6f * pelvis.twist;
-    const float spine_roll = -0.8f * pelvis.list;
+    // The trunk leans a little over the stance foot as the pelvis sways.
+    const float stance_lean =
+        Gait(i) * (1.0f - w) * 2.0f * kDeg * std::sin(kTwoPi * (steps_.frames[i].phase - 0.05f));
+    const float spine_roll = -pelvis.list - stance_lean;
     constexpr std::array<float, 3> kShare = {0.4f, 0.35f, 0.25f};
     constexpr std::array<Joint, 3> kSpine = {Joint::kSpine1, Joint::kSpine2, Joint::kSpine3};
     for (int k = 0; k < 3; ++k) {
@@ -726,17 +917,30 @@ class Synthesizer {
     const Joint hip_joint = left ? Joint::kLeftHip : Joint::kRightHip;
     const Vec3 hip = pose->root_position + pose->local_rotations[skeleton::Index(Joint::kPelvis)] *
                                                sk_.RestOffset(hip_joint);
-    const float comfortable = 0.93f * (sk_.BoneLength(knee) + sk_.BoneLength(ankle));
+    // A swinging leg stays bent, straightening toward heel strike.
+    const float fold = 0.93f - 0.09f * style_.swing_knee;
+    const std::array<Key, 5> kComfortable = {Key{0.0f, 0.93f}, Key{0.25f, fold}, Key{0.55f, 0.93f},
+                                             Key{0.85f, 0.985f}, Key{1.0f, 0.99f}};
+    const float comfortable =
+        Keyed(kComfortable, s.swing_progress) * (sk_.BoneLength(knee) + sk_.BoneLength(ankle));
     // The leg solved for a foot pitch, and how far its ankle is then past
     // its limit (degrees).
     auto solve = [&](float pitch, Pose* out, float* reachable_pitch = nullptr) {
       FootTarget target = FootTargetAt(i, left, pitch);
       if (!s.planted) {
         // A swinging leg stays bent: a target out of comfortable reach is
-        // pulled toward the hip (up, so the foot only clears more).
+        // raised until it is in reach (so the foot only clears more and
+        // never slides near the floor), or, too far for that, pulled
+        // toward the hip.
         const Vec3 to_ankle = target.ankle - hip;
         const float distance = to_ankle.norm();
-        if (distance > comfortable) target.ankle = hip + to_ankle * (comfortable / distance);
+        const float horizontal = std::hypot(to_ankle.x(), to_ankle.z());
+        if (distance > comfortable && horizontal < comfortable) {
+          target.ankle.y() =
+              hip.y() - std::sqrt(comfortable * comfortable - horizontal * horizontal);
+        } else if (distance > comfortable) {
+          target.ankle = hip + to_ankle * (comfortable / distance);
+        }
       }
       *out = *pose;
       skeleton::SolveTwoBoneIk(sk_, limb, target.ankle, pole, out);
@@ -744,7 +948,7 @@ class Synthesizer {
       const Quat knee_world = g.rotations[skeleton::Index(knee)];
       Quat& ankle_local = out->local_rotations[skeleton::Index(ankle)];
       ankle_local = knee_world.conjugate() * target.foot;
-      const float over = skeleton::LimitViolation(ankle, ankle_local);
+      float over = skeleton::LimitViolation(ankle, ankle_local);
       ankle_local = skeleton::ClampToLimits(ankle, ankle_local);
       if (reachable_pitch != nullptr) {
         const Vec3 toes_dir = knee_world * ankle_local * Vec3::UnitZ();
@@ -752,6 +956,13 @@ class Synthesizer {
       }
       out->local_rotations[skeleton::Index(toes)] =
           skeleton::ClampToLimits(toes, (knee_world * ankle_local).conjugate() * target.toes);
+      // A planted foot far behind (slowing from a run) would stretch the
+      // hip past its limit: that too raises the heel, which bends the knee
+      // and brings the thigh forward.
+      if (s.planted) {
+        over = std::max(over, skeleton::LimitViolation(
+                                  hip_joint, out->local_rotations[skeleton::Index(hip_joint)]));
+      }
       return over;
     };
     // A planted ankle past its limit raises the heel about the planted ball
@@ -766,7 +977,7 @@ class Synthesizer {
       SeatedLeg(i, left, sit, pose);
       return;
     }
-    float pitch = BasePitch(i, left);
+    float pitch = HeelPitchForKnee(i, left, hip, BasePitch(i, left));
     Pose best;
     float reachable = pitch;
     float over = solve(pitch, &best, &reachable);
@@ -791,11 +1002,13 @@ class Synthesizer {
       hip_local = skeleton::ClampToLimits(hip_joint, hip_local);
     }
     // A limit that turned the foot (or the clamped hip) may have brought it
-    // into the floor: lift the ankle by the depth and solve once more.
-    const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, best);
-    const float depth =
-        DepthBelowFloor(g.positions[skeleton::Index(ankle)], g.positions[skeleton::Index(toes)]);
-    if (depth > 0.003f) {
+    // into the floor: lift the ankle by the depth and solve again (the
+    // limit may turn the lifted foot a little differently, so a few times).
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, best);
+      const float depth =
+          DepthBelowFloor(g.positions[skeleton::Index(ankle)], g.positions[skeleton::Index(toes)]);
+      if (depth <= 0.003f) break;
       const Vec3 lifted = g.positions[skeleton::Index(ankle)] + Vec3(0.0f, depth, 0.0f);
       skeleton::SolveTwoBoneIk(sk_, limb, lifted, pole, &best);
       Quat& ankle_local = best.local_rotations[skeleton::Index(ankle)];
@@ -831,7 +1044,7 @@ class Synthesizer {
     const Vec3 forward(std::sin(seat_yaw), 0.0f, std::cos(seat_yaw));
     const Vec3 lateral(std::cos(seat_yaw), 0.0f, -std::sin(seat_yaw));  // the body's left
     const float leg = sk_.BoneLength(Joint::kLeftKnee) + sk_.BoneLength(Joint::kLeftAnkle);
-    const Vec3 planted = Planted(BallGround(s.plant, s.plant_yaw), s.plant_yaw, 0.0f, 0.0f).ankle;
+    const Vec3 planted = FootPose(s.plant, s.plant_yaw, 0.0f, 0.0f).ankle;
     const float ground = floor_ + sk_.ankle_height();
     Vec3 styled = planted;
     const Vec3 base(seated.position.x(), ground, seated.position.z());
@@ -940,8 +1153,9 @@ class Synthesizer {
   float shift_phase_ = 0.0f;
   float breath_phase_ = 0.0f;
   std::vector<float> activity_;
-  std::vector<float> extra_drop_;
-  Vec3 ball_offset_;
+  std::vector<float> height_;  // the pelvis joint's world y, pass 1
+  Vec3 ball_offset_;           // ankle to ball of the foot, in the foot's frame
+  Vec3 heel_offset_;           // ankle to heel, in the foot's frame
   std::array<float, 2> liftoff_pitch_ = {0.0f, 0.0f};
 };
 

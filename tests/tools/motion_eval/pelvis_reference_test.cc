@@ -1,6 +1,6 @@
 // The training data's pelvis heights: the in-process studio set is
-// deterministic, fills every speed bin and falls with speed as walking
-// bodies do; clip folders count only the frames that neither sit nor lie.
+// deterministic, fills every speed bin and is highest standing; clip
+// folders count only the frames that neither sit nor lie.
 #include "tools/motion_eval/pelvis_reference.h"
 
 #include <filesystem>
@@ -28,15 +28,16 @@ TEST(StudioPelvisReferenceTest, FillsEveryBinAndRepeats) {
   EXPECT_EQ(a->source, "studio locomotion, 9 clips");
   for (int b = 0; b < kSpeedBinCount; ++b) {
     EXPECT_GE(a->heights.frames[b], MetricOptions{}.pelvis_min_frames) << SpeedBinName(b);
-    // Every body walks and runs with its knees bent, never above its rest
-    // height and never crouched.
+    // No body walks or runs above its rest height, or crouched.
     EXPECT_GT(a->heights.MeanShare(b), 0.7) << SpeedBinName(b);
     EXPECT_LE(a->heights.MeanShare(b), 1.0) << SpeedBinName(b);
   }
-  // Standing is the highest, running the lowest.
+  // Standing is the highest: walkers dip in double support, runners in
+  // mid-stance, each by a few percent (both vault over a nearly straight
+  // stance leg, so neither is much lower than the other on average).
   for (int b = 1; b < kSpeedBinCount; ++b) {
     EXPECT_LT(a->heights.MeanShare(b), a->heights.MeanShare(0)) << SpeedBinName(b);
-    EXPECT_GT(a->heights.MeanShare(b - 1), a->heights.MeanShare(kSpeedBinCount - 1));
+    EXPECT_GT(a->heights.MeanShare(b), 0.9) << SpeedBinName(b);
   }
   absl::StatusOr<PelvisReference> again = StudioPelvisReference(options);
   ASSERT_TRUE(again.ok());
