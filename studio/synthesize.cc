@@ -497,7 +497,8 @@ class Synthesizer {
     const float kick_timing = Clamp01((style_.swing_knee - 0.8f) / 0.4f);
     const float run_lift =
         kick * (0.12f + 0.03f * r.speed) *
-        std::pow(std::sin(kPi * std::pow(u, Lerp(0.55f, 0.85f, kick_timing))), 0.4f);
+        std::pow(std::max(0.0f, std::sin(kPi * std::pow(u, Lerp(0.55f, 0.85f, kick_timing)))),
+                 0.4f);
     FootTarget target = FootPose(ground, yaw, pitch, Lerp(walk_lift, run_lift, w));
     // Until the foot is within a few centimetres of where it lands its ball
     // stays clear of the floor, whatever pitch the ankle allows (a quick
@@ -1100,8 +1101,9 @@ class Synthesizer {
     // on a high seat they leave them as the pelvis settles.
     const float weight = SeatAboveReach(span) ? std::max(sit.legs, sit.down) : sit.legs;
     Vec3 target = planted + weight * (styled - planted);
-    target.y() +=
-        0.1f * std::sqrt(std::sin(kPi * weight)) * std::min(1.5f, (styled - planted).norm() / 0.3f);
+    // (sin(pi * 1) is a hair below 0 in floats: never the root of that.)
+    target.y() += 0.1f * std::sqrt(std::max(0.0f, std::sin(kPi * weight))) *
+                  std::min(1.5f, (styled - planted).norm() / 0.3f);
     const Vec3 pole = forward + 0.5f * Vec3::UnitY();
     // The leg is off the floor or barely loaded: it stays within its limits
     // (a crossed leg lands where its hip allows), and if the limits bring
