@@ -56,13 +56,6 @@ std::vector<Transition> FindTransitions(const KeypointTrack& track,
   const double leg = track.LegLength();
   const double drop = options.seated_drop * leg;
   const int window = static_cast<int>(std::lround(options.window_s * track.frame_rate));
-  auto top_of = [&](int from, int to) {  // highest pelvis in [from, to], clamped
-    double top = -1e300;
-    for (int t = std::max(0, from); t <= std::min(n - 1, to); ++t) {
-      top = std::max(top, Height(track, t));
-    }
-    return top;
-  };
   // Seated: low against the standing height nearby (so that a floor that
   // slopes, or a crouched gait, is not a seat) and not travelling.
   const int travel_window = std::max(1, static_cast<int>(std::lround(0.5 * track.frame_rate)));
@@ -84,9 +77,25 @@ std::vector<Transition> FindTransitions(const KeypointTrack& track,
     }
     return true;
   };
+  // Upright: the trunk (pelvis to neck) near the vertical, so that lying on
+  // a bed is neither a seat nor the standing height beside one.
+  auto upright = [&](int t) {
+    const Vec3d trunk = track.frames[t][Index(Keypoint::kNeck)] - track.Pelvis(t);
+    return std::acos(std::clamp(trunk.y() / std::max(1e-12, trunk.norm()), -1.0, 1.0)) * kDeg <
+           options.max_upright_trunk_deg;
+  };
+  // Standing (or walking): upright with a thigh near the vertical; the
+  // height a seat is measured against.
+  auto top_of = [&](int from, int to) {  // highest standing pelvis in [from, to], clamped
+    double top = -1e300;
+    for (int t = std::max(0, from); t <= std::min(n - 1, to); ++t) {
+      if (upright(t) && !thighs_raised(t)) top = std::max(top, Height(track, t));
+    }
+    return top;
+  };
   auto seated = [&](int t) {
-    return Height(track, t) < top_of(t - window, t + window) - drop && !travelling(t) &&
-           thighs_raised(t);
+    return upright(t) && Height(track, t) < top_of(t - window, t + window) - drop &&
+           !travelling(t) && thighs_raised(t);
   };
   for (int a = 0; a < n;) {
     if (!seated(a)) {

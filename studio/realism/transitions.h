@@ -11,8 +11,8 @@
 
 namespace samp::studio::realism {
 
-// A frame is seated while the pelvis is more than seated_drop L below the
-// highest pelvis within window_s of it and travels slower than
+// A frame is seated while the trunk is upright and the pelvis is more than
+// seated_drop L below the highest upright pelvis within window_s of it and travels slower than
 // max_seated_travel (over +-0.5 s) with both thighs at least
 // min_seated_thigh_deg from the vertical, so that walking on a sloping floor
 // or stopping in a crouch is no seat. A seated run of frames with the pelvis at least
@@ -25,10 +25,13 @@ struct TransitionOptions {
   // A high stool (0.17 L below standing) puts the real thighs about 50 deg
   // from the vertical.
   double min_seated_thigh_deg = 40;  // [Units: deg]
-  double stand_share = 0.9;          // the move ends (or starts) at this share of the height change
-  double seat_share = 0.1;           // and starts (or ends) at this share
-  double settle_speed = 0.1;         // [Units: m/s] pelvis speed below which the body is still
-  double lead_s = 1.5;               // [Units: s] at most this long before the rise is preparation
+  // Lying is no seat: a seated or standing frame has the trunk (pelvis to
+  // neck) within this of the vertical.
+  double max_upright_trunk_deg = 60;  // [Units: deg]
+  double stand_share = 0.9;   // the move ends (or starts) at this share of the height change
+  double seat_share = 0.1;    // and starts (or ends) at this share
+  double settle_speed = 0.1;  // [Units: m/s] pelvis speed below which the body is still
+  double lead_s = 1.5;        // [Units: s] at most this long before the rise is preparation
 };
 
 enum class TransitionKind { kSitDown, kStandUp };

@@ -247,6 +247,27 @@ TEST(RealismTransitions, TimeReversedIsASitDown) {
   EXPECT_LT(found[0].height_change, -0.2);
 }
 
+// Lying on a bed, then sitting up on its edge and standing: the lying body
+// (trunk horizontal, pelvis a little higher on the mattress) is neither a
+// seat nor a standing height, so the only transition is the stand-up.
+TEST(RealismTransitions, LyingIsNoSeatAndNoStandingHeight) {
+  const KeypointTrack rise = StandUp(0.25, 0.3, 25);
+  KeypointTrack track = rise;
+  track.frames.clear();
+  KeypointFrame lying = rise.frames[0];
+  const Vec3d pelvis = lying[Index(Keypoint::kLeftHip)] / 2 + lying[Index(Keypoint::kRightHip)] / 2;
+  for (Vec3d& p : lying) p += Vec3d(0, 0.12, -0.3);  // onto the mattress
+  lying[Index(Keypoint::kNeck)] = pelvis + Vec3d(0, 0.12, -0.3 - 0.55);
+  lying[Index(Keypoint::kHead)] = pelvis + Vec3d(0, 0.12, -0.3 - 0.7);
+  for (int i = 0; i < 60; ++i) track.frames.push_back(lying);
+  for (int i = 0; i < 45; ++i) track.frames.push_back(rise.frames[0]);
+  track.frames.insert(track.frames.end(), rise.frames.begin(), rise.frames.end());
+  const std::vector<Transition> found = FindTransitions(track);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].kind, TransitionKind::kStandUp);
+  EXPECT_NEAR(found[0].forward_travel, 0.9 * 0.25 / track.LegLength(), 0.02);
+}
+
 TEST(RealismTransitions, AWalkHasNone) {
   EXPECT_TRUE(FindTransitions(SyntheticGait().Build()).empty());
 }
