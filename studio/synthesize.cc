@@ -73,6 +73,9 @@ constexpr float kMaxHeelPitch = 75.0f * kDeg;
 // The least height of a swinging ball above the floor while it travels:
 // lower and moving, it would read as a foot skimming the floor. [Units: m]
 constexpr float kSwingClearance = 0.052f;
+// The share of the forward lean of sitting down and rising that the pelvis
+// takes (tilting at the hips); the spine bends the rest.
+constexpr float kPelvisLeanShare = 0.4f;
 
 // A key of a smooth curve through (x, y) points: `Keyed` eases between
 // neighbouring keys (flat at each key), holding the end values outside.
@@ -530,8 +533,8 @@ class Synthesizer {
     // turning against the hips with the arms, the list undone so the
     // shoulders stay level, and breathing.
     const float breath = std::sin(kTwoPi * t / style_.breath_period_s + breath_phase_);
-    const float spine_pitch =
-        (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg + sit.lean + sit.settle * SeatedLean(sit);
+    const float spine_pitch = (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg +
+                              (1.0f - kPelvisLeanShare) * sit.lean + sit.settle * SeatedLean(sit);
     const float spine_yaw = -1.6f * pelvis.twist;
     // The trunk leans a little over the stance foot as the pelvis sways.
     const float stance_lean =
@@ -724,7 +727,10 @@ class Synthesizer {
     pelvis->position.x() = Lerp(pelvis->position.x(), seated.position.x(), sit.back);
     pelvis->position.z() = Lerp(pelvis->position.z(), seated.position.z(), sit.back);
     pelvis->position.y() = Lerp(pelvis->position.y(), seated.position.y(), sit.down);
-    pelvis->rotation = pelvis->rotation.slerp(sit.down, seated.rotation);
+    // The pelvis leans forward with the trunk while the body folds at the
+    // hips (sitting down, rising), so the lean comes from the hips.
+    pelvis->rotation =
+        pelvis->rotation.slerp(sit.down, seated.rotation) * Pitch(kPelvisLeanShare * sit.lean);
     pelvis->twist *= 1.0f - sit.down;
     pelvis->list *= 1.0f - sit.down;
   }
