@@ -74,8 +74,8 @@ constexpr float kMaxHeelPitch = 75.0f * kDeg;
 // lower and moving, it would read as a foot skimming the floor. [Units: m]
 constexpr float kSwingClearance = 0.052f;
 // The share of the forward lean of sitting down and rising that the pelvis
-// takes (tilting at the hips); the spine bends the rest.
-constexpr float kPelvisLeanShare = 0.4f;
+// takes (tilting at the hips) while it is up; the spine bends the rest.
+constexpr float kPelvisLeanShare = 0.5f;
 
 // A key of a smooth curve through (x, y) points: `Keyed` eases between
 // neighbouring keys (flat at each key), holding the end values outside.
@@ -533,8 +533,8 @@ class Synthesizer {
     // turning against the hips with the arms, the list undone so the
     // shoulders stay level, and breathing.
     const float breath = std::sin(kTwoPi * t / style_.breath_period_s + breath_phase_);
-    const float spine_pitch = (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg +
-                              (1.0f - kPelvisLeanShare) * sit.lean + sit.settle * SeatedLean(sit);
+    const float spine_pitch = (style_.trunk_lean_deg - 1.0f + w * 6.0f) * kDeg + sit.lean -
+                              PelvisLean(sit) + sit.settle * SeatedLean(sit);
     const float spine_yaw = -1.6f * pelvis.twist;
     // The trunk leans a little over the stance foot as the pelvis sways.
     const float stance_lean =
@@ -691,6 +691,14 @@ class Synthesizer {
     return b;
   }
 
+  // The part of the forward lean of sitting down or rising that the pelvis
+  // takes, tilting at the hips: kPelvisLeanShare of it while the pelvis is
+  // up, none once it is down on the seat, where the folded hips have no
+  // flexion to spare. [Units: rad]
+  static float PelvisLean(const SitBlend& sit) {
+    return kPelvisLeanShare * (1.0f - sit.down) * sit.lean;
+  }
+
   // The seated pelvis of a span: on the seat (or the bed's edge), facing
   // away from it, tilted back as people sit.
   Pelvis SeatedPelvis(const InteractionSpan& span) const {
@@ -729,8 +737,7 @@ class Synthesizer {
     pelvis->position.y() = Lerp(pelvis->position.y(), seated.position.y(), sit.down);
     // The pelvis leans forward with the trunk while the body folds at the
     // hips (sitting down, rising), so the lean comes from the hips.
-    pelvis->rotation =
-        pelvis->rotation.slerp(sit.down, seated.rotation) * Pitch(kPelvisLeanShare * sit.lean);
+    pelvis->rotation = pelvis->rotation.slerp(sit.down, seated.rotation) * Pitch(PelvisLean(sit));
     pelvis->twist *= 1.0f - sit.down;
     pelvis->list *= 1.0f - sit.down;
   }
@@ -1001,11 +1008,13 @@ class Synthesizer {
       best = up;
       over = over_up;
     }
-    if (!s.planted) {
-      // A swinging leg may carry a target the hip cannot turn to (a heel
-      // kicked far behind while turning); the hip stops at its limit and
-      // the foot, in the air, follows.
-      Quat& hip_local = best.local_rotations[skeleton::Index(hip_joint)];
+    // A swinging leg may carry a target the hip cannot turn to (a heel
+    // kicked far behind while turning); the hip stops at its limit and the
+    // foot, in the air, follows. A planted leg whose hip the heel rise could
+    // not bring inside (a stop with the feet turned) stops there too: the
+    // foot shifts by a few millimetres rather than the hip overturning.
+    Quat& hip_local = best.local_rotations[skeleton::Index(hip_joint)];
+    if (!s.planted || skeleton::LimitViolation(hip_joint, hip_local) > 0.3f) {
       hip_local = skeleton::ClampToLimits(hip_joint, hip_local);
     }
     // A limit that turned the foot (or the clamped hip) may have brought it
