@@ -73,6 +73,9 @@ constexpr float kMaxHeelPitch = 75.0f * kDeg;
 // The least height of a swinging ball above the floor while it travels:
 // lower and moving, it would read as a foot skimming the floor. [Units: m]
 constexpr float kSwingClearance = 0.052f;
+// The fastest a swinging foot travels over the ground (real runners'
+// feet reach about 8 m/s). [Units: m/s]
+constexpr float kMaxSwingSpeed = 6.6f;
 // The share of the forward lean of sitting down and rising that the pelvis
 // takes (tilting at the hips) while it is up; the spine bends the rest.
 constexpr float kPelvisLeanShare = 0.5f;
@@ -116,6 +119,29 @@ class Synthesizer {
     activity_ = internal::Blur(stepping, 0.25f / dt);
     const Vec3 ball = sk.RestOffset(Joint::kLeftFoot);
     ball_offset_ = Vec3(0.0f, ball.y(), ball.z());
+    // How long each swing really lasts and how far the foot really goes
+    // (the plan changes as the gait speeds up or slows down during it).
+    for (int side = 0; side < 2; ++side) {
+      const bool left = side == 0;
+      const size_t n = root.samples.size();
+      swing_seconds_[side].assign(n, 1.0f);
+      swing_distance_[side].assign(n, 0.0f);
+      for (size_t a = 0; a < n;) {
+        if (FootOf(a, left).planted) {
+          ++a;
+          continue;
+        }
+        size_t b = a;
+        while (b < n && !FootOf(b, left).planted) ++b;
+        const Vec2 from = FootOf(a, left).plant;
+        const Vec2 to = b < n ? FootOf(b, left).plant : FootOf(n - 1, left).next_plant;
+        for (size_t k = a; k < b; ++k) {
+          swing_seconds_[side][k] = static_cast<float>(b - a) * dt;
+          swing_distance_[side][k] = (to - from).norm();
+        }
+        a = b;
+      }
+    }
     // The heel: on the floor below the ankle, a little behind it.
     heel_offset_ = Vec3(0.0f, -sk.ankle_height(), -kHeelBack * ball.z());
   }
@@ -478,6 +504,7 @@ class Synthesizer {
     const FootState& s = FootOf(i, left);
     if (s.planted) return FootPose(s.plant, s.plant_yaw, pitch, 0.0f);
     const RootSample& r = root_.samples[i];
+    const int side = left ? 0 : 1;
     const float u = s.swing_progress;
     const float w = r.run_weight;
     // The foot rises first and sets down last, travelling in between, so
@@ -485,7 +512,16 @@ class Synthesizer {
     // a few centimetres through the swing; a runner's foot kicks up
     // behind the body first and comes through later (the thigh stays
     // below level).
-    const float travel = SmoothStep((u - Lerp(0.14f, 0.03f, w)) / Lerp(0.76f, 0.94f, w));
+    // The foot travels over the middle of the swing (a walker's once it
+    // has risen, a runner's in the middle 60 %), or over more of it where
+    // that would be faster than kMaxSwingSpeed (a long stride in a short
+    // swing); the travel's peak speed is 1.5 times its mean.
+    const float base_start = Lerp(0.14f, 0.2f, w), base_window = Lerp(0.76f, 0.6f, w);
+    const float distance = std::max(swing_distance_[side][i], (s.next_plant - s.plant).norm());
+    const float window = std::clamp(1.5f * distance / (kMaxSwingSpeed * swing_seconds_[side][i]),
+                                    base_window, 0.94f);
+    const float start = Lerp(base_start, 0.03f, (window - base_window) / (0.94f - base_window));
+    const float travel = SmoothStep((u - start) / window);
     const float yaw = Lerp(
         s.plant_yaw, s.plant_yaw + internal::WrapAngle(s.next_plant_yaw - s.plant_yaw), travel);
     const Vec2 ground = s.plant + travel * (s.next_plant - s.plant);
@@ -1170,9 +1206,13 @@ class Synthesizer {
   float shift_phase_ = 0.0f;
   float breath_phase_ = 0.0f;
   std::vector<float> activity_;
-  std::vector<float> height_;  // the pelvis joint's world y, pass 1
-  Vec3 ball_offset_;           // ankle to ball of the foot, in the foot's frame
-  Vec3 heel_offset_;           // ankle to heel, in the foot's frame
+  std::vector<float> height_;
+  // Left, right: per frame, the whole swing's duration (1 while planted)
+  // and distance. [Units: s, m]
+  std::array<std::vector<float>, 2> swing_seconds_,
+      swing_distance_;  // the pelvis joint's world y, pass 1
+  Vec3 ball_offset_;    // ankle to ball of the foot, in the foot's frame
+  Vec3 heel_offset_;    // ankle to heel, in the foot's frame
   std::array<float, 2> liftoff_pitch_ = {0.0f, 0.0f};
 };
 
