@@ -308,8 +308,8 @@ class Synthesizer {
     const std::array<Key, 6> walk = {
         Key{0.0f, 22.0f}, Key{0.18f, loading}, Key{0.45f, style_.stance_knee_deg},
         Key{0.75f, 5.0f}, Key{0.88f, 6.0f},    Key{1.0f, 42.0f}};
-    const float run_loading = Lerp(34.0f, 46.0f, Clamp01((style_.bob - 0.7f) / 0.6f));
-    const std::array<Key, 3> run = {Key{0.0f, 24.0f}, Key{0.4f, run_loading}, Key{1.0f, 10.0f}};
+    const float run_loading = Lerp(32.0f, 42.0f, Clamp01((style_.bob - 0.7f) / 0.6f));
+    const std::array<Key, 3> run = {Key{0.0f, 24.0f}, Key{0.4f, run_loading}, Key{1.0f, 6.0f}};
     const float moving = Lerp(Keyed(walk, stance), Keyed(run, stance), r.run_weight);
     return Lerp(kStandingKneeDeg, moving, Gait(i)) * kDeg;
   }

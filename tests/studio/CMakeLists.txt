@@ -56,3 +56,8 @@ samp_add_test(studio_realism_test
   LIBS samp::studio_realism samp_studio_synthetic_clips samp::bvh samp::skeleton)
 target_compile_definitions(studio_realism_test
   PRIVATE SAMP_MOCAP_DIR="${PROJECT_SOURCE_DIR}/../shared/mocap")
+
+# The studio's own walk and run, measured by studio/realism.
+samp_add_test(studio_gait_realism_test
+  SOURCES gait_realism_test.cc
+  LIBS samp::studio_realism samp::studio_scenarios samp::studio_locomotion)

@@ -1,0 +1,77 @@
+// The studio's locomotion measured the way real motion capture is
+// (studio/realism): over 20 styles on the walk and run scenarios every
+// figure of the real-gait table that the locomotion is built to match lies
+// in its range (the bounds of docs/quality.md, "Realism: the studio before
+// and after"), and no joint moves faster than real feet do.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "gtest/gtest.h"
+#include "studio/locomotion.h"
+#include "studio/realism/keypoints.h"
+#include "studio/realism/realism.h"
+#include "studio/scenarios.h"
+#include "studio/style.h"
+
+namespace samp::studio::realism {
+namespace {
+
+constexpr int kStyles = 20;
+
+std::vector<FileMeasure> Record(Scenario scenario) {
+  absl::StatusOr<LocomotionScript> script = BuildScenario(scenario, /*route_seed=*/1);
+  EXPECT_TRUE(script.ok()) << script.status();
+  std::vector<FileMeasure> out;
+  for (int seed = 1; seed <= kStyles; ++seed) {
+    absl::StatusOr<clip::Clip> clip = Locomote(*script, DrawStyle(seed));
+    EXPECT_TRUE(clip.ok()) << clip.status();
+    if (!clip.ok()) continue;
+    out.push_back(MeasureFile(KeypointsFromClip(*clip), absl::StrCat("style ", seed)));
+  }
+  return out;
+}
+
+// Every style's figure (NaN: the style has no such stride) lies in [lo, hi].
+void ExpectEveryStyleWithin(const std::vector<FileMeasure>& files, Stat stat, double lo,
+                            double hi) {
+  int measured = 0;
+  for (const FileMeasure& f : files) {
+    const double v = f.values[static_cast<int>(stat)];
+    if (std::isnan(v)) continue;
+    ++measured;
+    EXPECT_GE(v, lo) << Info(stat).key << ", " << f.path;
+    EXPECT_LE(v, hi) << Info(stat).key << ", " << f.path;
+  }
+  EXPECT_GE(measured, kStyles - 1) << Info(stat).key;
+}
+
+TEST(GaitRealismTest, WalkingIsInsideTheRealRanges) {
+  const std::vector<FileMeasure> walks = Record(Scenario::kWalk);
+  ASSERT_EQ(walks.size(), static_cast<size_t>(kStyles));
+  ExpectEveryStyleWithin(walks, Stat::kKneeHeelStrike, 15, 30);
+  ExpectEveryStyleWithin(walks, Stat::kKneeLoading, 27, 50);
+  ExpectEveryStyleWithin(walks, Stat::kKneeMidStance, 0, 10);
+  ExpectEveryStyleWithin(walks, Stat::kKneeSwing, 60, 80);
+  ExpectEveryStyleWithin(walks, Stat::kHipExtension, 15, 40);
+  ExpectEveryStyleWithin(walks, Stat::kPitchHeelStrike, 15, 40);
+  ExpectEveryStyleWithin(walks, Stat::kPitchToeOff, -77, -51);
+  ExpectEveryStyleWithin(walks, Stat::kToeClearance, 0.02, 0.07);
+  ExpectEveryStyleWithin(walks, Stat::kBob, 0.02, 0.08);
+  ExpectEveryStyleWithin(walks, Stat::kSway, 0.04, 0.12);
+  ExpectEveryStyleWithin(walks, Stat::kHeadLateral, 0.04, 0.2);
+  ExpectEveryStyleWithin(walks, Stat::kWristSwing, 0.2, 0.6);
+  ExpectEveryStyleWithin(walks, Stat::kMaxJointSpeed, 0, 8);
+}
+
+TEST(GaitRealismTest, RunningHasFlightAndNoCrouch) {
+  const std::vector<FileMeasure> runs = Record(Scenario::kRun);
+  ASSERT_EQ(runs.size(), static_cast<size_t>(kStyles));
+  ExpectEveryStyleWithin(runs, Stat::kRunKneeMidStance, 0, 30);
+  ExpectEveryStyleWithin(runs, Stat::kRunFlightShare, 0.35, 1);
+  ExpectEveryStyleWithin(runs, Stat::kMaxJointSpeed, 0, 8);
+}
+
+}  // namespace
+}  // namespace samp::studio::realism
