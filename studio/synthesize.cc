@@ -73,6 +73,8 @@ constexpr float kMaxHeelPitch = 75.0f * kDeg;
 // The least height of a swinging ball above the floor while it travels:
 // lower and moving, it would read as a foot skimming the floor. [Units: m]
 constexpr float kSwingClearance = 0.052f;
+// A foot slower than this over the floor is not skimming it. [Units: m/s]
+constexpr float kCrawlSpeed = 0.45f;
 // The fastest a swinging foot travels over the ground (real runners'
 // feet reach about 8 m/s). [Units: m/s]
 constexpr float kMaxSwingSpeed = 6.6f;
@@ -539,11 +541,19 @@ class Synthesizer {
         std::pow(std::max(0.0f, std::sin(kPi * std::pow(u, Lerp(0.55f, 0.85f, kick_timing)))),
                  0.4f);
     FootTarget target = FootPose(ground, yaw, pitch, Lerp(walk_lift, run_lift, w));
-    // Until the foot is within a few centimetres of where it lands its ball
-    // stays clear of the floor, whatever pitch the ankle allows (a quick
+    // Until the foot is within a few centimetres of where it lands, and
+    // while it still moves more than a crawl from frame to frame, its ball
+    // stays clear of the floor whatever pitch the ankle allows (a quick
     // step never skims it).
-    const float remaining = (1.0f - travel) * (s.next_plant - s.plant).norm();
-    const float clear = kSwingClearance * SmoothStep(remaining / 0.06f);
+    const float span = (s.next_plant - s.plant).norm();
+    const float remaining = (1.0f - travel) * span;
+    const FootState& before = FootOf(i > 0 ? i - 1 : i, left);
+    const float travel_before =
+        before.planted ? 0.0f : SmoothStep((before.swing_progress - start) / window);
+    const float moved = std::fabs(travel - travel_before) * span;
+    const float crawl = kCrawlSpeed / root_.frame_rate;
+    const float clear =
+        kSwingClearance * std::max(SmoothStep(remaining / 0.06f), SmoothStep(moved / crawl));
     const float ball_sole =
         (target.ankle + target.foot * ball_offset_).y() - floor_ - sk_.foot_height();
     if (ball_sole < clear) target.ankle.y() += clear - ball_sole;
