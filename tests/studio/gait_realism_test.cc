@@ -1,8 +1,7 @@
 // The studio's locomotion measured the way real motion capture is
-// (studio/realism): over 20 styles on the walk and run scenarios every
-// figure of the real-gait table that the locomotion is built to match lies
-// in its range (the bounds of docs/quality.md, "Realism: the studio before
-// and after"), and no joint moves faster than real feet do.
+// (studio/realism): over 20 styles on the walk and run scenarios, every
+// bounded figure lies in its bound (docs/quality.md, "Realism: the studio
+// after the new locomotion"), and no joint moves faster than real feet do.
 #include <cmath>
 #include <string>
 #include <vector>
