@@ -32,44 +32,52 @@ std::vector<FileMeasure> Record(Scenario scenario) {
   return out;
 }
 
-// Every style's figure (NaN: the style has no such stride) lies in [lo, hi].
-void ExpectEveryStyleWithin(const std::vector<FileMeasure>& files, Stat stat, double lo,
-                            double hi) {
-  int measured = 0;
-  for (const FileMeasure& f : files) {
-    const double v = f.values[static_cast<int>(stat)];
-    if (std::isnan(v)) continue;
-    ++measured;
-    EXPECT_GE(v, lo) << Info(stat).key << ", " << f.path;
-    EXPECT_LE(v, hi) << Info(stat).key << ", " << f.path;
+struct Bound {
+  Stat stat;
+  double lo, hi;
+};
+
+// Every style's figure (NaN: the style has no such stride) lies in its
+// bound, and all but one style have it.
+void ExpectEveryStyleWithin(const std::vector<FileMeasure>& files,
+                            const std::vector<Bound>& bounds) {
+  for (const Bound& b : bounds) {
+    int measured = 0;
+    for (const FileMeasure& f : files) {
+      const double v = f.values[static_cast<int>(b.stat)];
+      if (std::isnan(v)) continue;
+      ++measured;
+      EXPECT_GE(v, b.lo) << Info(b.stat).key << ", " << f.path;
+      EXPECT_LE(v, b.hi) << Info(b.stat).key << ", " << f.path;
+    }
+    EXPECT_GE(measured, kStyles - 1) << Info(b.stat).key;
   }
-  EXPECT_GE(measured, kStyles - 1) << Info(stat).key;
 }
 
 TEST(GaitRealismTest, WalkingIsInsideTheRealRanges) {
   const std::vector<FileMeasure> walks = Record(Scenario::kWalk);
   ASSERT_EQ(walks.size(), static_cast<size_t>(kStyles));
-  ExpectEveryStyleWithin(walks, Stat::kKneeHeelStrike, 15, 30);
-  ExpectEveryStyleWithin(walks, Stat::kKneeLoading, 27, 50);
-  ExpectEveryStyleWithin(walks, Stat::kKneeMidStance, 0, 10);
-  ExpectEveryStyleWithin(walks, Stat::kKneeSwing, 60, 80);
-  ExpectEveryStyleWithin(walks, Stat::kHipExtension, 15, 40);
-  ExpectEveryStyleWithin(walks, Stat::kPitchHeelStrike, 15, 40);
-  ExpectEveryStyleWithin(walks, Stat::kPitchToeOff, -77, -51);
-  ExpectEveryStyleWithin(walks, Stat::kToeClearance, 0.02, 0.07);
-  ExpectEveryStyleWithin(walks, Stat::kBob, 0.02, 0.08);
-  ExpectEveryStyleWithin(walks, Stat::kSway, 0.04, 0.12);
-  ExpectEveryStyleWithin(walks, Stat::kHeadLateral, 0.04, 0.2);
-  ExpectEveryStyleWithin(walks, Stat::kWristSwing, 0.2, 0.6);
-  ExpectEveryStyleWithin(walks, Stat::kMaxJointSpeed, 0, 8);
+  ExpectEveryStyleWithin(walks, {{Stat::kKneeHeelStrike, 15, 30},
+                                 {Stat::kKneeLoading, 27, 50},
+                                 {Stat::kKneeMidStance, 0, 10},
+                                 {Stat::kKneeSwing, 60, 80},
+                                 {Stat::kHipExtension, 15, 40},
+                                 {Stat::kPitchHeelStrike, 15, 40},
+                                 {Stat::kPitchToeOff, -77, -51},
+                                 {Stat::kToeClearance, 0.02, 0.07},
+                                 {Stat::kBob, 0.02, 0.08},
+                                 {Stat::kSway, 0.04, 0.12},
+                                 {Stat::kHeadLateral, 0.04, 0.2},
+                                 {Stat::kWristSwing, 0.2, 0.6},
+                                 {Stat::kMaxJointSpeed, 0, 8}});
 }
 
 TEST(GaitRealismTest, RunningHasFlightAndNoCrouch) {
   const std::vector<FileMeasure> runs = Record(Scenario::kRun);
   ASSERT_EQ(runs.size(), static_cast<size_t>(kStyles));
-  ExpectEveryStyleWithin(runs, Stat::kRunKneeMidStance, 0, 30);
-  ExpectEveryStyleWithin(runs, Stat::kRunFlightShare, 0.35, 1);
-  ExpectEveryStyleWithin(runs, Stat::kMaxJointSpeed, 0, 8);
+  ExpectEveryStyleWithin(runs, {{Stat::kRunKneeMidStance, 0, 30},
+                                {Stat::kRunFlightShare, 0.35, 1},
+                                {Stat::kMaxJointSpeed, 0, 8}});
 }
 
 }  // namespace
