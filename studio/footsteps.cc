@@ -94,7 +94,12 @@ GaitTiming TimingAt(const RootSample& sample, const LocomotionStyle& style,
   // could not reach from touchdown to toe-off.
   float duty = Lerp(walk_duty, run_duty, w);
   if (v > 0.1f) duty = std::min(duty, Lerp(1.0f, 0.9f, w) * leg * 0.5f * steps / v);
-  duty = std::max(duty, 0.25f);
+  // A swinging foot covers a stride (v / cycle frequency) in the swing
+  // ((1 - duty) / cycle frequency), peaking at about 1.7 times its mean
+  // speed: a fast runner's stance is short enough that the foot stays
+  // under 8 m/s, as real feet do.
+  duty = std::min(duty, 1.0f - w * 1.7f * v / 7.6f);
+  duty = std::max(duty, Lerp(0.25f, 0.18f, w));
   return GaitTiming{0.5f * steps, duty};
 }
 

@@ -137,8 +137,15 @@ class Synthesizer {
         while (b < n && !FootOf(b, left).planted) ++b;
         const Vec2 from = FootOf(a, left).plant;
         const Vec2 to = b < n ? FootOf(b, left).plant : FootOf(n - 1, left).next_plant;
+        // The swing's progress may run faster in some frames than others (the
+        // gait speeding up or slowing down): its duration at the fastest rate.
+        float fastest = 1.0f / static_cast<float>(b - a + 1);
         for (size_t k = a; k < b; ++k) {
-          swing_seconds_[side][k] = static_cast<float>(b - a) * dt;
+          const float previous = k == a ? 0.0f : FootOf(k - 1, left).swing_progress;
+          fastest = std::max(fastest, FootOf(k, left).swing_progress - previous);
+        }
+        for (size_t k = a; k < b; ++k) {
+          swing_seconds_[side][k] = std::min(static_cast<float>(b - a) * dt, dt / fastest);
           swing_distance_[side][k] = (to - from).norm();
         }
         a = b;
@@ -536,10 +543,16 @@ class Synthesizer {
     const float kick = Lerp(0.7f, 1.5f, Clamp01((style_.swing_lift - 0.85f) / 0.35f));
     // How early the heel kicks up: from the swing knee fold.
     const float kick_timing = Clamp01((style_.swing_knee - 0.8f) / 0.4f);
+    // A runner's heel kicks up behind at once and comes through high; it
+    // rises at most as fast as a straight ramp over the first 15 % of the
+    // swing (a long kick in a short swing would otherwise jump).
+    const float kick_peak = kick * (0.12f + 0.03f * r.speed);
     const float run_lift =
-        kick * (0.12f + 0.03f * r.speed) *
-        std::pow(std::max(0.0f, std::sin(kPi * std::pow(u, Lerp(0.55f, 0.85f, kick_timing)))),
-                 0.4f);
+        kick_peak *
+        std::min(
+            u / 0.15f,
+            std::pow(std::max(0.0f, std::sin(kPi * std::pow(u, Lerp(0.55f, 0.85f, kick_timing)))),
+                     0.4f));
     FootTarget target = FootPose(ground, yaw, pitch, Lerp(walk_lift, run_lift, w));
     // Until the foot is within a few centimetres of where it lands, and
     // while it still moves more than a crawl from frame to frame, its ball
