@@ -1,6 +1,6 @@
 // The studio's procedural locomotion (issue 3): a character that idles,
 // walks, runs, starts, stops, turns on the spot and follows a 2D route, with
-// the gait of a hand-tuned animation system, recorded as a labelled clip.
+// the gait built as real gait is (docs/studio.md), recorded as a labelled clip.
 //
 // The pipeline is three named stages, each testable alone:
 //
@@ -265,10 +265,11 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
 // ---------------------------------------------------------------------------
 // Stage 3: poses and labels.
 
-// Poses every frame (pelvis bob, sway and lean, planted feet and swing
-// trajectories by two-bone IK with heel lift, counter-rotating trunk,
-// counter-phase arm swing, a stabilised head, idle breathing and weight
-// shifts) and labels it (studio/labels.h). The clip's proportions are the
+// Poses every frame (the pelvis carried by the stance legs at real gait's
+// knee flexion, with sway and lean; feet that land on the heel, roll flat
+// and push off from the ball; swing trajectories; two-bone IK; a
+// counter-rotating trunk, counter-phase arm swing, a stabilised head, idle
+// breathing and weight shifts) and labels it (studio/labels.h). The clip's proportions are the
 // style's; its frame rate is root.frame_rate.
 clip::Clip SynthesizeLocomotion(const RootMotion& root, const Footsteps& steps,
                                 const LocomotionStyle& style, const skeleton::Skeleton& skeleton,
