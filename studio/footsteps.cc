@@ -186,12 +186,10 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
       }
       if (s.planted) {
         s.swing_progress = 0.0f;
-        s.swing_duration_s = 0.0f;
         s.stance_progress = paused ? 0.0f : Clamp01(u / timing.duty);
       } else {
         const float f_cycle = std::max(timing.cycle_frequency, 1e-3f);
         s.swing_progress = Clamp01((u - f.liftoff_u) / std::max(1e-3f, 1.0f - f.liftoff_u));
-        s.swing_duration_s = (1.0f - f.liftoff_u) / f_cycle;
         s.stance_progress = 0.0f;
         // Land where the root will be 35 % into the coming stance: the
         // foot lands about 0.35 of the stance travel ahead of the hip and

@@ -238,7 +238,6 @@ struct FootState {
   float next_plant_yaw = 0.0f;     // swinging only
   float swing_progress = 0.0f;     // swinging only, [0, 1)
   float stance_progress = 0.0f;    // planted only, [0, 1]; 0 while paused
-  float swing_duration_s = 0.0f;   // swinging only
 };
 
 struct GaitFrame {
