@@ -21,12 +21,11 @@ target_link_libraries(samp_training
   PRIVATE absl::strings
   PRIVATE absl::str_format)
 
-# Config files (JSON) and the loss plot (cairo): no torch in either.
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+# Config files (JSON) and the loss plot (core/png): no torch in either.
 target_sources(samp_training PRIVATE train_config.cc loss_plot.cc)
 target_link_libraries(samp_training
   PRIVATE nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::CAIRO)
+  PRIVATE samp::png_canvas)
 
 # samp-train: the trainers' command line.
 add_executable(samp-train train_main.cc)

@@ -19,6 +19,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "absl/strings/strip.h"
+#include "core/png/png_canvas.h"
 
 namespace samp::training {
 namespace {
@@ -54,15 +55,6 @@ constexpr std::array<Rgb, 8> kPalette = {{{31, 119, 180},
 void SetColor(cairo_t* cr, Rgb c) {
   cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
 }
-
-struct Surface {
-  cairo_surface_t* surface = nullptr;
-  cairo_t* cr = nullptr;
-  ~Surface() {
-    if (cr != nullptr) cairo_destroy(cr);
-    if (surface != nullptr) cairo_surface_destroy(surface);
-  }
-};
 
 // An axis maps data values to pixels; a log axis works in log10 of them.
 struct Axis {
@@ -514,38 +506,23 @@ absl::Status WriteLossPlot(const LossTable& table, const std::string& png_path,
     panels.push_back(std::move(p));
   }
 
-  Surface s;
-  s.surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, options.width, options.Height());
-  if (cairo_surface_status(s.surface) != CAIRO_STATUS_SUCCESS) {
-    return absl::InternalError(absl::StrCat(
-        "cairo image surface: ", cairo_status_to_string(cairo_surface_status(s.surface))));
-  }
-  s.cr = cairo_create(s.surface);
-  cairo_set_source_rgb(s.cr, 1, 1, 1);
-  cairo_paint(s.cr);
-  for (const PanelData& p : panels) DrawGraphics(s.cr, table, p);
-  if (cairo_status(s.cr) != CAIRO_STATUS_SUCCESS) {
+  absl::StatusOr<png::PngCanvas> canvas =
+      png::PngCanvas::Create(options.width, options.Height(), /*with_alpha=*/true);
+  if (!canvas.ok()) return canvas.status();
+  cairo_t* const cr = canvas->cr();
+  for (const PanelData& p : panels) DrawGraphics(cr, table, p);
+  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
     return absl::InternalError(
-        absl::StrCat("cairo drawing: ", cairo_status_to_string(cairo_status(s.cr))));
+        absl::StrCat("cairo drawing: ", cairo_status_to_string(cairo_status(cr))));
   }
   // A text failure leaves the graphics on the surface; the plot is written
   // without (the rest of) its text.
-  cairo_set_source_rgb(s.cr, 0.1, 0.1, 0.1);
-  cairo_select_font_face(s.cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  DrawText(s.cr, options.title, options.width / 2.0, kTitleHeight / 2 + 2, Align::kCenter,
-           FittingSize(s.cr, options.title, options.width - 20, kTitleFontSize));
-  for (const PanelData& p : panels) DrawPanelText(s.cr, table, p);
-  cairo_surface_flush(s.surface);
-
-  const std::string partial = png_path + ".partial";
-  const cairo_status_t written = cairo_surface_write_to_png(s.surface, partial.c_str());
-  if (written != CAIRO_STATUS_SUCCESS) {
-    return absl::InternalError(absl::StrCat(partial, ": ", cairo_status_to_string(written)));
-  }
-  std::error_code error;
-  std::filesystem::rename(partial, png_path, error);
-  if (error) return absl::InternalError(absl::StrCat(png_path, ": rename: ", error.message()));
-  return absl::OkStatus();
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  DrawText(cr, options.title, options.width / 2.0, kTitleHeight / 2 + 2, Align::kCenter,
+           FittingSize(cr, options.title, options.width - 20, kTitleFontSize));
+  for (const PanelData& p : panels) DrawPanelText(cr, table, p);
+  return canvas->WritePng(png_path);
 }
 
 absl::Status WriteLossPlot(const std::string& csv_path, const std::string& png_path,

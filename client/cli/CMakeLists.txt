@@ -15,14 +15,13 @@ target_link_libraries(samp_cli_scene
   PUBLIC samp::furniture)
 
 # What the tool writes: streamed motion as BVH (core/bvh) and the top view
-# as PNG (cairo, private: no cairo header in top_view.h).
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+# as PNG (core/png, private: no cairo header in top_view.h).
 add_library(samp_cli_output STATIC motion_bvh.cc top_view.cc)
 target_link_libraries(samp_cli_output
   PUBLIC samp_cli_lib
   PUBLIC samp::bvh
   PRIVATE samp::geometry
-  PRIVATE PkgConfig::CAIRO)
+  PRIVATE samp::png_canvas)
 
 # The subcommands that run scenarios (`samp step`, `samp demo`), callable
 # from tests.

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 #include <variant>
 
 #include "absl/strings/str_cat.h"
 #include "core/geometry/geometry.h"
+#include "core/png/png_canvas.h"
 
 namespace samp::cli {
 namespace {
@@ -120,13 +120,6 @@ class Mapping {
 
  private:
   double scale_ = 1, x0_ = 0, y0_ = 0;
-};
-
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
 };
 
 void DrawArrow(cairo_t* cr, double x0, double y0, double x1, double y1, double head) {
@@ -247,12 +240,10 @@ absl::Status WriteTopViewPng(const TopView& view, const TopViewOptions& options,
   if (!(min_x <= max_x)) min_x = min_z = -1, max_x = max_z = 1;
   const Mapping map(min_x, min_z, max_x, max_z, options.width, options.height);
 
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, options.width, options.height));
-  std::unique_ptr<cairo_t, ContextDeleter> context(cairo_create(surface.get()));
-  cairo_t* cr = context.get();
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  absl::StatusOr<png::PngCanvas> canvas =
+      png::PngCanvas::Create(options.width, options.height, /*with_alpha=*/true);
+  if (!canvas.ok()) return canvas.status();
+  cairo_t* cr = canvas->cr();
 
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
@@ -349,17 +340,11 @@ absl::Status WriteTopViewPng(const TopView& view, const TopViewOptions& options,
   }
 
   DrawLegend(cr, view.title, options.width);
-  cairo_surface_flush(surface.get());
   if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
     return absl::InternalError(
         absl::StrCat("drawing the top view: ", cairo_status_to_string(cairo_status(cr))));
   }
-  const cairo_status_t written = cairo_surface_write_to_png(surface.get(), path.c_str());
-  if (written != CAIRO_STATUS_SUCCESS) {
-    return absl::InternalError(
-        absl::StrCat("cannot write '", path, "': ", cairo_status_to_string(written)));
-  }
-  return absl::OkStatus();
+  return canvas->WritePng(path);
 }
 
 }  // namespace samp::cli

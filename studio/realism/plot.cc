@@ -5,12 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <filesystem>
 #include <limits>
-#include <system_error>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/png/png_canvas.h"
 
 namespace samp::studio::realism {
 namespace {
@@ -33,15 +32,6 @@ struct Rgb {
 // colours that stay apart from it and from each other.
 constexpr std::array<Rgb, 4> kColours = {
     {{0.1, 0.1, 0.1}, {0.85, 0.2, 0.1}, {0.1, 0.4, 0.85}, {0.1, 0.6, 0.2}}};
-
-struct Surface {
-  cairo_surface_t* surface = nullptr;
-  cairo_t* cr = nullptr;
-  ~Surface() {
-    if (cr != nullptr) cairo_destroy(cr);
-    if (surface != nullptr) cairo_surface_destroy(surface);
-  }
-};
 
 enum class Curve { kKnee, kHip, kPitch };
 const std::array<double, kCycleSamples>& Of(const CycleCurves& c, Curve curve) {
@@ -213,15 +203,10 @@ absl::Status WriteGaitPlot(const std::vector<PlotGroup>& groups, const std::stri
     any = any || !curves.back().files.empty();
   }
   if (!any) return absl::InvalidArgumentError("no file has a stride to draw");
-  Surface s;
-  s.surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, kWidth, kHeight);
-  if (cairo_surface_status(s.surface) != CAIRO_STATUS_SUCCESS) {
-    return absl::InternalError("cairo: cannot create the image");
-  }
-  s.cr = cairo_create(s.surface);
-  cairo_t* cr = s.cr;
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  absl::StatusOr<png::PngCanvas> canvas =
+      png::PngCanvas::Create(kWidth, kHeight, /*with_alpha=*/false);
+  if (!canvas.ok()) return canvas.status();
+  cairo_t* cr = canvas->cr();
   cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_source_rgb(cr, 0, 0, 0);
   Text(cr,
@@ -261,15 +246,7 @@ absl::Status WriteGaitPlot(const std::vector<PlotGroup>& groups, const std::stri
     const double left = 10 + p * (panel_width + kPanelGap);
     Panel(cr, curves, panels[p].curve, panels[p].title, left, top, left + panel_width, kHeight - 8);
   }
-  cairo_surface_flush(s.surface);
-  const std::string partial = png_path + ".partial";
-  if (cairo_surface_write_to_png(s.surface, partial.c_str()) != CAIRO_STATUS_SUCCESS) {
-    return absl::InternalError(absl::StrCat(png_path, ": cannot write the PNG"));
-  }
-  std::error_code ec;
-  std::filesystem::rename(partial, png_path, ec);
-  if (ec) return absl::InternalError(absl::StrCat(png_path, ": ", ec.message()));
-  return absl::OkStatus();
+  return canvas->WritePng(png_path);
 }
 
 }  // namespace samp::studio::realism
