@@ -43,6 +43,7 @@ constexpr StatInfo kStats[kStatCount] = {
     {"run_knee_heel_strike", "running: knee at heel strike", "deg", 1, 1, 32, kNaN, kNaN, "R"},
     {"run_hip_extension", "running: hip extension, largest", "deg", 1, 1, 26, kNaN, kNaN, "R"},
     {"run_flight_share", "running: flight share", "", 1, 2, 0.55, 0.35, kNaN, "R,I"},
+    {"run_bob", "running: pelvis vertical oscillation", "/ L", 1, 3, 0.099, kNaN, kNaN, "R"},
     {"sit_trunk_lean", "sitting down: trunk lean, largest", "deg", 1, 1, 20, 15, 30, "S,I"},
     {"sit_height_change", "sitting down: pelvis height change", "/ L", 1, 2, kNaN, kNaN, kNaN, "-"},
     {"stand_trunk_lean", "standing up: trunk lean, largest", "deg", 1, 1, 17, kNaN, kNaN, "S"},
@@ -223,6 +224,7 @@ FileMeasure MeasureFile(const KeypointTrack& track, const std::string& path,
       add(Stat::kRunKneeHeelStrike, st.knee_heel_strike);
       add(Stat::kRunHipExtension, st.hip_extension);
       add(Stat::kRunFlightShare, st.flight_share);
+      add(Stat::kRunBob, st.bob);
     }
   }
   for (const StrideRow& row : rows) {

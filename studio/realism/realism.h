@@ -57,6 +57,7 @@ enum class Stat : int {
   kRunKneeHeelStrike,
   kRunHipExtension,
   kRunFlightShare,
+  kRunBob,
   // Sitting down and standing up (transitions.h).
   kSitTrunkLean,
   kSitHeightChange,

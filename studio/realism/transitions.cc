@@ -59,12 +59,12 @@ std::vector<Transition> FindTransitions(const KeypointTrack& track,
   // Seated: low against the standing height nearby (so that a floor that
   // slopes, or a crouched gait, is not a seat) and not travelling.
   const int travel_window = std::max(1, static_cast<int>(std::lround(0.5 * track.frame_rate)));
-  auto travelling = [&](int t) {
+  auto travel_speed = [&](int t) {
     const int a = std::max(0, t - travel_window), b = std::min(n - 1, t + travel_window);
     const Vec3d d = track.Pelvis(b) - track.Pelvis(a);
-    return std::hypot(d.x(), d.z()) * track.frame_rate / std::max(1, b - a) >
-           options.max_seated_travel;
+    return std::hypot(d.x(), d.z()) * track.frame_rate / std::max(1, b - a);
   };
+  auto travelling = [&](int t) { return travel_speed(t) > options.max_seated_travel; };
   // Thighs far from the vertical: a seat, where a walker who has just
   // stopped in a crouch has them nearer upright.
   auto thighs_raised = [&](int t) {
@@ -84,12 +84,25 @@ std::vector<Transition> FindTransitions(const KeypointTrack& track,
     return std::acos(std::clamp(trunk.y() / std::max(1e-12, trunk.norm()), -1.0, 1.0)) * kDeg <
            options.max_upright_trunk_deg;
   };
-  // Standing (or walking): upright with a thigh near the vertical; the
-  // height a seat is measured against.
+  auto lower_ankle = [&](int t) {
+    return std::min(track.frames[t][Index(Ankle(Side::kLeft))].y(),
+                    track.frames[t][Index(Ankle(Side::kRight))].y());
+  };
+  // Standing (or walking): upright with a thigh near the vertical, a foot
+  // on the floor and slower than a run; the height a seat is measured
+  // against.
   auto top_of = [&](int from, int to) {  // highest standing pelvis in [from, to], clamped
+    from = std::max(0, from);
+    to = std::min(n - 1, to);
+    double floor = 1e300;
+    for (int t = from; t <= to; ++t) floor = std::min(floor, lower_ankle(t));
     double top = -1e300;
-    for (int t = std::max(0, from); t <= std::min(n - 1, to); ++t) {
-      if (upright(t) && !thighs_raised(t)) top = std::max(top, Height(track, t));
+    for (int t = from; t <= to; ++t) {
+      if (upright(t) && !thighs_raised(t) &&
+          lower_ankle(t) <= floor + options.max_support_height * leg &&
+          travel_speed(t) < options.max_standing_speed) {
+        top = std::max(top, Height(track, t));
+      }
     }
     return top;
   };

@@ -28,10 +28,16 @@ struct TransitionOptions {
   // Lying is no seat: a seated or standing frame has the trunk (pelvis to
   // neck) within this of the vertical.
   double max_upright_trunk_deg = 60;  // [Units: deg]
-  double stand_share = 0.9;   // the move ends (or starts) at this share of the height change
-  double seat_share = 0.1;    // and starts (or ends) at this share
-  double settle_speed = 0.1;  // [Units: m/s] pelvis speed below which the body is still
-  double lead_s = 1.5;        // [Units: s] at most this long before the rise is preparation
+  // A runner is no standing height: a standing (or walking) frame has an
+  // ankle within this of the lowest ankle nearby (a foot on the floor, not
+  // a flight) and a pelvis slower than max_standing_speed over +-0.5 s
+  // (people switch from walking to running at about 2 m/s).
+  double max_support_height = 0.1;  // / L
+  double max_standing_speed = 2.0;  // [Units: m/s]
+  double stand_share = 0.9;         // the move ends (or starts) at this share of the height change
+  double seat_share = 0.1;          // and starts (or ends) at this share
+  double settle_speed = 0.1;        // [Units: m/s] pelvis speed below which the body is still
+  double lead_s = 1.5;              // [Units: s] at most this long before the rise is preparation
 };
 
 enum class TransitionKind { kSitDown, kStandUp };

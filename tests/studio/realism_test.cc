@@ -268,6 +268,50 @@ TEST(RealismTransitions, LyingIsNoSeatAndNoStandingHeight) {
   EXPECT_NEAR(found[0].forward_travel, 0.9 * 0.25 / track.LegLength(), 0.02);
 }
 
+// Standing up and running off: a runner in flight (both feet off the floor)
+// is higher than standing, and no standing height: the rise ends where it
+// does without the run.
+TEST(RealismTransitions, ARunnersFlightIsNoStandingHeight) {
+  KeypointTrack track = StandUp(0.25, 0.3, 25);
+  const int rise_frames = static_cast<int>(track.frames.size());
+  const KeypointFrame standing = track.frames.back();
+  for (int i = 0; i < 30; ++i) {
+    KeypointFrame f = standing;
+    if (i % 6 >= 3) {
+      for (Vec3d& p : f) p.y() += 0.12;  // thrown up, both feet well off the floor
+    }
+    track.frames.push_back(f);
+  }
+  const std::vector<Transition> found = FindTransitions(track);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].kind, TransitionKind::kStandUp);
+  EXPECT_LT(found[0].end, rise_frames);
+  EXPECT_NEAR(found[0].height_change, 0.9 * 0.3 / track.LegLength(), 0.02);
+}
+
+// Nor is a runner's stance (a foot on the floor) at running speed, where
+// the pelvis may be higher than standing too.
+TEST(RealismTransitions, ARunIsNoStandingHeight) {
+  KeypointTrack track = StandUp(0.25, 0.3, 25);
+  const int rise_frames = static_cast<int>(track.frames.size());
+  const KeypointFrame standing = track.frames.back();
+  for (int i = 1; i <= 45; ++i) {
+    KeypointFrame f = standing;
+    for (Vec3d& p : f) p.z() += 3.0 * i / track.frame_rate;  // 3 m/s
+    if (i > 15) {  // up to speed (the speed is taken over +-0.5 s)
+      for (Keypoint k :
+           {Keypoint::kLeftHip, Keypoint::kRightHip, Keypoint::kNeck, Keypoint::kHead}) {
+        f[Index(k)].y() += 0.06;
+      }
+    }
+    track.frames.push_back(f);
+  }
+  const std::vector<Transition> found = FindTransitions(track);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_LT(found[0].end, rise_frames);
+  EXPECT_NEAR(found[0].height_change, 0.9 * 0.3 / track.LegLength(), 0.02);
+}
+
 TEST(RealismTransitions, AWalkHasNone) {
   EXPECT_TRUE(FindTransitions(SyntheticGait().Build()).empty());
 }
@@ -416,6 +460,8 @@ TEST(RealismMocap, RunningHasFlightAndALongStance) {
   ASSERT_GE(run[0].run_strides, 1);
   EXPECT_FALSE(Outside(Stat::kRunFlightShare, Fig(run[0], Stat::kRunFlightShare)));
   EXPECT_FALSE(Outside(Stat::kRunKneeMidStance, Fig(run[0], Stat::kRunKneeMidStance)));
+  // The take's own figure is the table's.
+  EXPECT_NEAR(Fig(run[0], Stat::kRunBob), Info(Stat::kRunBob).real_mean, 0.0005);
 }
 
 TEST(RealismMocap, SitDownAndStandUpAgreeWithTheRealFigures) {
