@@ -26,6 +26,10 @@ constexpr float kStillSpeed = 0.03f;   // m/s
 constexpr float kStillYawRate = 0.1f;  // rad/s
 constexpr float kPauseDistance = 0.03f, kPauseYaw = 6.0f * kDeg;
 constexpr float kPlantAt = 0.35f;  // share of the stance where the root is over the plant
+// The longest a runner's foot stays down, as a share of the cycle: the
+// flight share stays at 0.35 or more for every style, down to the slowest
+// run (2 m/s).
+constexpr float kMaxRunDuty = 0.27f;
 constexpr float kStartDistance = 0.05f, kStartYaw = 10.0f * kDeg;
 
 bool Still(const RootSample& s) {
@@ -87,9 +91,10 @@ GaitTiming TimingAt(const RootSample& sample, const LocomotionStyle& style,
   steps = std::max(steps, 1.5f + 1.0f * std::fabs(sample.yaw_rate));
   const float walk_duty = 0.63f - 0.035f * std::min(v, 1.8f);
   // Running: the foot is down for about a quarter of the cycle, less the
-  // faster and as long as the style's contact (a flight share of 0.4 to
-  // 0.55).
-  const float run_duty = std::clamp(0.27f - 0.03f * (v - 2.4f), 0.21f, 0.27f) * style.run_contact;
+  // faster, longer or shorter by the style's contact, at most kMaxRunDuty
+  // (a flight share of 0.4 to 0.55).
+  const float run_duty = std::min(
+      kMaxRunDuty, std::clamp(0.27f - 0.03f * (v - 2.4f), 0.21f, 0.27f) * style.run_contact);
   // The body travels at most about a leg length over a stance, or the leg
   // could not reach from touchdown to toe-off.
   float duty = Lerp(walk_duty, run_duty, w);
@@ -121,7 +126,9 @@ Footsteps PlanFootsteps(const RootMotion& root, const LocomotionStyle& style,
   }
   const float leg = skeleton.BoneLength(skeleton::Joint::kLeftKnee) +
                     skeleton.BoneLength(skeleton::Joint::kLeftAnkle);
-  double phase = 0.0;  // unwrapped; the left foot lands at integers, the right at halves
+  // Unwrapped; the left foot lands at integers, the right at halves. At 0
+  // the left foot stands and the right one steps first.
+  double phase = style.left_foot_first ? 0.5 : 0.0;
   bool paused = true;
 
   auto feet_near = [&](size_t i, float distance, float yaw) {

@@ -237,8 +237,8 @@ class RootBuilder {
       const auto [k, f] = route.Locate(arc[i]);
       const bool run = route.run[k];
       // Running gait only once fast enough: a run from standing walks its
-      // first steps.
-      const float run_weight = run ? SmoothStep((speed - 1.5f) / 0.7f) : 0.0f;
+      // first steps, and runs from 2 m/s (where people switch gait).
+      const float run_weight = run ? SmoothStep((speed - 1.3f) / 0.7f) : 0.0f;
       Push(route.PointAt(arc[i]), yaw[i], std::max(0.0f, speed), run_weight);
     }
     position_ = route.PointAt(route.Length());

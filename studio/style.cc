@@ -14,8 +14,8 @@ LocomotionStyle DrawStyle(uint64_t seed) {
   s.proportions.torso_ratio = random.Uniform(0.92f, 1.08f);
   s.proportions.shoulder_width_ratio = random.Uniform(0.92f, 1.08f);
   s.proportions.hip_width_ratio = random.Uniform(0.92f, 1.08f);
-  s.walk_speed = random.Uniform(0.9f, 1.6f);
-  s.run_speed = random.Uniform(2.4f, 3.6f);
+  s.walk_speed = random.Uniform(0.9f, 1.7f);
+  s.run_speed = random.Uniform(2.0f, 3.6f);
   s.cadence_scale = random.Uniform(0.9f, 1.1f);
   s.step_width = random.Uniform(0.06f, 0.14f);
   s.toe_out_deg = random.Uniform(0.0f, 14.0f);
@@ -40,6 +40,7 @@ LocomotionStyle DrawStyle(uint64_t seed) {
   s.swing_knee = random.Uniform(0.8f, 1.2f);
   s.push_off = random.Uniform(0.9f, 1.1f);
   s.run_contact = random.Uniform(0.88f, 1.12f);
+  s.left_foot_first = random.Uniform() < 0.5f;
   return s;
 }
 

@@ -22,8 +22,8 @@ using base::SeededRandom;
 // within them.
 struct LocomotionStyle {
   skeleton::Proportions proportions;  // height 1.55 .. 1.95, ratios 0.92 .. 1.08
-  float walk_speed = 1.3f;            // [Units: m/s] [Limit: 0.9 .. 1.6] cruising walk
-  float run_speed = 3.0f;             // [Units: m/s] [Limit: 2.4 .. 3.6] cruising run
+  float walk_speed = 1.3f;            // [Units: m/s] [Limit: 0.9 .. 1.7] cruising walk
+  float run_speed = 3.0f;             // [Units: m/s] [Limit: 2.0 .. 3.6] cruising run
   float cadence_scale =
       1.0f;                  // [Limit: 0.9 .. 1.1] step frequency factor (stride = speed / cadence)
   float step_width = 0.10f;  // [Units: m] [Limit: 0.06 .. 0.14] ankle to the walking line
@@ -55,6 +55,9 @@ struct LocomotionStyle {
   float swing_knee = 1.0f;        // [Limit: 0.8 .. 1.2] swing knee fold factor
   float push_off = 1.0f;          // [Limit: 0.9 .. 1.1] heel rise factor at toe-off
   float run_contact = 1.0f;       // [Limit: 0.88 .. 1.12] a runner's ground contact time factor
+  // Which foot takes the first step from standing (people differ; drawn
+  // even odds).
+  bool left_foot_first = false;
 };
 
 // The style of `seed`: each field drawn uniformly from its range.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "studio/labels.h"
 #include "studio/locomotion.h"
@@ -63,6 +64,12 @@ class Wander {
 // unlocked, about kStandingKneeDeg. [Units: m, deg]
 constexpr float kStandingDrop = 0.006f;
 constexpr float kStandingKneeDeg = 12.0f;
+// The straightest a stance leg gets: no pelvis is higher than its planted
+// legs reach with this knee. [Units: deg]
+constexpr float kStraightKneeDeg = 3.0f;
+// The most a runner's stance knee bends as the leg takes the weight (real
+// runners: about 40-45). [Units: deg]
+constexpr float kRunDeepestKneeDeg = 40.0f;
 // How far the heel is behind the ankle, as a share of the ankle-to-ball
 // distance.
 constexpr float kHeelBack = 0.35f;
@@ -75,9 +82,13 @@ constexpr float kMaxHeelPitch = 75.0f * kDeg;
 constexpr float kSwingClearance = 0.052f;
 // A foot slower than this over the floor is not skimming it. [Units: m/s]
 constexpr float kCrawlSpeed = 0.45f;
-// The fastest a swinging foot travels over the ground (real runners'
-// feet reach about 8 m/s). [Units: m/s]
-constexpr float kMaxSwingSpeed = 6.6f;
+// The shortest a landed foot takes to roll flat about its heel. [Units: s]
+constexpr float kMinRollSeconds = 0.13f;
+// The fastest a swinging foot travels over the ground, walking and
+// running (real walkers' feet reach about 4-5.5 m/s, runners' about 8).
+// [Units: m/s]
+constexpr float kMaxWalkSwingSpeed = 6.6f;
+constexpr float kMaxRunSwingSpeed = 7.6f;
 // The share of the forward lean of sitting down and rising that the pelvis
 // takes (tilting at the hips) while it is up; the spine bends the rest.
 constexpr float kPelvisLeanShare = 0.5f;
@@ -336,19 +347,23 @@ class Synthesizer {
   // heel-off (walking or running) the heel rises as the leg needs
   // (HeelPitchForKnee), so such a leg only bounds the height by its reach
   // with the heel fully up; while no leg carries it (terminal stance into
-  // the next heel strike, a runner's push-off and flight) the pelvis eases
-  // from the height before to the height after, on a ballistic arc when
-  // running. Smoothed so that it stays at or below what each frame allows
-  // (a min filter, then a narrower blur).
+  // the next heel strike) the pelvis eases from the height before to the
+  // height after. Smoothed so that it stays at or below what each frame
+  // allows (a min filter, then a narrower blur). Running, it bounces
+  // instead (Bounce), between the knee at its deepest
+  // (kRunDeepestKneeDeg) and the stance legs straight.
   std::vector<float> CarriedHeights() const {
     const size_t n = root_.samples.size();
-    std::vector<float> upper(n, 0.0f), carried(n, 0.0f);
+    std::vector<float> upper(n, 0.0f), carried(n, 0.0f), reach(n, 0.0f), deepest(n, 0.0f);
     std::vector<bool> is_carried(n, false);
     for (size_t i = 0; i < n; ++i) {
       const Pelvis p = StandingPelvis(i);
       // Standing, the knees stay unlocked; moving, they may straighten.
       upper[i] = p.position.y() + Gait(i) * kStandingDrop;
       carried[i] = upper[i];
+      // In flight nothing holds the pelvis down (Bounce throws it).
+      reach[i] = std::numeric_limits<float>::infinity();
+      deepest[i] = -reach[i];
       for (int side = 0; side < 2; ++side) {
         const bool left = side == 0;
         const FootState& s = FootOf(i, left);
@@ -360,6 +375,22 @@ class Synthesizer {
             FootTargetAt(i, left, heel_free ? kMaxHeelPitch : StancePitch(i, left)).ankle;
         const float horizontal = std::hypot(p.position.x() + hip_offset.x() - ankle.x(),
                                             p.position.z() + hip_offset.z() - ankle.z());
+        const auto height_at = [&](float knee_deg) {
+          const float leg = LegSpan(knee_deg * kDeg);
+          return ankle.y() - hip_offset.y() +
+                 std::sqrt(std::max(0.0f, leg * leg - horizontal * horizontal));
+        };
+        reach[i] = std::min({reach[i], upper[i], height_at(kStraightKneeDeg)});
+        // Measured with the heel down: a low pelvis lowers a rising heel
+        // before it bends the knee further.
+        const Vec3 heel_down = FootTargetAt(i, left, StancePitch(i, left)).ankle;
+        const float under = std::hypot(p.position.x() + hip_offset.x() - heel_down.x(),
+                                       p.position.z() + hip_offset.z() - heel_down.z());
+        const float deep_leg = LegSpan(kRunDeepestKneeDeg * kDeg);
+        if (under < deep_leg) {
+          deepest[i] = std::max(deepest[i], heel_down.y() - hip_offset.y() +
+                                                std::sqrt(deep_leg * deep_leg - under * under));
+        }
         const float span = LegSpan(StanceKnee(i, s.stance_progress));
         // Out of reach at that knee: the heel rise must do it.
         if (horizontal >= 0.99f * span) continue;
@@ -375,9 +406,6 @@ class Synthesizer {
     }
     std::vector<float> allowed(n, 0.0f);
     for (size_t i = 0; i < n; ++i) allowed[i] = std::min(upper[i], carried[i]);
-    // Runners differ in how high they bounce about the arc of a body
-    // thrown from take-off to landing.
-    const float bounce = Lerp(0.3f, 1.0f, Clamp01((style_.bob - 0.7f) / 0.6f));
     for (size_t i = 0; i < n;) {
       if (is_carried[i]) {
         ++i;
@@ -388,24 +416,11 @@ class Synthesizer {
       if (i > 0 && end < n) {
         const float before = allowed[i - 1], after = allowed[end];
         const float frames = static_cast<float>(end - i + 1);
-        // The flight: the frames without a planted foot.
-        size_t flight_begin = end, flight_end = i;
-        for (size_t k = i; k < end; ++k) {
-          if (!steps_.frames[k].left.planted && !steps_.frames[k].right.planted) {
-            flight_begin = std::min(flight_begin, k);
-            flight_end = k + 1;
-          }
-        }
         for (size_t k = i; k < end; ++k) {
           const float u = static_cast<float>(k - i + 1);
           const float w = root_.samples[k].run_weight;
-          float arc = 0.0f;
-          if (k >= flight_begin && k < flight_end) {
-            arc = 0.5f * kGravity * (static_cast<float>(k - flight_begin + 1) / root_.frame_rate) *
-                  (static_cast<float>(flight_end - k) / root_.frame_rate);
-          }
-          const float eased = Lerp(before, after, Lerp(SmoothStep(u / frames), u / frames, w));
-          allowed[k] = std::min(upper[k], eased + w * bounce * arc);
+          allowed[k] =
+              std::min(upper[k], Lerp(before, after, Lerp(SmoothStep(u / frames), u / frames, w)));
         }
       }
       i = end;
@@ -421,7 +436,104 @@ class Synthesizer {
     }
     std::vector<float> height = internal::Blur(lowest, 1.2f);
     for (size_t i = 0; i < n; ++i) height[i] = std::min(height[i], allowed[i]);
+    // Running: the pelvis bounces about the line through the heights the
+    // stance legs give it at each touchdown and toe-off (a min filter
+    // would flatten a runner's short stance to its lowest point).
+    RunningBounce run = Bounce(allowed);
+    for (size_t i = 0; i < n; ++i) run.height[i] = std::max(run.height[i], deepest[i]);
+    run.height = internal::Blur(run.height, 1.0f);
+    for (size_t i = 0; i < n; ++i) {
+      height[i] = std::min(Lerp(height[i], run.height[i], run.weight[i]), reach[i]);
+    }
     return height;
+  }
+
+  // A runner's body moves as a mass on a spring: in flight it falls freely;
+  // in stance the leg pushes with a force that rises and falls as a half
+  // sine, whose impulse carries the body's weight over the whole step
+  // (stance and flight). Integrated over the run, this is the pelvis's
+  // vertical oscillation: lowest at mid-stance, highest in mid-flight
+  // (real runners: 6-10 cm), about the line through the heights `allowed`
+  // (CarriedHeights) gives at each touchdown and toe-off, scaled by the
+  // style's bob. `weight` says how far each frame is a run.
+  struct RunningBounce {
+    std::vector<float> height;  // [Units: m] the pelvis's
+    std::vector<float> weight;  // 0 walking .. 1 running
+  };
+  RunningBounce Bounce(const std::vector<float>& allowed) const {
+    const size_t n = root_.samples.size();
+    const float dt = 1.0f / root_.frame_rate;
+    std::vector<bool> contact(n);
+    for (size_t i = 0; i < n; ++i) {
+      contact[i] = steps_.frames[i].left.planted || steps_.frames[i].right.planted;
+    }
+    // Frames [begin, end) of each run of equal `contact`.
+    std::vector<std::pair<size_t, size_t>> spans;
+    for (size_t i = 0; i < n;) {
+      size_t end = i;
+      while (end < n && contact[end] == contact[i]) ++end;
+      spans.emplace_back(i, end);
+      i = end;
+    }
+    std::vector<float> acceleration(n, 0.0f);
+    for (size_t s = 0; s < spans.size(); ++s) {
+      const auto [begin, end] = spans[s];
+      if (!contact[begin]) {
+        for (size_t k = begin; k < end; ++k) acceleration[k] = -kGravity;
+        continue;
+      }
+      // The stance's share of the flights on either side of it.
+      const auto flight = [&](size_t t) {
+        return t < spans.size() ? static_cast<float>(spans[t].second - spans[t].first) * dt : 0.0f;
+      };
+      const float stance = static_cast<float>(end - begin) * dt;
+      const float flights = 0.5f * (flight(s + 1) + (s > 0 ? flight(s - 1) : 0.0f));
+      const float peak = kGravity * (stance + flights) * kPi / (2.0f * stance);
+      for (size_t k = begin; k < end; ++k) {
+        const float tau = (static_cast<float>(k - begin) + 0.5f) * dt;
+        acceleration[k] = peak * std::sin(kPi * tau / stance) - kGravity;
+      }
+    }
+    // Integrate twice, taking out the drift an uneven step leaves (about
+    // a stride wide) after each integration.
+    constexpr float kDriftSeconds = 0.4f;
+    std::vector<float> velocity(n, 0.0f), offset(n, 0.0f);
+    for (size_t i = 1; i < n; ++i) velocity[i] = velocity[i - 1] + acceleration[i - 1] * dt;
+    std::vector<float> drift = internal::Blur(velocity, kDriftSeconds / dt);
+    for (size_t i = 0; i < n; ++i) velocity[i] -= drift[i];
+    for (size_t i = 1; i < n; ++i) offset[i] = offset[i - 1] + velocity[i - 1] * dt;
+    drift = internal::Blur(offset, kDriftSeconds / dt);
+    for (size_t i = 0; i < n; ++i) offset[i] -= drift[i];
+    // The spring gives the body back at toe-off the height it took it at
+    // touchdown: the leg extends (the heel rising as it must) to push off.
+    std::vector<float> edge_height = allowed;
+    for (const auto& [begin, end] : spans) {
+      if (contact[begin]) edge_height[end - 1] = std::max(allowed[end - 1], allowed[begin]);
+    }
+    RunningBounce run;
+    run.height.assign(n, 0.0f);
+    for (size_t s = 0; s < spans.size(); ++s) {
+      const auto [begin, end] = spans[s];
+      // A stance spans its own first and last frames; a flight, the last
+      // of the stance before and the first of the one after.
+      const size_t first = contact[begin] || begin == 0 ? begin : begin - 1;
+      const size_t last = contact[begin] || end == n ? end - 1 : end;
+      for (size_t k = begin; k < end; ++k) {
+        const float u =
+            last > first ? static_cast<float>(k - first) / static_cast<float>(last - first) : 0.0f;
+        run.height[k] = Lerp(edge_height[first], edge_height[last], u) +
+                        style_.bob * (offset[k] - Lerp(offset[first], offset[last], u));
+      }
+    }
+    // The bounce comes in as the run takes over (walking, both feet share
+    // the load and `offset` means nothing).
+    run.weight.assign(n, 0.0f);
+    for (size_t i = 0; i < n; ++i) {
+      const float w = root_.samples[i].run_weight;
+      run.weight[i] = w * w * Gait(i);
+    }
+    run.weight = internal::Blur(run.weight, 0.1f / dt);
+    return run;
   }
 
   // ---- feet ----
@@ -437,7 +549,12 @@ class Synthesizer {
     const RootSample& r = root_.samples[i];
     const float w = r.run_weight;
     const float moving = Gait(i);
-    const float roll = Lerp(1.0f - SmoothStep(s.stance_progress / 0.2f), 1.0f, w);
+    // Flat by a fifth of the stance, and no sooner than kMinRollSeconds:
+    // a quicker slap would sweep the ball forward over the floor.
+    const GaitFrame& g = steps_.frames[i];
+    const float stance_seconds = g.frequency > 0.0f ? g.duty / g.frequency : 1.0f;
+    const float roll_share = std::max(0.2f, kMinRollSeconds / stance_seconds);
+    const float roll = Lerp(1.0f - SmoothStep(s.stance_progress / roll_share), 1.0f, w);
     const float rise = std::max(0.0f, (s.stance_progress - 0.8f) / 0.2f);
     return moving * (StrikePitch(w) * roll +
                      style_.push_off * Lerp(70.0f, 40.0f, w) * kDeg * std::pow(rise, 1.5f));
@@ -523,12 +640,13 @@ class Synthesizer {
     // below level).
     // The foot travels over the middle of the swing (a walker's once it
     // has risen, a runner's in the middle 60 %), or over more of it where
-    // that would be faster than kMaxSwingSpeed (a long stride in a short
-    // swing); the travel's peak speed is 1.5 times its mean.
+    // that would be faster than the gait's kMax*SwingSpeed (a long stride
+    // in a short swing); the travel's peak speed is 1.5 times its mean.
     const float base_start = Lerp(0.14f, 0.2f, w), base_window = Lerp(0.76f, 0.6f, w);
     const float distance = std::max(swing_distance_[side][i], (s.next_plant - s.plant).norm());
-    const float window = std::clamp(1.5f * distance / (kMaxSwingSpeed * swing_seconds_[side][i]),
-                                    base_window, 0.94f);
+    const float fastest = Lerp(kMaxWalkSwingSpeed, kMaxRunSwingSpeed, w);
+    const float window =
+        std::clamp(1.5f * distance / (fastest * swing_seconds_[side][i]), base_window, 0.94f);
     const float start = Lerp(base_start, 0.03f, (window - base_window) / (0.94f - base_window));
     const float travel = SmoothStep((u - start) / window);
     const float yaw = Lerp(

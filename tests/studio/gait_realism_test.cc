@@ -77,6 +77,9 @@ TEST(GaitRealismTest, RunningHasFlightAndNoCrouch) {
   ASSERT_EQ(runs.size(), static_cast<size_t>(kStyles));
   ExpectEveryStyleWithin(runs, {{Stat::kRunKneeMidStance, 0, 30},
                                 {Stat::kRunFlightShare, 0.35, 1},
+                                // Real runners' pelvis rises and falls 6-10 cm
+                                // (CMU 09_01: 0.099 L).
+                                {Stat::kRunBob, 0.05, 0.13},
                                 {Stat::kMaxJointSpeed, 0, 8}});
 }
 

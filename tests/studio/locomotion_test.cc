@@ -106,14 +106,14 @@ TEST(LocomotionTest, FollowsTheRouteAndStopsAtItsEnd) {
   EXPECT_NEAR(end.x(), -1.0f, 0.05f);
   EXPECT_NEAR(end.z(), 11.0f, 0.05f);
   // Every route corner is passed within the corner rounding (0.25 m) plus
-  // the sway of the pelvis.
+  // the sway of the pelvis (a fast walker's, up to about 9 cm).
   for (const Vec2& corner : {Vec2(0, 4), Vec2(3, 7), Vec2(3, 10)}) {
     float nearest = 1e9f;
     for (const clip::Frame& f : clip.frames) {
       const Vec3 p = f.root.translation();
       nearest = std::min(nearest, (Vec2(p.x(), p.z()) - corner).norm());
     }
-    EXPECT_LT(nearest, 0.32f) << corner.transpose();
+    EXPECT_LT(nearest, 0.34f) << corner.transpose();
   }
 }
 
@@ -250,13 +250,39 @@ TEST(LocomotionTest, StylesVaryWithinTheirRangesAndRepeatPerSeed) {
   EXPECT_EQ(a.walk_speed, b.walk_speed);
   EXPECT_EQ(a.wander_seed, b.wander_seed);
   EXPECT_NE(a.walk_speed, c.walk_speed);
+  int left_first = 0;
   for (uint64_t seed = 0; seed < 200; ++seed) {
     const LocomotionStyle s = DrawStyle(seed);
     EXPECT_TRUE(skeleton::ValidateProportions(s.proportions).ok());
     EXPECT_GE(s.walk_speed, 0.9f);
-    EXPECT_LT(s.walk_speed, 1.6f);
-    EXPECT_GE(s.run_speed, 2.4f);
+    EXPECT_LT(s.walk_speed, 1.7f);
+    EXPECT_GE(s.run_speed, 2.0f);
     EXPECT_LT(s.run_speed, 3.6f);
+    left_first += s.left_foot_first ? 1 : 0;
+  }
+  // Either foot steps first, about as often.
+  EXPECT_GT(left_first, 70);
+  EXPECT_LT(left_first, 130);
+}
+
+TEST(LocomotionTest, TheStylesFirstFootStepsFirst) {
+  for (const bool left_first : {false, true}) {
+    LocomotionStyle style = DrawStyle(5);
+    style.left_foot_first = left_first;
+    absl::StatusOr<clip::Clip> clip = Locomote(WalkScript(), style);
+    ASSERT_TRUE(clip.ok()) << clip.status();
+    // The first frame on which an ankle's contact label drops.
+    int first = -1;
+    for (const clip::Frame& f : clip->frames) {
+      const bool left_up = f.contacts[static_cast<int>(clip::ContactPoint::kLeftAnkle)] == 0.0f;
+      const bool right_up = f.contacts[static_cast<int>(clip::ContactPoint::kRightAnkle)] == 0.0f;
+      if (left_up || right_up) {
+        EXPECT_NE(left_up, right_up) << "both feet left the floor at once";
+        first = left_up ? 0 : 1;
+        break;
+      }
+    }
+    EXPECT_EQ(first, left_first ? 0 : 1) << "left_foot_first " << left_first;
   }
 }
 

@@ -32,11 +32,14 @@ TEST(StudioPelvisReferenceTest, FillsEveryBinAndRepeats) {
     EXPECT_GT(a->heights.MeanShare(b), 0.7) << SpeedBinName(b);
     EXPECT_LE(a->heights.MeanShare(b), 1.0) << SpeedBinName(b);
   }
-  // Standing is the highest: walkers dip in double support, runners in
-  // mid-stance, each by a few percent (both vault over a nearly straight
-  // stance leg, so neither is much lower than the other on average).
+  // Walkers are lower than standing: they dip in double support. Runners
+  // (from 2 m/s) dip in mid-stance but are thrown above standing height in
+  // flight, so on average they are about as high. Both vault over a
+  // nearly straight stance leg: neither is more than a few percent lower.
   for (int b = 1; b < kSpeedBinCount; ++b) {
-    EXPECT_LT(a->heights.MeanShare(b), a->heights.MeanShare(0)) << SpeedBinName(b);
+    if (b < kSpeedBinCount - 1 && kSpeedBinEdges[b] <= 2.0f) {
+      EXPECT_LT(a->heights.MeanShare(b), a->heights.MeanShare(0)) << SpeedBinName(b);
+    }
     EXPECT_GT(a->heights.MeanShare(b), 0.9) << SpeedBinName(b);
   }
   absl::StatusOr<PelvisReference> again = StudioPelvisReference(options);
