@@ -31,6 +31,12 @@ constexpr float kPlantAt = 0.35f;  // share of the stance where the root is over
 // run (2 m/s).
 constexpr float kMaxRunDuty = 0.27f;
 constexpr float kStartDistance = 0.05f, kStartYaw = 10.0f * kDeg;
+// Real walking's step length against speed: step / L = 1.132 Fr^0.398,
+// fitted to the 28 strides of the CMU walking takes (Fr 0.33-0.50, the
+// log residual's sd 0.09; docs/quality.md). [Units: leg lengths]
+constexpr float kWalkStepAtUnitFroude = 1.132f;
+constexpr float kWalkStepExponent = 0.398f;
+constexpr float kSlowestWalkSteps = 1.2f;  // [Units: steps/s]
 
 bool Still(const RootSample& s) {
   return s.speed < kStillSpeed && std::fabs(s.yaw_rate) < kStillYawRate;
@@ -76,15 +82,22 @@ GaitTiming TimingAt(const RootSample& sample, const LocomotionStyle& style,
   const float w = sample.run_weight;
   const skeleton::Proportions& p = skeleton.proportions();
   const float leg_scale = p.height / 1.75f * p.leg_ratio;
-  // Steps per second against speed, as measured for adult gait: walking
-  // from about 1.5 steps/s at 0.5 m/s to 2.1 at 1.8 m/s; running 2.6-2.9.
-  const float walk_steps = 1.25f + 0.5f * std::min(v, 2.2f);
-  const float run_steps = 2.3f + 0.15f * v;
-  float steps = Lerp(walk_steps, run_steps, w) * style.cadence_scale / std::sqrt(leg_scale);
-  // Long-legged strides only: a step is at most about a leg length
-  // walking and 1.4 leg lengths running (short people step quicker).
   const float leg = skeleton.BoneLength(skeleton::Joint::kLeftKnee) +
                     skeleton.BoneLength(skeleton::Joint::kLeftAnkle);
+  // Steps per second against speed. Walking, on real gait's relation
+  // (docs/quality.md, "Realism: walking on the real speed relation"): a
+  // step of kWalkStepAtUnitFroude L Fr^kWalkStepExponent at the Froude
+  // number Fr = v / sqrt(g L), so that the step and the cadence scale with
+  // the body as real ones do; no slower than kSlowestWalkSteps while
+  // starting and stopping. Running, as measured for adult gait: 2.6-2.9.
+  const float froude = v / std::sqrt(internal::kGravity * leg);
+  const float walk_steps = std::max(
+      kSlowestWalkSteps,
+      v / (leg * kWalkStepAtUnitFroude * std::pow(std::max(froude, 1e-3f), kWalkStepExponent)));
+  const float run_steps = (2.3f + 0.15f * v) / std::sqrt(leg_scale);
+  float steps = Lerp(walk_steps, run_steps, w) * style.cadence_scale;
+  // Long-legged strides only: a step is at most about a leg length
+  // walking and 1.4 leg lengths running (short people step quicker).
   steps = std::max(steps, v / (Lerp(0.95f, 1.4f, w) * leg));
   // Quick small steps while turning, so a planted foot never twists far
   // from the body's heading.

@@ -14,9 +14,9 @@ LocomotionStyle DrawStyle(uint64_t seed) {
   s.proportions.torso_ratio = random.Uniform(0.92f, 1.08f);
   s.proportions.shoulder_width_ratio = random.Uniform(0.92f, 1.08f);
   s.proportions.hip_width_ratio = random.Uniform(0.92f, 1.08f);
-  s.walk_speed = random.Uniform(0.9f, 1.7f);
+  s.walk_speed = random.Uniform(0.9f, 1.8f);
   s.run_speed = random.Uniform(2.0f, 3.6f);
-  s.cadence_scale = random.Uniform(0.9f, 1.1f);
+  s.cadence_scale = random.Uniform(0.86f, 1.14f);
   s.step_width = random.Uniform(0.06f, 0.14f);
   s.toe_out_deg = random.Uniform(0.0f, 14.0f);
   s.swing_lift = random.Uniform(0.85f, 1.2f);

@@ -22,10 +22,10 @@ using base::SeededRandom;
 // within them.
 struct LocomotionStyle {
   skeleton::Proportions proportions;  // height 1.55 .. 1.95, ratios 0.92 .. 1.08
-  float walk_speed = 1.3f;            // [Units: m/s] [Limit: 0.9 .. 1.7] cruising walk
+  float walk_speed = 1.3f;            // [Units: m/s] [Limit: 0.9 .. 1.8] cruising walk
   float run_speed = 3.0f;             // [Units: m/s] [Limit: 2.0 .. 3.6] cruising run
   float cadence_scale =
-      1.0f;                  // [Limit: 0.9 .. 1.1] step frequency factor (stride = speed / cadence)
+      1.0f;                  // [Limit: 0.86 .. 1.14] step frequency factor (stride = speed / cadence)
   float step_width = 0.10f;  // [Units: m] [Limit: 0.06 .. 0.14] ankle to the walking line
   float toe_out_deg = 7.0f;  // [Units: deg] [Limit: 0 .. 14]
   float swing_lift = 1.0f;   // [Limit: 0.85 .. 1.2] foot clearance factor

@@ -453,9 +453,10 @@ class Synthesizer {
   // sine, whose impulse carries the body's weight over the whole step
   // (stance and flight). Integrated over the run, this is the pelvis's
   // vertical oscillation: lowest at mid-stance, highest in mid-flight
-  // (real runners: 6-10 cm), about the line through the heights `allowed`
-  // (CarriedHeights) gives at each touchdown and toe-off, scaled by the
-  // style's bob. `weight` says how far each frame is a run.
+  // (runners 3-15 cm, 5-10 running efficiently), about the line through
+  // the heights `allowed` (CarriedHeights) gives at each touchdown and
+  // toe-off, scaled by the style's bob. `weight` says how far each frame
+  // is a run.
   struct RunningBounce {
     std::vector<float> height;  // [Units: m] the pelvis's
     std::vector<float> weight;  // 0 walking .. 1 running

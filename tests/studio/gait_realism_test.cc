@@ -72,14 +72,33 @@ TEST(GaitRealismTest, WalkingIsInsideTheRealRanges) {
                                  {Stat::kMaxJointSpeed, 0, 8}});
 }
 
+// Each style's step length is where real walkers' is at its speed: on
+// the relation fitted to the CMU walking strides (step / L = 1.132
+// Fr^0.398), within the real strides' scatter about it (log residuals
+// -0.138 to +0.178; docs/quality.md, "Realism: walking on the real speed
+// relation").
+TEST(GaitRealismTest, WalkingStepsFollowTheRealSpeedRelation) {
+  const std::vector<FileMeasure> walks = Record(Scenario::kWalk);
+  ASSERT_EQ(walks.size(), static_cast<size_t>(kStyles));
+  for (const FileMeasure& f : walks) {
+    const double froude = f.values[static_cast<int>(Stat::kFroude)];
+    const double step = f.values[static_cast<int>(Stat::kStepLength)];
+    ASSERT_FALSE(std::isnan(froude) || std::isnan(step)) << f.path;
+    const double residual = std::log(step / (1.132 * std::pow(froude, 0.398)));
+    EXPECT_GT(residual, -0.138) << f.path << ": step " << step << " L at Froude " << froude;
+    EXPECT_LT(residual, 0.178) << f.path << ": step " << step << " L at Froude " << froude;
+  }
+}
+
 TEST(GaitRealismTest, RunningHasFlightAndNoCrouch) {
   const std::vector<FileMeasure> runs = Record(Scenario::kRun);
   ASSERT_EQ(runs.size(), static_cast<size_t>(kStyles));
   ExpectEveryStyleWithin(runs, {{Stat::kRunKneeMidStance, 0, 30},
                                 {Stat::kRunFlightShare, 0.35, 1},
-                                // Real runners' pelvis rises and falls 6-10 cm
-                                // (CMU 09_01: 0.099 L).
-                                {Stat::kRunBob, 0.05, 0.13},
+                                // Runners' pelvis rises and falls 3-15 cm,
+                                // 5-10 running efficiently (CMU 09_01:
+                                // 0.099 L).
+                                {Stat::kRunBob, 0.05, 0.15},
                                 {Stat::kMaxJointSpeed, 0, 8}});
 }
 

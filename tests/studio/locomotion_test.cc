@@ -255,7 +255,7 @@ TEST(LocomotionTest, StylesVaryWithinTheirRangesAndRepeatPerSeed) {
     const LocomotionStyle s = DrawStyle(seed);
     EXPECT_TRUE(skeleton::ValidateProportions(s.proportions).ok());
     EXPECT_GE(s.walk_speed, 0.9f);
-    EXPECT_LT(s.walk_speed, 1.7f);
+    EXPECT_LT(s.walk_speed, 1.8f);
     EXPECT_GE(s.run_speed, 2.0f);
     EXPECT_LT(s.run_speed, 3.6f);
     left_first += s.left_foot_first ? 1 : 0;
