@@ -61,3 +61,9 @@ target_compile_definitions(studio_realism_test
 samp_add_test(studio_gait_realism_test
   SOURCES gait_realism_test.cc
   LIBS samp::studio_realism samp::studio_scenarios samp::studio_locomotion)
+
+# Parametric seats: valid meshes, exact goals the library's check and
+# search agree with.
+samp_add_test(studio_parametric_furniture_test
+  SOURCES parametric_furniture_test.cc
+  LIBS samp::studio_parametric samp::furniture samp::scene)
