@@ -91,6 +91,11 @@ absl::Status Validate(const SeatParams& p) {
            CheckRange("arm_height", p.arm_height, 0.18f, 0.28f),
            CheckRange("stool_radius", p.stool_radius, 0.15f, 0.22f),
            CheckRange("bench_length", p.bench_length, 0.9f, 1.8f),
+           CheckRange("armchair_depth", p.armchair_depth, 0.50f, 0.65f),
+           CheckRange("arm_width", p.arm_width, 0.08f, 0.20f),
+           CheckRange("cushion", p.cushion, 0.08f, 0.16f),
+           CheckRange("foot_height", p.foot_height, 0.0f, 0.12f),
+           CheckRange("bulge", p.bulge, 0.5f, 1.0f),
        }) {
     if (!status.ok()) return status;
   }
@@ -119,6 +124,29 @@ void AddFourLegs(const SeatParams& p, float w, float d, float under, bool rungs,
   mesh->Append(Cylinder(Vec3(-x, side, -z), Vec3(x, side, -z), kRungRadius));
 }
 
+// A back slab `thickness` thick standing on the seat's rear edge (at z =
+// 0 here) and leaning back `recline_deg` about it: how far in front of that
+// edge the pelvis sits, kPelvisFromBack in front of the slab's face at the
+// pelvis's height (kPelvisAboveSurface over the seat).
+float PelvisFromBackEdge(float recline_deg, float thickness) {
+  const float recline = recline_deg * kDeg;
+  const float up_the_back =
+      (kPelvisAboveSurface - thickness * std::sin(recline)) / std::cos(recline);
+  const float face_z = -up_the_back * std::sin(recline) + thickness * std::cos(recline);
+  return face_z + kPelvisFromBack;
+}
+
+// The back slab of a seat whose top is at `seat_top` and whose rear edge
+// is at z = `rear`: width x [from `bottom` below the seat top, height
+// above it] x thickness, leant back recline_deg about that edge.
+TriangleMesh Back(float width, float seat_top, float rear, float bottom, float height,
+                  float thickness, float recline_deg) {
+  const Eigen::Affine3f lean = Eigen::Translation3f(Vec3(0.0f, seat_top, rear)) *
+                               Eigen::AngleAxisf(-recline_deg * kDeg, Vec3::UnitX());
+  return scene::Transformed(
+      scene::BoxMesh(Vec3(-width / 2, -bottom, 0.0f), Vec3(width / 2, height, thickness)), lean);
+}
+
 void BuildChair(const SeatParams& p, ParametricSeat* out) {
   const float h = p.seat_height, w = p.seat_width, d = p.seat_depth, t = p.seat_thickness;
   TriangleMesh& mesh = out->mesh;
@@ -143,21 +171,12 @@ void BuildChair(const SeatParams& p, ParametricSeat* out) {
   }
   // The back: a slab standing on the seat's rear edge, leaning back
   // recline_deg about that edge.
-  const Eigen::Affine3f lean = Eigen::Translation3f(Vec3(0.0f, h, -d / 2)) *
-                               Eigen::AngleAxisf(-p.recline_deg * kDeg, Vec3::UnitX());
-  mesh.Append(scene::Transformed(
-      scene::BoxMesh(Vec3(-w / 2, -t, 0.0f), Vec3(w / 2, p.back_height, kBackThickness)), lean));
+  mesh.Append(Back(w, h, -d / 2, t, p.back_height, kBackThickness, p.recline_deg));
 
   InteractionGoal goal;
   goal.action = GoalAction::kSit;
   goal.surface_height = h;
-  // The back's face at the pelvis's height, kPelvisAboveSurface over the
-  // seat: the slab's front (z' = kBackThickness) leant back by the recline.
-  const float recline = p.recline_deg * kDeg;
-  const float up_the_back =
-      (kPelvisAboveSurface - kBackThickness * std::sin(recline)) / std::cos(recline);
-  const float face_z = -up_the_back * std::sin(recline) + kBackThickness * std::cos(recline);
-  const float pelvis_z = -d / 2 + face_z + kPelvisFromBack;
+  const float pelvis_z = -d / 2 + PelvisFromBackEdge(p.recline_deg, kBackThickness);
   goal.position = Vec3(0.0f, h + kPelvisAboveSurface, pelvis_z);
   goal.forward = Vec3::UnitZ();
   goal.has_back = true;
@@ -256,6 +275,50 @@ void BuildBench(const SeatParams& p, ParametricSeat* out) {
   out->category = scene::ObjectCategory::kBench;
 }
 
+// An upholstered armchair: a body from the short legs to under the
+// cushion, the cushion, arms as wide blocks down to the body, a thick
+// back, and the front rounding out below the cushion.
+void BuildArmchair(const SeatParams& p, ParametricSeat* out) {
+  const float h = p.seat_height, w = p.seat_width, d = p.armchair_depth;
+  const float arm = p.arm_width, under = h - p.cushion, foot = p.foot_height;
+  constexpr float kThickBack = 0.15f;
+  const float outer = w / 2 + arm;
+  const float rear = -d / 2 - kThickBack;  // the back's rear edge; the cushion starts after it
+  TriangleMesh& mesh = out->mesh;
+  mesh.Append(scene::BoxMesh(Vec3(-outer, foot, rear), Vec3(outer, under, d / 2)));
+  mesh.Append(scene::BoxMesh(Vec3(-w / 2, under, -d / 2), Vec3(w / 2, h, d / 2)));
+  const float top = h + p.arm_height;
+  for (const float sx : {-1.0f, 1.0f}) {
+    mesh.Append(scene::BoxMesh(Vec3(std::min(sx * w / 2, sx * outer), foot, rear),
+                               Vec3(std::max(sx * w / 2, sx * outer), top, d / 2)));
+  }
+  mesh.Append(Back(2 * outer, h, rear, p.cushion, p.back_height, kThickBack, p.recline_deg));
+  // The bulge: a roll across the front between the arms, below the
+  // cushion, standing out up to 0.6 of its radius.
+  const float roll = (under - foot) / 2;
+  const float stand_out = p.bulge * roll * 0.6f;
+  mesh.Append(Cylinder(Vec3(-w / 2, foot + roll, d / 2 + stand_out - roll),
+                       Vec3(w / 2, foot + roll, d / 2 + stand_out - roll), roll, 2 * kSegments));
+  if (foot > 0.0f) {
+    for (const float sx : {-1.0f, 1.0f}) {
+      for (const float z : {rear + 0.05f, d / 2 - 0.05f}) {
+        mesh.Append(VerticalCylinder(sx * (outer - 0.05f), z, 0.0f, foot, 0.02f));
+      }
+    }
+  }
+  InteractionGoal goal;
+  goal.action = GoalAction::kSit;
+  goal.surface_height = h;
+  goal.position =
+      Vec3(0.0f, h + kPelvisAboveSurface, rear + PelvisFromBackEdge(p.recline_deg, kThickBack));
+  goal.forward = Vec3::UnitZ();
+  goal.has_back = true;
+  goal.armrest_height = top;
+  goal.armrest_half_width = w / 2 + arm / 2;
+  out->category = scene::ObjectCategory::kArmchair;
+  out->goals = {goal};
+}
+
 // Moves the mesh (and the goals with it) so that it is centred on x and z
 // and stands on y = 0, as catalog models do.
 void Normalise(ParametricSeat* seat) {
@@ -281,6 +344,8 @@ const char* SeatKindName(SeatKind kind) {
       return "stool";
     case SeatKind::kBench:
       return "bench";
+    case SeatKind::kArmchair:
+      return "armchair";
   }
   return "?";
 }
@@ -293,10 +358,13 @@ SeatParams DrawSeatParams(SeatKind kind, uint64_t seed) {
   SeatParams p;
   p.kind = kind;
   // The order of the draws is part of the format of a seed: append.
-  const bool high = random.Uniform() < (kind == SeatKind::kStool ? 0.5f : 0.25f);
-  p.seat_height = kind == SeatKind::kBench ? random.Uniform(0.38f, 0.50f)
-                  : high                   ? random.Uniform(0.55f, 0.80f)
-                                           : random.Uniform(0.40f, 0.52f);
+  const bool high = random.Uniform() < (kind == SeatKind::kStool   ? 0.5f
+                                        : kind == SeatKind::kChair ? 0.25f
+                                                                   : 0.0f);
+  p.seat_height = kind == SeatKind::kBench      ? random.Uniform(0.38f, 0.50f)
+                  : kind == SeatKind::kArmchair ? random.Uniform(0.38f, 0.48f)
+                  : high                        ? random.Uniform(0.55f, 0.80f)
+                                                : random.Uniform(0.40f, 0.52f);
   p.seat_depth = random.Uniform(0.35f, 0.60f);
   p.seat_width = random.Uniform(0.40f, 0.55f);
   p.seat_thickness = random.Uniform(0.03f, 0.08f);
@@ -310,6 +378,11 @@ SeatParams DrawSeatParams(SeatKind kind, uint64_t seed) {
   p.round = random.Uniform() < 0.5f;
   p.stool_radius = random.Uniform(0.15f, 0.22f);
   p.bench_length = random.Uniform(0.9f, 1.8f);
+  p.armchair_depth = random.Uniform(0.50f, 0.65f);
+  p.arm_width = random.Uniform(0.08f, 0.20f);
+  p.cushion = random.Uniform(0.08f, 0.16f);
+  p.foot_height = random.Uniform(0.0f, 0.12f);
+  p.bulge = random.Uniform(0.5f, 1.0f);
   return p;
 }
 
@@ -326,6 +399,9 @@ absl::StatusOr<ParametricSeat> BuildSeat(const SeatParams& params) {
       break;
     case SeatKind::kBench:
       BuildBench(params, &seat);
+      break;
+    case SeatKind::kArmchair:
+      BuildArmchair(params, &seat);
       break;
   }
   Normalise(&seat);

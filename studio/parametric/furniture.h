@@ -4,7 +4,8 @@
 // has (docs/furniture.md, "Parametric furniture"). So far: chairs (with and
 // without arms, straight and reclined backs, four legs with or without
 // rungs, or a sled base), stools (round or square, with a foot ring on
-// high ones) and backless benches.
+// high ones), backless benches, and upholstered armchairs (deep seats on
+// a cushion, wide arms, a thick back, a bulging front).
 //
 // Frames: object-local like a catalog model (core/furniture/seats.h):
 // metres, +Y up, centred on x and z, lowest point at y = 0, the front
@@ -24,9 +25,9 @@
 
 namespace samp::studio::parametric {
 
-enum class SeatKind { kChair, kStool, kBench };
-inline constexpr int kSeatKindCount = 3;
-// "chair", "stool", "bench".
+enum class SeatKind { kChair, kStool, kBench, kArmchair };
+inline constexpr int kSeatKindCount = 4;
+// "chair", "stool", "bench", "armchair".
 const char* SeatKindName(SeatKind kind);
 
 enum class ChairBase { kFourLegs, kSled };
@@ -52,10 +53,18 @@ struct SeatParams {
   float stool_radius = 0.19f;  // [Units: m] [Limit: 0.15 .. 0.22] round stools
   // Benches.
   float bench_length = 1.2f;  // [Units: m] [Limit: 0.9 .. 1.8]
+  // Armchairs (seat_width is between the arms; back_height, recline_deg
+  // and arm_height as for chairs).
+  float armchair_depth = 0.58f;  // [Units: m] [Limit: 0.50 .. 0.65] the cushion, front to back
+  float arm_width = 0.14f;       // [Units: m] [Limit: 0.08 .. 0.20]
+  float cushion = 0.12f;         // [Units: m] [Limit: 0.08 .. 0.16] seat cushion thickness
+  float foot_height = 0.05f;     // [Units: m] [Limit: 0 .. 0.12] short legs under the body
+  float bulge = 0.8f;            // [Limit: 0.5 .. 1.0] how far the front rounds out
 };
 
 // A seat of `kind` drawn from `seed`: every field uniform in its range (a
-// chair is high, 0.55-0.80 m, one time in four; a stool one time in two),
+// chair is high, 0.55-0.80 m, one time in four; a stool one time in two;
+// an armchair never),
 // booleans at even odds. Deterministic per (kind, seed).
 SeatParams DrawSeatParams(SeatKind kind, uint64_t seed);
 
@@ -67,7 +76,8 @@ struct ParametricSeat {
 };
 
 // The mesh and the goals of `params`: a chair's goal has its back
-// (has_back) and, with arms, its armrests; a stool's goal faces any way; a
+// (has_back) and, with arms, its armrests (an armchair's always); a stool's
+// goal faces any way; a
 // bench has one goal per 0.50 m of its length, facing +Z. High seats
 // (0.55 m and up) get the foot rung or ring as the goal's rung. Every goal
 // passes furniture::CheckGoal against the mesh. Errors: InvalidArgument
