@@ -356,6 +356,8 @@ class Synthesizer {
     const size_t n = root_.samples.size();
     std::vector<float> upper(n, 0.0f), carried(n, 0.0f), reach(n, 0.0f), deepest(n, 0.0f);
     std::vector<bool> is_carried(n, false);
+    const float straight_leg = LegSpan(kStraightKneeDeg * kDeg);
+    const float deep_leg = LegSpan(kRunDeepestKneeDeg * kDeg);
     for (size_t i = 0; i < n; ++i) {
       const Pelvis p = StandingPelvis(i);
       // Standing, the knees stay unlocked; moving, they may straighten.
@@ -371,25 +373,27 @@ class Synthesizer {
         const bool heel_free = s.stance_progress > kHeelOff && Gait(i) >= 0.5f;
         const Joint hip_joint = left ? Joint::kLeftHip : Joint::kRightHip;
         const Vec3 hip_offset = p.rotation * sk_.RestOffset(hip_joint);
+        // The hip's horizontal distance to a foot, and the pelvis's height
+        // when a leg `leg` long reaches that foot from there.
+        const auto across = [&](const Vec3& foot) {
+          return std::hypot(p.position.x() + hip_offset.x() - foot.x(),
+                            p.position.z() + hip_offset.z() - foot.z());
+        };
+        const auto height_over = [&](const Vec3& foot, float distance, float leg) {
+          return foot.y() - hip_offset.y() +
+                 std::sqrt(std::max(0.0f, leg * leg - distance * distance));
+        };
         const Vec3 ankle =
             FootTargetAt(i, left, heel_free ? kMaxHeelPitch : StancePitch(i, left)).ankle;
-        const float horizontal = std::hypot(p.position.x() + hip_offset.x() - ankle.x(),
-                                            p.position.z() + hip_offset.z() - ankle.z());
-        const auto height_at = [&](float knee_deg) {
-          const float leg = LegSpan(knee_deg * kDeg);
-          return ankle.y() - hip_offset.y() +
-                 std::sqrt(std::max(0.0f, leg * leg - horizontal * horizontal));
-        };
-        reach[i] = std::min({reach[i], upper[i], height_at(kStraightKneeDeg)});
+        const float horizontal = across(ankle);
+        reach[i] = std::min({reach[i], upper[i], height_over(ankle, horizontal, straight_leg)});
         // Measured with the heel down: a low pelvis lowers a rising heel
         // before it bends the knee further.
-        const Vec3 heel_down = FootTargetAt(i, left, StancePitch(i, left)).ankle;
-        const float under = std::hypot(p.position.x() + hip_offset.x() - heel_down.x(),
-                                       p.position.z() + hip_offset.z() - heel_down.z());
-        const float deep_leg = LegSpan(kRunDeepestKneeDeg * kDeg);
+        const Vec3 heel_down =
+            heel_free ? FootTargetAt(i, left, StancePitch(i, left)).ankle : ankle;
+        const float under = heel_free ? across(heel_down) : horizontal;
         if (under < deep_leg) {
-          deepest[i] = std::max(deepest[i], heel_down.y() - hip_offset.y() +
-                                                std::sqrt(deep_leg * deep_leg - under * under));
+          deepest[i] = std::max(deepest[i], height_over(heel_down, under, deep_leg));
         }
         const float span = LegSpan(StanceKnee(i, s.stance_progress));
         // Out of reach at that knee: the heel rise must do it.
@@ -1348,13 +1352,12 @@ class Synthesizer {
   float shift_phase_ = 0.0f;
   float breath_phase_ = 0.0f;
   std::vector<float> activity_;
-  std::vector<float> height_;
+  std::vector<float> height_;  // the pelvis joint's world y, pass 1
   // Left, right: per frame, the whole swing's duration (1 while planted)
   // and distance. [Units: s, m]
-  std::array<std::vector<float>, 2> swing_seconds_,
-      swing_distance_;  // the pelvis joint's world y, pass 1
-  Vec3 ball_offset_;    // ankle to ball of the foot, in the foot's frame
-  Vec3 heel_offset_;    // ankle to heel, in the foot's frame
+  std::array<std::vector<float>, 2> swing_seconds_, swing_distance_;
+  Vec3 ball_offset_;  // ankle to ball of the foot, in the foot's frame
+  Vec3 heel_offset_;  // ankle to heel, in the foot's frame
   std::array<float, 2> liftoff_pitch_ = {0.0f, 0.0f};
 };
 
