@@ -71,6 +71,9 @@ float FootRungHeight(float seat_height) {
   return std::clamp(seat_height - kFeetBelowSeat, 0.15f, seat_height - 0.30f);
 }
 
+// How far in from the seat's edge a leg's axis stands.
+float LegInset(const SeatParams& p) { return p.leg_radius + kLegInset; }
+
 absl::Status CheckRange(const char* field, float value, float lo, float hi) {
   if (!(value >= lo && value <= hi)) {
     return absl::InvalidArgumentError(
@@ -107,7 +110,7 @@ absl::Status Validate(const SeatParams& p) {
 // height, across the front at the foot rung's (and across the back).
 void AddFourLegs(const SeatParams& p, float w, float d, float under, bool rungs,
                  bool all_at_foot_height, TriangleMesh* mesh) {
-  const float inset = p.leg_radius + kLegInset;
+  const float inset = LegInset(p);
   const float x = w / 2 - inset, z = d / 2 - inset;
   for (const float sx : {-1.0f, 1.0f}) {
     for (const float sz : {-1.0f, 1.0f}) {
@@ -157,7 +160,7 @@ void BuildChair(const SeatParams& p, ParametricSeat* out) {
   if (p.base == ChairBase::kFourLegs) {
     AddFourLegs(p, w, d, h - t, p.rungs || high, /*all_at_foot_height=*/false, &mesh);
   } else {
-    const float x = w / 2 - p.leg_radius - kLegInset, z = d / 2 - p.leg_radius - kLegInset;
+    const float x = w / 2 - LegInset(p), z = d / 2 - LegInset(p);
     const float r = p.leg_radius;
     for (const float sx : {-1.0f, 1.0f}) {
       mesh.Append(Cylinder(Vec3(sx * x, r, -z), Vec3(sx * x, r, z), r));
@@ -194,7 +197,7 @@ void BuildChair(const SeatParams& p, ParametricSeat* out) {
     goal.armrest_half_width = centre;
   }
   if (high) {
-    const float z = d / 2 - p.leg_radius - kLegInset;
+    const float z = d / 2 - LegInset(p);
     goal.rung_height = FootRungHeight(h) + kRungRadius;
     goal.rung_distance = z + kRungRadius - pelvis_z;
   }
@@ -217,7 +220,7 @@ void BuildStool(const SeatParams& p, ParametricSeat* out) {
     mesh.Append(Cylinder(Vec3(0.0f, h - t, 0.0f), Vec3(0.0f, h, 0.0f), radius, 2 * kSegments));
     // Four legs on a circle, joined by a ring of straight bars on high
     // stools.
-    const float leg_circle = radius - p.leg_radius - kLegInset;
+    const float leg_circle = radius - LegInset(p);
     for (int k = 0; k < 4; ++k) {
       const float angle = kPi / 4 + k * kPi / 2;
       mesh.Append(VerticalCylinder(leg_circle * std::sin(angle), leg_circle * std::cos(angle), 0.0f,
@@ -243,7 +246,7 @@ void BuildStool(const SeatParams& p, ParametricSeat* out) {
     AddFourLegs(p, w, w, h - t, high, /*all_at_foot_height=*/true, &mesh);
     if (high) {
       goal.rung_height = FootRungHeight(h) + kRungRadius;
-      goal.rung_distance = w / 2 - p.leg_radius - kLegInset + kRungRadius;
+      goal.rung_distance = w / 2 - LegInset(p) + kRungRadius;
     }
   }
   out->category = scene::ObjectCategory::kStool;
