@@ -50,6 +50,7 @@ target_link_libraries(samp_studio_generate
   PRIVATE absl::strings absl::str_format)
 target_link_libraries(samp-studio PRIVATE samp::studio_generate)
 
+add_subdirectory(picture)
 add_subdirectory(parametric)
 
 # samp::studio_realism: `samp-studio realism`, motion against real capture

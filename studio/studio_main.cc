@@ -70,6 +70,7 @@
 #include "studio/checks.h"
 #include "studio/generate_command.h"
 #include "studio/locomotion.h"
+#include "studio/parametric/parametric_command.h"
 #include "studio/penetration.h"
 #include "studio/realism/realism_command.h"
 #include "studio/report_print.h"
@@ -635,6 +636,7 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     std::fputs(samp::studio::kGenerateUsage, stderr);
     std::fputs(samp::studio::realism::kRealismUsage, stderr);
+    std::fputs(samp::studio::parametric::kParametricUsage, stderr);
     return kExitUsage;
   }
   const std::string command = argv[1];
@@ -642,6 +644,9 @@ int main(int argc, char** argv) {
   if (command == "record") return RunRecord(std::vector<std::string>(argv + 2, argv + argc));
   if (command == "generate") {
     return samp::studio::RunGenerate(std::vector<std::string>(argv + 2, argv + argc));
+  }
+  if (command == "parametric") {
+    return samp::studio::parametric::RunParametric(std::vector<std::string>(argv + 2, argv + argc));
   }
   if (command == "furniture") {
     return RunFurniture(std::vector<std::string>(argv + 2, argv + argc));

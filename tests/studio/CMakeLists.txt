@@ -62,8 +62,18 @@ samp_add_test(studio_gait_realism_test
   SOURCES gait_realism_test.cc
   LIBS samp::studio_realism samp::studio_scenarios samp::studio_locomotion)
 
-# Parametric seats: valid meshes, exact goals the library's check and
+# Parametric pieces: valid meshes, exact goals the library's check and
 # search agree with.
 samp_add_test(studio_parametric_furniture_test
   SOURCES parametric_furniture_test.cc
   LIBS samp::studio_parametric samp::furniture samp::scene)
+
+# Parametric pieces as library items: ids, items, held-out regions.
+samp_add_test(studio_parametric_library_test
+  SOURCES parametric_library_test.cc
+  LIBS samp::studio_parametric samp::furniture)
+
+# Picture sheets: meshes drawn where the view puts them, as PNG.
+samp_add_test(studio_picture_sheet_test
+  SOURCES picture_sheet_test.cc
+  LIBS samp::studio_picture PkgConfig::CAIRO)

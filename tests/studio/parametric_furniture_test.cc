@@ -1,4 +1,4 @@
-// Parametric seats: every drawn shape is a valid mesh standing like a
+// Parametric pieces: every drawn shape is a valid mesh standing like a
 // catalog model, its exact goals pass the library's independent check
 // (furniture::CheckGoal), and the library's goal search (FindGoals) finds
 // the same goals in the mesh alone.
@@ -18,11 +18,11 @@ using geometry::Vec3;
 constexpr int kSeeds = 60;
 
 TEST(ParametricFurnitureTest, EveryDrawnSeatStandsLikeACatalogModel) {
-  for (int k = 0; k < kSeatKindCount; ++k) {
-    const auto kind = static_cast<SeatKind>(k);
+  for (int k = 0; k < kPieceKindCount; ++k) {
+    const auto kind = static_cast<PieceKind>(k);
     for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
-      const std::string what = std::string(SeatKindName(kind)) + " " + std::to_string(seed);
-      absl::StatusOr<ParametricSeat> seat = BuildSeat(DrawSeatParams(kind, seed));
+      const std::string what = std::string(PieceKindName(kind)) + " " + std::to_string(seed);
+      absl::StatusOr<ParametricPiece> seat = BuildPiece(DrawParams(kind, seed));
       ASSERT_TRUE(seat.ok()) << what << ": " << seat.status();
       ASSERT_TRUE(scene::ValidateMesh(seat->mesh).ok()) << what;
       const geometry::Aabb bounds = seat->mesh.Bounds();
@@ -44,13 +44,13 @@ TEST(ParametricFurnitureTest, EveryDrawnSeatStandsLikeACatalogModel) {
 // 35 deg askew), so 95 % must agree, and the others are listed.
 TEST(ParametricFurnitureTest, TheLibrarysSearchFindsTheExactGoals) {
   int compared = 0, agreed = 0;
-  for (int k = 0; k < kSeatKindCount; ++k) {
-    const auto kind = static_cast<SeatKind>(k);
+  for (int k = 0; k <= static_cast<int>(PieceKind::kArmchair); ++k) {
+    const auto kind = static_cast<PieceKind>(k);
     for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
-      std::string what = std::string(SeatKindName(kind)) + " " + std::to_string(seed);
-      absl::StatusOr<ParametricSeat> seat = BuildSeat(DrawSeatParams(kind, seed));
+      std::string what = std::string(PieceKindName(kind)) + " " + std::to_string(seed);
+      absl::StatusOr<ParametricPiece> seat = BuildPiece(DrawParams(kind, seed));
       ASSERT_TRUE(seat.ok()) << what;
-      const SeatParams& p = seat->params;
+      const PieceParams& p = seat->params;
       what += " (seat " + std::to_string(p.seat_height) + " m high, " +
               std::to_string(p.seat_depth) + " deep, back reclined " +
               std::to_string(p.recline_deg) + " deg, arms " + std::to_string(p.arms) + ")";
@@ -58,7 +58,7 @@ TEST(ParametricFurnitureTest, TheLibrarysSearchFindsTheExactGoals) {
           furniture::FindGoals(seat->mesh, seat->category);
       ASSERT_TRUE(found.ok()) << what << ": " << found.status();
       EXPECT_LE(std::abs(static_cast<int>(found->size()) - static_cast<int>(seat->goals.size())),
-                kind == SeatKind::kBench ? 1 : 0)
+                kind == PieceKind::kBench ? 1 : 0)
           << what;
       for (const InteractionGoal& goal : seat->goals) {
         ++compared;
@@ -74,7 +74,7 @@ TEST(ParametricFurnitureTest, TheLibrarysSearchFindsTheExactGoals) {
           const Vec3 d = g.position - goal.position;
           const float along = d.dot(goal.forward);
           const float across = (d - along * goal.forward).norm();
-          const bool bench = kind == SeatKind::kBench;
+          const bool bench = kind == PieceKind::kBench;
           if (across > (bench ? 0.26f : 0.05f) || along < -0.05f || along > 0.10f) continue;
           if (!goal.any_direction && g.forward.dot(goal.forward) < std::cos(0.26f)) continue;
           matched = true;
@@ -85,7 +85,9 @@ TEST(ParametricFurnitureTest, TheLibrarysSearchFindsTheExactGoals) {
           if (goal.armrest_height > 0) {
             EXPECT_NEAR(g.armrest_height, goal.armrest_height, 0.02f) << what;
           }
-          if (kind == SeatKind::kChair) EXPECT_EQ(g.rung_height > 0, goal.rung_height > 0) << what;
+          if (kind == PieceKind::kChair) {
+            EXPECT_EQ(g.rung_height > 0, goal.rung_height > 0) << what;
+          }
           if (goal.rung_height > 0 && g.rung_height > 0) {
             EXPECT_NEAR(g.rung_height, goal.rung_height, 0.02f) << what;
           }
@@ -110,25 +112,76 @@ TEST(ParametricFurnitureTest, TheLibrarysSearchFindsTheExactGoals) {
   EXPECT_GE(agreed, 0.95 * compared) << agreed << " of " << compared;
 }
 
+// Sofas, corner sofas and beds: the search slices a sofa's seat into
+// places its own way (one per 0.5 m of row) and puts a lie lane where the
+// surface is widest, so its goals are compared loosely: a sit goal within
+// half a seat across and 0.12 m along the facing, a lie goal within
+// 0.35 m facing the same way. Most must agree; the others are listed.
+TEST(ParametricFurnitureTest, TheLibrarysSearchFindsSofaAndBedGoals) {
+  for (const PieceKind kind : {PieceKind::kSofa, PieceKind::kCornerSofa, PieceKind::kBed}) {
+    int compared = 0, agreed = 0, searched = 0;
+    for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
+      const std::string what = std::string(PieceKindName(kind)) + " " + std::to_string(seed);
+      absl::StatusOr<ParametricPiece> piece = BuildPiece(DrawParams(kind, seed));
+      ASSERT_TRUE(piece.ok()) << what;
+      absl::StatusOr<std::vector<InteractionGoal>> found =
+          furniture::FindGoals(piece->mesh, piece->category);
+      if (!found.ok()) {
+        std::printf("%s: the search finds no goal: %s\n", what.c_str(),
+                    std::string(found.status().message()).c_str());
+        compared += static_cast<int>(piece->goals.size());
+        continue;
+      }
+      ++searched;
+      for (const InteractionGoal& goal : piece->goals) {
+        ++compared;
+        bool matched = false;
+        for (const InteractionGoal& g : *found) {
+          if (g.action != goal.action || g.forward.dot(goal.forward) < std::cos(0.5f)) continue;
+          const Vec3 d = g.position - goal.position;
+          const float along = d.dot(goal.forward);
+          const float across = (d - along * goal.forward).norm();
+          if (goal.action == furniture::GoalAction::kSit
+                  ? (across <= 0.33f && along >= -0.05f && along <= 0.12f)
+                  : d.norm() <= 0.35f) {
+            matched = true;
+          }
+        }
+        if (matched) {
+          ++agreed;
+        } else {
+          std::printf("%s: no %s goal found near (%.3f %.3f %.3f) facing (%.2f %.2f)\n",
+                      what.c_str(), goal.action == furniture::GoalAction::kSit ? "sit" : "lie",
+                      goal.position.x(), goal.position.y(), goal.position.z(), goal.forward.x(),
+                      goal.forward.z());
+        }
+      }
+    }
+    std::printf("%s: the search agrees on %d of %d exact goals (%d of %d pieces searched)\n",
+                PieceKindName(kind), agreed, compared, searched, kSeeds);
+    EXPECT_GE(agreed, 0.8 * compared) << PieceKindName(kind);
+  }
+}
+
 TEST(ParametricFurnitureTest, SameSeedSameSeatOtherSeedOtherSeat) {
-  const absl::StatusOr<ParametricSeat> a = BuildSeat(DrawSeatParams(SeatKind::kChair, 7));
-  const absl::StatusOr<ParametricSeat> b = BuildSeat(DrawSeatParams(SeatKind::kChair, 7));
-  const absl::StatusOr<ParametricSeat> c = BuildSeat(DrawSeatParams(SeatKind::kChair, 8));
+  const absl::StatusOr<ParametricPiece> a = BuildPiece(DrawParams(PieceKind::kChair, 7));
+  const absl::StatusOr<ParametricPiece> b = BuildPiece(DrawParams(PieceKind::kChair, 7));
+  const absl::StatusOr<ParametricPiece> c = BuildPiece(DrawParams(PieceKind::kChair, 8));
   ASSERT_TRUE(a.ok() && b.ok() && c.ok());
   EXPECT_EQ(a->mesh.vertices, b->mesh.vertices);
   EXPECT_NE(a->params.seat_depth, c->params.seat_depth);
 }
 
 TEST(ParametricFurnitureTest, AFieldOutsideItsRangeIsNamed) {
-  SeatParams p = DrawSeatParams(SeatKind::kChair, 1);
+  PieceParams p = DrawParams(PieceKind::kChair, 1);
   p.seat_height = 0.95f;
-  absl::StatusOr<ParametricSeat> seat = BuildSeat(p);
+  absl::StatusOr<ParametricPiece> seat = BuildPiece(p);
   ASSERT_FALSE(seat.ok());
   EXPECT_TRUE(absl::IsInvalidArgument(seat.status()));
   EXPECT_NE(seat.status().message().find("params.seat_height"), std::string::npos);
-  p = DrawSeatParams(SeatKind::kBench, 1);
+  p = DrawParams(PieceKind::kBench, 1);
   p.bench_length = std::nanf("");
-  EXPECT_NE(BuildSeat(p).status().message().find("params.bench_length"), std::string::npos);
+  EXPECT_NE(BuildPiece(p).status().message().find("params.bench_length"), std::string::npos);
 }
 
 }  // namespace
