@@ -43,6 +43,11 @@ constexpr int kMaxStarts = 4;
 constexpr int kMaxStartDraws = 64;
 // Facings tried for an any-direction seat, a quarter-eighth turn apart.
 constexpr int kAnyDirectionFacings = 8;
+// The seated body's floor plan, in the goal's frame (metres from the
+// pelvis): from the back of the torso to past the knees, and the arms'
+// reach to either side. Walls and other pieces must stay out of it: a
+// stool in a corner has room for the seat but not for the shoulders.
+constexpr float kBodyBehind = 0.15f, kBodyAhead = 0.50f, kBodySide = 0.25f;
 // Rebuilds after dropping pieces: removing furniture only frees floor, so
 // one is normally enough; the bound guards against a navmesh that
 // re-triangulates differently.
@@ -638,6 +643,23 @@ class RoomGenerator {
     return true;
   }
 
+  // Whether the seated body's floor plan (kBodyBehind .. kBodyAhead, +-
+  // kBodySide) at `pelvis` facing `facing` lies inside the walls and off
+  // every other kept piece.
+  bool SeatedBodyFits(size_t own, const std::vector<bool>& kept, const Vec2& pelvis,
+                      const Vec2& facing) const {
+    Footprint body;
+    body.v = facing.normalized();
+    body.u = Vec2(body.v.y(), -body.v.x());
+    body.centre = pelvis + (kBodyAhead - kBodyBehind) / 2 * body.v;
+    body.half = Vec2(kBodySide, (kBodyAhead + kBodyBehind) / 2);
+    if (!body.InsideBox(width_ / 2, depth_ / 2)) return false;
+    for (size_t i = 0; i < placements_.size(); ++i) {
+      if (i != own && kept[i] && body.Overlaps(placements_[i].footprint, 0.0f)) return false;
+    }
+    return true;
+  }
+
   // The piece with its reachable goals, or nullopt if it has none.
   std::optional<RoomPiece> CheckGoals(size_t i, const std::vector<bool>& kept, const Vec2& start,
                                       const Room& room) {
@@ -654,7 +676,8 @@ class RoomGenerator {
           const float yaw = yaw0 + 2 * kPi * k / facings;
           RoomGoal out = PlaceGoal(item, g, p.pose, *room.scene, options_,
                                    Vec3(std::sin(yaw), 0.0f, std::cos(yaw)));
-          if (Reachable(room, i, kept, start, out.stand_point, Xz(out.forward),
+          if (SeatedBodyFits(i, kept, Xz(out.position), Xz(out.forward)) &&
+              Reachable(room, i, kept, start, out.stand_point, Xz(out.forward),
                         &out.approach_point)) {
             piece.goals.push_back(std::move(out));
             break;

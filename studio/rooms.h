@@ -6,8 +6,10 @@
 // The pipeline of one room is a sequence of named stages:
 //   draw the size -> place the interactable pieces -> place the clutter ->
 //   Scene::Build -> NavMesh::Build -> pick a start point -> check every
-//   goal's stand point is reachable -> drop the pieces with no reachable
-//   goal and build again.
+//   goal's stand point is reachable and, sitting, that the seated body's
+//   floor plan (0.15 m behind the pelvis to 0.5 m ahead, 0.25 m to each
+//   side) is inside the walls and off the other pieces -> drop the pieces
+//   with no such goal and build again.
 //
 // Frames: world, right-handed, +Y up, metres. The free interior is x in
 // [-width/2, width/2], z in [-depth/2, depth/2], floor top at y = 0; the
@@ -93,7 +95,9 @@ struct RoomOptions {
   float step_clearance = 0.10f;  // [Units: m] [Limit: 0 .. 0.5]
   // Lying: where the character sits on the bed's edge first: the pelvis
   // `edge_inset` inside the edge, `edge_height` above the mattress top.
-  float edge_inset = 0.2f;    // [Units: m] [Limit: 0 .. 1]
+  // The inset is a hip's depth (0.13 m): at 0.2 m the sloping thighs of a
+  // person sitting on a high bed cut through its edge (issue 18).
+  float edge_inset = 0.13f;   // [Units: m] [Limit: 0 .. 1]
   float edge_height = 0.12f;  // [Units: m] [Limit: 0 .. 0.5]
 
   // Free floor points listed per room (all reachable from Room::start).

@@ -800,6 +800,7 @@ class Synthesizer {
         if (j != Joint::kPelvis)
           q[skeleton::Index(j)] = skeleton::ClampToLimits(j, q[skeleton::Index(j)]);
       }
+      KeepLyingFeetAboveFloor(&pose);
     }
     return pose;
   }
@@ -1094,6 +1095,27 @@ class Synthesizer {
         q = q.slerp(fold, target);
       } else {
         q = q.slerp(trunk, target);
+      }
+    }
+  }
+
+  // On a low bed or sofa the folded legs, turning with the reclining
+  // trunk, can sweep a foot through the floor: such a leg folds further
+  // at the hip (in the pelvis's frame, 6 degrees at a time, up to 60)
+  // until the sole clears the floor, as a person lifts the feet.
+  void KeepLyingFeetAboveFloor(Pose* pose) const {
+    for (const bool left : {true, false}) {
+      const Joint hip = left ? Joint::kLeftHip : Joint::kRightHip;
+      const Joint ankle = left ? Joint::kLeftAnkle : Joint::kRightAnkle;
+      const Joint toes = left ? Joint::kLeftFoot : Joint::kRightFoot;
+      Quat& q = pose->local_rotations[skeleton::Index(hip)];
+      for (int step = 0; step < 10; ++step) {
+        const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, *pose);
+        if (DepthBelowFloor(g.positions[skeleton::Index(ankle)],
+                            g.positions[skeleton::Index(toes)]) <= 0.003f) {
+          break;
+        }
+        q = skeleton::ClampToLimits(hip, Pitch(-6.0f * kDeg) * q);
       }
     }
   }

@@ -415,6 +415,26 @@ TEST(InteractionTest, LyingPutsThePelvisOnTheBedAlongIt) {
   EXPECT_GT(lying, 60u);
 }
 
+// Low beds and sofas (and a high bed): the folded legs turn with the
+// reclining trunk and must not sweep the feet through the floor.
+TEST(InteractionTest, LyingOnLowAndHighSurfacesKeepsTheFeetAboveTheFloor) {
+  uint64_t seed = 60;
+  for (float surface : {0.25f, 0.3f, 0.38f, 0.65f}) {
+    for (LieSide side : {LieSide::kBack, LieSide::kLeft, LieSide::kRight}) {
+      Move lie = LieOn(side, 2.0f);
+      lie.target.surface_height = surface;
+      lie.target.goal_position.y() = surface + 0.1f;
+      lie.target.edge_position.y() = surface + 0.12f;
+      const clip::Clip clip = Record(InteractionScript(lie), ++seed);
+      const absl::StatusOr<ClipReport> report = CheckClip(clip);
+      ASSERT_TRUE(report.ok());
+      EXPECT_EQ(report->below_floor.frames_beyond_tolerance, 0)
+          << "surface " << surface << " m, side " << static_cast<int>(side) << ": deepest "
+          << report->below_floor.deepest_m << " m at frame " << report->below_floor.deepest_frame;
+    }
+  }
+}
+
 TEST(InteractionTest, RejectsABadTargetNamingTheField) {
   LocomotionScript script = InteractionScript(SitOn({}, 1.0f));
   script.moves[1].target.object_id.clear();

@@ -325,6 +325,47 @@ TEST(GenerateRoomTest, EveryListedGoalIsReachable) {
   EXPECT_GT(lie_goals, 0);
 }
 
+// The seated body (from behind the torso to past the knees, the arms'
+// reach to either side) has room: a stool in a corner has room for the
+// seat, not for the shoulders. Small crowded rooms put seats in corners.
+TEST(GenerateRoomTest, TheSeatedBodyStaysInsideTheWallsAndOffOtherPieces) {
+  RoomOptions options = AnySplit();
+  options.min_width = options.min_depth = 2.6f;
+  options.max_width = options.max_depth = 3.2f;
+  options.min_interactables = options.max_interactables = 4;
+  options.max_clutter = 2;
+  options.wall_share = 0.8f;
+  int sit_goals = 0;
+  for (uint64_t seed = 100; seed < 140; ++seed) {
+    absl::StatusOr<Room> room = GenerateRoom(Library(), seed, options);
+    if (!room.ok()) continue;  // a crowded layout may find no reachable goal
+    const std::vector<const RoomPiece*> pieces = AllPieces(*room);
+    for (const RoomPiece& piece : room->interactables) {
+      for (const RoomGoal& goal : piece.goals) {
+        if (goal.action != GoalAction::kSit) continue;
+        ++sit_goals;
+        const Vec2 pelvis(goal.position.x(), goal.position.z());
+        const Vec2 ahead = Vec2(goal.forward.x(), goal.forward.z()).normalized();
+        const Vec2 side(ahead.y(), -ahead.x());
+        std::vector<Vec2> body;
+        for (float a : {-0.15f, 0.5f}) {
+          for (float b : {-0.25f, 0.25f}) body.push_back(pelvis + a * ahead + b * side);
+        }
+        const std::string what = absl::StrCat("seed ", seed, " ", piece.id);
+        for (const Vec2& c : body) {
+          EXPECT_LE(std::fabs(c.x()), room->width / 2 + 1e-3f) << what;
+          EXPECT_LE(std::fabs(c.y()), room->depth / 2 + 1e-3f) << what;
+        }
+        for (const RoomPiece* other : pieces) {
+          if (other->id == piece.id) continue;
+          EXPECT_GE(Separation(body, Corners(*other)), -1e-3f) << what << " and " << other->id;
+        }
+      }
+    }
+  }
+  EXPECT_GT(sit_goals, 40);
+}
+
 TEST(GenerateRoomTest, SofaIsNeverLainOnFromBehindItsBack) {
   RoomOptions options = AnySplit();
   options.required_items = {"sofa"};
