@@ -38,15 +38,16 @@ add_library(samp_studio_rooms rooms.cc penetration.cc room_file.cc)
 add_library(samp::studio_rooms ALIAS samp_studio_rooms)
 target_link_libraries(samp_studio_rooms
   PUBLIC samp::studio_locomotion samp::furniture samp::scene samp::nav samp::clip samp::skeleton
-  PRIVATE absl::strings)
+  PRIVATE samp::studio_parametric absl::strings)
 
 # samp::studio_generate: the MotionNet and GoalNet datasets from clips in
 # generated rooms (`samp-studio generate`).
-add_library(samp_studio_generate generate.cc generate_command.cc report_print.cc)
+add_library(samp_studio_generate generate.cc generate_command.cc report_print.cc contact_sheet.cc)
 add_library(samp::studio_generate ALIAS samp_studio_generate)
 target_link_libraries(samp_studio_generate
   PUBLIC samp::studio_rooms samp::studio_checks samp::studio_locomotion samp::furniture
-  PRIVATE samp::model samp::scene samp::nav samp::clip Threads::Threads
+  PRIVATE samp::model samp::scene samp::nav samp::clip samp::studio_parametric samp::studio_picture
+  PRIVATE Threads::Threads
   PRIVATE absl::strings absl::str_format)
 target_link_libraries(samp-studio PRIVATE samp::studio_generate)
 

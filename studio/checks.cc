@@ -67,7 +67,8 @@ BoneLengthError MeasureBoneLengthError(const Clip& clip, const Skeleton& skeleto
 FeetBelowFloor MeasureFeetBelowFloor(const Clip& clip, const Skeleton& skeleton,
                                      const CheckOptions& options) {
   FeetBelowFloor result;
-  for (const clip::Frame& frame : clip.frames) {
+  for (size_t t = 0; t < clip.frames.size(); ++t) {
+    const clip::Frame& frame = clip.frames[t];
     float lowest = 0.0f;
     for (Joint foot : kFeet) {
       lowest = std::min(lowest, SoleHeight(PositionOf(frame, foot), skeleton.foot_height(),
@@ -78,7 +79,10 @@ FeetBelowFloor MeasureFeetBelowFloor(const Clip& clip, const Skeleton& skeleton,
                                            options.floor_height));
     }
     const double depth = -static_cast<double>(lowest);
-    result.deepest_m = std::max(result.deepest_m, depth);
+    if (depth > result.deepest_m) {
+      result.deepest_m = depth;
+      result.deepest_frame = static_cast<int64_t>(t);
+    }
     if (depth > options.below_floor_tolerance) ++result.frames_beyond_tolerance;
   }
   return result;

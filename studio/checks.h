@@ -70,7 +70,8 @@ BoneLengthError MeasureBoneLengthError(const clip::Clip& clip, const skeleton::S
 // below_floor_tolerance. Target: no frame counts.
 struct FeetBelowFloor {
   int64_t frames_beyond_tolerance = 0;
-  double deepest_m = 0.0;  // the largest depth of any frame, >= 0
+  double deepest_m = 0.0;      // the largest depth of any frame, >= 0
+  int64_t deepest_frame = -1;  // where it is (of one clip; -1 when no foot is below)
   bool Passes() const { return frames_beyond_tolerance == 0; }
 };
 FeetBelowFloor MeasureFeetBelowFloor(const clip::Clip& clip, const skeleton::Skeleton& skeleton,

@@ -23,6 +23,7 @@
 #include "core/scene/interaction_grid.h"
 #include "core/scene/scene.h"
 #include "studio/augment.h"
+#include "studio/contact_sheet.h"
 #include "studio/room_file.h"
 #include "studio/style.h"
 
@@ -894,6 +895,21 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
 
   std::vector<ClipReport> reports;
   std::vector<ClipPenetration> penetrations;
+  // Per category of the object sat or lain on: its clips' measures.
+  std::map<scene::ObjectCategory, std::vector<ClipReport>> category_reports;
+  std::map<scene::ObjectCategory, std::vector<ClipPenetration>> category_penetrations;
+  std::map<scene::ObjectCategory, uint64_t> category_frames;
+  struct ObjectClips {
+    GenerateReport::ObjectCount count;
+    std::vector<ClipReport> reports;
+    std::vector<ClipPenetration> penetrations;
+  };
+  std::map<std::string, ObjectClips> object_clips;
+  // The contact sheet: a seeded reservoir of kSheetPerCategory clips per
+  // category, so that every category shows whatever the dataset's size.
+  std::map<scene::ObjectCategory, std::vector<SheetFrame>> sheet_frames;
+  std::map<scene::ObjectCategory, uint64_t> sheet_seen;
+  SeededRandom sheet_random(Mix(options.seed, 0x5ee7));
   std::vector<ContactConsistency> contacts, claimed_contacts;
   // Catalog objects used: short id -> (category, split).
   std::map<std::string, std::pair<scene::ObjectCategory, model::Split>> objects;
@@ -981,7 +997,36 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       penetrations.push_back(c.penetration);
       contacts.push_back(c.contacts);
       claimed_contacts.push_back(c.claimed_contacts);
-      if (!c.object_id.empty()) objects[c.object_id] = {c.category, split};
+      if (!c.object_id.empty()) {
+        objects[c.object_id] = {c.category, split};
+        category_reports[c.category].push_back(c.report);
+        category_penetrations[c.category].push_back(c.penetration);
+        category_frames[c.category] += frames;
+        ObjectClips& o = object_clips[c.object_id];
+        o.count.object_id = c.object_id;
+        o.count.category = c.category;
+        o.count.test = test;
+        ++o.count.clips;
+        o.count.frames += frames;
+        for (int a = 0; a < clip::kActionCount; ++a) o.count.frames_per_action[a] += c.actions[a];
+        o.reports.push_back(c.report);
+        o.penetrations.push_back(c.penetration);
+        const uint64_t seen = sheet_seen[c.category]++;
+        std::vector<SheetFrame>& kept = sheet_frames[c.category];
+        const size_t slot = seen < kSheetPerCategory
+                                ? seen
+                                : PickIndex(&sheet_random, static_cast<size_t>(seen + 1));
+        if (slot < kSheetPerCategory && !c.clip.frames.empty()) {
+          const Room& where = c.variant.has_value() ? *c.variant : *room;
+          SheetFrame frame = MakeSheetFrame(c.clip, InteractionFrame(c.clip), where.inputs,
+                                            absl::StrCat(c.object_id, test ? " (test)" : ""));
+          if (slot < kept.size()) {
+            kept[slot] = std::move(frame);
+          } else {
+            kept.push_back(std::move(frame));
+          }
+        }
+      }
       if (options.write_clips) {
         const std::string stem = absl::StrCat(options.out_dir, "/clips/", c.sequence_id);
         SAMP_RETURN_IF_ERROR(clip::WriteClipFile(c.clip, stem + ".sampclip"));
@@ -992,6 +1037,19 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       c = ClipResult();  // frees the clip, its frames and a twin's room
     }
     PrintProgress(progress, original_frames(), options.target_frames, report.rooms, elapsed());
+  }
+  std::vector<SheetFrame> sheet;
+  for (auto& [category, frames] : sheet_frames) {
+    for (SheetFrame& f : frames) sheet.push_back(std::move(f));
+  }
+  if (!sheet.empty()) {
+    report.contact_sheet_path = options.out_dir + "/contact_sheet.png";
+    SAMP_RETURN_IF_ERROR(
+        WriteContactSheet(sheet,
+                          absl::StrCat("samp-studio generate --seed=", options.seed, ": ",
+                                       sheet.size(), " sampled clips on their furniture, up to ",
+                                       kSheetPerCategory, " per category"),
+                          report.contact_sheet_path));
   }
   absl::StatusOr<model::MotionDatasetSummary> motion_summary = (*motion)->Finish();
   if (!motion_summary.ok()) return motion_summary.status();
@@ -1027,7 +1085,24 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   report.goal_samples = goal_summary->samples;
   report.goal_train_samples = goal_summary->train_samples;
   report.goal_test_samples = goal_summary->test_samples;
-  for (const auto& [category, count] : categories) report.categories.push_back(count);
+  for (auto& [category, count] : categories) {
+    if (auto found = category_reports.find(category); found != category_reports.end()) {
+      count.clips = found->second.size();
+      count.goals = CombineReports(found->second).goals;
+      count.penetration = PoolPenetration(category_penetrations[category]);
+      count.frames = category_frames[category];
+    }
+    report.categories.push_back(count);
+  }
+  for (auto& [id, o] : object_clips) {
+    o.count.goals = CombineReports(o.reports).goals;
+    o.count.penetration = PoolPenetration(o.penetrations);
+    if (const furniture::FurnitureItem* item = library.Find(id);
+        item != nullptr && !item->goals.empty()) {
+      o.count.surface_height = item->goals.front().surface_height;
+    }
+    report.objects.push_back(std::move(o.count));
+  }
   report.quality = CombineReports(reports);
   report.penetration = PoolPenetration(penetrations);
   report.contacts = PoolContacts(contacts);

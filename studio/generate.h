@@ -51,6 +51,9 @@
 
 namespace samp::studio {
 
+// Clips per category of furniture on the dataset's contact sheet.
+inline constexpr size_t kSheetPerCategory = 6;
+
 struct GenerateOptions {
   std::string out_dir;  // created if missing; the files are listed below
   uint64_t seed = 1;
@@ -87,6 +90,10 @@ struct GenerateReport {
   // Files, under out_dir.
   std::string motion_path;  // "motionnet.sampds"
   std::string goal_path;    // "goalnet.sampds"
+  // "contact_sheet.png": one frame each of up to kSheetPerCategory clips
+  // per category of furniture sat or lain on (studio/contact_sheet.h);
+  // "" when no clip sat or lay.
+  std::string contact_sheet_path;
   uint64_t rooms = 0;
   uint64_t clips = 0;  // sequences written, twins of both kinds included
   // Of `clips` and `frames`: the scaled twins and their frames, and the
@@ -103,13 +110,31 @@ struct GenerateReport {
   // Frames by their strongest action (idle, walk, run, sit, lie_down).
   std::array<uint64_t, clip::kActionCount> frames_per_action = {};
   // Distinct interactable catalog objects used, by category and split.
+  // and the quality of the clips that sat or lay on them (twins included;
+  // a clip's every frame counts for its object's category).
   struct CategoryCount {
     scene::ObjectCategory category;
     int train_objects = 0;
     int test_objects = 0;
     uint64_t goal_samples = 0;
+    uint64_t clips = 0, frames = 0;
+    ClipPenetration penetration;
+    GoalReached goals;
   };
   std::vector<CategoryCount> categories;
+  // Every object sat or lain on, in id order: its clips and their quality
+  // (the data report's per-object table).
+  struct ObjectCount {
+    std::string object_id;
+    scene::ObjectCategory category = scene::ObjectCategory::kObstacle;
+    bool test = false;
+    float surface_height = 0.0f;  // [Units: m] of its first goal
+    uint64_t clips = 0, frames = 0;
+    std::array<uint64_t, clip::kActionCount> frames_per_action = {};
+    ClipPenetration penetration;
+    GoalReached goals;
+  };
+  std::vector<ObjectCount> objects;
   uint64_t goal_samples = 0, goal_train_samples = 0, goal_test_samples = 0;
   int goal_objects = 0;
   ClipReport quality;           // pooled over all clips

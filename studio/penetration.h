@@ -119,6 +119,12 @@ struct WorstPenetration {
 // path planning in a cluttered scene (method.md); recorded data is what the
 // model learns from and should be at least that clean.
 inline constexpr double kMaxPenetratingShare = 0.038;
+// A generated dataset (issue 18) is held to more: at most 3 % of all its
+// frames, and at most 5 % of the frames of the clips on any one category
+// of furniture (chairs, sofas, beds, ...), so that no kind of seat is
+// learned from poor examples behind a good average.
+inline constexpr double kMaxDatasetPenetratingShare = 0.03;
+inline constexpr double kMaxCategoryPenetratingShare = 0.05;
 // Contacts: every label should sit on geometry; the 1 % slack is for hands
 // that rest on a cushion's rounded edge, beyond the surface distance the
 // check allows.

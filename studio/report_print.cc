@@ -5,6 +5,8 @@
 #include <utility>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
+
 namespace samp::studio {
 
 const char* Verdict(bool pass) { return pass ? "PASS" : "FAIL"; }
@@ -17,9 +19,12 @@ void PrintClipReport(std::FILE* out, const ClipReport& r, const CheckOptions& op
                1e3 * r.bones.max_error_m, 1e3 * kMaxBoneLengthError, Verdict(r.bones.Passes()));
   std::fprintf(
       out,
-      "  feet below floor     %7lld frames beyond %.1f cm, deepest %.2f cm   target none   %s\n",
+      "  feet below floor     %7lld frames beyond %.1f cm, deepest %.2f cm%s   target none   %s\n",
       static_cast<long long>(r.below_floor.frames_beyond_tolerance),
       100.0 * options.below_floor_tolerance, 100.0 * r.below_floor.deepest_m,
+      r.below_floor.deepest_frame >= 0
+          ? absl::StrCat(" (frame ", r.below_floor.deepest_frame, ")").c_str()
+          : "",
       Verdict(r.below_floor.Passes()));
   std::fprintf(out, "  joint limits         %7lld frame-joints beyond %.1f deg, worst %.2f deg",
                static_cast<long long>(r.limits.violations), options.limit_tolerance_deg,

@@ -13,6 +13,8 @@
 #include "absl/strings/str_split.h"
 #include "core/base/status_macros.h"
 #include "core/scene/object_category.h"
+#include "studio/parametric/furniture.h"
+#include "studio/parametric/library.h"
 
 namespace samp::studio {
 namespace {
@@ -175,13 +177,19 @@ absl::StatusOr<std::vector<scene::ObjectInput>> ParseRoomFile(std::string_view t
           }
         }
       }
-      const furniture::CatalogEntry* entry =
-          catalog.Find(std::string_view(fields[3].data(), fields[3].size()));
-      if (entry == nullptr) {
-        return absl::NotFoundError(absl::StrCat("room file line ", line_number, ": short_id: '",
-                                                fields[3], "' is not in the catalog"));
+      const std::string_view short_id(fields[3].data(), fields[3].size());
+      if (parametric::ParsePieceId(short_id).has_value()) {
+        // A generated piece: rebuilt from its id (studio/parametric).
+        SAMP_ASSIGN_OR_RETURN(furniture::FurnitureItem item, parametric::ParametricItem(short_id));
+        input.local_mesh = std::move(item.mesh);
+      } else {
+        const furniture::CatalogEntry* entry = catalog.Find(short_id);
+        if (entry == nullptr) {
+          return absl::NotFoundError(absl::StrCat("room file line ", line_number, ": short_id: '",
+                                                  fields[3], "' is not in the catalog"));
+        }
+        SAMP_ASSIGN_OR_RETURN(input.local_mesh, catalog.LoadModel(*entry));
       }
-      SAMP_ASSIGN_OR_RETURN(input.local_mesh, catalog.LoadModel(*entry));
       const Vec3 factors(scale[0], scale[1], scale[2]);
       for (Vec3& vertex : input.local_mesh.vertices) vertex = vertex.cwiseProduct(factors);
       input.pose = geometry::YawTranslation(v[3], Vec3(v[0], v[1], v[2]));

@@ -11,7 +11,9 @@
 //   box ID CATEGORY MINX MINY MINZ MAXX MAXY MAXZ
 //   piece ID CATEGORY SHORT_ID X Y Z YAW [SX SY SZ]
 // `box`: generated geometry (floor, walls), an axis-aligned box in world
-// coordinates. `piece`: a catalog model at catalog size (Catalog::LoadModel),
+// coordinates. `piece`: a catalog model at catalog size (Catalog::LoadModel)
+// or, for a parametric piece id ("p-sofa-17", studio/parametric), the
+// piece the id rebuilds,
 // scaled by SX SY SZ along its own axes about its origin (optional, default
 // 1 1 1, each finite and in [0.5, 2]; RoomPiece::scale, written only when
 // not 1 1 1: the variant rooms of augmented clips), turned by YAW radians

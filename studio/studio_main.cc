@@ -40,6 +40,7 @@
 //
 // measures BVH files and clips against real motion capture
 // (studio/realism/realism_command.h, docs/quality.md "Realism").
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -48,6 +49,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -68,6 +70,7 @@
 #include "core/furniture/seats.h"
 #include "core/scene/object_category.h"
 #include "studio/checks.h"
+#include "studio/contact_sheet.h"
 #include "studio/generate_command.h"
 #include "studio/locomotion.h"
 #include "studio/parametric/parametric_command.h"
@@ -252,8 +255,19 @@ int RunCheck(const std::vector<std::string>& args) {
                      std::string(report.status().message()).c_str());
         return kExitUnreadable;
       }
-      std::printf("clip %s (%lld frames at %g fps)\n", path.c_str(),
-                  static_cast<long long>(report->frames), clip->frame_rate);
+      // The objects the clip interacts with, in order.
+      std::string targets;
+      for (const samp::clip::Frame& frame : clip->frames) {
+        if (!frame.target.has_value()) continue;
+        const std::string& id = frame.target->id;
+        if (targets.size() < id.size() ||
+            targets.compare(targets.size() - id.size(), id.size(), id) != 0) {
+          absl::StrAppend(&targets, targets.empty() ? "" : ", ", id);
+        }
+      }
+      std::printf("clip %s (%lld frames at %g fps%s%s)\n", path.c_str(),
+                  static_cast<long long>(report->frames), clip->frame_rate,
+                  targets.empty() ? "" : "; on ", targets.c_str());
       samp::studio::PrintClipReport(stdout, *report, options);
       all_pass = all_pass && report->Passes();
       reports.push_back(*report);
@@ -544,6 +558,97 @@ std::string GoalCounts(const samp::furniture::FurnitureItem& item) {
   return counts;
 }
 
+// `samp-studio sheet`: frames of generated clips on their furniture.
+int RunSheet(const std::vector<std::string>& args) {
+  std::string png, library_path(samp::furniture::kDefaultCc0Library);
+  int frames_per_clip = 6;
+  bool side = false;
+  std::vector<std::string> clips;
+  for (const std::string& arg : args) {
+    if (arg == "--side") {
+      side = true;
+    } else if (std::optional<std::string> v = FlagValue(arg, "png")) {
+      png = *v;
+    } else if (std::optional<std::string> v = FlagValue(arg, "library")) {
+      library_path = *v;
+    } else if (std::optional<std::string> v = FlagValue(arg, "frames")) {
+      if (!absl::SimpleAtoi(*v, &frames_per_clip) || frames_per_clip < 1 || frames_per_clip > 12) {
+        std::fprintf(stderr, "samp-studio sheet: --frames: must be in [1, 12], got %s\n%s",
+                     v->c_str(), kUsage);
+        return kExitUsage;
+      }
+    } else if (arg.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "samp-studio sheet: unknown option %s\n%s", arg.c_str(), kUsage);
+      return kExitUsage;
+    } else {
+      clips.push_back(arg);
+    }
+  }
+  if (png.empty() || clips.empty()) {
+    std::fprintf(stderr, "samp-studio sheet: needs --png=PATH and clips\n%s", kUsage);
+    return kExitUsage;
+  }
+  absl::StatusOr<std::unique_ptr<samp::furniture::Catalog>> catalog =
+      samp::furniture::Catalog::Open(library_path);
+  if (!catalog.ok()) {
+    std::fprintf(stderr, "samp-studio sheet: --library: %s\n",
+                 std::string(catalog.status().message()).c_str());
+    return kExitUnreadable;
+  }
+  std::vector<samp::studio::SheetFrame> frames;
+  for (const std::string& path : clips) {
+    absl::StatusOr<samp::clip::Clip> clip = samp::clip::ReadClipFile(path);
+    const std::string room_path = AutoRoomPath(path);
+    std::ifstream in(room_path);
+    std::stringstream text;
+    text << in.rdbuf();
+    absl::StatusOr<std::vector<samp::scene::ObjectInput>> inputs =
+        in ? samp::studio::ParseRoomFile(text.str(), **catalog)
+           : absl::NotFoundError(room_path + ": no room file for the clip");
+    if (!clip.ok() || !inputs.ok() || clip->frames.empty()) {
+      std::fprintf(stderr, "samp-studio sheet: %s: %s\n", path.c_str(),
+                   !clip.ok()     ? clip.status().ToString().c_str()
+                   : !inputs.ok() ? inputs.status().ToString().c_str()
+                                  : "no frames");
+      return kExitUnreadable;
+    }
+    // Frames evenly over the interaction: from a second before it to a
+    // second after (the whole clip when it has none).
+    size_t first = 0, last = clip->frames.size() - 1;
+    for (size_t t = 0; t < clip->frames.size(); ++t) {
+      const auto& a = clip->frames[t].actions;
+      if (std::max(a[3], a[4]) > 0.1f) {
+        if (first == 0) first = t;
+        last = t;
+      }
+    }
+    const size_t margin = static_cast<size_t>(clip->frame_rate);
+    first = first > margin ? first - margin : 0;
+    last = std::min(clip->frames.size() - 1, last + margin);
+    const std::string name = std::filesystem::path(path).stem().string();
+    for (int k = 0; k < frames_per_clip; ++k) {
+      const size_t t = first + (last - first) * static_cast<size_t>(k) /
+                                   static_cast<size_t>(std::max(1, frames_per_clip - 1));
+      samp::studio::SheetFrame frame = samp::studio::MakeSheetFrame(
+          *clip, t, *inputs,
+          absl::StrCat(k == 0 ? name.substr(name.size() > 30 ? name.size() - 30 : 0) + " " : "",
+                       "f", t));
+      if (side) {
+        // From the body's right, level: the seat's profile.
+        frame.yaw_from_front_deg = 90;
+        frame.pitch_deg = 5;
+      }
+      frames.push_back(std::move(frame));
+    }
+  }
+  if (absl::Status s = samp::studio::WriteContactSheet(frames, "samp-studio sheet", png); !s.ok()) {
+    std::fprintf(stderr, "samp-studio sheet: %s\n", s.ToString().c_str());
+    return kExitUnreadable;
+  }
+  std::printf("wrote %s (%zu frames)\n", png.c_str(), frames.size());
+  return kExitPass;
+}
+
 int RunFurniture(const std::vector<std::string>& args) {
   std::string path(samp::furniture::kDefaultCc0Library);
   for (const std::string& arg : args) {
@@ -645,6 +750,7 @@ int main(int argc, char** argv) {
   if (command == "generate") {
     return samp::studio::RunGenerate(std::vector<std::string>(argv + 2, argv + argc));
   }
+  if (command == "sheet") return RunSheet(std::vector<std::string>(argv + 2, argv + argc));
   if (command == "parametric") {
     return samp::studio::parametric::RunParametric(std::vector<std::string>(argv + 2, argv + argc));
   }

@@ -40,7 +40,7 @@ samp_add_test(studio_penetration_test
 
 samp_add_test(studio_generate_test
   SOURCES generate_test.cc
-  LIBS samp::studio_generate samp::model samp::furniture)
+  LIBS samp::studio_generate samp::studio_parametric samp::model samp::furniture)
 
 samp_add_test(studio_room_file_test
   SOURCES room_file_test.cc
@@ -77,3 +77,8 @@ samp_add_test(studio_parametric_library_test
 samp_add_test(studio_picture_sheet_test
   SOURCES picture_sheet_test.cc
   LIBS samp::studio_picture PkgConfig::CAIRO)
+
+# The dataset's contact sheet: which frame, which furniture, the PNG.
+samp_add_test(studio_contact_sheet_test
+  SOURCES contact_sheet_test.cc
+  LIBS samp::studio_generate samp::clip samp::scene)

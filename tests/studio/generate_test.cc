@@ -21,6 +21,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "studio/checks.h"
+#include "studio/parametric/furniture.h"
+#include "studio/parametric/library.h"
 #include "studio/room_file.h"
 #include "tests/studio/cc0_library.h"
 
@@ -132,6 +134,57 @@ TEST_F(GenerateTest, WritesReadableDatasetsSplitByObject) {
   EXPECT_GT(report->quality.goals.interactions, 0);
   EXPECT_GT(report->contacts.labels, 0u);
   EXPECT_GE(report->contacts.Share(), 0.9);  // not yet all (docs/quality.md)
+}
+
+// Parametric pieces in place of the library's seats and beds: they are
+// sat and lain on, split by their held-out regions, reported per category
+// and object, drawn on the contact sheet, and their room files rebuild.
+TEST_F(GenerateTest, ParametricPiecesAreUsedReportedAndRebuilt) {
+  furniture::FurnitureLibrary library;
+  for (const furniture::FurnitureItem& item : library_->items) {
+    if (item.goals.empty()) library.items.push_back(item);  // the clutter
+  }
+  ASSERT_TRUE(parametric::AppendParametricItems(40, &library).ok());
+  const std::string dir = ::testing::TempDir() + "/generate_parametric";
+  std::filesystem::remove_all(dir);
+  GenerateOptions o = Mini(dir, 2);
+  o.augment_share = 0.0f;
+  o.switch_share = 0.0f;
+  o.write_clips = true;
+  o.target_frames = 2500;  // two rooms: one trains, one tests
+  absl::StatusOr<GenerateReport> report = GenerateDatasets(library, o, nullptr);
+  ASSERT_TRUE(report.ok()) << report.status();
+  ASSERT_FALSE(report->objects.empty());
+  EXPECT_GT(report->test_frames, 0u);
+  std::map<scene::ObjectCategory, uint64_t> frames, clips;
+  for (const GenerateReport::ObjectCount& object : report->objects) {
+    const std::optional<parametric::PieceRef> ref = parametric::ParsePieceId(object.object_id);
+    ASSERT_TRUE(ref.has_value()) << object.object_id;
+    EXPECT_EQ(object.test,
+              parametric::InHeldOutRegion(parametric::DrawParams(ref->kind, ref->seed)))
+        << object.object_id;
+    EXPECT_GT(object.surface_height, 0.2f) << object.object_id;
+    frames[object.category] += object.frames;
+    clips[object.category] += object.clips;
+  }
+  for (const GenerateReport::CategoryCount& c : report->categories) {
+    EXPECT_EQ(c.frames, frames[c.category]) << scene::CategoryName(c.category);
+    EXPECT_EQ(c.clips, clips[c.category]) << scene::CategoryName(c.category);
+    EXPECT_EQ(c.goals.reached, c.goals.interactions) << scene::CategoryName(c.category);
+  }
+  // The contact sheet is a PNG.
+  ASSERT_FALSE(report->contact_sheet_path.empty());
+  EXPECT_EQ(Bytes(report->contact_sheet_path).substr(1, 3), "PNG");
+  // Every room file written rebuilds, parametric pieces included.
+  int rooms = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/clips")) {
+    if (entry.path().extension() != ".room") continue;
+    ++rooms;
+    absl::StatusOr<std::unique_ptr<const scene::Scene>> scene =
+        LoadRoomScene(entry.path().string(), *catalog_);
+    EXPECT_TRUE(scene.ok()) << entry.path() << ": " << scene.status();
+  }
+  EXPECT_GE(rooms, 2);
 }
 
 TEST_F(GenerateTest, SameSeedSameBytesWhateverTheThreadCount) {

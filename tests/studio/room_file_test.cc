@@ -257,6 +257,14 @@ TEST_F(RoomFileTest, BadFilesAreErrorsNamingLineAndField) {
   EXPECT_TRUE(
       ParseRoomFile("samp-room 1\nsize 4 4\npiece p0 chair chair 0 0 0 0 0.5 2 1\n", *catalog_)
           .ok());
+  // A parametric piece is rebuilt from its id, scaled like a catalog one.
+  absl::StatusOr<std::vector<scene::ObjectInput>> parametric =
+      ParseRoomFile("samp-room 1\nsize 4 4\npiece p0 bed p-bed-3 1 0 0 0 1 2 1\n", *catalog_);
+  ASSERT_TRUE(parametric.ok()) << parametric.status();
+  ASSERT_EQ(parametric->size(), 1u);
+  EXPECT_GT((*parametric)[0].local_mesh.Bounds().Size().y(), 1.0f);  // a bed's height, doubled
+  EXPECT_THAT(Parse("samp-room 1\nsize 4 4\npiece p0 bed p-bed-0 0 0 0 0\n"),
+              HasSubstr("short_id: 'p-bed-0' is not in the catalog"));
   std::string many = "samp-room 1\nsize 4 4\n";
   for (int i = 0; i < 5; ++i) many += "box b wall 0 0 0 1 1 1\n";
   RoomFileLimits limits;
