@@ -141,7 +141,11 @@ struct Frames {
   uint64_t size() const { return arrays.frames; }
   const float* x(uint64_t f) const { return arrays.x.data() + f * kState; }
   const float* y(uint64_t f) const { return arrays.y.data() + f * kState; }
-  const float* i(uint64_t f) const { return arrays.interaction.data() + f * kInteraction; }
+  // Frame f's I, rebuilt from its grid and root into `out` (kInteraction
+  // floats): the dataset keeps I as what it is made of (docs/datasets.md).
+  void i(uint64_t f, float* out) const {
+    arrays.Interaction(f, absl::MakeSpan(out, static_cast<size_t>(kInteraction)));
+  }
 };
 
 absl::StatusOr<Frames> LoadFrames(const model::MotionDatasetReader& dataset, model::Split split) {
@@ -348,7 +352,7 @@ absl::StatusOr<MotionEpochLosses> MotionTrainer::TrainEpoch(std::ostream* progre
   const int64_t batch = c.batch_size;
   const int64_t batches = (static_cast<int64_t>(windows.size()) + batch - 1) / batch;
   // Per batch slot: the fed-back input, when the window is off the truth.
-  std::vector<float> fed_x(batch * kState), fed_i(batch * kInteraction);
+  std::vector<float> fed_x(batch * kState), fed_i(batch * kInteraction), next_i(kInteraction);
   std::vector<RolloutTracker> trackers(batch);
   std::vector<float> xb, yb, ib;
   std::vector<int64_t> active;
@@ -378,8 +382,11 @@ absl::StatusOr<MotionEpochLosses> MotionTrainer::TrainEpoch(std::ostream* progre
         const uint64_t f = windows[first + r].first + t;
         const bool truth = trackers[r].on_truth();
         std::copy_n(truth ? s.train.x(f) : &fed_x[r * kState], kState, &xb[a * kState]);
-        std::copy_n(truth ? s.train.i(f) : &fed_i[r * kInteraction], kInteraction,
-                    &ib[a * kInteraction]);
+        if (truth) {
+          s.train.i(f, &ib[a * kInteraction]);
+        } else {
+          std::copy_n(&fed_i[r * kInteraction], kInteraction, &ib[a * kInteraction]);
+        }
         std::copy_n(s.train.y(f), kState, &yb[a * kState]);
       }
       const torch::Tensor x_n = s.NormX(torch::from_blob(xb.data(), {n, kState}));
@@ -412,9 +419,10 @@ absl::StatusOr<MotionEpochLosses> MotionTrainer::TrainEpoch(std::ostream* progre
             continue;
           }
           const uint64_t f = windows[first + r].first + t;
+          s.train.i(f + 1, next_i.data());
           trackers[r].FeedBack(absl::MakeConstSpan(y_pred + a * kState, kState),
                                absl::MakeConstSpan(s.train.y(f), kState),
-                               absl::MakeConstSpan(s.train.i(f + 1), kInteraction),
+                               absl::MakeConstSpan(next_i.data(), kInteraction),
                                /*truth_holds=*/false, absl::MakeSpan(&fed_x[r * kState], kState),
                                absl::MakeSpan(&fed_i[r * kInteraction], kInteraction));
         }
@@ -475,7 +483,7 @@ void MotionTrainer::State::Evaluate(MotionEpochLosses* losses) {
       const uint64_t f = (done + a) * total / wanted;
       std::copy_n(test.x(f), kState, &xb[a * kState]);
       std::copy_n(test.y(f), kState, &yb[a * kState]);
-      std::copy_n(test.i(f), kInteraction, &ib[a * kInteraction]);
+      test.i(f, &ib[a * kInteraction]);
     }
     const torch::Tensor x_n = NormX(torch::from_blob(xb.data(), {n, kState}));
     const torch::Tensor y_n = NormY(torch::from_blob(yb.data(), {n, kState}));

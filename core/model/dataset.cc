@@ -226,7 +226,10 @@ class Cursor {
 // ---------------------------------------------------------------------------
 // Shared pieces of both formats
 
-constexpr uint32_t kVersion = 1;
+// File versions: the MotionNet format's 2 stores I as a grid index and
+// the frame's root (version 1 stored I whole); the GoalNet format is at 1.
+constexpr uint32_t kMotionVersion = 2;
+constexpr uint32_t kGoalVersion = 1;
 constexpr size_t kHeaderBytes = 64;
 constexpr size_t kCrcBytes = 4;
 constexpr char kMotionMagic[8] = {'S', 'A', 'M', 'P', 'M', 'O', 'T', 'N'};
@@ -235,9 +238,15 @@ constexpr char kGoalMagic[8] = {'S', 'A', 'M', 'P', 'G', 'O', 'A', 'L'};
 constexpr uint64_t kFrameCap = uint64_t{1} << 26;
 constexpr uint32_t kTableCap = uint32_t{1} << 24;
 
-// MotionNet frame record: sequence, frame_in_sequence, X, Y, I, CRC.
+// MotionNet frame record: sequence, frame_in_sequence, X, Y, the grid
+// index, the root frame (rotation column-major, then translation), CRC.
+constexpr size_t kFrameFloats = 12;
+constexpr size_t kMotionRecordBytes =
+    4 + 4 + 4 * 2 * L::kMotionSize + 4 + 4 * kFrameFloats + kCrcBytes;  // 5,240
+// The features the statistics cover: X, Y and I.
 constexpr size_t kMotionFloats = 2 * L::kMotionSize + L::kInteractionSize;
-constexpr size_t kMotionRecordBytes = 4 + 4 + 4 * kMotionFloats + kCrcBytes;  // 13,380
+// The grid section: a u32 count, the grids, a CRC of both.
+constexpr size_t kGridBytes = 4 * L::kInteractionSize;
 // GoalNet sample record: object, scale, grid, goal, CRC.
 constexpr size_t kGoalFloats = 3 + L::kInteractionSize + L::kGoalNetGoalSize;
 constexpr size_t kGoalRecordBytes = 4 + 4 * kGoalFloats + kCrcBytes;  // 8,236
@@ -369,9 +378,9 @@ struct Header {
   uint32_t stats_bytes = 0;
 };
 
-std::string EncodeHeader(const char (&magic)[8], const Header& h) {
+std::string EncodeHeader(const char (&magic)[8], uint32_t version, const Header& h) {
   std::string out(magic, 8);
-  PutU32(&out, kVersion);
+  PutU32(&out, version);
   PutU32(&out, kHeaderBytes);
   PutU64(&out, h.layout_hash);
   PutU32(&out, h.size_a);
@@ -386,7 +395,7 @@ std::string EncodeHeader(const char (&magic)[8], const Header& h) {
 }
 
 absl::StatusOr<Header> ReadHeader(const ByteSource& src, const char (&magic)[8],
-                                  absl::string_view kind) {
+                                  uint32_t expected_version, absl::string_view kind) {
   const std::string& name = src.name();
   if (src.size() < kHeaderBytes) {
     return absl::DataLossError(absl::StrCat(name, ": ", src.size(), " bytes, shorter than the ",
@@ -400,9 +409,9 @@ absl::StatusOr<Header> ReadHeader(const ByteSource& src, const char (&magic)[8],
                                                    absl::string_view(magic, 8), "\")"));
   }
   const uint32_t version = c.U32();
-  if (version != kVersion) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(name, ": ", kind, " version ", version, " is not supported (only 1)"));
+  if (version != expected_version) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        name, ": ", kind, " version ", version, " is not supported (only ", expected_version, ")"));
   }
   const uint32_t crc = [&] {
     Cursor t(absl::string_view(bytes + kHeaderBytes - kCrcBytes, kCrcBytes));
@@ -450,11 +459,15 @@ absl::Status CheckCount(const std::string& name, absl::string_view field, uint64
 // Checks the section sizes against each other and the file, then returns the
 // table bytes (CRC verified) and the statistics bytes (CRC verified).
 struct Sections {
-  std::string table;  // without its CRC
-  std::string stats;  // without its CRC
+  std::string table;         // without its CRC
+  std::string stats;         // without its CRC
+  std::vector<float> grids;  // the MotionNet grid section's grids (CRC verified)
 };
+// `max_grids` > 0: the file ends with a grid section of at most that many
+// grids (MotionNet version 2).
 absl::StatusOr<Sections> ReadSections(const ByteSource& src, const Header& h, size_t record_bytes,
-                                      size_t entry_min, size_t entry_max, size_t stats_bytes) {
+                                      size_t entry_min, size_t entry_max, size_t stats_bytes,
+                                      uint32_t max_grids = 0) {
   const std::string& name = src.name();
   SAMP_RETURN_IF_ERROR(CheckSizeField(name, "stats_bytes", h.stats_bytes, stats_bytes));
   const uint64_t table_min = uint64_t{h.table_count} * entry_min + kCrcBytes;
@@ -466,7 +479,23 @@ absl::StatusOr<Sections> ReadSections(const ByteSource& src, const Header& h, si
   }
   // Counts are capped (2^26 records, 2^24 entries), so none of this overflows.
   const uint64_t records_end = kHeaderBytes + h.record_count * record_bytes;
-  const uint64_t expected = records_end + h.table_bytes + stats_bytes;
+  const uint64_t grids_at = records_end + h.table_bytes + stats_bytes;
+  uint32_t grid_count = 0;
+  if (max_grids > 0) {
+    if (src.size() < grids_at + 4) {
+      return absl::DataLossError(absl::StrCat(name, ": ", src.size(),
+                                              " bytes, but the grid "
+                                              "section starts at ",
+                                              grids_at, " (truncated)"));
+    }
+    char count[4];
+    SAMP_RETURN_IF_ERROR(src.ReadAt(grids_at, 4, count));
+    grid_count = Cursor(absl::string_view(count, 4)).U32();
+    SAMP_RETURN_IF_ERROR(CheckCount(name, "grid_count", grid_count, max_grids));
+  }
+  const uint64_t grid_section =
+      max_grids > 0 ? 4 + uint64_t{grid_count} * kGridBytes + kCrcBytes : 0;
+  const uint64_t expected = grids_at + grid_section;
   if (src.size() != expected) {
     return absl::DataLossError(
         absl::StrCat(name, ": ", src.size(), " bytes, but the header needs ", expected,
@@ -487,7 +516,53 @@ absl::StatusOr<Sections> ReadSections(const ByteSource& src, const Header& h, si
   if (Cursor(crc).U32() != Crc32(out.stats)) {
     return absl::DataLossError(absl::StrCat(name, ": statistics checksum mismatch"));
   }
+  if (max_grids > 0) {
+    std::string bytes(grid_section - kCrcBytes, '\0');
+    SAMP_RETURN_IF_ERROR(src.ReadAt(grids_at, bytes.size(), bytes.data()));
+    SAMP_RETURN_IF_ERROR(src.ReadAt(grids_at + bytes.size(), kCrcBytes, crc.data()));
+    if (Cursor(crc).U32() != Crc32(bytes)) {
+      return absl::DataLossError(absl::StrCat(name, ": grid section checksum mismatch"));
+    }
+    Cursor c(absl::string_view(bytes).substr(4));
+    out.grids.resize(uint64_t{grid_count} * L::kInteractionSize);
+    c.F32s(out.grids.data(), out.grids.size());
+    for (uint32_t g = 0; g < grid_count; ++g) {
+      SAMP_RETURN_IF_ERROR(
+          CheckGrid(absl::MakeConstSpan(out.grids.data() + uint64_t{g} * L::kInteractionSize,
+                                        L::kInteractionSize),
+                    absl::StrCat(name, ": grids[", g, "]")));
+    }
+  }
   return out;
+}
+
+// A frame as the record stores it: rotation column-major, translation.
+void PutFrame(std::string* out, const geometry::Rigid& frame) {
+  float v[kFrameFloats];
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) v[3 * c + r] = frame.linear()(r, c);
+  }
+  for (int r = 0; r < 3; ++r) v[9 + r] = frame.translation()(r);
+  PutF32s(out, v, kFrameFloats);
+}
+
+geometry::Rigid ParseFrame(Cursor* c) {
+  float v[kFrameFloats];
+  c->F32s(v, kFrameFloats);
+  geometry::Rigid frame = geometry::Rigid::Identity();
+  for (int col = 0; col < 3; ++col) {
+    for (int r = 0; r < 3; ++r) frame.linear()(r, col) = v[3 * col + r];
+  }
+  for (int r = 0; r < 3; ++r) frame.translation()(r) = v[9 + r];
+  return frame;
+}
+
+// Finite, with an orthonormal right-handed rotation (to float noise).
+bool IsRigid(const geometry::Rigid& frame) {
+  if (!frame.matrix().allFinite()) return false;
+  const Eigen::Matrix3f r = frame.linear();
+  return (r.transpose() * r - Eigen::Matrix3f::Identity()).cwiseAbs().maxCoeff() < 1e-3f &&
+         r.determinant() > 0.0f;
 }
 
 // Reads record `index` into `buffer` and checks its CRC.
@@ -624,9 +699,12 @@ struct MotionDatasetWriter::State {
   RunningStats y_stats{L::kMotionSize};
   RunningStats i_stats{L::kInteractionSize};
   uint64_t frames = 0;
+  std::vector<float> grids;  // the grid table, grids x 2048
   std::string record;
+  std::vector<float> expressed;  // a training frame's I, for the statistics
   absl::Status failure;
   bool finished = false;
+  uint32_t grid_count() const { return static_cast<uint32_t>(grids.size() / L::kInteractionSize); }
 };
 
 MotionDatasetWriter::MotionDatasetWriter(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -677,8 +755,21 @@ absl::StatusOr<uint32_t> MotionDatasetWriter::BeginSequence(std::string_view id_
   return static_cast<uint32_t>(s.sequences.size() - 1);
 }
 
+absl::StatusOr<uint32_t> MotionDatasetWriter::AddGrid(absl::Span<const float> world_grid) {
+  State& s = *state_;
+  SAMP_RETURN_IF_ERROR(UsableWriter(s.failure, s.finished));
+  SAMP_RETURN_IF_ERROR(CheckSize(world_grid, L::kInteractionSize, "grid"));
+  SAMP_RETURN_IF_ERROR(CheckGrid(world_grid, absl::StrCat("grids[", s.grid_count(), "]")));
+  if (s.grid_count() >= s.limits.max_grids) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("motion dataset: more than max_grids = ", s.limits.max_grids));
+  }
+  s.grids.insert(s.grids.end(), world_grid.begin(), world_grid.end());
+  return s.grid_count() - 1;
+}
+
 absl::Status MotionDatasetWriter::AddFrame(absl::Span<const float> x, absl::Span<const float> y,
-                                           absl::Span<const float> interaction) {
+                                           uint32_t grid, const geometry::Rigid& frame) {
   State& s = *state_;
   SAMP_RETURN_IF_ERROR(UsableWriter(s.failure, s.finished));
   if (s.sequences.empty()) {
@@ -686,7 +777,6 @@ absl::Status MotionDatasetWriter::AddFrame(absl::Span<const float> x, absl::Span
   }
   SAMP_RETURN_IF_ERROR(CheckSize(x, L::kMotionSize, "x"));
   SAMP_RETURN_IF_ERROR(CheckSize(y, L::kMotionSize, "y"));
-  SAMP_RETURN_IF_ERROR(CheckSize(interaction, L::kInteractionSize, "interaction"));
   if (s.frames >= s.limits.max_frames) {
     return absl::ResourceExhaustedError(
         absl::StrCat("motion dataset: more than max_frames = ", s.limits.max_frames));
@@ -694,7 +784,13 @@ absl::Status MotionDatasetWriter::AddFrame(absl::Span<const float> x, absl::Span
   const std::string prefix = absl::StrCat("frame ", s.frames, ": ");
   SAMP_RETURN_IF_ERROR(CheckValues(x, prefix + "x", MotionFeatureName));
   SAMP_RETURN_IF_ERROR(CheckValues(y, prefix + "y", MotionFeatureName));
-  SAMP_RETURN_IF_ERROR(CheckGrid(interaction, prefix + "interaction"));
+  if (grid != kNoGrid && grid >= s.grid_count()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(prefix, "grid: ", grid, " is not one of the ", s.grid_count(), " grids"));
+  }
+  if (!IsRigid(frame)) {
+    return absl::InvalidArgumentError(absl::StrCat(prefix, "frame: not finite and rigid"));
+  }
 
   MotionSequence& seq = s.sequences.back();
   s.record.clear();
@@ -702,7 +798,8 @@ absl::Status MotionDatasetWriter::AddFrame(absl::Span<const float> x, absl::Span
   PutU32(&s.record, static_cast<uint32_t>(seq.frame_count));
   PutF32s(&s.record, x);
   PutF32s(&s.record, y);
-  PutF32s(&s.record, interaction);
+  PutU32(&s.record, grid);
+  PutFrame(&s.record, frame);
   PutU32(&s.record, Crc32(s.record));
   s.failure = s.file.Write(s.record);
   SAMP_RETURN_IF_ERROR(s.failure);
@@ -712,9 +809,36 @@ absl::Status MotionDatasetWriter::AddFrame(absl::Span<const float> x, absl::Span
   if (seq.split == Split::kTrain) {
     s.x_stats.Add(x.data());
     s.y_stats.Add(y.data());
-    s.i_stats.Add(interaction.data());
+    s.expressed.resize(L::kInteractionSize);
+    if (grid == kNoGrid) {
+      std::fill(s.expressed.begin(), s.expressed.end(), 0.0f);
+    } else {
+      ExpressGrid(absl::MakeConstSpan(s.grids.data() + uint64_t{grid} * L::kInteractionSize,
+                                      L::kInteractionSize),
+                  frame, absl::MakeSpan(s.expressed));
+    }
+    s.i_stats.Add(s.expressed.data());
   }
   return absl::OkStatus();
+}
+
+absl::Status MotionDatasetWriter::AddFrame(absl::Span<const float> x, absl::Span<const float> y,
+                                           absl::Span<const float> interaction) {
+  State& s = *state_;
+  SAMP_RETURN_IF_ERROR(UsableWriter(s.failure, s.finished));
+  SAMP_RETURN_IF_ERROR(CheckSize(interaction, L::kInteractionSize, "interaction"));
+  SAMP_RETURN_IF_ERROR(CheckGrid(interaction, absl::StrCat("frame ", s.frames, ": interaction")));
+  uint32_t grid = kNoGrid;
+  if (std::any_of(interaction.begin(), interaction.end(), [](float v) { return v != 0.0f; })) {
+    const uint32_t last = s.grid_count();
+    if (last > 0 &&
+        std::equal(interaction.begin(), interaction.end(), s.grids.end() - L::kInteractionSize)) {
+      grid = last - 1;
+    } else {
+      SAMP_ASSIGN_OR_RETURN(grid, AddGrid(interaction));
+    }
+  }
+  return AddFrame(x, y, grid, geometry::Rigid::Identity());
 }
 
 absl::StatusOr<MotionDatasetSummary> MotionDatasetWriter::Finish() {
@@ -752,9 +876,14 @@ absl::StatusOr<MotionDatasetSummary> MotionDatasetWriter::Finish() {
   h.record_count = s.frames;
   h.table_bytes = table.size();
   h.stats_bytes = static_cast<uint32_t>(stats.size());
+  std::string grids;
+  PutU32(&grids, s.grid_count());
+  PutF32s(&grids, s.grids.data(), s.grids.size());
+  PutU32(&grids, Crc32(grids));
   absl::Status st = s.file.Write(table);
   if (st.ok()) st = s.file.Write(stats);
-  if (st.ok()) st = s.file.Commit(EncodeHeader(kMotionMagic, h));
+  if (st.ok()) st = s.file.Write(grids);
+  if (st.ok()) st = s.file.Commit(EncodeHeader(kMotionMagic, kMotionVersion, h));
   if (!st.ok()) {
     s.failure = st;
     s.file.Abandon();
@@ -786,7 +915,8 @@ absl::StatusOr<std::unique_ptr<const MotionDatasetReader>> MotionDatasetReader::
     std::unique_ptr<ByteSource> source, const DatasetLimits& limits) {
   SAMP_RETURN_IF_ERROR(ValidateDatasetLimits(limits));
   const std::string& name = source->name();
-  SAMP_ASSIGN_OR_RETURN(const Header h, ReadHeader(*source, kMotionMagic, "MotionNet dataset"));
+  SAMP_ASSIGN_OR_RETURN(const Header h,
+                        ReadHeader(*source, kMotionMagic, kMotionVersion, "MotionNet dataset"));
   SAMP_RETURN_IF_ERROR(CheckSizeField(name, "x_size", h.size_a, L::kMotionSize));
   SAMP_RETURN_IF_ERROR(CheckSizeField(name, "y_size", h.size_b, L::kMotionSize));
   SAMP_RETURN_IF_ERROR(CheckSizeField(name, "interaction_size", h.size_c, L::kInteractionSize));
@@ -794,7 +924,7 @@ absl::StatusOr<std::unique_ptr<const MotionDatasetReader>> MotionDatasetReader::
   SAMP_RETURN_IF_ERROR(CheckCount(name, "sequence_count", h.table_count, limits.max_sequences));
   SAMP_ASSIGN_OR_RETURN(Sections sections,
                         ReadSections(*source, h, kMotionRecordBytes, kMotionEntryMin,
-                                     kMotionEntryMax, kMotionStatsBytes));
+                                     kMotionEntryMax, kMotionStatsBytes, limits.max_grids));
 
   std::unique_ptr<MotionDatasetReader> reader(new MotionDatasetReader());
   reader->frame_count_ = h.record_count;
@@ -858,6 +988,7 @@ absl::StatusOr<std::unique_ptr<const MotionDatasetReader>> MotionDatasetReader::
         absl::StrCat(name, ": stats.frame_count ", stats.frame_count, " differs from the ",
                      reader->FrameCount(Split::kTrain), " training frames"));
   }
+  reader->grids_ = std::move(sections.grids);
   reader->source_ = std::move(source);
   return std::unique_ptr<const MotionDatasetReader>(std::move(reader));
 }
@@ -870,7 +1001,17 @@ uint64_t MotionDatasetReader::FrameCount(Split split) const {
   return n;
 }
 
-absl::Status MotionDatasetReader::ReadFrame(uint64_t index, MotionFrame* out) const {
+// A frame record's fields, checked against the sequence table and the grid
+// table.
+struct MotionDatasetReader::FrameFields {
+  uint32_t sequence = 0;
+  uint32_t frame_in_sequence = 0;
+  uint32_t grid = kNoGrid;
+  geometry::Rigid frame = geometry::Rigid::Identity();
+};
+
+absl::Status MotionDatasetReader::ReadRecordFields(uint64_t index, float* x, float* y,
+                                                   FrameFields* out) const {
   if (index >= frame_count_) {
     return absl::OutOfRangeError(
         absl::StrCat(source_->name(), ": frame ", index, " of ", frame_count_));
@@ -880,9 +1021,10 @@ absl::Status MotionDatasetReader::ReadFrame(uint64_t index, MotionFrame* out) co
   Cursor c(absl::string_view(buffer, kMotionRecordBytes));
   out->sequence = c.U32();
   out->frame_in_sequence = c.U32();
-  c.F32s(out->x.data(), out->x.size());
-  c.F32s(out->y.data(), out->y.size());
-  c.F32s(out->interaction.data(), out->interaction.size());
+  c.F32s(x, L::kMotionSize);
+  c.F32s(y, L::kMotionSize);
+  out->grid = c.U32();
+  out->frame = ParseFrame(&c);
   const std::string prefix = absl::StrCat(source_->name(), ": frame ", index);
   if (out->sequence >= sequences_.size() ||
       sequences_[out->sequence].first_frame + out->frame_in_sequence != index ||
@@ -891,9 +1033,32 @@ absl::Status MotionDatasetReader::ReadFrame(uint64_t index, MotionFrame* out) co
                                                    out->frame_in_sequence,
                                                    " disagrees with the sequence table"));
   }
-  SAMP_RETURN_IF_ERROR(CheckValues(out->x, prefix + ": x", MotionFeatureName));
-  SAMP_RETURN_IF_ERROR(CheckValues(out->y, prefix + ": y", MotionFeatureName));
-  SAMP_RETURN_IF_ERROR(CheckGrid(out->interaction, prefix + ": interaction"));
+  SAMP_RETURN_IF_ERROR(
+      CheckValues(absl::MakeConstSpan(x, L::kMotionSize), prefix + ": x", MotionFeatureName));
+  SAMP_RETURN_IF_ERROR(
+      CheckValues(absl::MakeConstSpan(y, L::kMotionSize), prefix + ": y", MotionFeatureName));
+  if (out->grid != kNoGrid && out->grid >= grid_count()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(prefix, ": grid ", out->grid, " is not one of the ", grid_count(), " grids"));
+  }
+  if (!IsRigid(out->frame)) {
+    return absl::InvalidArgumentError(absl::StrCat(prefix, ": frame: not finite and rigid"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status MotionDatasetReader::ReadFrame(uint64_t index, MotionFrame* out) const {
+  FrameFields fields;
+  SAMP_RETURN_IF_ERROR(ReadRecordFields(index, out->x.data(), out->y.data(), &fields));
+  out->sequence = fields.sequence;
+  out->frame_in_sequence = fields.frame_in_sequence;
+  if (fields.grid == kNoGrid) {
+    out->interaction.fill(0.0f);
+  } else {
+    ExpressGrid(absl::MakeConstSpan(grids_.data() + uint64_t{fields.grid} * L::kInteractionSize,
+                                    L::kInteractionSize),
+                fields.frame, absl::MakeSpan(out->interaction));
+  }
   return absl::OkStatus();
 }
 
@@ -905,24 +1070,57 @@ absl::StatusOr<MotionDatasetReader::Arrays> MotionDatasetReader::Load(
   }
   out.x.resize(out.frames * L::kMotionSize);
   out.y.resize(out.frames * L::kMotionSize);
-  out.interaction.resize(out.frames * L::kInteractionSize);
+  out.grid.resize(out.frames);
+  out.frame.resize(out.frames);
+  out.grids = grids_;
   out.sequence.resize(out.frames);
   out.frame_in_sequence.resize(out.frames);
-  auto frame = std::make_unique<MotionFrame>();
   uint64_t row = 0;
+  FrameFields fields;
   for (const MotionSequence& seq : sequences_) {
     if (split.has_value() && seq.split != *split) continue;
     for (uint64_t f = 0; f < seq.frame_count; ++f, ++row) {
-      SAMP_RETURN_IF_ERROR(ReadFrame(seq.first_frame + f, frame.get()));
-      std::copy(frame->x.begin(), frame->x.end(), out.x.begin() + row * L::kMotionSize);
-      std::copy(frame->y.begin(), frame->y.end(), out.y.begin() + row * L::kMotionSize);
-      std::copy(frame->interaction.begin(), frame->interaction.end(),
-                out.interaction.begin() + row * L::kInteractionSize);
-      out.sequence[row] = frame->sequence;
-      out.frame_in_sequence[row] = frame->frame_in_sequence;
+      SAMP_RETURN_IF_ERROR(ReadRecordFields(seq.first_frame + f,
+                                            out.x.data() + row * L::kMotionSize,
+                                            out.y.data() + row * L::kMotionSize, &fields));
+      out.grid[row] = fields.grid;
+      out.frame[row] = fields.frame;
+      out.sequence[row] = fields.sequence;
+      out.frame_in_sequence[row] = fields.frame_in_sequence;
     }
   }
   return out;
+}
+
+void MotionDatasetReader::Arrays::Interaction(uint64_t row, absl::Span<float> out) const {
+  if (row >= frames || out.size() != static_cast<size_t>(L::kInteractionSize)) std::abort();
+  if (grid[row] == kNoGrid) {
+    std::fill(out.begin(), out.end(), 0.0f);
+    return;
+  }
+  ExpressGrid(absl::MakeConstSpan(grids.data() + uint64_t{grid[row]} * L::kInteractionSize,
+                                  L::kInteractionSize),
+              frame[row], out);
+}
+
+void ExpressGrid(absl::Span<const float> world_grid, const geometry::Rigid& frame,
+                 absl::Span<float> out) {
+  if (world_grid.size() != static_cast<size_t>(L::kInteractionSize) ||
+      out.size() != static_cast<size_t>(L::kInteractionSize)) {
+    std::abort();
+  }
+  // scene::InteractionGrid::Query's arithmetic, step for step.
+  const Eigen::Matrix3f r = frame.linear().transpose();
+  const geometry::Vec3 t = -(r * frame.translation());
+  const float* w = world_grid.data();
+  float* o = out.data();
+  for (int c = 0; c < L::kGridCells; ++c, w += 4, o += 4) {
+    const geometry::Vec3 p = r * geometry::Vec3(w[0], w[1], w[2]) + t;
+    o[0] = p.x();
+    o[1] = p.y();
+    o[2] = p.z();
+    o[3] = w[3];
+  }
 }
 
 // ===========================================================================
@@ -1068,7 +1266,7 @@ absl::StatusOr<GoalDatasetSummary> GoalDatasetWriter::Finish() {
   h.stats_bytes = static_cast<uint32_t>(stats.size());
   absl::Status st = s.file.Write(table);
   if (st.ok()) st = s.file.Write(stats);
-  if (st.ok()) st = s.file.Commit(EncodeHeader(kGoalMagic, h));
+  if (st.ok()) st = s.file.Commit(EncodeHeader(kGoalMagic, kGoalVersion, h));
   if (!st.ok()) {
     s.failure = st;
     s.file.Abandon();
@@ -1100,7 +1298,8 @@ absl::StatusOr<std::unique_ptr<const GoalDatasetReader>> GoalDatasetReader::Open
     std::unique_ptr<ByteSource> source, const DatasetLimits& limits) {
   SAMP_RETURN_IF_ERROR(ValidateDatasetLimits(limits));
   const std::string& name = source->name();
-  SAMP_ASSIGN_OR_RETURN(const Header h, ReadHeader(*source, kGoalMagic, "GoalNet dataset"));
+  SAMP_ASSIGN_OR_RETURN(const Header h,
+                        ReadHeader(*source, kGoalMagic, kGoalVersion, "GoalNet dataset"));
   SAMP_RETURN_IF_ERROR(CheckSizeField(name, "grid_size", h.size_a, L::kInteractionSize));
   SAMP_RETURN_IF_ERROR(CheckSizeField(name, "goal_size", h.size_b, L::kGoalNetGoalSize));
   SAMP_RETURN_IF_ERROR(CheckSizeField(name, "reserved", h.size_c, 0));

@@ -1,7 +1,11 @@
 // The two training datasets of method.md and their files (docs/datasets.md):
 // - the MotionNet dataset: per frame X (647), Y (647) and I (2048) float32,
 //   grouped into sequences (one clip each) that carry the clip's id, the id
-//   of the object it interacts with and the train/test split;
+//   of the object it interacts with and the train/test split. I is stored
+//   as what it is made of (version 2): the frame's root and the index of
+//   an interaction grid in world coordinates, kept once per object
+//   placement in a grid table; readers rebuild it bit for bit
+//   (ExpressGrid), so a frame takes 5,240 bytes instead of 13,380;
 // - the GoalNet dataset: per sample an object's interaction grid (2048,
 //   relative to the object centre) and a goal (position 3, forward 3, in the
 //   same frame), grouped by object, each object in one split.
@@ -63,10 +67,13 @@ struct FeatureStats {
 inline constexpr size_t kMaxDatasetIdBytes = 256;
 
 struct DatasetLimits {
-  // [Limit: <= 2^26] MotionNet frames per file (13,380 bytes each; the
-  // default is about 27 GB).
+  // [Limit: <= 2^26] MotionNet frames per file (5,240 bytes each; the
+  // default is about 10 GB).
   uint64_t max_frames = 2'000'000;
   uint32_t max_sequences = 1'000'000;  // [Limit: <= 2^24]
+  // [Limit: <= 2^24] MotionNet interaction grids per file (8,192 bytes
+  // each; the default is about 1.6 GB).
+  uint32_t max_grids = 200'000;
   // [Limit: <= 2^26] GoalNet samples per file (8,236 bytes each; the
   // default is about 16 GB).
   uint64_t max_goal_samples = 2'000'000;
@@ -93,6 +100,19 @@ struct MotionStats {
   FeatureStats y;            // 647
   FeatureStats interaction;  // 2048
 };
+
+// An interaction grid in world coordinates, laid out as I
+// (FeatureLayout::kInteraction): per cell its centre's world x, y, z and
+// its occupancy in [0, 1]. A frame's I is this grid expressed in the
+// frame's root (scene::InteractionGrid::Query).
+inline constexpr uint32_t kNoGrid = 0xffffffffu;  // a frame with no target: I is all zeros
+
+// `world_grid` expressed in `frame` (frame-local -> world): each centre
+// mapped by frame^-1, occupancy copied; the arithmetic of
+// scene::InteractionGrid::Query, so the result is the same bits. Sizes
+// 2048 (the process aborts otherwise, as Query does).
+void ExpressGrid(absl::Span<const float> world_grid, const geometry::Rigid& frame,
+                 absl::Span<float> out);
 
 // One frame as stored.
 struct MotionFrame {
@@ -129,13 +149,29 @@ class MotionDatasetWriter {
   // beyond max_sequences; FailedPrecondition after Finish or a failed write.
   absl::StatusOr<uint32_t> BeginSequence(std::string_view id, std::string_view object_id,
                                          Split split);
+  // Registers an interaction grid in world coordinates (2048 floats, see
+  // kNoGrid's comment) for the frames that follow; returns its index.
+  // Grids are kept in memory until Finish. Errors: InvalidArgument for a
+  // wrong size, a value that is not finite or an occupancy outside [0, 1];
+  // ResourceExhausted beyond max_grids; FailedPrecondition after Finish or
+  // a failed write.
+  absl::StatusOr<uint32_t> AddGrid(absl::Span<const float> world_grid);
   // Appends one frame to the current sequence and, for a training sequence,
-  // to the statistics. Sizes 647, 647, 2048. Errors: FailedPrecondition
-  // before the first BeginSequence / after Finish or a failed write;
-  // InvalidArgument for a wrong size, a value that is not finite (naming it,
-  // e.g. "frame 12: y[5] (pose[pelvis].forward.z): not finite") or an
-  // occupancy outside [0, 1]; ResourceExhausted beyond max_frames; Internal
-  // for I/O errors (the writer is then failed).
+  // to the statistics: X and Y (647 each), and I as grid `grid` (an index
+  // AddGrid returned, or kNoGrid) expressed in `frame`, the frame's root.
+  // Errors: FailedPrecondition before the first BeginSequence / after
+  // Finish or a failed write; InvalidArgument for a wrong size, a value
+  // that is not finite (naming it, e.g. "frame 12: y[5]
+  // (pose[pelvis].forward.z): not finite"), a grid index not registered
+  // or a frame that is not finite and rigid; ResourceExhausted beyond
+  // max_frames; Internal for I/O errors (the writer is then failed).
+  absl::Status AddFrame(absl::Span<const float> x, absl::Span<const float> y, uint32_t grid,
+                        const geometry::Rigid& frame);
+  // The same with I given whole (2048 floats, the occupancies in [0, 1]):
+  // all zeros is kNoGrid; anything else is registered as a grid (the
+  // previous one again when the bytes are the same) with an identity
+  // frame, which expresses it unchanged. For small files and tests: a grid
+  // per distinct I costs 8 KB.
   absl::Status AddFrame(absl::Span<const float> x, absl::Span<const float> y,
                         absl::Span<const float> interaction);
   // Writes the sequence table, the statistics and the header, closes and
@@ -169,34 +205,50 @@ class MotionDatasetReader {
   // Frames in sequences of `split`.
   uint64_t FrameCount(Split split) const;
 
-  // Reads frame `index` (in [0, frame_count())) into `out`. Errors:
-  // OutOfRange for the index; DataLoss when its checksum fails;
-  // InvalidArgument when its sequence fields disagree with the table or a
-  // value is not finite. Thread-safe.
+  // Reads frame `index` (in [0, frame_count())) into `out`, its I rebuilt
+  // from its grid and root. Errors: OutOfRange for the index; DataLoss when
+  // its checksum fails; InvalidArgument when its sequence fields disagree
+  // with the table, a value is not finite, its grid is not in the table or
+  // its root is not rigid. Thread-safe.
   absl::Status ReadFrame(uint64_t index, MotionFrame* out) const;
 
   // All frames of `split` (or of both when nullopt), in file order, as
-  // row-major arrays: x and y are frames x 647, interaction frames x 2048.
+  // row-major arrays: x and y are frames x 647; I as stored (per frame its
+  // grid and root, the grid table once), rebuilt by Interaction.
   struct Arrays {
     uint64_t frames = 0;
     std::vector<float> x;
     std::vector<float> y;
-    std::vector<float> interaction;
+    std::vector<uint32_t> grid;               // per frame, an index into grids or kNoGrid
+    std::vector<geometry::Rigid> frame;       // per frame, its root
+    std::vector<float> grids;                 // the file's grid table, grids x 2048
     std::vector<uint32_t> sequence;           // per frame
     std::vector<uint32_t> frame_in_sequence;  // per frame
+    // Row `row`'s I (2048 floats), as ReadFrame gives it. Precondition:
+    // row < frames, out.size() == 2048.
+    void Interaction(uint64_t row, absl::Span<float> out) const;
   };
-  // Errors: those of ReadFrame. Allocates exactly the frames' size.
+  // Errors: those of ReadFrame. Allocates exactly the frames' size (5.2 KB
+  // a frame, and the grid table).
   absl::StatusOr<Arrays> Load(std::optional<Split> split) const;
+  uint32_t grid_count() const {
+    return static_cast<uint32_t>(grids_.size() / FeatureLayout::kInteractionSize);
+  }
 
  private:
   MotionDatasetReader() = default;
   static absl::StatusOr<std::unique_ptr<const MotionDatasetReader>> OpenSource(
       std::unique_ptr<internal::ByteSource> source, const DatasetLimits& limits);
+  // Frame `index`'s X and Y into x and y (647 each), the rest into `out`,
+  // checked (ReadFrame's errors).
+  struct FrameFields;
+  absl::Status ReadRecordFields(uint64_t index, float* x, float* y, FrameFields* out) const;
 
   std::unique_ptr<internal::ByteSource> source_;
   uint64_t frame_count_ = 0;
   std::vector<MotionSequence> sequences_;
   MotionStats stats_;
+  std::vector<float> grids_;  // the grid table, grids x 2048
 };
 
 // ===========================================================================

@@ -215,7 +215,7 @@ TEST(MotionTrainerTest, TheExportedDecoderEqualsLibtorchsAndSurvivesAFileRoundTr
   for (int c = 0; c < count; ++c) {
     const size_t f = 17 * c;
     std::copy_n(&arrays->x[f * kState], kState, x.col(c).data());
-    std::copy_n(&arrays->interaction[f * kInteraction], kInteraction, i.col(c).data());
+    arrays->Interaction(f, absl::MakeSpan(i.col(c).data(), kInteraction));
     for (int l = 0; l < z.rows(); ++l) z(l, c) = random.Normal();
   }
   auto torch_y = (*trainer)->TorchEvaluate(x, i, z);

@@ -165,7 +165,8 @@ TEST(MotionDatasetTest, LoadReturnsTheFramesOfOneSplitInFileOrder) {
   ASSERT_TRUE(test.ok()) << test.status();
   ASSERT_EQ(test->frames, 2u);
   EXPECT_EQ(test->x.size(), 2u * L::kMotionSize);
-  EXPECT_EQ(test->interaction.size(), 2u * L::kInteractionSize);
+  EXPECT_EQ(test->grid.size(), 2u);
+  EXPECT_EQ(test->frame.size(), 2u);
   EXPECT_EQ(test->sequence, (std::vector<uint32_t>{2, 2}));
   EXPECT_EQ(test->frame_in_sequence, (std::vector<uint32_t>{0, 1}));
   const FrameData second = MakeFrame(SeedOf(2, 1), 100.0f);
@@ -315,6 +316,118 @@ TEST(MotionDatasetTest, WriterRefusesBadInput) {
             absl::StatusCode::kFailedPrecondition);
 }
 
+// A grid in world coordinates: cell centres spread over a box, occupancies
+// in [0, 1].
+std::vector<float> WorldGrid(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> grid(L::kInteractionSize);
+  for (int c = 0; c < L::kGridCells; ++c) {
+    grid[4 * c + 0] = 3.0f + u(rng);
+    grid[4 * c + 1] = 0.5f + 0.5f * u(rng);
+    grid[4 * c + 2] = -2.0f + u(rng);
+    grid[4 * c + 3] = 0.5f + 0.5f * u(rng);
+  }
+  return grid;
+}
+
+geometry::Rigid Root(float yaw, float x, float z) {
+  return geometry::YawTranslation(yaw, geometry::Vec3(x, 0.0f, z));
+}
+
+// Version 2 keeps I as a grid index and the root: reading gives each
+// frame's grid in its root (and zeros without one), Load's arrays the same.
+TEST(MotionDatasetTest, GridFramesReadBackAsTheGridInTheirRoot) {
+  const std::string path = TempPath("grids.motion");
+  auto writer = MotionDatasetWriter::Create(path);
+  ASSERT_TRUE(writer.ok());
+  const std::vector<float> a = WorldGrid(1), b = WorldGrid(2);
+  auto ga = (*writer)->AddGrid(a);
+  auto gb = (*writer)->AddGrid(b);
+  ASSERT_TRUE(ga.ok() && gb.ok());
+  EXPECT_EQ(*ga, 0u);
+  EXPECT_EQ(*gb, 1u);
+  ASSERT_TRUE((*writer)->BeginSequence("s", "chair", Split::kTrain).ok());
+  const FrameData d = MakeFrame(3, 0.0f);
+  const std::vector<uint32_t> grids = {*ga, kNoGrid, *gb, *ga};
+  std::vector<geometry::Rigid> roots;
+  for (size_t f = 0; f < grids.size(); ++f) {
+    roots.push_back(Root(0.7f * static_cast<float>(f), 0.5f * f, -0.3f * f));
+    ASSERT_TRUE((*writer)->AddFrame(d.x, d.y, grids[f], roots.back()).ok());
+  }
+  auto summary = (*writer)->Finish();
+  ASSERT_TRUE(summary.ok()) << summary.status();
+  // Header, 4 frames of 5,240 bytes, the table (one 27-byte entry and its
+  // CRC), the statistics (26,748 bytes) and the grid section (a count, 2
+  // grids of 8,192 bytes, a CRC): docs/datasets.md.
+  constexpr uint64_t kBytes = 64 + 4 * 5240 + (27 + 4) + 26748 + (4 + 2 * 8192 + 4);
+  EXPECT_EQ(summary->file_bytes, kBytes);
+  EXPECT_EQ(ReadAll(path).size(), kBytes);
+  auto reader = MotionDatasetReader::Open(path);
+  ASSERT_TRUE(reader.ok()) << reader.status();
+  EXPECT_EQ((*reader)->grid_count(), 2u);
+  auto arrays = (*reader)->Load(std::nullopt);
+  ASSERT_TRUE(arrays.ok());
+  MotionFrame frame;
+  std::vector<float> loaded(L::kInteractionSize);
+  for (size_t f = 0; f < grids.size(); ++f) {
+    ASSERT_TRUE((*reader)->ReadFrame(f, &frame).ok());
+    arrays->Interaction(f, absl::MakeSpan(loaded));
+    EXPECT_TRUE(std::equal(loaded.begin(), loaded.end(), frame.interaction.begin())) << f;
+    const std::vector<float>* world = grids[f] == *ga ? &a : grids[f] == *gb ? &b : nullptr;
+    for (int c = 0; c < L::kGridCells; ++c) {
+      const float* got = &frame.interaction[4 * c];
+      if (world == nullptr) {
+        EXPECT_EQ(got[0], 0.0f);
+        EXPECT_EQ(got[3], 0.0f);
+        continue;
+      }
+      // The cell's centre in the root's frame: R^T (p - t), to rounding.
+      const geometry::Vec3 p((*world)[4 * c], (*world)[4 * c + 1], (*world)[4 * c + 2]);
+      const geometry::Vec3 local = roots[f].inverse() * p;
+      EXPECT_NEAR(got[0], local.x(), 1e-5f);
+      EXPECT_NEAR(got[1], local.y(), 1e-5f);
+      EXPECT_NEAR(got[2], local.z(), 1e-5f);
+      EXPECT_EQ(got[3], (*world)[4 * c + 3]);
+    }
+  }
+  // The statistics cover the rebuilt I.
+  EXPECT_EQ((*reader)->stats().frame_count, 4u);
+  float mean0 = 0.0f;
+  for (size_t f = 0; f < grids.size(); ++f) {
+    ASSERT_TRUE((*reader)->ReadFrame(f, &frame).ok());
+    mean0 += frame.interaction[0] / 4.0f;
+  }
+  EXPECT_NEAR((*reader)->stats().interaction.mean[0], mean0, 1e-4f);
+}
+
+TEST(MotionDatasetTest, GridsAndRootsAreChecked) {
+  auto writer = MotionDatasetWriter::Create(TempPath("badgrids.motion"));
+  ASSERT_TRUE(writer.ok());
+  std::vector<float> grid = WorldGrid(4);
+  grid[3] = 1.5f;  // an occupancy outside [0, 1]
+  EXPECT_THAT(Message((*writer)->AddGrid(grid).status()), HasSubstr("grids[0][3]"));
+  grid[3] = 0.5f;
+  EXPECT_EQ((*writer)->AddGrid(absl::MakeSpan(grid).subspan(1)).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  ASSERT_TRUE((*writer)->AddGrid(grid).ok());
+  ASSERT_TRUE((*writer)->BeginSequence("s", "", Split::kTrain).ok());
+  const FrameData d = MakeFrame(5, 0.0f);
+  EXPECT_THAT(Message((*writer)->AddFrame(d.x, d.y, 1, Root(0, 0, 0))),
+              HasSubstr("frame 0: grid: 1 is not one of the 1 grids"));
+  geometry::Rigid stretched = Root(0, 0, 0);
+  stretched.linear()(0, 0) = 2.0f;
+  EXPECT_THAT(Message((*writer)->AddFrame(d.x, d.y, 0, stretched)),
+              HasSubstr("frame 0: frame: not finite and rigid"));
+  EXPECT_TRUE((*writer)->AddFrame(d.x, d.y, 0, Root(1, 2, 3)).ok());
+  DatasetLimits limits;
+  limits.max_grids = 1;
+  auto small = MotionDatasetWriter::Create(TempPath("onegrid.motion"), limits);
+  ASSERT_TRUE(small.ok());
+  ASSERT_TRUE((*small)->AddGrid(grid).ok());
+  EXPECT_EQ((*small)->AddGrid(grid).status().code(), absl::StatusCode::kResourceExhausted);
+}
+
 TEST(MotionDatasetTest, WriterStreamsToAPartialFileAndRemovesItWhenAbandoned) {
   const std::string path = TempPath("abandoned.motion");
   std::remove(path.c_str());
@@ -323,10 +436,10 @@ TEST(MotionDatasetTest, WriterStreamsToAPartialFileAndRemovesItWhenAbandoned) {
     ASSERT_TRUE(writer.ok());
     ASSERT_TRUE((*writer)->BeginSequence("s", "", Split::kTrain).ok());
     const FrameData d = MakeFrame(1, 0.0f);
-    for (int i = 0; i < 10; ++i) ASSERT_TRUE((*writer)->AddFrame(d.x, d.y, d.interaction).ok());
+    for (int i = 0; i < 40; ++i) ASSERT_TRUE((*writer)->AddFrame(d.x, d.y, d.interaction).ok());
     EXPECT_FALSE(Exists(path));
     // The frames are on disk already (up to the stdio buffer), not held in memory.
-    EXPECT_GE(ReadAll(path + ".partial").size(), 10u * 13380u - 65536u);
+    EXPECT_GE(ReadAll(path + ".partial").size(), 40u * 5240u - 65536u);
   }
   EXPECT_FALSE(Exists(path));
   EXPECT_FALSE(Exists(path + ".partial"));
@@ -397,11 +510,12 @@ TEST(MotionDatasetTest, ForeignFilesAreRefusedWithTheReason) {
   magic[4] = 'X';
   EXPECT_THAT(Message(MotionDatasetReader::FromBytes(magic).status()),
               HasSubstr("not a MotionNet dataset"));
+  // Version 1 stored I whole in every frame; this reader reads 2.
   std::string version = bytes;
-  PutLe(&version, 8, 2, 4);
+  PutLe(&version, 8, 1, 4);
   ResealHeader(&version);
   EXPECT_THAT(Message(MotionDatasetReader::FromBytes(version).status()),
-              HasSubstr("version 2 is not supported"));
+              HasSubstr("version 1 is not supported (only 2)"));
   std::string layout = bytes;
   PutLe(&layout, 16, LayoutHash() + 1, 8);
   ResealHeader(&layout);

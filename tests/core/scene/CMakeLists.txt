@@ -18,7 +18,7 @@ samp_add_test(scene_occupancy_test
   LIBS samp::scene)
 samp_add_test(scene_interaction_grid_test
   SOURCES interaction_grid_test.cc
-  LIBS samp::scene)
+  LIBS samp::scene samp::model)
 samp_add_test(scene_test
   SOURCES scene_test.cc
   LIBS samp::scene)

@@ -1,8 +1,10 @@
 #include "core/scene/interaction_grid.h"
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
+#include "core/model/dataset.h"
 #include "gtest/gtest.h"
 
 namespace samp::scene {
@@ -75,6 +77,29 @@ TEST(InteractionGridTest, QueryCopiesTheOccupancyOfEachCell) {
   std::vector<float> out(InteractionGrid::kSize);
   grid.Query(geometry::Rigid::Identity(), absl::MakeSpan(out));
   for (int c = 0; c < InteractionGrid::kCells; ++c) EXPECT_EQ(out[4 * c + 3], c / 512.0f);
+}
+
+// The MotionNet dataset stores a grid once in world coordinates and
+// rebuilds each frame's I with model::ExpressGrid: the same bits as Query
+// (docs/datasets.md), so storing it that way loses nothing.
+TEST(InteractionGridTest, TheDatasetsRebuildGivesQuerysBits) {
+  const InteractionGrid grid(BoxPose(), kHalf, Ramp());
+  std::vector<float> world(InteractionGrid::kSize);
+  for (int c = 0; c < InteractionGrid::kCells; ++c) {
+    world[4 * c + 0] = grid.world_centres()[c].x();
+    world[4 * c + 1] = grid.world_centres()[c].y();
+    world[4 * c + 2] = grid.world_centres()[c].z();
+    world[4 * c + 3] = grid.occupancy()[c];
+  }
+  std::vector<float> queried(InteractionGrid::kSize), rebuilt(InteractionGrid::kSize);
+  for (int k = 0; k < 50; ++k) {
+    const geometry::Rigid root = geometry::YawTranslation(
+        0.37f * static_cast<float>(k), Vec3(0.11f * k - 2.0f, 0.0f, 1.3f - 0.07f * k));
+    grid.Query(root, absl::MakeSpan(queried));
+    model::ExpressGrid(world, root, absl::MakeSpan(rebuilt));
+    EXPECT_EQ(std::memcmp(queried.data(), rebuilt.data(), queried.size() * sizeof(float)), 0)
+        << "root " << k;
+  }
 }
 
 TEST(InteractionGridDeathTest, QueryAbortsOnAWrongOutputSize) {
