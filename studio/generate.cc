@@ -136,6 +136,9 @@ std::string RoomName(uint64_t seed, uint64_t room_seed) {
   return absl::StrFormat("gen-s%d-r%d", seed, room_seed);
 }
 
+// Library objects each room is given in turn (GenerateDatasets).
+constexpr size_t kCycledPerRoom = 2;
+
 // A uniform index in [0, count), count > 0.
 size_t PickIndex(SeededRandom* random, size_t count) {
   return std::min(count - 1, static_cast<size_t>(random->Uniform() * static_cast<float>(count)));
@@ -183,10 +186,16 @@ struct ClipResult {
   clip::Clip clip;
   ClipReport report;
   ClipPenetration penetration;
-  ContactConsistency claimed_contacts;   // as synthesised, before ConfirmContacts
-  ContactConsistency contacts;           // as written
-  int takes = 1;                         // performances until this one was kept
-  std::vector<float> x, y, interaction;  // frames x 647, 647, 2048
+  ContactConsistency claimed_contacts;  // as synthesised, before ConfirmContacts
+  ContactConsistency contacts;          // as written
+  int takes = 1;                        // performances until this one was kept
+  std::vector<float> x, y;              // frames x 647
+  // I as the dataset stores it: per frame the index of its target's grid
+  // into `grids` (or model::kNoGrid) and its root; the grids in world
+  // coordinates, 2048 floats each (model::MotionDatasetWriter::AddGrid).
+  std::vector<uint32_t> grid;
+  std::vector<geometry::Rigid> root;
+  std::vector<std::vector<float>> grids;
   std::array<uint64_t, clip::kActionCount> actions = {};
   // Which clip this is: an original or one of its twins.
   enum class Kind { kOriginal, kScaled, kSwitched };
@@ -198,25 +207,36 @@ struct ClipResult {
 };
 
 // X, Y and I of every frame but the last (Y needs the next frame). I is the
-// target object's grid relative to the frame's root, or the empty grid.
+// target object's grid relative to the frame's root, or the empty grid;
+// each target's grid is kept once, in world coordinates.
 absl::Status EncodeClipFrames(const clip::Clip& clip, const Room& room, ClipResult* out) {
   const size_t frames = clip.frames.size() < 2 ? 0 : clip.frames.size() - 1;
   out->x.resize(frames * FeatureLayout::kMotionSize);
   out->y.resize(frames * FeatureLayout::kMotionSize);
-  out->interaction.resize(frames * FeatureLayout::kInteractionSize);
+  out->grid.assign(frames, model::kNoGrid);
+  out->root.resize(frames);
+  std::map<const scene::SceneObject*, uint32_t> grid_of;
   for (size_t t = 0; t < frames; ++t) {
     absl::Span<float> x(out->x.data() + t * FeatureLayout::kMotionSize, FeatureLayout::kMotionSize);
     absl::Span<float> y(out->y.data() + t * FeatureLayout::kMotionSize, FeatureLayout::kMotionSize);
-    absl::Span<float> i(out->interaction.data() + t * FeatureLayout::kInteractionSize,
-                        FeatureLayout::kInteractionSize);
     if (absl::Status s = model::EncodeTrainingPair(clip, t, x, y); !s.ok()) return s;
     const clip::Frame& f = clip.frames[t];
+    out->root[t] = f.root;
     const scene::SceneObject* object =
         f.target.has_value() ? room.scene->FindObject(f.target->id) : nullptr;
     if (object != nullptr && object->grid.has_value()) {
-      object->grid->Query(f.root, i);
-    } else {
-      model::FillEmptyInteraction(i);
+      auto [it, added] = grid_of.emplace(object, static_cast<uint32_t>(out->grids.size()));
+      if (added) {
+        const scene::InteractionGrid& g = *object->grid;
+        std::vector<float>& world = out->grids.emplace_back(FeatureLayout::kInteractionSize);
+        for (int c = 0; c < scene::InteractionGrid::kCells; ++c) {
+          world[4 * c + 0] = g.world_centres()[c].x();
+          world[4 * c + 1] = g.world_centres()[c].y();
+          world[4 * c + 2] = g.world_centres()[c].z();
+          world[4 * c + 3] = g.occupancy()[c];
+        }
+      }
+      out->grid[t] = it->second;
     }
     const auto strongest = std::max_element(f.actions.begin(), f.actions.end());
     ++out->actions[static_cast<size_t>(strongest - f.actions.begin())];
@@ -600,10 +620,7 @@ std::optional<size_t> SwitchGoal(const furniture::FurnitureItem& item, const Roo
       continue;
     }
     if (candidate.action == furniture::GoalAction::kSit) {
-      const Vec3 position = pose * candidate.position;
-      const Vec2 stand = Vec2(position.x(), position.z()) +
-                         StandDistance(room.thigh_length, candidate.surface_height, 0.0f, 0.0f) *
-                             heading.normalized();
+      const Vec2 stand = SitStandPoint(item, g, pose, Vec3(heading.x(), 0.0f, heading.y()), room);
       if ((stand - goal.stand_point).norm() > room.approach_half_size) continue;
     }
     const float distance = (candidate.position - local_goal).norm();
@@ -819,10 +836,14 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
       }
     }
     const bool want_lie = !lie_pieces.empty() && random.Uniform() < 0.4f;
+    // The room's interaction clips take its pieces in turn first (the
+    // pieces the dataset's cycle required come first), so every piece
+    // placed is used; a piece with no way there falls back to a draw.
+    const uint64_t turn = clip_index - clip_index / 3;
     for (int attempt = 0; attempt < kMaxPathTries && !planned; ++attempt) {
-      const RoomPiece& piece =
-          want_lie ? *lie_pieces[PickIndex(&random, lie_pieces.size())]
-                   : room.interactables[PickIndex(&random, room.interactables.size())];
+      const size_t count = want_lie ? lie_pieces.size() : room.interactables.size();
+      const size_t index = attempt == 0 ? turn % count : PickIndex(&random, count);
+      const RoomPiece& piece = want_lie ? *lie_pieces[index] : room.interactables[index];
       std::vector<const RoomGoal*> goals;
       for (const RoomGoal& g : piece.goals) {
         if (!want_lie || g.action == furniture::GoalAction::kLie) goals.push_back(&g);
@@ -931,16 +952,27 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
     const bool test = room_index % static_cast<uint64_t>(options.test_room_every) ==
                       static_cast<uint64_t>(options.test_room_every - 1);
     room_options.split = test ? ItemSplit::kHeldOut : ItemSplit::kTraining;
-    // Each room holds the next object of its split in turn, so every seat
-    // and bed of the library is used, not only the likeliest draws.
+    // Each room holds the next kCycledPerRoom objects of its split in turn,
+    // so every seat and bed of the library is used, not only the likeliest
+    // draws (a few hundred parametric pieces need two a room to be reached).
     const std::vector<std::string>& cycle = test ? test_items : train_items;
     if (!cycle.empty() && room_options.required_items.empty()) {
       const uint64_t turn = test ? test_rooms++ : train_rooms++;
-      room_options.required_items = {cycle[turn % cycle.size()]};
+      const size_t count = std::min<size_t>(
+          {kCycledPerRoom, cycle.size(), static_cast<size_t>(room_options.max_interactables)});
+      for (size_t k = 0; k < count; ++k) {
+        room_options.required_items.push_back(cycle[(turn * count + k) % cycle.size()]);
+      }
     }
     const uint64_t room_seed = Mix(options.seed, room_index);
     ++room_index;
     absl::StatusOr<Room> room = GenerateRoom(library, room_seed, room_options);
+    if (!room.ok() && absl::IsResourceExhausted(room.status()) &&
+        room_options.required_items.size() > 1) {
+      // Two large pieces may not both fit: the room keeps the first.
+      room_options.required_items.resize(1);
+      room = GenerateRoom(library, room_seed, room_options);
+    }
     if (!room.ok()) {
       if (absl::IsResourceExhausted(room.status()) && ++failed_rooms < kMaxFailedRooms) continue;
       return room.status();
@@ -969,14 +1001,19 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
           (*motion)->BeginSequence(c.sequence_id, c.object_id, split);
       if (!sequence.ok()) return sequence.status();
       const size_t frames = c.x.size() / FeatureLayout::kMotionSize;
+      std::vector<uint32_t> file_grid(c.grids.size());
+      for (size_t g = 0; g < c.grids.size(); ++g) {
+        absl::StatusOr<uint32_t> index = (*motion)->AddGrid(c.grids[g]);
+        if (!index.ok()) return index.status();
+        file_grid[g] = *index;
+      }
       for (size_t t = 0; t < frames; ++t) {
         absl::Status added = (*motion)->AddFrame(
             absl::MakeConstSpan(c.x.data() + t * FeatureLayout::kMotionSize,
                                 FeatureLayout::kMotionSize),
             absl::MakeConstSpan(c.y.data() + t * FeatureLayout::kMotionSize,
                                 FeatureLayout::kMotionSize),
-            absl::MakeConstSpan(c.interaction.data() + t * FeatureLayout::kInteractionSize,
-                                FeatureLayout::kInteractionSize));
+            c.grid[t] == model::kNoGrid ? model::kNoGrid : file_grid[c.grid[t]], c.root[t]);
         if (!added.ok()) return added;
       }
       report.frames += frames;

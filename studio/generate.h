@@ -157,10 +157,12 @@ struct GenerateReport {
 // The script of clip `clip_index` in `room`: from a free point, either an
 // interaction (walk along a navmesh path to one of the room's goals, sit or
 // lie in a random style for 2-8 s, get up and walk or run to another free
-// point) or, for one clip in four, a tour between free points walking and
-// running with idle stops. `object_id` is set to the catalog id of the
-// object sat or lain on ("" for a tour). Deterministic per (room, index,
-// seed). Errors: those of the navmesh query and ToInteractionTarget.
+// point) or, for every third clip, a tour between free points walking and
+// running with idle stops. Interactions take the room's pieces in turn
+// (the room's n-th interaction tries piece n mod the count first, among
+// the pieces to lie on when it lies), so every piece placed is used. `object_id` is set to the
+// catalog id of the object sat or lain on ("" for a tour). Deterministic per (room, index, seed).
+// Errors: those of the navmesh query and ToInteractionTarget.
 struct PlannedClip {
   LocomotionScript script;
   LocomotionStyle style;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -43,6 +44,9 @@ constexpr int kMaxStarts = 4;
 constexpr int kMaxStartDraws = 64;
 // Facings tried for an any-direction seat, a quarter-eighth turn apart.
 constexpr int kAnyDirectionFacings = 8;
+// A high bed's edge seat perches nearer the edge (PlaceGoal).
+constexpr float kHighEdgePerch = 0.32f;  // [Units: m of inset per m of height]
+constexpr float kMinEdgeInset = 0.05f;   // [Units: m]
 // The seated body's floor plan, in the goal's frame (metres from the
 // pelvis): from the back of the torso to past the knees, and the arms'
 // reach to either side. Walls and other pieces must stay out of it: a
@@ -250,6 +254,20 @@ float HeadRestHeight(const scene::Scene& scene, const Vec3& pelvis, const Vec3& 
   return top > surface_height + 0.01f ? top : 0.0f;
 }
 
+// How far in front of sit goal `goal`'s pelvis the root stands, for a seat
+// whose front is `seat_front` ahead of it: one rule for the rooms, their
+// placement and the twins (the body's own StandDistance, a 1.75 m body's
+// thigh and scale, with the seat front that keeps the calves out of a deep
+// seat).
+float SitStandDistance(const InteractionGoal& goal, float seat_front, const RoomOptions& options) {
+  return StandDistance(options.thigh_length, goal.surface_height, seat_front, 1.0f);
+}
+
+// The seat front of goal `g` of `item` facing `local_forward` (object-local).
+float LocalSeatFront(const FurnitureItem& item, size_t g, const Vec3& local_forward) {
+  return furniture::SeatFrontDistance(item.mesh, item.goals[g], local_forward);
+}
+
 // The world form of goal `g` of `item` placed by `pose` in `scene` (see
 // PieceGoal, which checks the arguments this takes on trust).
 RoomGoal PlaceGoal(const FurnitureItem& item, size_t g, const Rigid& pose,
@@ -272,14 +290,21 @@ RoomGoal PlaceGoal(const FurnitureItem& item, size_t g, const Rigid& pose,
   out.forward = pose.linear() * local_forward;
   if (goal.action == GoalAction::kSit) {
     if (goal.any_direction) out.forward = facing;
+    const float front = LocalSeatFront(item, g, pose.linear().transpose() * out.forward);
     out.stand_point =
-        Xz(out.position) +
-        StandDistance(options.thigh_length, goal.surface_height, 0.0f, 0.0f) * Xz(out.forward);
+        Xz(out.position) + SitStandDistance(goal, front, options) * Xz(out.forward).normalized();
     out.approach_point = out.stand_point;
     return out;
   }
   // Lying: an edge seat on each side of the bed across `forward`, at the
-  // mattress edge (from the item's bounds) less the inset.
+  // mattress edge (from the item's bounds) less the inset. Above knee
+  // height the feet still reach the floor only with the thighs sloping
+  // down, which cut through the edge unless the pelvis perches nearer it:
+  // the inset shrinks by kHighEdgePerch a metre of height over 0.5 m, to
+  // kMinEdgeInset.
+  const float inset =
+      std::max(std::min(options.edge_inset, kMinEdgeInset),
+               options.edge_inset - kHighEdgePerch * std::max(0.0f, goal.surface_height - 0.5f));
   const Aabb local = BoundsOf(item);
   const Vec3 lateral = Vec3::UnitY().cross(local_forward).normalized();
   for (float sign : {1.0f, -1.0f}) {
@@ -293,21 +318,20 @@ RoomGoal PlaceGoal(const FurnitureItem& item, size_t g, const Rigid& pose,
       const float bound = d > 0 ? local.max[axis] : local.min[axis];
       exit = std::min(exit, (bound - goal.position[axis]) / d);
     }
-    if (!std::isfinite(exit) || exit <= options.edge_inset) continue;
+    if (!std::isfinite(exit) || exit <= inset) continue;
     // The bounds are the edge only where the surface reaches them: an
     // L-shaped sofa's box spans its empty corner, and an edge there would
     // seat the character on air. Such a side has no edge seat.
     if (SurfaceExit(scene, out.position, pose.linear() * out_dir, out.surface_height, exit) <
-        exit - options.edge_inset) {
+        exit - inset) {
       continue;
     }
-    Vec3 edge_local = goal.position + (exit - options.edge_inset) * out_dir;
+    Vec3 edge_local = goal.position + (exit - inset) * out_dir;
     edge_local.y() = goal.surface_height + options.edge_height;
     EdgeSeat edge;
     edge.position = pose * edge_local;
     edge.forward = pose.linear() * out_dir;
-    if (EdgeBlocked(scene, edge.position, edge.forward, out.surface_height,
-                    options.edge_inset + 0.1f)) {
+    if (EdgeBlocked(scene, edge.position, edge.forward, out.surface_height, inset + 0.1f)) {
       continue;
     }
     edge.stand_point =
@@ -574,12 +598,12 @@ class RoomGenerator {
       if (!p.footprint.InsideBox(hx + 1e-4f, hz + 1e-4f)) continue;
       bool fits = true;
       if (interactable) {
-        for (const InteractionGoal& g : item.goals) {
+        for (size_t gi = 0; gi < item.goals.size(); ++gi) {
+          const InteractionGoal& g = item.goals[gi];
           if (g.action != GoalAction::kSit || g.any_direction) continue;
           const Vec2 forward = Xz(p.pose.linear() * g.forward).normalized();
-          const Vec2 stand =
-              Xz(p.pose * g.position) +
-              StandDistance(options_.thigh_length, g.surface_height, 0.0f, 0.0f) * forward;
+          const Vec2 stand = Xz(p.pose * g.position) +
+                             SitStandDistance(g, SeatFront(p.item_index, gi), options_) * forward;
           Footprint zone = ApproachZone(stand, forward, options_.approach_half_size);
           fits = fits && zone.InsideBox(width_ / 2, depth_ / 2);
           p.zones.push_back(zone);
@@ -641,6 +665,17 @@ class RoomGenerator {
     }
     *approach = end;
     return true;
+  }
+
+  // The seat front of a fixed-facing goal, measured once per item and goal
+  // (placement tries many poses).
+  float SeatFront(size_t item_index, size_t g) {
+    auto [it, added] = seat_fronts_.emplace(std::make_pair(item_index, g), 0.0f);
+    if (added) {
+      const FurnitureItem& item = library_.items[item_index];
+      it->second = LocalSeatFront(item, g, item.goals[g].forward);
+    }
+    return it->second;
   }
 
   // Whether the seated body's floor plan (kBodyBehind .. kBodyAhead, +-
@@ -721,6 +756,7 @@ class RoomGenerator {
   const RoomOptions& options_;
   const uint64_t seed_;
   SeededRandom rng_;
+  std::map<std::pair<size_t, size_t>, float> seat_fronts_;
   float width_ = 0.0f, depth_ = 0.0f;
   std::vector<Placement> placements_;
   std::vector<std::string> ids_;
@@ -786,6 +822,14 @@ absl::StatusOr<Room> GenerateRoom(const FurnitureLibrary& library, uint64_t seed
   SAMP_RETURN_IF_ERROR(ValidateRoomOptions(options));
   RoomGenerator generator(library, seed, options);
   return generator.Generate();
+}
+
+Vec2 SitStandPoint(const FurnitureItem& item, size_t goal_index, const Rigid& pose,
+                   const Vec3& forward, const RoomOptions& options) {
+  const InteractionGoal& goal = item.goals[goal_index];
+  const float front = LocalSeatFront(item, goal_index, pose.linear().transpose() * forward);
+  return Xz(pose * goal.position) +
+         SitStandDistance(goal, front, options) * Xz(forward).normalized();
 }
 
 absl::StatusOr<RoomGoal> PieceGoal(const FurnitureLibrary& library, const RoomPiece& piece,

@@ -80,8 +80,8 @@ struct RoomOptions {
   // The walking character the navmesh is built for, and the thigh length
   // of the body whose stand points are checked (a 1.75 m body's). The
   // stand point is where the root stands before sitting: in front of the
-  // seated pelvis by studio::StandDistance (locomotion.h), with no seat
-  // geometry known yet.
+  // seated pelvis by studio::StandDistance (locomotion.h), beyond the
+  // seat's front (SitStandPoint).
   nav::AgentParams agent = {0.25f, 1.8f, 0.2f, 45.0f};
   float thigh_length = 0.40f;  // [Units: m] [Limit: 0.1 .. 1]
   // A goal is reachable when the navmesh path from the start ends within
@@ -219,6 +219,17 @@ absl::StatusOr<RoomGoal> PieceGoal(const furniture::FurnitureLibrary& library,
                                    const RoomPiece& piece, size_t goal_index,
                                    const scene::Scene& scene, const RoomOptions& options,
                                    const geometry::Vec3& facing = geometry::Vec3::UnitZ());
+
+// Where the root stands before sitting on sit goal `goal_index` of `item`
+// placed by `pose` (local -> world), facing `forward` (world, horizontal
+// unit): in front of the seated pelvis by StandDistance with
+// options.thigh_length, beyond the seat's front edge
+// (furniture::SeatFrontDistance plus 0.15 m), so a deep seat's stand point
+// is not under its cushion. World (x, z). Precondition: the index is in
+// range and names a sit goal.
+geometry::Vec2 SitStandPoint(const furniture::FurnitureItem& item, size_t goal_index,
+                             const geometry::Rigid& pose, const geometry::Vec3& forward,
+                             const RoomOptions& options);
 
 // The category a library item is built with in a room: its own, except
 // kObstacle for a seat or bed placed as clutter (not `interactable`), which

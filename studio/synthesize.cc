@@ -800,7 +800,8 @@ class Synthesizer {
         if (j != Joint::kPelvis)
           q[skeleton::Index(j)] = skeleton::ClampToLimits(j, q[skeleton::Index(j)]);
       }
-      KeepLyingFeetAboveFloor(&pose);
+      FoldLegAboveFloor(/*left=*/true, &pose);
+      FoldLegAboveFloor(/*left=*/false, &pose);
     }
     return pose;
   }
@@ -1099,24 +1100,30 @@ class Synthesizer {
     }
   }
 
-  // On a low bed or sofa the folded legs, turning with the reclining
-  // trunk, can sweep a foot through the floor: such a leg folds further
-  // at the hip (in the pelvis's frame, 6 degrees at a time, up to 60)
-  // until the sole clears the floor, as a person lifts the feet.
-  void KeepLyingFeetAboveFloor(Pose* pose) const {
-    for (const bool left : {true, false}) {
-      const Joint hip = left ? Joint::kLeftHip : Joint::kRightHip;
-      const Joint ankle = left ? Joint::kLeftAnkle : Joint::kRightAnkle;
-      const Joint toes = left ? Joint::kLeftFoot : Joint::kRightFoot;
-      Quat& q = pose->local_rotations[skeleton::Index(hip)];
-      for (int step = 0; step < 10; ++step) {
-        const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, *pose);
-        if (DepthBelowFloor(g.positions[skeleton::Index(ankle)],
-                            g.positions[skeleton::Index(toes)]) <= 0.003f) {
-          break;
-        }
-        q = skeleton::ClampToLimits(hip, Pitch(-6.0f * kDeg) * q);
-      }
+  // A leg off the floor whose sole still goes below it (on a low bed or
+  // sofa the folded legs turn with the reclining trunk; on a low stool the
+  // hip's limits may hold a moving foot down) folds further at the hip,
+  // in the pelvis's frame, 6 degrees at a time up to 60, until the sole
+  // clears the floor, as a person lifts the foot; then, at the hip's
+  // limit, the knee bends 8 degrees at a time, up to 80.
+  void FoldLegAboveFloor(bool left, Pose* pose) const {
+    const Joint hip = left ? Joint::kLeftHip : Joint::kRightHip;
+    const Joint ankle = left ? Joint::kLeftAnkle : Joint::kRightAnkle;
+    const Joint toes = left ? Joint::kLeftFoot : Joint::kRightFoot;
+    const Joint knee = left ? Joint::kLeftKnee : Joint::kRightKnee;
+    auto below = [&] {
+      const skeleton::GlobalPose g = skeleton::ForwardKinematics(sk_, *pose);
+      return DepthBelowFloor(g.positions[skeleton::Index(ankle)],
+                             g.positions[skeleton::Index(toes)]) > 0.003f;
+    };
+    Quat& q = pose->local_rotations[skeleton::Index(hip)];
+    for (int step = 0; step < 10 && below(); ++step) {
+      q = skeleton::ClampToLimits(hip, Pitch(-6.0f * kDeg) * q);
+    }
+    // A hip at its limit: the knee bends the shin back up instead.
+    Quat& k = pose->local_rotations[skeleton::Index(knee)];
+    for (int step = 0; step < 10 && below(); ++step) {
+      k = skeleton::ClampToLimits(knee, k * Pitch(8.0f * kDeg));
     }
   }
 
@@ -1350,6 +1357,9 @@ class Synthesizer {
       if (depth <= 0.003f) break;
       target.y() += depth + 0.005f;
     }
+    // Where the limits still hold the foot in the floor (a leg moving
+    // apart on a low stool), the hip folds it out.
+    FoldLegAboveFloor(left, pose);
   }
 
   // How far the lower of a foot's sole points (ankle and ball, each less

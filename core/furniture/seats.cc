@@ -1620,6 +1620,42 @@ absl::StatusOr<std::vector<InteractionGoal>> GoalsOn(const scene::TriangleMesh& 
 
 // ---------------------------------------------------------------------------
 
+float SeatFrontDistance(const scene::TriangleMesh& mesh, const InteractionGoal& goal,
+                        const Vec3& forward) {
+  if (goal.action != GoalAction::kSit) return 0.0f;
+  constexpr float kStep = 0.02f, kSide = 0.12f, kDrop = 0.08f, kMaxFront = 2.0f;
+  const Vec3 ahead = Vec3(forward.x(), 0.0f, forward.z()).normalized();
+  const Vec3 left = Vec3::UnitY().cross(ahead);
+  const Vec3 from(goal.position.x(), 0.0f, goal.position.z());
+  // The triangles whose footprint meets the probes' corridor.
+  scene::TriangleMesh corridor;
+  corridor.vertices = mesh.vertices;
+  for (const auto& t : mesh.triangles) {
+    float lo_a = geometry::kInfinity, hi_a = -geometry::kInfinity, lo_s = geometry::kInfinity,
+          hi_s = -geometry::kInfinity;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 d = mesh.vertices[t[k]] - from;
+      lo_a = std::min(lo_a, d.dot(ahead));
+      hi_a = std::max(hi_a, d.dot(ahead));
+      lo_s = std::min(lo_s, d.dot(left));
+      hi_s = std::max(hi_s, d.dot(left));
+    }
+    if (hi_a >= 0.0f && lo_a <= kMaxFront && hi_s >= -kSide - 1e-3f && lo_s <= kSide + 1e-3f) {
+      corridor.triangles.push_back(t);
+    }
+  }
+  const float surface = goal.surface_height;
+  for (float d = 0.0f; d <= kMaxFront; d += kStep) {
+    bool on_seat = false;
+    for (const float side : {-kSide, 0.0f, kSide}) {
+      const Vec3 p = from + d * ahead + side * left;
+      on_seat = on_seat || SurfaceBelow(corridor, p.x(), p.z(), surface + 0.02f) >= surface - kDrop;
+    }
+    if (!on_seat) return d;
+  }
+  return kMaxFront;
+}
+
 const FurnitureItem* FurnitureLibrary::Find(std::string_view short_id) const {
   for (const FurnitureItem& item : items) {
     if (item.short_id == short_id) return &item;

@@ -169,6 +169,17 @@ absl::StatusOr<std::vector<InteractionGoal>> FindGoals(const scene::TriangleMesh
 absl::Status CheckGoal(const scene::TriangleMesh& mesh, scene::ObjectCategory category,
                        const InteractionGoal& goal);
 
+// How far ahead of sit goal `goal`'s pelvis, along `forward` (object-local,
+// horizontal unit), the seat ends: the first distance, probing every 2 cm
+// on the body's midline and 0.12 m to each side, where the mesh's top at
+// or below the seat surface lies more than 8 cm under it (or there is
+// none) on all three lines. A person about to sit stands beyond it (the
+// studio's stand points). At most 2 m; 0 for a goal that is not a sit
+// goal. Deterministic; one pass over the triangles, then only those in the
+// probes' corridor.
+float SeatFrontDistance(const scene::TriangleMesh& mesh, const InteractionGoal& goal,
+                        const geometry::Vec3& forward);
+
 // The fixed held-out set: short ids of CC0 seats and beds reserved for
 // testing (7 of 30, about 1 in 5, with at least one chair, sofa and bed;
 // chosen once and written in seats.cc). Thread-safe.

@@ -529,7 +529,11 @@ void BuildSofa(const PieceParams& p, ParametricPiece* out) {
   run.back_to = p.loose_cushions ? run.length : run.length + (p.chaise ? 0.0f : p.arm_width);
   if (p.chaise) run.chaise_from = run.length - s;
   out->mesh = BuildSofaRun(p, run);
-  for (int k = 0; k < p.sofa_seats; ++k) {
+  // The chaise's seat has no sit goal: sitting there, the legs rest along
+  // the chaise, which the studio's sitting styles do not do (they hang
+  // the shins down through it).
+  const int upright_seats = p.chaise ? p.sofa_seats - 1 : p.sofa_seats;
+  for (int k = 0; k < upright_seats; ++k) {
     out->goals.push_back(SofaSeatGoal(p, s * (static_cast<float>(k) + 0.5f)));
   }
   if (run.length >= kSofaLieLength) {

@@ -117,7 +117,8 @@ struct ParametricPiece {
 //   per 0.50 m of its length, facing +Z; high seats (0.55 m and up) get
 //   the foot rung or ring as the goal's rung;
 // - a sofa has a sit goal per seat against the back, facing +Z (no
-//   armrests: an end seat has one arm), and one lie goal along it when
+//   armrests: an end seat has one arm; none on a chaise, where the legs
+//   would rest along it), and one lie goal along it when
 //   1.8 m or more lie between its ends, head toward +X (-X mirrored);
 // - a corner sofa has its long run's seats facing +Z and the short run's
 //   facing away from its side back (none in the corner, whose facing is

@@ -196,9 +196,9 @@ TEST_F(GenerateTest, SameSeedSameBytesWhateverTheThreadCount) {
   GenerateOptions two = Mini(b, 2);
   one.target_frames = two.target_frames = 400;
   one.clips_per_room = two.clips_per_room = 3;
-  // Twins of both kinds made on the workers too (seed 2's first room has
+  // Twins of both kinds made on the workers too (seed 5's first room has
   // pieces that another item of the library may replace; seed 7's not).
-  one.seed = two.seed = 2;
+  one.seed = two.seed = 5;
   one.augment_share = two.augment_share = 1.0f;
   one.switch_share = two.switch_share = 1.0f;
   absl::StatusOr<GenerateReport> first = GenerateDatasets(*library_, one, nullptr);
@@ -367,7 +367,7 @@ TEST_F(GenerateTest, SwitchedTwinsSitOnAnotherObjectOfTheirCategoryAndSplit) {
   const std::string dir = ::testing::TempDir() + "/generate_switched";
   std::filesystem::remove_all(dir);
   GenerateOptions o = Mini(dir, 2);
-  o.seed = 2;  // rooms with pieces that another item may replace
+  o.seed = 5;  // rooms with pieces that another item may replace
   o.augment_share = 0.0f;
   o.switch_share = 1.0f;
   o.clips_per_room = 4;

@@ -288,9 +288,10 @@ TEST_F(RoomFileTest, FormatRefusesAnObjectThatIsNeitherPieceNorBox) {
 TEST_F(RoomFileTest, CheckMeasuresGeneratedClipsAgainstTheirRooms) {
   const std::string dir = ::testing::TempDir() + "/room_file_check";
   std::filesystem::remove_all(dir);
+  // Seed 5: its mini rooms hold a piece another item may replace.
   testing::CommandRun generated = testing::RunStudio(
       "generate --mini --quiet --write_clips --augment_share=1 "
-      "--switch_share=1 --out=" +
+      "--switch_share=1 --seed=5 --out=" +
       dir);
   ASSERT_TRUE(generated.exit_status == 0 || generated.exit_status == 3) << generated.output;
   std::string clip;

@@ -366,6 +366,24 @@ TEST(GenerateRoomTest, TheSeatedBodyStaysInsideTheWallsAndOffOtherPieces) {
   EXPECT_GT(sit_goals, 40);
 }
 
+// A deep seat's stand point lies beyond its front edge (0.15 m past it),
+// not under its cushion where the thigh rule alone would put it.
+TEST(SitStandPointTest, StandsBeyondADeepSeatsFront) {
+  const FurnitureItem sofa = Sofa();  // seat front at z = 0.45, goals at z = 0.05
+  const geometry::Rigid pose = geometry::YawTranslation(0.0f, Vec3(1.0f, 0.0f, 2.0f));
+  RoomOptions options;
+  const Vec2 stand = SitStandPoint(sofa, 0, pose, Vec3::UnitZ(), options);
+  EXPECT_NEAR(stand.x(), 1.0f - 0.6f, 1e-5f);
+  EXPECT_NEAR(stand.y(), 2.0f + 0.05f + 0.42f + 0.15f, 0.021f);
+  // The test chair's solid block reaches 0.22 m ahead of its goal: past
+  // the thigh rule's 0.32 m only by the 0.15 m margin.
+  const FurnitureItem chair = Chair("c", 0.22f, 0.45f, false);
+  const Vec2 chair_stand =
+      SitStandPoint(chair, 0, geometry::Rigid::Identity(), Vec3::UnitZ(), options);
+  EXPECT_NEAR(chair_stand.y(), 0.24f + 0.15f, 0.021f);
+  EXPECT_GT(chair_stand.y(), StandDistance(options.thigh_length, 0.45f));
+}
+
 TEST(GenerateRoomTest, SofaIsNeverLainOnFromBehindItsBack) {
   RoomOptions options = AnySplit();
   options.required_items = {"sofa"};

@@ -165,6 +165,31 @@ TEST(FindGoalsTest, BoxChairHasOneGoalInFrontOfItsBack) {
   EXPECT_LT(Degrees(g.forward, Vec3::UnitZ()), 3.0f);
 }
 
+// The seat's front as a person about to sit sees it: where the surface
+// under the body's midline and 0.12 m to each side ends.
+TEST(SeatFrontDistanceTest, MeasuresToTheSeatsFrontEdgeAlongTheFacing) {
+  InteractionGoal goal;
+  goal.action = GoalAction::kSit;
+  goal.surface_height = 0.45f;
+  goal.position = Vec3(0.0f, 0.55f, -0.05f);
+  goal.forward = Vec3::UnitZ();
+  // BoxChair's seat runs to z = 0.22: 0.27 m ahead, to the probes' 2 cm.
+  EXPECT_NEAR(SeatFrontDistance(BoxChair(), goal, Vec3::UnitZ()), 0.28f, 0.021f);
+  // A deep seat: a 0.9 m cushion at the same height.
+  scene::TriangleMesh deep;
+  AddBox(&deep, Vec3(-0.3f, 0.0f, -0.3f), Vec3(0.3f, 0.45f, 0.6f));
+  EXPECT_NEAR(SeatFrontDistance(deep, goal, Vec3::UnitZ()), 0.66f, 0.021f);
+  // A seat narrower than the probes still counts while the middle is on it.
+  scene::TriangleMesh strip;
+  AddBox(&strip, Vec3(-0.05f, 0.0f, -0.3f), Vec3(0.05f, 0.45f, 0.3f));
+  EXPECT_NEAR(SeatFrontDistance(strip, goal, Vec3::UnitZ()), 0.36f, 0.021f);
+  // Backwards there is no seat behind a pelvis at the back edge beyond the
+  // box; a lie goal has none.
+  EXPECT_NEAR(SeatFrontDistance(deep, goal, -Vec3::UnitZ()), 0.26f, 0.021f);
+  goal.action = GoalAction::kLie;
+  EXPECT_EQ(SeatFrontDistance(deep, goal, Vec3::UnitZ()), 0.0f);
+}
+
 TEST(FindGoalsTest, BoxChairTurnedAQuarterFacesTheTurnedFront) {
   Eigen::Affine3f turn = Eigen::Affine3f::Identity();
   turn.linear() = Eigen::AngleAxisf(static_cast<float>(M_PI / 2), Vec3::UnitY()).matrix();
