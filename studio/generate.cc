@@ -204,6 +204,7 @@ struct ClipResult {
   std::optional<Room> variant;
   // An original drawn for a switched twin that got none.
   bool switch_skipped = false;
+  float approach_deg = -1.0f;  // PlannedClip's; -1 for tours and twins
 };
 
 // X, Y and I of every frame but the last (Y needs the next frame). I is the
@@ -468,6 +469,7 @@ std::vector<ClipResult> MakeClip(const furniture::FurnitureLibrary& library, con
   }
   r.sequence_id = plan->script.sequence_id;
   r.object_id = plan->object_id;
+  r.approach_deg = plan->approach_deg;
   for (const RoomPiece& piece : room.interactables) {
     if (piece.short_id == r.object_id) r.category = piece.category;
   }
@@ -865,6 +867,18 @@ absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint
       }
       std::optional<std::vector<Vec2>> route = Route(*room.navmesh, here, approach);
       if (!route.has_value()) continue;
+      {
+        const Vec2 last = route->back();
+        const Vec2 before = route->size() >= 2 ? (*route)[route->size() - 2] : here;
+        const Vec3& f = goal.action == furniture::GoalAction::kLie ? target->edge_forward
+                                                                   : target->goal_forward;
+        const Vec2 step = last - before, in = -Vec2(f.x(), f.z()).normalized();
+        out.approach_deg =
+            step.norm() < 1e-4f
+                ? 0.0f
+                : static_cast<float>(std::acos(std::clamp(step.normalized().dot(in), -1.0f, 1.0f)) *
+                                     180.0 / M_PI);
+      }
       Move m;
       m.kind = goal.action == furniture::GoalAction::kLie ? Move::Kind::kLie : Move::Kind::kSit;
       m.route = *std::move(route);
@@ -1034,6 +1048,9 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
       penetrations.push_back(c.penetration);
       contacts.push_back(c.contacts);
       claimed_contacts.push_back(c.claimed_contacts);
+      if (c.kind == ClipResult::Kind::kOriginal && c.approach_deg >= 0.0f) {
+        ++report.approaches[std::min<size_t>(3, static_cast<size_t>(c.approach_deg / 45.0f))];
+      }
       if (!c.object_id.empty()) {
         objects[c.object_id] = {c.category, split};
         category_reports[c.category].push_back(c.report);
@@ -1137,8 +1154,24 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
     if (const furniture::FurnitureItem* item = library.Find(id);
         item != nullptr && !item->goals.empty()) {
       o.count.surface_height = item->goals.front().surface_height;
+      for (const furniture::InteractionGoal& goal : item->goals) {
+        if (goal.action != furniture::GoalAction::kSit) continue;
+        o.count.seat_front = furniture::SeatFrontDistance(item->mesh, goal, goal.forward);
+        break;
+      }
     }
     report.objects.push_back(std::move(o.count));
+  }
+  for (GenerateReport::CategoryCount& c : report.categories) {
+    bool first = true;
+    for (const GenerateReport::ObjectCount& o : report.objects) {
+      if (o.category != c.category) continue;
+      c.min_surface = first ? o.surface_height : std::min(c.min_surface, o.surface_height);
+      c.max_surface = first ? o.surface_height : std::max(c.max_surface, o.surface_height);
+      c.min_front = first ? o.seat_front : std::min(c.min_front, o.seat_front);
+      c.max_front = first ? o.seat_front : std::max(c.max_front, o.seat_front);
+      first = false;
+    }
   }
   report.quality = CombineReports(reports);
   report.penetration = PoolPenetration(penetrations);

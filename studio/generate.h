@@ -120,8 +120,15 @@ struct GenerateReport {
     uint64_t clips = 0, frames = 0;
     ClipPenetration penetration;
     GoalReached goals;
+    // Over its objects sat or lain on: the seat or mattress heights and the
+    // seats' depth ahead of the pelvis (furniture::SeatFrontDistance; 0
+    // for a bed). [Units: m]
+    float min_surface = 0.0f, max_surface = 0.0f, min_front = 0.0f, max_front = 0.0f;
   };
   std::vector<CategoryCount> categories;
+  // Interaction clips (originals) by their final approach (PlannedClip::
+  // approach_deg): 0-45, 45-90, 90-135 and 135-180 degrees.
+  std::array<uint64_t, 4> approaches = {};
   // Every object sat or lain on, in id order: its clips and their quality
   // (the data report's per-object table).
   struct ObjectCount {
@@ -129,6 +136,7 @@ struct GenerateReport {
     scene::ObjectCategory category = scene::ObjectCategory::kObstacle;
     bool test = false;
     float surface_height = 0.0f;  // [Units: m] of its first goal
+    float seat_front = 0.0f;      // [Units: m] its first sit goal's depth ahead of the pelvis
     uint64_t clips = 0, frames = 0;
     std::array<uint64_t, clip::kActionCount> frames_per_action = {};
     ClipPenetration penetration;
@@ -167,6 +175,11 @@ struct PlannedClip {
   LocomotionScript script;
   LocomotionStyle style;
   std::string object_id;
+  // An interaction's final approach: the angle between the last step of
+  // its route and the way into the seat (against the goal's facing, or
+  // the edge seat's): 0 straight in from the front, 90 from the side, 180
+  // from behind. -1 for a tour. [Units: deg]
+  float approach_deg = -1.0f;
 };
 absl::StatusOr<PlannedClip> PlanClip(const Room& room, uint64_t clip_index, uint64_t seed);
 

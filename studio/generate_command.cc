@@ -117,22 +117,41 @@ void PrintReport(std::FILE* out, const GenerateReport& r) {
                r.claimed_contacts.labels);
 }
 
+// The data report's coverage: approaches, and the heights and depths of
+// the furniture used, per category.
+void PrintCoverage(std::FILE* out, const GenerateReport& r) {
+  std::fprintf(out,
+               "interaction clips by final approach (0 = straight in from the front, 180 = from "
+               "behind):\n  0-45 deg %llu, 45-90 deg %llu, 90-135 deg %llu, 135-180 deg %llu\n",
+               static_cast<unsigned long long>(r.approaches[0]),
+               static_cast<unsigned long long>(r.approaches[1]),
+               static_cast<unsigned long long>(r.approaches[2]),
+               static_cast<unsigned long long>(r.approaches[3]));
+  std::fprintf(out, "seat and mattress heights, and seat depths ahead of the pelvis, used:\n");
+  for (const GenerateReport::CategoryCount& c : r.categories) {
+    if (c.clips == 0) continue;
+    std::fprintf(out, "  %-14s height %.2f-%.2f m, depth %.2f-%.2f m\n",
+                 std::string(scene::CategoryName(c.category)).c_str(), c.min_surface, c.max_surface,
+                 c.min_front, c.max_front);
+  }
+}
+
 // The data report's per-object table: every object sat or lain on.
 void PrintObjects(std::FILE* out, const GenerateReport& r) {
   std::fprintf(out, "objects sat or lain on (%zu):\n", r.objects.size());
-  std::fprintf(out, "  %-28s %-14s %-5s %6s %5s %8s %7s %7s %7s %12s\n", "object", "category",
-               "split", "seat", "clips", "frames", "sit", "lie", "goals", "penetrating");
+  std::fprintf(out, "  %-28s %-14s %-5s %6s %6s %5s %8s %7s %7s %7s %12s\n", "object", "category",
+               "split", "seat", "depth", "clips", "frames", "sit", "lie", "goals", "penetrating");
   for (const GenerateReport::ObjectCount& o : r.objects) {
-    std::fprintf(out, "  %-28s %-14s %-5s %6.2f %5llu %8llu %7llu %7llu %3llu/%-3llu %10.2f %%\n",
-                 o.object_id.c_str(), std::string(scene::CategoryName(o.category)).c_str(),
-                 o.test ? "test" : "train", o.surface_height,
-                 static_cast<unsigned long long>(o.clips),
-                 static_cast<unsigned long long>(o.frames),
-                 static_cast<unsigned long long>(o.frames_per_action[3]),
-                 static_cast<unsigned long long>(o.frames_per_action[4]),
-                 static_cast<unsigned long long>(o.goals.reached),
-                 static_cast<unsigned long long>(o.goals.interactions),
-                 100.0 * o.penetration.PenetratingShare());
+    std::fprintf(
+        out, "  %-28s %-14s %-5s %6.2f %6.2f %5llu %8llu %7llu %7llu %3llu/%-3llu %10.2f %%\n",
+        o.object_id.c_str(), std::string(scene::CategoryName(o.category)).c_str(),
+        o.test ? "test" : "train", o.surface_height, o.seat_front,
+        static_cast<unsigned long long>(o.clips), static_cast<unsigned long long>(o.frames),
+        static_cast<unsigned long long>(o.frames_per_action[3]),
+        static_cast<unsigned long long>(o.frames_per_action[4]),
+        static_cast<unsigned long long>(o.goals.reached),
+        static_cast<unsigned long long>(o.goals.interactions),
+        100.0 * o.penetration.PenetratingShare());
   }
 }
 
@@ -249,6 +268,7 @@ int RunGenerate(const std::vector<std::string>& args) {
   const std::string report_path = options.out_dir + "/report.txt";
   if (std::FILE* file = std::fopen(report_path.c_str(), "w"); file != nullptr) {
     PrintReport(file, *report);
+    PrintCoverage(file, *report);
     PrintObjects(file, *report);
     const bool written = std::fclose(file) == 0;
     if (!written) {

@@ -167,11 +167,27 @@ TEST_F(GenerateTest, ParametricPiecesAreUsedReportedAndRebuilt) {
     frames[object.category] += object.frames;
     clips[object.category] += object.clips;
   }
+  uint64_t interactions = 0;
   for (const GenerateReport::CategoryCount& c : report->categories) {
     EXPECT_EQ(c.frames, frames[c.category]) << scene::CategoryName(c.category);
     EXPECT_EQ(c.clips, clips[c.category]) << scene::CategoryName(c.category);
     EXPECT_EQ(c.goals.reached, c.goals.interactions) << scene::CategoryName(c.category);
+    interactions += c.clips;
+    if (c.clips == 0) continue;
+    // The coverage the data report gives: heights in range, seats deeper
+    // than nothing, beds without a seat depth.
+    EXPECT_LE(c.min_surface, c.max_surface);
+    EXPECT_GT(c.min_surface, 0.2f);
+    if (c.category == scene::ObjectCategory::kBed) {
+      EXPECT_EQ(c.max_front, 0.0f);
+    } else {
+      EXPECT_GT(c.min_front, 0.0f) << scene::CategoryName(c.category);
+    }
   }
+  // Every interaction clip (there are no twins here) has its approach.
+  uint64_t approached = 0;
+  for (uint64_t n : report->approaches) approached += n;
+  EXPECT_EQ(approached, interactions);
   // The contact sheet is a PNG.
   ASSERT_FALSE(report->contact_sheet_path.empty());
   EXPECT_EQ(Bytes(report->contact_sheet_path).substr(1, 3), "PNG");
