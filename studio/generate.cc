@@ -228,14 +228,9 @@ absl::Status EncodeClipFrames(const clip::Clip& clip, const Room& room, ClipResu
     if (object != nullptr && object->grid.has_value()) {
       auto [it, added] = grid_of.emplace(object, static_cast<uint32_t>(out->grids.size()));
       if (added) {
-        const scene::InteractionGrid& g = *object->grid;
+        // The grid in world coordinates: expressed in the identity frame.
         std::vector<float>& world = out->grids.emplace_back(FeatureLayout::kInteractionSize);
-        for (int c = 0; c < scene::InteractionGrid::kCells; ++c) {
-          world[4 * c + 0] = g.world_centres()[c].x();
-          world[4 * c + 1] = g.world_centres()[c].y();
-          world[4 * c + 2] = g.world_centres()[c].z();
-          world[4 * c + 3] = g.occupancy()[c];
-        }
+        object->grid->Query(geometry::Rigid::Identity(), absl::MakeSpan(world));
       }
       out->grid[t] = it->second;
     }
@@ -930,10 +925,8 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
 
   std::vector<ClipReport> reports;
   std::vector<ClipPenetration> penetrations;
-  // Per category of the object sat or lain on: its clips' measures.
-  std::map<scene::ObjectCategory, std::vector<ClipReport>> category_reports;
-  std::map<scene::ObjectCategory, std::vector<ClipPenetration>> category_penetrations;
-  std::map<scene::ObjectCategory, uint64_t> category_frames;
+  // Per object sat or lain on: its clips' measures (the categories' are
+  // pooled from these at the end).
   struct ObjectClips {
     GenerateReport::ObjectCount count;
     std::vector<ClipReport> reports;
@@ -946,8 +939,6 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   std::map<scene::ObjectCategory, uint64_t> sheet_seen;
   SeededRandom sheet_random(Mix(options.seed, 0x5ee7));
   std::vector<ContactConsistency> contacts, claimed_contacts;
-  // Catalog objects used: short id -> (category, split).
-  std::map<std::string, std::pair<scene::ObjectCategory, model::Split>> objects;
   std::vector<std::string> train_items, test_items;
   for (const furniture::FurnitureItem& item : library.items) {
     if (item.goals.empty()) continue;
@@ -1052,10 +1043,6 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
         ++report.approaches[std::min<size_t>(3, static_cast<size_t>(c.approach_deg / 45.0f))];
       }
       if (!c.object_id.empty()) {
-        objects[c.object_id] = {c.category, split};
-        category_reports[c.category].push_back(c.report);
-        category_penetrations[c.category].push_back(c.penetration);
-        category_frames[c.category] += frames;
         ObjectClips& o = object_clips[c.object_id];
         o.count.object_id = c.object_id;
         o.count.category = c.category;
@@ -1113,11 +1100,38 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   absl::StatusOr<std::unique_ptr<model::GoalDatasetWriter>> goals =
       model::GoalDatasetWriter::Create(report.goal_path);
   if (!goals.ok()) return goals.status();
+  // Each object's clips pooled, then each category's from its objects.
   std::map<scene::ObjectCategory, GenerateReport::CategoryCount> categories;
-  for (const auto& [id, used] : objects) {
-    GenerateReport::CategoryCount& c = categories[used.first];
-    c.category = used.first;
-    (used.second == model::Split::kTrain ? c.train_objects : c.test_objects) += 1;
+  std::map<scene::ObjectCategory, std::vector<ClipReport>> category_reports;
+  std::map<scene::ObjectCategory, std::vector<ClipPenetration>> category_penetrations;
+  for (auto& [id, o] : object_clips) {
+    GenerateReport::ObjectCount& count = o.count;
+    count.goals = CombineReports(o.reports).goals;
+    count.penetration = PoolPenetration(o.penetrations);
+    if (const furniture::FurnitureItem* item = library.Find(id);
+        item != nullptr && !item->goals.empty()) {
+      count.surface_height = item->goals.front().surface_height;
+      for (const furniture::InteractionGoal& goal : item->goals) {
+        if (goal.action != furniture::GoalAction::kSit) continue;
+        count.seat_front = furniture::SeatFrontDistance(item->mesh, goal, goal.forward);
+        break;
+      }
+    }
+    GenerateReport::CategoryCount& c = categories[count.category];
+    const bool first = c.train_objects + c.test_objects == 0;
+    c.category = count.category;
+    (count.test ? c.test_objects : c.train_objects) += 1;
+    c.clips += count.clips;
+    c.frames += count.frames;
+    c.min_surface = first ? count.surface_height : std::min(c.min_surface, count.surface_height);
+    c.max_surface = first ? count.surface_height : std::max(c.max_surface, count.surface_height);
+    c.min_front = first ? count.seat_front : std::min(c.min_front, count.seat_front);
+    c.max_front = first ? count.seat_front : std::max(c.max_front, count.seat_front);
+    std::vector<ClipReport>& reports_of = category_reports[count.category];
+    reports_of.insert(reports_of.end(), o.reports.begin(), o.reports.end());
+    std::vector<ClipPenetration>& penetrations_of = category_penetrations[count.category];
+    penetrations_of.insert(penetrations_of.end(), o.penetrations.begin(), o.penetrations.end());
+    report.objects.push_back(std::move(count));
   }
   for (const furniture::FurnitureItem& item : library.items) {
     if (item.goals.empty()) continue;
@@ -1141,37 +1155,10 @@ absl::StatusOr<GenerateReport> GenerateDatasets(const furniture::FurnitureLibrar
   report.goal_test_samples = goal_summary->test_samples;
   for (auto& [category, count] : categories) {
     if (auto found = category_reports.find(category); found != category_reports.end()) {
-      count.clips = found->second.size();
       count.goals = CombineReports(found->second).goals;
       count.penetration = PoolPenetration(category_penetrations[category]);
-      count.frames = category_frames[category];
     }
     report.categories.push_back(count);
-  }
-  for (auto& [id, o] : object_clips) {
-    o.count.goals = CombineReports(o.reports).goals;
-    o.count.penetration = PoolPenetration(o.penetrations);
-    if (const furniture::FurnitureItem* item = library.Find(id);
-        item != nullptr && !item->goals.empty()) {
-      o.count.surface_height = item->goals.front().surface_height;
-      for (const furniture::InteractionGoal& goal : item->goals) {
-        if (goal.action != furniture::GoalAction::kSit) continue;
-        o.count.seat_front = furniture::SeatFrontDistance(item->mesh, goal, goal.forward);
-        break;
-      }
-    }
-    report.objects.push_back(std::move(o.count));
-  }
-  for (GenerateReport::CategoryCount& c : report.categories) {
-    bool first = true;
-    for (const GenerateReport::ObjectCount& o : report.objects) {
-      if (o.category != c.category) continue;
-      c.min_surface = first ? o.surface_height : std::min(c.min_surface, o.surface_height);
-      c.max_surface = first ? o.surface_height : std::max(c.max_surface, o.surface_height);
-      c.min_front = first ? o.seat_front : std::min(c.min_front, o.seat_front);
-      c.max_front = first ? o.seat_front : std::max(c.max_front, o.seat_front);
-      first = false;
-    }
   }
   report.quality = CombineReports(reports);
   report.penetration = PoolPenetration(penetrations);

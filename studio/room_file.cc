@@ -201,9 +201,9 @@ absl::StatusOr<std::vector<scene::ObjectInput>> ParseRoomFile(std::string_view t
   return inputs;
 }
 
-absl::StatusOr<std::unique_ptr<const scene::Scene>> LoadRoomScene(
-    const std::string& path, const furniture::Catalog& catalog,
-    const scene::SceneBuildOptions& options, const RoomFileLimits& limits) {
+absl::StatusOr<std::vector<scene::ObjectInput>> ReadRoomFile(const std::string& path,
+                                                             const furniture::Catalog& catalog,
+                                                             const RoomFileLimits& limits) {
   std::error_code error;
   const uintmax_t bytes = std::filesystem::file_size(path, error);
   if (error) return absl::NotFoundError(absl::StrCat(path, ": ", error.message()));
@@ -221,6 +221,14 @@ absl::StatusOr<std::unique_ptr<const scene::Scene>> LoadRoomScene(
     return absl::Status(inputs.status().code(),
                         absl::StrCat(path, ": ", inputs.status().message()));
   }
+  return inputs;
+}
+
+absl::StatusOr<std::unique_ptr<const scene::Scene>> LoadRoomScene(
+    const std::string& path, const furniture::Catalog& catalog,
+    const scene::SceneBuildOptions& options, const RoomFileLimits& limits) {
+  absl::StatusOr<std::vector<scene::ObjectInput>> inputs = ReadRoomFile(path, catalog, limits);
+  if (!inputs.ok()) return inputs.status();
   return scene::Scene::Build(*std::move(inputs), options);
 }
 

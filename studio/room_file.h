@@ -55,9 +55,14 @@ struct RoomFileLimits {
 absl::StatusOr<std::vector<scene::ObjectInput>> ParseRoomFile(std::string_view text,
                                                               const furniture::Catalog& catalog,
                                                               const RoomFileLimits& limits = {});
-// Reads and parses `path`, then builds the scene (scene::Scene::Build with
-// `options`). Errors: NotFound / Internal for an unreadable file (naming
-// it), those of ParseRoomFile (prefixed with the path) and Scene::Build.
+// Reads and parses `path`. Errors: NotFound / Internal for an unreadable
+// file (naming it), ResourceExhausted for one over limits.max_bytes, and
+// those of ParseRoomFile (prefixed with the path).
+absl::StatusOr<std::vector<scene::ObjectInput>> ReadRoomFile(const std::string& path,
+                                                             const furniture::Catalog& catalog,
+                                                             const RoomFileLimits& limits = {});
+// ReadRoomFile, then builds the scene (scene::Scene::Build with
+// `options`). Errors: those of ReadRoomFile and Scene::Build.
 absl::StatusOr<std::unique_ptr<const scene::Scene>> LoadRoomScene(
     const std::string& path, const furniture::Catalog& catalog,
     const scene::SceneBuildOptions& options = {}, const RoomFileLimits& limits = {});

@@ -290,9 +290,7 @@ RoomGoal PlaceGoal(const FurnitureItem& item, size_t g, const Rigid& pose,
   out.forward = pose.linear() * local_forward;
   if (goal.action == GoalAction::kSit) {
     if (goal.any_direction) out.forward = facing;
-    const float front = LocalSeatFront(item, g, pose.linear().transpose() * out.forward);
-    out.stand_point =
-        Xz(out.position) + SitStandDistance(goal, front, options) * Xz(out.forward).normalized();
+    out.stand_point = SitStandPoint(item, g, pose, out.forward, options);
     out.approach_point = out.stand_point;
     return out;
   }

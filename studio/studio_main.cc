@@ -49,7 +49,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -70,6 +69,7 @@
 #include "core/furniture/seats.h"
 #include "core/scene/object_category.h"
 #include "studio/checks.h"
+#include "studio/command_flags.h"
 #include "studio/contact_sheet.h"
 #include "studio/generate_command.h"
 #include "studio/locomotion.h"
@@ -84,6 +84,7 @@
 namespace {
 
 using samp::studio::ClipReport;
+using samp::studio::FlagValue;
 
 constexpr int kExitPass = 0;
 constexpr int kExitUnreadable = 1;
@@ -349,13 +350,6 @@ struct RecordFlags {
   std::string bvh;      // "" = none
 };
 
-// The value of `--name=VALUE` if `arg` is that flag.
-std::optional<std::string> FlagValue(const std::string& arg, std::string_view name) {
-  const std::string prefix = absl::StrCat("--", std::string(name), "=");
-  if (arg.rfind(prefix, 0) != 0) return std::nullopt;
-  return arg.substr(prefix.size());
-}
-
 // An InvalidArgument status means a usage error; its message names the flag.
 absl::StatusOr<RecordFlags> ParseRecordFlags(const std::vector<std::string>& args) {
   RecordFlags flags;
@@ -599,12 +593,10 @@ int RunSheet(const std::vector<std::string>& args) {
   for (const std::string& path : clips) {
     absl::StatusOr<samp::clip::Clip> clip = samp::clip::ReadClipFile(path);
     const std::string room_path = AutoRoomPath(path);
-    std::ifstream in(room_path);
-    std::stringstream text;
-    text << in.rdbuf();
     absl::StatusOr<std::vector<samp::scene::ObjectInput>> inputs =
-        in ? samp::studio::ParseRoomFile(text.str(), **catalog)
-           : absl::NotFoundError(room_path + ": no room file for the clip");
+        room_path.empty()
+            ? absl::InvalidArgumentError("the clip's name is not <room>-c<N>.sampclip")
+            : samp::studio::ReadRoomFile(room_path, **catalog);
     if (!clip.ok() || !inputs.ok() || clip->frames.empty()) {
       std::fprintf(stderr, "samp-studio sheet: %s: %s\n", path.c_str(),
                    !clip.ok()     ? clip.status().ToString().c_str()
@@ -614,14 +606,17 @@ int RunSheet(const std::vector<std::string>& args) {
     }
     // Frames evenly over the interaction: from a second before it to a
     // second after (the whole clip when it has none).
+    std::optional<size_t> begins;
     size_t first = 0, last = clip->frames.size() - 1;
     for (size_t t = 0; t < clip->frames.size(); ++t) {
       const auto& a = clip->frames[t].actions;
-      if (std::max(a[3], a[4]) > 0.1f) {
-        if (first == 0) first = t;
+      if (std::max(a[static_cast<int>(samp::clip::Action::kSit)],
+                   a[static_cast<int>(samp::clip::Action::kLieDown)]) > 0.1f) {
+        if (!begins.has_value()) begins = t;
         last = t;
       }
     }
+    if (begins.has_value()) first = *begins;
     const size_t margin = static_cast<size_t>(clip->frame_rate);
     first = first > margin ? first - margin : 0;
     last = std::min(clip->frames.size() - 1, last + margin);

@@ -557,6 +557,20 @@ geometry::Rigid ParseFrame(Cursor* c) {
   return frame;
 }
 
+// A frame's I from the grid table (grids x 2048): grid `grid` expressed
+// in `frame`, or all zeros for kNoGrid. Precondition: the index is in the
+// table.
+void FrameInteraction(const std::vector<float>& grids, uint32_t grid, const geometry::Rigid& frame,
+                      absl::Span<float> out) {
+  if (grid == kNoGrid) {
+    std::fill(out.begin(), out.end(), 0.0f);
+    return;
+  }
+  ExpressGrid(
+      absl::MakeConstSpan(grids.data() + uint64_t{grid} * L::kInteractionSize, L::kInteractionSize),
+      frame, out);
+}
+
 // Finite, with an orthonormal right-handed rotation (to float noise).
 bool IsRigid(const geometry::Rigid& frame) {
   if (!frame.matrix().allFinite()) return false;
@@ -810,13 +824,7 @@ absl::Status MotionDatasetWriter::AddFrame(absl::Span<const float> x, absl::Span
     s.x_stats.Add(x.data());
     s.y_stats.Add(y.data());
     s.expressed.resize(L::kInteractionSize);
-    if (grid == kNoGrid) {
-      std::fill(s.expressed.begin(), s.expressed.end(), 0.0f);
-    } else {
-      ExpressGrid(absl::MakeConstSpan(s.grids.data() + uint64_t{grid} * L::kInteractionSize,
-                                      L::kInteractionSize),
-                  frame, absl::MakeSpan(s.expressed));
-    }
+    FrameInteraction(s.grids, grid, frame, absl::MakeSpan(s.expressed));
     s.i_stats.Add(s.expressed.data());
   }
   return absl::OkStatus();
@@ -1052,13 +1060,7 @@ absl::Status MotionDatasetReader::ReadFrame(uint64_t index, MotionFrame* out) co
   SAMP_RETURN_IF_ERROR(ReadRecordFields(index, out->x.data(), out->y.data(), &fields));
   out->sequence = fields.sequence;
   out->frame_in_sequence = fields.frame_in_sequence;
-  if (fields.grid == kNoGrid) {
-    out->interaction.fill(0.0f);
-  } else {
-    ExpressGrid(absl::MakeConstSpan(grids_.data() + uint64_t{fields.grid} * L::kInteractionSize,
-                                    L::kInteractionSize),
-                fields.frame, absl::MakeSpan(out->interaction));
-  }
+  FrameInteraction(grids_, fields.grid, fields.frame, absl::MakeSpan(out->interaction));
   return absl::OkStatus();
 }
 
@@ -1094,13 +1096,7 @@ absl::StatusOr<MotionDatasetReader::Arrays> MotionDatasetReader::Load(
 
 void MotionDatasetReader::Arrays::Interaction(uint64_t row, absl::Span<float> out) const {
   if (row >= frames || out.size() != static_cast<size_t>(L::kInteractionSize)) std::abort();
-  if (grid[row] == kNoGrid) {
-    std::fill(out.begin(), out.end(), 0.0f);
-    return;
-  }
-  ExpressGrid(absl::MakeConstSpan(grids.data() + uint64_t{grid[row]} * L::kInteractionSize,
-                                  L::kInteractionSize),
-              frame[row], out);
+  FrameInteraction(grids, grid[row], frame[row], out);
 }
 
 void ExpressGrid(absl::Span<const float> world_grid, const geometry::Rigid& frame,

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "studio/command_flags.h"
 #include "studio/parametric/furniture.h"
 #include "studio/parametric/library.h"
 #include "studio/picture/picture_sheet.h"
@@ -29,12 +30,6 @@ constexpr int kExitUsage = 2;
 constexpr int kMaxPieces = 2000;
 constexpr int kCellPx = 300;
 constexpr int kColumns = 6;
-
-std::optional<std::string> FlagValue(const std::string& arg, std::string_view name) {
-  const std::string prefix = absl::StrCat("--", std::string(name), "=");
-  if (arg.rfind(prefix, 0) != 0) return std::nullopt;
-  return arg.substr(prefix.size());
-}
 
 std::optional<PieceKind> KindNamed(std::string_view name) {
   for (int k = 0; k < kPieceKindCount; ++k) {

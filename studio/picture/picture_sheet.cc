@@ -32,6 +32,7 @@ struct Primitive {
 }  // namespace
 
 struct PictureSheet::State {
+  explicit State(png::PngCanvas c) : canvas(std::move(c)) {}
   png::PngCanvas canvas;
   int columns = 1, rows = 1, cell_px = 256;
   // The open cell: its origin on the sheet, the camera and the scale.
@@ -70,21 +71,7 @@ absl::StatusOr<PictureSheet> PictureSheet::Create(int columns, int rows, int cel
   absl::StatusOr<png::PngCanvas> canvas = png::PngCanvas::Create(
       columns * cell_px, static_cast<int>(kTitleHeight) + rows * cell_px, /*with_alpha=*/false);
   if (!canvas.ok()) return canvas.status();
-  auto state = std::make_unique<State>(State{std::move(*canvas),
-                                             1,
-                                             1,
-                                             256,
-                                             false,
-                                             0,
-                                             0,
-                                             1,
-                                             0,
-                                             0,
-                                             Eigen::Matrix3d::Identity(),
-                                             Vec3::Zero(),
-                                             {},
-                                             {},
-                                             0.1f});
+  auto state = std::make_unique<State>(std::move(*canvas));
   state->columns = columns;
   state->rows = rows;
   state->cell_px = cell_px;

@@ -10,6 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "studio/command_flags.h"
 #include "studio/realism/plot.h"
 #include "studio/realism/realism.h"
 
@@ -20,12 +21,6 @@ constexpr int kExitPass = 0;
 constexpr int kExitUnreadable = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitOutside = 3;
-
-std::optional<std::string> FlagValue(const std::string& arg, std::string_view name) {
-  const std::string prefix = absl::StrCat("--", std::string(name), "=");
-  if (arg.rfind(prefix, 0) != 0) return std::nullopt;
-  return arg.substr(prefix.size());
-}
 
 // A reference path: a BVH or clip file, or a folder whose *.bvh and
 // *.sampclip files are read in name order.

@@ -84,12 +84,12 @@ TEST(InteractionGridTest, QueryCopiesTheOccupancyOfEachCell) {
 // (docs/datasets.md), so storing it that way loses nothing.
 TEST(InteractionGridTest, TheDatasetsRebuildGivesQuerysBits) {
   const InteractionGrid grid(BoxPose(), kHalf, Ramp());
+  // The grid in world coordinates as the studio stores it (Query in the
+  // identity frame), which is the world centres exactly.
   std::vector<float> world(InteractionGrid::kSize);
+  grid.Query(geometry::Rigid::Identity(), absl::MakeSpan(world));
   for (int c = 0; c < InteractionGrid::kCells; ++c) {
-    world[4 * c + 0] = grid.world_centres()[c].x();
-    world[4 * c + 1] = grid.world_centres()[c].y();
-    world[4 * c + 2] = grid.world_centres()[c].z();
-    world[4 * c + 3] = grid.occupancy()[c];
+    ASSERT_EQ(std::memcmp(&world[4 * c], grid.world_centres()[c].data(), 3 * sizeof(float)), 0);
   }
   std::vector<float> queried(InteractionGrid::kSize), rebuilt(InteractionGrid::kSize);
   for (int k = 0; k < 50; ++k) {
